@@ -1,0 +1,114 @@
+"""Random programs: Koza's ramped half-and-half, under a size limit.
+
+Every draw takes an explicit ``numpy.random.Generator``; nothing here touches a global RNG.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from coevo.lang import opcodes as oc
+from coevo.lang.program import Program
+
+
+@dataclass(frozen=True)
+class GeneratorConfig:
+    """What the random generator draws from.
+
+    ``variadic_arity`` is the number of arguments given to ``+ - *`` (the paper's language
+    lets them take any number; the generator gives them two unless configured otherwise).
+    """
+
+    terminals: tuple[float, ...] = oc.TERMINALS
+    functions: tuple[str, ...] = tuple(oc.NAMES[f] for f in oc.FUNCTIONS)
+    variadic_arity: int = 2
+    min_depth: int = 2
+    max_depth: int = 6
+    max_size: int = 50
+
+    def __post_init__(self) -> None:
+        unknown = [f for f in self.functions if f not in oc.BY_NAME]
+        if unknown:
+            raise ValueError(f"unknown function name(s) in generator config: {unknown}")
+        if not self.terminals:
+            raise ValueError("the generator needs at least one terminal")
+        if not 1 <= self.min_depth <= self.max_depth:
+            raise ValueError("need 1 <= min_depth <= max_depth")
+        if self.max_size < 1:
+            raise ValueError("max_size must be at least 1")
+        if self.variadic_arity < 1:
+            raise ValueError("variadic_arity must be at least 1")
+
+    def arity_of(self, op: int) -> int:
+        return oc.FIXED_ARITY.get(op, self.variadic_arity)
+
+
+def random_tree(rng: np.random.Generator, depth: int, full: bool,
+                cfg: GeneratorConfig) -> Program:
+    """One tree of at most ``depth`` levels, by Koza's *full* or *grow* method."""
+    fn_ops = [oc.BY_NAME[f] for f in cfg.functions]
+    terms = np.asarray(cfg.terminals, dtype=np.float64)
+    n_f, n_t = len(fn_ops), len(terms)
+    ops: list[int] = []
+    arity: list[int] = []
+    value: list[float] = []
+    stack = [1]  # depth of each pending argument slot, pushed in reverse order
+    while stack:
+        d = stack.pop()
+        leaf = d >= depth or not fn_ops
+        if not leaf and not full and d > 1:
+            # grow: any primitive, terminals and functions alike
+            leaf = rng.integers(n_f + n_t) >= n_f
+        if leaf:
+            ops.append(oc.CONST)
+            arity.append(0)
+            value.append(float(terms[rng.integers(n_t)]))
+        else:
+            op = fn_ops[rng.integers(n_f)]
+            n = cfg.arity_of(op)
+            ops.append(op)
+            arity.append(n)
+            value.append(0.0)
+            stack.extend([d + 1] * n)
+    return Program(ops, arity, value)
+
+
+def random_program(rng: np.random.Generator, cfg: GeneratorConfig = GeneratorConfig(),
+                   depth: int | None = None, full: bool | None = None,
+                   max_tries: int = 10_000) -> Program:
+    """A ramped half-and-half program no larger than ``cfg.max_size`` (drawn again if larger)."""
+    for _ in range(max_tries):
+        d = int(rng.integers(cfg.min_depth, cfg.max_depth + 1)) if depth is None else depth
+        f = bool(rng.integers(2)) if full is None else full
+        p = random_tree(rng, d, f, cfg)
+        if len(p) <= cfg.max_size:
+            return p
+    raise RuntimeError(f"no program of size <= {cfg.max_size} in {max_tries} draws; "
+                       "lower max_depth or raise max_size")
+
+
+def ramped_programs(rng: np.random.Generator, n: int, cfg: GeneratorConfig = GeneratorConfig(),
+                    unique: bool = True, max_tries: int = 1_000_000) -> list[Program]:
+    """``n`` programs ramped over depths ``min_depth..max_depth``, half full and half grow.
+
+    With ``unique`` no two programs print alike (the pool's rule). Depth and method cycle
+    over the individuals, as in Koza (1992), so every depth is equally represented.
+    """
+    depths = list(range(cfg.min_depth, cfg.max_depth + 1))
+    out: list[Program] = []
+    seen: set[str] = set()
+    tries = 0
+    while len(out) < n:
+        k = len(out)
+        d = depths[(k // 2) % len(depths)]
+        p = random_program(rng, cfg, depth=d, full=bool(k % 2 == 0))
+        tries += 1
+        if tries > max_tries:
+            raise RuntimeError(f"could not draw {n} unique programs in {max_tries} tries")
+        if unique and p.text in seen:
+            continue
+        seen.add(p.text)
+        out.append(p)
+    return out

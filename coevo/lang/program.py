@@ -1,0 +1,312 @@
+"""GP programs as flat prefix arrays, their Lisp text, and their bytecode.
+
+A program is three parallel arrays in prefix order: ``op`` (opcode), ``arity`` (number of
+children) and ``value`` (the literal, for constants). ``size[i]`` is the length of the subtree
+rooted at ``i``, so a subtree is the slice ``[i, i + size[i])``: crossover and mutation are
+array splices. Everything here is iterative, so deep programs do not hit Python's recursion
+limit.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from functools import cached_property
+
+import numpy as np
+
+from coevo.lang import opcodes as oc
+
+
+class ProgramError(ValueError):
+    """A program text or program array that is not a valid critter program."""
+
+
+class ProgramSyntaxError(ProgramError):
+    """A program text that does not parse; names the token and where it stands."""
+
+    def __init__(self, message: str, token: str | None = None, position: int | None = None,
+                 text: str | None = None):
+        self.token = token
+        self.position = position
+        where = ""
+        if position is not None and text is not None:
+            line = text.count("\n", 0, position) + 1
+            col = position - (text.rfind("\n", 0, position) + 1) + 1
+            where = f" at position {position} (line {line}, column {col})"
+        elif position is not None:
+            where = f" at position {position}"
+        tok = f" {token!r}" if token is not None else ""
+        super().__init__(f"{message}{tok}{where}" if tok or where else message)
+
+
+_LITERAL = re.compile(r"[+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?\Z")
+_TOKEN = re.compile(r"\(|\)|[^\s()]+")
+
+
+def format_number(v: float) -> str:
+    """Shortest text that parses back to exactly ``v`` (integers without a point)."""
+    if v == 0.0:
+        return "-0.0" if math.copysign(1.0, v) < 0 else "0"
+    if v.is_integer() and abs(v) < 1e16:
+        return str(int(v))
+    return repr(float(v))
+
+
+class Program:
+    """An immutable critter program: prefix arrays plus cached text and bytecode.
+
+    Two programs are equal when their canonical Lisp text is equal (the pool's uniqueness rule).
+    """
+
+    __slots__ = ("op", "arity", "value", "__dict__")
+
+    def __init__(self, op, arity, value):
+        op = np.ascontiguousarray(op, dtype=np.int8)
+        arity = np.ascontiguousarray(arity, dtype=np.int32)
+        value = np.ascontiguousarray(value, dtype=np.float64)
+        if not (op.ndim == arity.ndim == value.ndim == 1 and op.size == arity.size == value.size):
+            raise ProgramError("op, arity and value must be 1-d arrays of one length")
+        if op.size == 0:
+            raise ProgramError("a program has at least one node")
+        for a in (op, arity, value):
+            a.setflags(write=False)
+        self.op, self.arity, self.value = op, arity, value
+        self._validate()
+
+    # -- construction -----------------------------------------------------------------
+    def _validate(self) -> None:
+        need = 1
+        for i in range(self.op.size):
+            if need == 0:
+                raise ProgramError(f"nodes after the end of the program, from index {i}")
+            o, n = int(self.op[i]), int(self.arity[i])
+            if o == oc.CONST:
+                if n != 0:
+                    raise ProgramError(f"constant at index {i} has arity {n}")
+                if not math.isfinite(self.value[i]):
+                    raise ProgramError(f"constant at index {i} is not finite: {self.value[i]}")
+            elif o in oc.NAMES:
+                msg = oc.check_arity(o, n)
+                if msg:
+                    raise ProgramError(f"{msg} (node {i})")
+            else:
+                raise ProgramError(f"unknown opcode {o} at index {i}")
+            need += n - 1
+        if need != 0:
+            raise ProgramError(f"program is incomplete: {need} argument(s) missing")
+
+    @cached_property
+    def size(self) -> np.ndarray:
+        """Subtree sizes in prefix order (computed right to left with a stack)."""
+        n = self.op.size
+        size = np.empty(n, dtype=np.int32)
+        stack: list[int] = []
+        for i in range(n - 1, -1, -1):
+            s = 1
+            for _ in range(int(self.arity[i])):
+                s += stack.pop()
+            size[i] = s
+            stack.append(s)
+        size.setflags(write=False)
+        return size
+
+    @cached_property
+    def depth(self) -> int:
+        """Depth of the tree (a lone constant has depth 1)."""
+        best, stack = 0, []  # stack of remaining-children counters with their depth
+        for i in range(self.op.size):
+            d = len(stack) + 1
+            best = max(best, d)
+            n = int(self.arity[i])
+            if n:
+                stack.append(n)
+            else:
+                while stack:
+                    stack[-1] -= 1
+                    if stack[-1]:
+                        break
+                    stack.pop()
+        return best
+
+    def __len__(self) -> int:
+        return int(self.op.size)
+
+    # -- text ------------------------------------------------------------------------
+    @cached_property
+    def text(self) -> str:
+        """The Lisp form, e.g. ``(turn (look-for-obstacle 0.1))``."""
+        out: list[str] = []
+        stack: list[int] = []
+        for i in range(self.op.size):
+            o, n = int(self.op[i]), int(self.arity[i])
+            if stack and out and out[-1] != "(":
+                out.append(" ")
+            if o == oc.CONST:
+                out.append(format_number(float(self.value[i])))
+            else:
+                out.append("(")
+                out.append(oc.NAMES[o])
+                if n == 0:
+                    out.append(")")
+            if n:
+                stack.append(n)
+            else:
+                while stack:
+                    stack[-1] -= 1
+                    if stack[-1]:
+                        break
+                    stack.pop()
+                    out.append(")")
+        return "".join(out)
+
+    def __str__(self) -> str:
+        return self.text
+
+    def __repr__(self) -> str:
+        return f"Program({self.text!r})"
+
+    def __eq__(self, other) -> bool:
+        return isinstance(other, Program) and self.text == other.text
+
+    def __hash__(self) -> int:
+        return hash(self.text)
+
+    # -- bytecode --------------------------------------------------------------------
+    @cached_property
+    def code(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Postfix bytecode ``(op, iarg, farg)`` with jumps: what the Numba interpreter runs.
+
+        ``iflte a b c d`` compiles to ``a b JNLE(->d) c JMP(->end) d``, so only the branch
+        taken is evaluated; arguments are emitted left to right, so side effects of ``turn``
+        happen in reading order.
+        """
+        ops: list[int] = []
+        iarg: list[int] = []
+        farg: list[float] = []
+
+        def emit(o: int, ia: int = 0, fa: float = 0.0) -> int:
+            ops.append(o)
+            iarg.append(ia)
+            farg.append(fa)
+            return len(ops) - 1
+
+        # Explicit stack of frames: [node index, next child index, children done, patch slot].
+        size = self.size
+        frames: list[list[int]] = [[0, 1, 0, -1]]
+        while frames:
+            fr = frames[-1]
+            i = fr[0]
+            o, n = int(self.op[i]), int(self.arity[i])
+            if o == oc.CONST:
+                emit(oc.PUSH, 0, float(self.value[i]))
+                frames.pop()
+                continue
+            if fr[2] < n:
+                if o == oc.IFLTE and fr[2] == 2:
+                    fr[3] = emit(oc.JNLE, -1)
+                elif o == oc.IFLTE and fr[2] == 3:
+                    iarg[fr[3]] = len(ops) + 1  # else-branch starts after the JMP
+                    fr[3] = emit(oc.JMP, -1)
+                child = fr[1]
+                fr[1] += int(size[child])
+                fr[2] += 1
+                frames.append([child, child + 1, 0, -1])
+                continue
+            if o == oc.IFLTE:
+                iarg[fr[3]] = len(ops)
+            else:
+                emit(o, n)
+            frames.pop()
+        code = (np.array(ops, dtype=np.int32), np.array(iarg, dtype=np.int32),
+                np.array(farg, dtype=np.float64))
+        for a in code:
+            a.setflags(write=False)
+        return code
+
+    # -- editing ---------------------------------------------------------------------
+    def subtree(self, i: int) -> Program:
+        j = i + int(self.size[i])
+        return Program(self.op[i:j], self.arity[i:j], self.value[i:j])
+
+    def replace(self, i: int, donor: Program) -> Program:
+        """This program with the subtree at ``i`` replaced by ``donor`` (an array splice)."""
+        j = i + int(self.size[i])
+        return Program(np.concatenate([self.op[:i], donor.op, self.op[j:]]),
+                       np.concatenate([self.arity[:i], donor.arity, self.arity[j:]]),
+                       np.concatenate([self.value[:i], donor.value, self.value[j:]]))
+
+
+def parse(text: str) -> Program:
+    """Parse the Lisp form of a program.
+
+    Raises :class:`ProgramSyntaxError` (a ``ValueError``) naming the token and its position
+    for malformed text, unknown functions, wrong arity and empty input.
+    """
+    if not isinstance(text, str):
+        raise ProgramSyntaxError(f"a program is text, not {type(text).__name__}")
+    ops: list[int] = []
+    arity: list[int] = []
+    value: list[float] = []
+    # Stack of open lists: (index of the function node, position of its '(')
+    open_: list[tuple[int, int]] = []
+    done = False
+    pending_fn = False  # just read '(' and expect a function name
+    paren_pos = 0
+    for m in _TOKEN.finditer(text):
+        tok, pos = m.group(), m.start()
+        if done:
+            raise ProgramSyntaxError("unexpected token after the end of the program", tok, pos,
+                                     text)
+        if pending_fn:
+            if tok in ("(", ")"):
+                msg = "empty list" if tok == ")" else "a function name is expected, not"
+                raise ProgramSyntaxError(msg, tok if tok == "(" else "()",
+                                         pos if tok == "(" else paren_pos, text)
+            name = tok.lower()
+            if name not in oc.BY_NAME:
+                if _LITERAL.match(tok):
+                    raise ProgramSyntaxError("a number cannot be called as a function", tok,
+                                             pos, text)
+                raise ProgramSyntaxError("unknown function", tok, pos, text)
+            ops.append(oc.BY_NAME[name])
+            arity.append(0)
+            value.append(0.0)
+            open_.append((len(ops) - 1, pos))
+            pending_fn = False
+            continue
+        if tok == "(":
+            if open_:
+                arity[open_[-1][0]] += 1
+            pending_fn, paren_pos = True, pos
+        elif tok == ")":
+            if not open_:
+                raise ProgramSyntaxError("unbalanced closing parenthesis", tok, pos, text)
+            idx, fpos = open_.pop()
+            msg = oc.check_arity(ops[idx], arity[idx])
+            if msg:
+                raise ProgramSyntaxError(msg + ":", oc.NAMES[ops[idx]], fpos, text)
+            done = not open_
+        else:
+            if not _LITERAL.match(tok):
+                if tok.lower() in oc.BY_NAME:
+                    raise ProgramSyntaxError("function used without parentheses", tok, pos, text)
+                raise ProgramSyntaxError("not a number or a known function:", tok, pos, text)
+            v = float(tok)
+            if not math.isfinite(v):
+                raise ProgramSyntaxError("literal is not a finite double:", tok, pos, text)
+            if open_:
+                arity[open_[-1][0]] += 1
+            ops.append(oc.CONST)
+            arity.append(0)
+            value.append(v)
+            done = not open_
+    if pending_fn:
+        raise ProgramSyntaxError("input ends after an opening parenthesis", "(", paren_pos, text)
+    if open_:
+        idx, fpos = open_[-1]
+        raise ProgramSyntaxError("missing closing parenthesis for", oc.NAMES[ops[idx]], fpos,
+                                 text)
+    if not ops:
+        raise ProgramSyntaxError("empty program: no expression in the input")
+    return Program(ops, arity, value)
