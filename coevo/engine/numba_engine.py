@@ -31,6 +31,8 @@ _JIT = {"cache": True, "nogil": True, "error_model": "numpy"}
 _PUSH, _ADD, _SUB, _MUL, _DIV, _ABS = oc.PUSH, oc.ADD, oc.SUB, oc.MUL, oc.DIV, oc.ABS
 _TURN, _LOOK, _JNLE, _JMP = oc.TURN, oc.LOOK, oc.JNLE, oc.JMP
 _R2 = RADIUS * RADIUS
+_PAD = 16  # doubles: 128 bytes
+_BLOCK = 64  # tasks dealt to a worker at a time
 _TWO_PI = 2.0 * math.pi
 
 
@@ -250,20 +252,25 @@ def run_trial(cop, cia, cfa, c0: int, c1: int, segs, s0: int, s1: int, x: float,
 @nb.njit(**_JIT)
 def _run_range(w, stride, cop, cia, cfa, code_off, segs, seg_off, t_prog, t_course, t_pose,
                steps, max_code, o_steps, o_cause, o_sabs, o_ssig, o_left, o_right):
-    stack = np.empty(max_code + 1, dtype=np.float64)
+    # Padded on both sides: two workers' stacks must not share a cache line (false sharing
+    # on every push halved the parallel speed-up when they did).
+    buf = np.empty(max_code + 1 + 2 * _PAD, dtype=np.float64)
+    stack = buf[_PAD:]
     trail = np.empty((1, 3), dtype=np.float64)
-    for i in range(w, t_prog.shape[0], stride):
-        p = t_prog[i]
-        c = t_course[i]
-        n, cause, sabs, ssig, left, right = run_trial(
-            cop, cia, cfa, code_off[p], code_off[p + 1], segs, seg_off[c], seg_off[c + 1],
-            t_pose[i, 0], t_pose[i, 1], t_pose[i, 2], steps, trail, False, stack)
-        o_steps[i] = n
-        o_cause[i] = cause
-        o_sabs[i] = sabs
-        o_ssig[i] = ssig
-        o_left[i] = left
-        o_right[i] = right
+    n_tasks = t_prog.shape[0]
+    for b0 in range(w * _BLOCK, n_tasks, stride * _BLOCK):
+        for i in range(b0, min(b0 + _BLOCK, n_tasks)):
+            p = t_prog[i]
+            c = t_course[i]
+            n, cause, sabs, ssig, left, right = run_trial(
+                cop, cia, cfa, code_off[p], code_off[p + 1], segs, seg_off[c], seg_off[c + 1],
+                t_pose[i, 0], t_pose[i, 1], t_pose[i, 2], steps, trail, False, stack)
+            o_steps[i] = n
+            o_cause[i] = cause
+            o_sabs[i] = sabs
+            o_ssig[i] = ssig
+            o_left[i] = left
+            o_right[i] = right
 
 
 @nb.njit(**_JIT)
