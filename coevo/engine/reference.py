@@ -1,0 +1,270 @@
+"""The reference engine: the critter model of ``critter-model.md``, read as literally as possible.
+
+This engine exists to be *obviously* right rather than fast. It is written from the spec page
+alone (plus the project decisions listed below) in plain Python, with Shapely doing the
+geometry, and it shares nothing with the Numba engine except :func:`heading_vector` and the
+constants of :mod:`coevo.engine.trial`. The test-suite runs both engines on the same cases, so
+a disagreement between them points at a bug in one of them (or at a gap in the spec).
+
+How each rule is implemented, and why:
+
+* **Programs** are walked in prefix order straight from ``Program.op/arity/value/size`` (not
+  from the Numba bytecode ``Program.code``, so that a bug in the compiler cannot hide in both
+  engines). The walk is iterative, with an explicit stack, so deep programs do not hit
+  Python's recursion limit. Arguments are evaluated left to right; ``iflte`` evaluates ``a``,
+  then ``b``, then *only* the branch taken (``a <= b`` is false with a NaN, so NaN goes to
+  ``d``).
+* **Arithmetic** is IEEE double arithmetic on Python floats: ``+ - *`` never raise (overflow
+  gives ``inf``, ``inf - inf`` gives ``nan``). ``+ - *`` fold left over their arguments as in
+  Common Lisp: ``(+)`` is 0, ``(*)`` is 1, ``(- a)`` is ``-a``, ``(- a b c)`` is
+  ``(a - b) - c``. ``%`` is protected: 1.0 where ``b == 0`` (``-0.0`` included), else
+  ``a / b`` (Python's ``/`` only raises for a zero divisor, which never reaches it).
+  ``abs`` is ``math.fabs``.
+* **Heading** is kept unwrapped (``heading += clamped turn``, no modulo), and every direction,
+  moving or looking, is ``heading_vector(angle)``: the quadrant-exact unit vector shared by
+  both engines, so that a heading of 0.25 is exactly +y.
+* ``(turn a)``: a non-finite ``a`` is an error; otherwise ``c = min(max(a, -0.05), 0.05)``,
+  the heading and the step's net turn both change by ``c`` at once, and the value is ``c``.
+* ``(look-for-obstacle a)``: a non-finite ``a`` is an error; otherwise the ray is the segment
+  from the centre ``p`` to ``q = p + 15 * heading_vector(heading + a)`` (nothing beyond the
+  fog range matters), ``d`` is the distance from ``p`` to the nearest point of the ray's
+  intersection with the obstacles (Shapely's intersection, then ``Point(p).distance``; a
+  collinear overlap is a line piece whose nearer end is what the distance finds) and the value
+  is ``(1 - d/15)**2`` where ``d < 15``, else 0 (no intersection: 0).
+* **One step**: net turn 0; evaluate the program once (an error ends the trial, the step not
+  counted); ``abs(net) > 0.075`` is whiplash (step not counted); move 0.5 along the heading;
+  a centre nearer than 0.5 to any segment is a collision (step not counted); otherwise the
+  step is survived and its net turn goes into the sums and the left/right counts.
+
+Zero-length segments (which :func:`check_segments` accepts) are point obstacles: GEOS ignores a
+degenerate line in an intersection, so they are kept apart as a ``MultiPoint``.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from shapely.geometry import LineString, MultiLineString, MultiPoint, Point
+
+from coevo.engine.trial import FOG, RADIUS, STEP_LENGTH, STEPS, TURN_LIMIT, WHIPLASH, Trial
+from coevo.lang import opcodes as oc
+from coevo.lang.program import Program, parse
+from coevo.world.course import check_pose, check_segments
+from coevo.world.geometry import heading_vector
+
+__all__ = ["simulate_reference"]
+
+
+class _CritterError(Exception):
+    """A NaN or infinite argument to ``turn`` or ``look-for-obstacle``: the trial ends."""
+
+
+class _World:
+    """The obstacle segments as Shapely geometry, built once per trial."""
+
+    def __init__(self, segments: np.ndarray):
+        lines = [((x1, y1), (x2, y2)) for x1, y1, x2, y2 in segments.tolist()
+                 if (x1, y1) != (x2, y2)]
+        points = [(x1, y1) for x1, y1, x2, y2 in segments.tolist() if (x1, y1) == (x2, y2)]
+        self.parts = [g for g in (MultiLineString(lines) if lines else None,
+                                  MultiPoint(points) if points else None) if g is not None]
+
+    def clearance(self, x: float, y: float) -> float:
+        """Distance from ``(x, y)`` to the nearest segment (inf in a world without any)."""
+        c = Point(x, y)
+        return min((c.distance(g) for g in self.parts), default=math.inf)
+
+    def sight(self, x: float, y: float, dx: float, dy: float) -> float:
+        """Distance along the ray ``(x, y) + t (dx, dy)``, ``0 <= t <= FOG``, to the nearest
+        obstacle point it meets; ``inf`` when it meets none within the fog range."""
+        ray = LineString([(x, y), (x + FOG * dx, y + FOG * dy)])
+        c = Point(x, y)
+        best = math.inf
+        for g in self.parts:
+            hit = ray.intersection(g)
+            if not hit.is_empty:
+                best = min(best, c.distance(hit))
+        return best
+
+
+class _Critter:
+    """The critter's pose and the net turn of the current step; ``turn`` and ``look``."""
+
+    def __init__(self, world: _World, x: float, y: float, heading: float):
+        self.world = world
+        self.x, self.y, self.heading = x, y, heading
+        self.net = 0.0
+
+    def turn(self, a: float) -> float:
+        if not math.isfinite(a):
+            raise _CritterError(f"turn of a non-finite angle {a!r}")
+        c = min(max(a, -TURN_LIMIT), TURN_LIMIT)
+        self.heading += c
+        self.net += c
+        return c
+
+    def look(self, a: float) -> float:
+        if not math.isfinite(a):
+            raise _CritterError(f"look-for-obstacle in a non-finite direction {a!r}")
+        dx, dy = heading_vector(self.heading + a)
+        d = self.world.sight(self.x, self.y, dx, dy)
+        if d < FOG:
+            t = 1.0 - d / FOG
+            return t * t
+        return 0.0
+
+    def move(self) -> None:
+        dx, dy = heading_vector(self.heading)
+        self.x += STEP_LENGTH * dx
+        self.y += STEP_LENGTH * dy
+
+
+class _Tree:
+    """A program unpacked into Python lists for the tree walk.
+
+    ``kids[i]`` are the indices of node ``i``'s children, left to right; ``first[i]`` are the
+    children evaluated unconditionally (all of them, except for ``iflte``: only ``a`` and
+    ``b``, the branch being chosen afterwards).
+    """
+
+    def __init__(self, program: Program):
+        self.ops = [int(o) for o in program.op]
+        self.consts = [float(v) for v in program.value]
+        arity = [int(n) for n in program.arity]
+        size = [int(s) for s in program.size]
+        self.kids: list[tuple[int, ...]] = []
+        for i, n in enumerate(arity):
+            ks, k = [], i + 1
+            for _ in range(n):
+                ks.append(k)
+                k += size[k]
+            self.kids.append(tuple(ks))
+        self.first = [ks[:2] if o == oc.IFLTE else ks for o, ks in zip(self.ops, self.kids,
+                                                                       strict=True)]
+
+
+def _apply(op: int, args: list[float], critter: _Critter) -> float:
+    """The value of a function node (not ``iflte``) from its evaluated arguments."""
+    if op == oc.ADD:
+        if not args:
+            return 0.0
+        acc = args[0]
+        for v in args[1:]:
+            acc = acc + v
+        return acc
+    if op == oc.SUB:
+        if len(args) == 1:
+            return -args[0]
+        acc = args[0]
+        for v in args[1:]:
+            acc = acc - v
+        return acc
+    if op == oc.MUL:
+        if not args:
+            return 1.0
+        acc = args[0]
+        for v in args[1:]:
+            acc = acc * v
+        return acc
+    if op == oc.DIV:
+        a, b = args
+        return 1.0 if b == 0.0 else a / b
+    if op == oc.ABS:
+        return math.fabs(args[0])
+    if op == oc.TURN:
+        return critter.turn(args[0])
+    if op == oc.LOOK:
+        return critter.look(args[0])
+    raise AssertionError(f"opcode {op} has no value rule")  # Program validates opcodes
+
+
+def _evaluate(tree: _Tree, critter: _Critter) -> float:
+    """Evaluate the program once (one step), left to right, ``iflte`` lazily.
+
+    Each frame is ``[node, children to evaluate, how many done, their values]``. When an
+    ``iflte`` has its ``a`` and ``b``, its frame is given the one branch taken as its only
+    remaining child, and that branch's value becomes the ``iflte``'s value.
+    """
+    ops, consts, kids, first = tree.ops, tree.consts, tree.kids, tree.first
+    if ops[0] == oc.CONST:
+        return consts[0]
+    stack: list[list] = [[0, first[0], 0, []]]
+    result = 0.0
+    while stack:
+        frame = stack[-1]
+        node, todo, k, args = frame
+        if k < len(todo):
+            frame[2] = k + 1
+            child = todo[k]
+            if ops[child] == oc.CONST:
+                args.append(consts[child])
+            else:
+                stack.append([child, first[child], 0, []])
+            continue
+        op = ops[node]
+        if op == oc.IFLTE:
+            if len(args) == 2:
+                a, b = args
+                frame[1] = (kids[node][2] if a <= b else kids[node][3],)
+                frame[2] = 0
+                continue
+            value = args[2]
+        else:
+            value = _apply(op, args, critter)
+        stack.pop()
+        if stack:
+            stack[-1][3].append(value)
+        else:
+            result = value
+    return result
+
+
+def simulate_reference(program: Program | str, segments, start, steps: int = STEPS) -> Trial:
+    """Run ``program`` for up to ``steps`` steps among ``segments`` from pose ``start``.
+
+    ``segments`` is ``(n, 4)`` ``(x1, y1, x2, y2)`` (walls included), ``start`` is
+    ``(x, y, heading in revolutions)``; both are checked first (:class:`CourseError`).
+    Returns the :class:`Trial`: steps survived, cause (``survived``, ``collision``,
+    ``whiplash`` or ``error``), the trail (the start pose, then the pose after each survived
+    step), the sums of the survived steps' net turns and their left/right counts.
+    """
+    if isinstance(program, str):
+        program = parse(program)
+    segs = check_segments(segments)
+    x, y, heading = check_pose(start)
+    if isinstance(steps, bool) or not isinstance(steps, int | np.integer) or steps < 1:
+        raise ValueError(f"steps must be a positive integer, got {steps!r}")
+    steps = int(steps)
+
+    world = _World(segs)
+    tree = _Tree(program)
+    critter = _Critter(world, x, y, heading)
+    trail = [(x, y, heading)]
+    sum_abs = sum_signed = 0.0
+    left = right = 0
+    cause = "survived"
+    for _ in range(steps):
+        critter.net = 0.0
+        try:
+            _evaluate(tree, critter)
+        except _CritterError:
+            cause = "error"
+            break
+        net = critter.net
+        if math.fabs(net) > WHIPLASH:
+            cause = "whiplash"
+            break
+        critter.move()
+        if world.clearance(critter.x, critter.y) < RADIUS:
+            cause = "collision"
+            break
+        trail.append((critter.x, critter.y, critter.heading))
+        sum_abs += math.fabs(net)
+        sum_signed += net
+        left += net > 0.0
+        right += net < 0.0
+    return Trial(steps=len(trail) - 1, cause=cause,
+                 trail=np.array(trail, dtype=np.float64).reshape(-1, 3),
+                 sum_abs_turn=sum_abs, sum_turn=sum_signed, left=int(left), right=int(right),
+                 max_steps=steps)

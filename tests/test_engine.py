@@ -1,0 +1,123 @@
+"""The Numba engine's entry points: input checks, batch against single trials, threads."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import coevo
+from coevo.engine.trial import CAUSES
+from coevo.lang.generate import ramped_programs
+from coevo.world.course import CourseError, box_walls
+
+BILATERAL = coevo.course("bilateral")
+START = (20.0, 4.0, 0.25)
+
+
+def test_bilateral_course_as_the_spec_reconstructs_it():
+    segs = BILATERAL.segments
+    assert segs.shape == (12, 4) and segs.dtype == np.float64
+    walls = {tuple(w) for w in box_walls(0, 0, 40, 40).tolist()}
+    assert walls <= {tuple(s) for s in segs.tolist()}
+    interior = [s for s in segs.tolist() if tuple(s) not in walls]
+    mirrored = {(40 - x1, y1, 40 - x2, y2) for x1, y1, x2, y2 in interior}
+    canon = {tuple(s) for s in interior} | {(s[2], s[3], s[0], s[1]) for s in interior}
+    assert mirrored <= canon  # obstacles mirrored about x = 20
+    assert BILATERAL.starts[0].tolist() == [20, 4, 0.25]
+    assert np.all(np.hypot(BILATERAL.starts[1:, 0] - 20, BILATERAL.starts[1:, 1] - 4) <= 1 / 3)
+
+
+def test_simulate_api_fields():
+    trial = coevo.simulate("(turn (look-for-obstacle 0.1))", BILATERAL.segments, start=START)
+    assert trial.cause in CAUSES
+    assert trial.trail.shape == (trial.steps + 1, 3)
+    assert trial.trail[0].tolist() == list(START)
+    assert trial.left + trial.right <= trial.steps
+    assert trial.fitness == pytest.approx(
+        trial.raw * trial.excess_penalty * trial.unbalance_penalty)
+
+
+def test_straight_ahead_runs_up_the_axis_into_the_centre_segment():
+    # (20, 4) facing +y: the 12th step reaches y = 10, the end of segment (20,10)-(20,22).
+    trial = coevo.simulate("0", BILATERAL.segments, start=START)
+    assert (trial.steps, trial.cause) == (11, "collision")
+    assert np.all(trial.trail[:, 0] == 20.0)
+    assert trial.trail[-1, 1] == 9.5
+
+
+@pytest.mark.parametrize(
+    ("segments", "match"),
+    [
+        (np.zeros((3, 3)), r"shape \(n, 4\)"),
+        (np.zeros(4), r"shape \(n, 4\)"),
+        ([[0, 0, 1, np.nan]], "segment 0 is not finite"),
+        ([[0, 0, 1, 1], [0, 0, np.inf, 1]], "segment 1 is not finite"),
+        ([["a", 0, 1, 1]], "not an array of numbers"),
+    ],
+)
+def test_bad_segments_are_refused(segments, match):
+    with pytest.raises(CourseError, match=match):
+        coevo.simulate("0", segments, start=START)
+    with pytest.raises(CourseError, match=match):
+        coevo.simulate_batch(["0"], [(segments, START)])
+
+
+@pytest.mark.parametrize("start", [(1, 2), (1, 2, 3, 4), (np.nan, 1, 0), (1, np.inf, 0), "abc",
+                                   None])
+def test_bad_starts_are_refused(start):
+    with pytest.raises(CourseError):
+        coevo.simulate("0", BILATERAL.segments, start=start)
+
+
+def test_bad_program_text_is_refused():
+    with pytest.raises(coevo.ProgramSyntaxError):
+        coevo.simulate("(turn", BILATERAL.segments, start=START)
+
+
+@pytest.fixture(scope="module")
+def programs():
+    return ramped_programs(np.random.default_rng(np.random.SeedSequence(42)), 300)
+
+
+def test_batch_equals_single_trials(programs):
+    cases = BILATERAL.cases
+    res = coevo.simulate_batch(programs, cases)
+    assert res.steps.shape == (len(programs), len(cases))
+    for i in range(0, len(programs), 7):
+        for k, (_, start) in enumerate(cases):
+            t = coevo.simulate(programs[i], BILATERAL.segments, start=start)
+            assert res.steps[i, k] == t.steps
+            assert CAUSES[res.cause[i, k]] == t.cause
+            assert res.fitness[i, k] == t.fitness
+            assert res.excess_penalty[i, k] == t.excess_penalty
+            assert res.unbalance_penalty[i, k] == t.unbalance_penalty
+            assert res.left[i, k] == t.left and res.right[i, k] == t.right
+
+
+def test_batch_is_the_same_on_any_thread_count(programs):
+    a = coevo.simulate_batch(programs, BILATERAL, threads=1)
+    b = coevo.simulate_batch(programs, BILATERAL, threads=2)
+    c = coevo.simulate_batch(programs, BILATERAL)
+    for f in ("steps", "cause", "sum_abs_turn", "sum_turn", "left", "right"):
+        assert np.array_equal(getattr(a, f), getattr(b, f))
+        assert np.array_equal(getattr(a, f), getattr(c, f))
+
+
+def test_batch_pairs_and_several_courses(programs):
+    box = coevo.Course("box", box_walls(0, 0, 40, 40), [[20, 20, 0.0]])
+    cases = [*BILATERAL.cases, *box.cases]
+    full = coevo.simulate_batch(programs[:40], cases)
+    pairs = np.array([[i, k] for i in range(40) for k in range(len(cases))][::3])
+    part = coevo.simulate_batch(programs[:40], cases, pairs=pairs)
+    assert part.steps.shape == (len(pairs),)
+    assert np.array_equal(part.fitness, full.fitness[pairs[:, 0], pairs[:, 1]])
+    with pytest.raises(IndexError):
+        coevo.simulate_batch(programs[:2], cases, pairs=[[2, 0]])
+
+
+def test_empty_batch_and_steps_argument(programs):
+    assert coevo.simulate_batch([], BILATERAL).steps.shape == (0, 4)
+    short = coevo.simulate_batch(programs[:20], BILATERAL, steps=10)
+    assert short.steps.max() <= 10
+    with pytest.raises(ValueError, match="steps"):
+        coevo.simulate("0", BILATERAL.segments, start=START, steps=-1)

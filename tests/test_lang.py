@@ -1,0 +1,196 @@
+"""The GP language: parse, print, flat arrays, bytecode, generator."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+import coevo
+from coevo.lang import opcodes as oc
+from coevo.lang.generate import GeneratorConfig, ramped_programs, random_program
+from coevo.lang.program import Program, ProgramError, ProgramSyntaxError, format_number, parse
+
+CIRCUMNAVIGATOR = """
+(turn (- 0.1
+      0.02
+      (% 0.02
+        (look-for-obstacle 0.01))
+      1
+      (look-for-obstacle 0.1)
+      (* (look-for-obstacle 0)
+        (look-for-obstacle 0.01))
+      0.1))
+"""
+REPEAT_BEST = """
+(iflte (look-for-obstacle (look-for-obstacle 0.01))
+  (* 2
+    (look-for-obstacle 2)
+    (look-for-obstacle -0.001))
+  (turn (* (look-for-obstacle -0.01)
+    (look-for-obstacle 0.1)))
+  (+ (turn (+ (look-for-obstacle 0.1)
+    (look-for-obstacle 0.1)))
+    (turn 0.01)))
+"""
+
+
+def test_paper_programs_parse_and_print_back():
+    for text in (CIRCUMNAVIGATOR, REPEAT_BEST):
+        p = parse(text)
+        assert parse(str(p)) == p
+        assert str(parse(str(p))) == str(p)
+        assert " ".join(text.split()).replace("( ", "(") == str(p)
+    assert str(parse(CIRCUMNAVIGATOR)).startswith("(turn (- 0.1 0.02 (% 0.02 (look-for-obstacle")
+    assert len(parse(CIRCUMNAVIGATOR)) == 17
+
+
+def test_flat_prefix_arrays_and_subtree_sizes():
+    p = parse("(iflte 1 2 (turn (abs 3)) (+ 4 5 6))")
+    assert p.op.tolist() == [oc.IFLTE, 0, 0, oc.TURN, oc.ABS, 0, oc.ADD, 0, 0, 0]
+    assert p.arity.tolist() == [4, 0, 0, 1, 1, 0, 3, 0, 0, 0]
+    assert p.size.tolist() == [10, 1, 1, 3, 2, 1, 4, 1, 1, 1]
+    assert str(p.subtree(6)) == "(+ 4 5 6)"
+    assert str(p.replace(3, parse("(look-for-obstacle 0.1)"))) == \
+        "(iflte 1 2 (look-for-obstacle 0.1) (+ 4 5 6))"
+    assert p.depth == 4
+    with pytest.raises(ValueError):
+        p.op[0] = 1  # read-only: programs are immutable
+
+
+def test_iflte_compiles_lazily():
+    cop, cia, _ = parse("(iflte 1 2 (turn 1) (turn 2))").code
+    # a b JNLE(->else) c JMP(->end) d
+    assert cop.tolist() == [oc.PUSH, oc.PUSH, oc.JNLE, oc.PUSH, oc.TURN, oc.JMP, oc.PUSH, oc.TURN]
+    assert cia[2] == 6 and cia[5] == 8
+
+
+@pytest.mark.parametrize("text", ["1", "-0.001", "1e-3", ".5", "2.", "-0.0", "+3", "1E+2",
+                                  "123456789012345678901234567890", "0.30000000000000004"])
+def test_any_finite_literal(text):
+    p = parse(text)
+    assert p.value[0] == float(text)
+    assert parse(str(p)).value[0] == p.value[0]
+    assert np.signbit(parse(str(p)).value[0]) == np.signbit(float(text))
+
+
+def test_variadic_forms():
+    for text in ["(+)", "(*)", "(- 1)", "(- 1 2 3)", "(+ 1 2 3 4 5)", "(* 2)"]:
+        assert str(parse(text)) == text
+
+
+def test_case_and_whitespace_are_free():
+    assert str(parse("  (TURN\n\t(Look-For-Obstacle   0.1) )  ")) == \
+        "(turn (look-for-obstacle 0.1))"
+
+
+@pytest.mark.parametrize(
+    ("text", "token", "position"),
+    [
+        ("", None, None),
+        ("   ", None, None),
+        ("(turn 1", "turn", 1),
+        ("(turn 1))", ")", 8),
+        (")", ")", 0),
+        ("(foo 1)", "foo", 1),
+        ("(turn 1 2)", "turn", 1),
+        ("(abs)", "abs", 1),
+        ("(% 1)", "%", 1),
+        ("(iflte 1 2 3)", "iflte", 1),
+        ("(look-for-obstacle)", "look-for-obstacle", 1),
+        ("(-)", "-", 1),
+        ("()", "()", 0),
+        ("(turn x)", "x", 6),
+        ("(turn 1e999)", "1e999", 6),
+        ("(turn nan)", "nan", 6),
+        ("(turn inf)", "inf", 6),
+        ("(1 2)", "1", 1),
+        ("((turn 1) 2)", "(", 1),
+        ("(turn 1) 2", "2", 9),
+        ("(turn turn)", "turn", 6),
+        ("(turn 1_0)", "1_0", 6),
+        ("(", "(", 0),
+    ],
+)
+def test_parse_errors_name_token_and_position(text, token, position):
+    with pytest.raises(ProgramSyntaxError) as e:
+        parse(text)
+    assert isinstance(e.value, ValueError)
+    assert e.value.token == token
+    assert e.value.position == position
+    if token is not None:
+        assert repr(token) in str(e.value)
+        assert f"position {position}" in str(e.value)
+
+
+def test_parse_rejects_non_text():
+    with pytest.raises(ProgramSyntaxError):
+        parse(None)  # type: ignore[arg-type]
+
+
+def test_program_arrays_are_validated():
+    with pytest.raises(ProgramError, match="incomplete"):
+        Program([oc.ADD], [2], [0.0])
+    with pytest.raises(ProgramError, match="after the end"):
+        Program([oc.CONST, oc.CONST], [0, 0], [1.0, 2.0])
+    with pytest.raises(ProgramError, match="not finite"):
+        Program([oc.CONST], [0], [np.nan])
+    with pytest.raises(ProgramError, match="turn takes 1"):
+        Program([oc.TURN, oc.CONST, oc.CONST], [2, 0, 0], [0, 1, 2])
+
+
+def test_deep_programs_do_not_recurse():
+    depth = 5000
+    text = "(abs " * depth + "1" + ")" * depth
+    p = parse(text)
+    assert p.depth == depth + 1 and str(p) == text and len(p.code[0]) == depth + 1
+
+
+def test_generator_respects_size_and_function_set():
+    rng = np.random.default_rng(np.random.SeedSequence(3))
+    progs = ramped_programs(rng, 500)
+    assert len({str(p) for p in progs}) == 500
+    assert max(len(p) for p in progs) <= 50
+    assert {p.depth for p in progs} >= {2, 3, 4, 5, 6}
+    consts = {float(v) for p in progs for v, o in zip(p.value, p.op, strict=True) if o == oc.CONST}
+    assert consts <= set(oc.TERMINALS)
+    for p in progs:
+        for o, n in zip(p.op, p.arity, strict=True):
+            if o in (oc.ADD, oc.SUB, oc.MUL):
+                assert n == 2
+
+
+def test_generator_is_seeded():
+    a = ramped_programs(np.random.default_rng(np.random.SeedSequence(9)), 50)
+    b = ramped_programs(np.random.default_rng(np.random.SeedSequence(9)), 50)
+    c = ramped_programs(np.random.default_rng(np.random.SeedSequence(10)), 50)
+    assert [str(p) for p in a] == [str(p) for p in b] != [str(p) for p in c]
+
+
+def test_generator_config_errors():
+    with pytest.raises(ValueError, match="unknown function"):
+        GeneratorConfig(functions=("+", "sqrt"))
+    cfg = GeneratorConfig(functions=("+", "turn"), variadic_arity=3, max_size=10)
+    p = random_program(np.random.default_rng(0), cfg)
+    assert len(p) <= 10
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.integers(0, 2**32 - 1))
+def test_print_parse_round_trip_on_random_programs(seed):
+    p = random_program(np.random.default_rng(seed))
+    q = parse(str(p))
+    assert np.array_equal(p.op, q.op) and np.array_equal(p.arity, q.arity)
+    assert np.array_equal(p.value, q.value)
+
+
+@given(st.floats(allow_nan=False, allow_infinity=False))
+def test_number_format_round_trips(v):
+    assert float(format_number(v)) == v
+    assert np.signbit(float(format_number(v))) == np.signbit(v)
+
+
+def test_public_api_exports():
+    for name in ("parse", "course", "simulate", "simulate_batch", "Program", "Trial"):
+        assert hasattr(coevo, name)
