@@ -197,22 +197,21 @@ pset.addPrimitive(fabs, 1, name="fabs")
 pset.addPrimitive(iflte, 4, name="iflte")
 pset.addPrimitive(critter.turn, 1, name="turn")
 pset.addPrimitive(critter.look_for_obstacle, 1, name="look_for_obstacle")
-for _k, _v in enumerate((0.0, 0.01, 0.1, 0.5, 2.0)):   # the paper's terminal set
-    pset.addTerminal(constant(_v), name=f"c{_k}")
-_CONSTANTS = {0.0: "c0", 0.01: "c1", 0.1: "c2", 0.5: "c3", 2.0: "c4"}
+_CONSTANTS = {}   # repr of the value -> terminal name (repr keeps -0.0 apart from 0.0)
 
 
 def constant_terminal(v):
     """The named terminal of the constant ``v``, added to the set the first time it is met."""
-    name = _CONSTANTS.get(v)
-    if name is None or math.copysign(1.0, v) != math.copysign(1.0, float(name != "c0") or 1.0):
-        key = (v, math.copysign(1.0, v))
-        name = _CONSTANTS.get(key)
-        if name is None:
-            name = f"c{len(pset.terminals[pset.ret])}"
-            pset.addTerminal(constant(v), name=name)
-            _CONSTANTS[key] = name
+    name = _CONSTANTS.get(repr(v))
+    if name is None:
+        name = f"c{len(_CONSTANTS)}"
+        pset.addTerminal(constant(v), name=name)
+        _CONSTANTS[repr(v)] = name
     return pset.mapping[name]
+
+
+for _v in (0.0, 0.01, 0.1, 0.5, 2.0):   # the paper's terminal set: c0 .. c4
+    constant_terminal(_v)
 
 
 # ---------------------------------------------------------------------------------------------

@@ -1,0 +1,64 @@
+"""A steady-state pool of unique individuals, generic over the genome.
+
+Uniqueness is by a canonical key (a program's printed form, a layout's rounded segments).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import Generic, TypeVar
+
+import numpy as np
+
+G = TypeVar("G")
+
+
+class Pool(Generic[G]):
+    """Fixed-size list of genomes with their keys, ids and fitness."""
+
+    def __init__(self, key: Callable[[G], str]):
+        self.key = key
+        self.genomes: list[G] = []
+        self.keys: list[str] = []
+        self.ids: list[int] = []
+        self._fitness: list[float] = []
+        self._index: set[str] = set()
+
+    def __len__(self) -> int:
+        return len(self.genomes)
+
+    def __contains__(self, key: str) -> bool:
+        return key in self._index
+
+    @property
+    def fitness(self) -> np.ndarray:
+        return np.asarray(self._fitness, dtype=np.float64)
+
+    def add(self, genome: G, ident: int, fitness: float, key: str | None = None) -> None:
+        k = self.key(genome) if key is None else key
+        if k in self._index:
+            raise ValueError(f"duplicate individual {k!r}")
+        self.genomes.append(genome)
+        self.keys.append(k)
+        self.ids.append(ident)
+        self._fitness.append(float(fitness))
+        self._index.add(k)
+
+    def replace(self, slot: int, genome: G, ident: int, fitness: float,
+                key: str | None = None) -> None:
+        k = self.key(genome) if key is None else key
+        if k in self._index and self.keys[slot] != k:
+            raise ValueError(f"duplicate individual {k!r}")
+        self._index.discard(self.keys[slot])
+        self.genomes[slot], self.keys[slot], self.ids[slot] = genome, k, ident
+        self._fitness[slot] = float(fitness)
+        self._index.add(k)
+
+    def set_fitness(self, slot: int, fitness: float) -> None:
+        self._fitness[slot] = float(fitness)
+
+    def best(self) -> int:
+        """Slot of the fittest (the earliest-born among equals)."""
+        f = self.fitness
+        top = np.flatnonzero(f == f.max())
+        return int(top[np.argmin(np.asarray(self.ids)[top])])
