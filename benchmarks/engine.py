@@ -109,7 +109,8 @@ def main(argv=None) -> int:
     sizes = [len(p) for p in programs]
     print(f"workload: {n_prog} programs (seed {args.seed}, size {min(sizes)}..{max(sizes)}, "
           f"mean {np.mean(sizes):.1f}), one trial each on {course.name} from {START}; "
-          f"{os.cpu_count()} CPUs, numba threads {nb.get_num_threads()}")
+          f"{os.cpu_count()} CPUs, numba threads {nb.get_num_threads()}, "
+          f"load average {os.getloadavg()[0]:.2f}")
 
     # -- program preparation, outside the clocks ----------------------------------------
     t0 = time.perf_counter()
@@ -127,16 +128,15 @@ def main(argv=None) -> int:
     coevo.simulate_batch(programs[:8], cases, threads=1)
     coevo.simulate_batch(programs[:8], cases, threads=None)
 
-    def best_of(threads):
-        best, res = math.inf, None
-        for _ in range(repeats):
-            t0 = time.perf_counter()
-            res = coevo.simulate_batch(programs, cases, threads=threads)
-            best = min(best, time.perf_counter() - t0)
-        return res, best
-
-    res_a, t_a = best_of(1)
-    res_b, t_b = best_of(None)
+    # (a) and (b) alternate, so that both see the same machine (other work may be running)
+    t_a = t_b = math.inf
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        res_a = coevo.simulate_batch(programs, cases, threads=1)
+        t_a = min(t_a, time.perf_counter() - t0)
+        t0 = time.perf_counter()
+        res_b = coevo.simulate_batch(programs, cases, threads=None)
+        t_b = min(t_b, time.perf_counter() - t0)
     steps_total = res_a.critter_steps
 
     # -- (c) the reference engine, once ---------------------------------------------------
@@ -175,6 +175,7 @@ def main(argv=None) -> int:
              "batch": f"(b) batch, all cores (best of {repeats})",
              "reference": "(c) reference engine (once)",
              "deap": "(d) DEAP peer (once)"}
+    print(f"load average after the runs: {os.getloadavg()[0]:.2f}")
     causes = np.bincount(res_a.cause.ravel(), minlength=len(CAUSES))
     print(f"critter-steps: {steps_total} ("
           + ", ".join(f"{c} {k}" for c, k in zip(CAUSES, causes, strict=True)) + ")")

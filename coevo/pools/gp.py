@@ -45,7 +45,7 @@ class GPConfig:
         if self.individuals < self.pool_size:
             raise ValueError(f"individuals ({self.individuals}) counts the initial pool, so it "
                              f"must be at least pool_size ({self.pool_size})")
-        if not 1 <= self.batch_size:
+        if not self.batch_size >= 1:
             raise ValueError("batch_size must be at least 1")
         for name, reg in (("selection", SELECTION), ("replacement", REPLACEMENT),
                           ("aggregate", AGGREGATORS)):

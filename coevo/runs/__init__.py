@@ -1,0 +1,1 @@
+"""Runs: configuration, run folders, Parquet tables, checkpoints and resume."""

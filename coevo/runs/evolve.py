@@ -1,0 +1,180 @@
+"""Single-pool experiments (the paper's runs): configuration, run folder, resume."""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from coevo.engine.trial import CAUSES
+from coevo.pools.gp import Births, GPConfig, SteadyStateGP
+from coevo.runs.config import ConfigError, dump_toml, from_dict, to_dict
+from coevo.runs.io import read_json, write_json, write_parquet, write_text
+from coevo.world.course import Course, CourseError, check_pose, course
+
+
+@dataclass(frozen=True)
+class CaseSpec:
+    """One fitness case: a course (shipped name or JSON path) and a start pose."""
+
+    course: str = "bilateral"
+    start: tuple[float, float, float] = (20.0, 4.0, 0.25)
+
+
+@dataclass(frozen=True)
+class EvolveConfig(GPConfig):
+    """A named single-pool experiment: the GP settings plus its fitness cases and seed."""
+
+    experiment: str = "unnamed"
+    kind: str = "evolve"
+    description: str = ""
+    seed: int = 1
+    cases: tuple[CaseSpec, ...] = (CaseSpec(),)
+    summary_every: int = 1000
+
+    def __post_init__(self) -> None:
+        super().__post_init__()
+        if self.kind != "evolve":
+            raise ValueError(f"kind must be 'evolve' here, got {self.kind!r}")
+        if self.summary_every < 1:
+            raise ValueError("summary_every must be at least 1")
+        if not self.cases:
+            raise ValueError("cases: at least one fitness case is needed")
+
+
+def load_evolve_config(data: dict, where: str) -> tuple[EvolveConfig, list]:
+    """The config and its resolved fitness cases ``[(Course, start), ...]``; errors name
+    ``where`` (the file) and the key."""
+    cfg = from_dict(EvolveConfig, data, where)
+    return cfg, resolve_cases(cfg, where)
+
+
+def resolve_cases(cfg: EvolveConfig, where: str) -> list[tuple[Course, tuple]]:
+    cache: dict[str, Course] = {}
+    cases = []
+    for i, spec in enumerate(cfg.cases):
+        try:
+            c = cache.get(spec.course) or course(spec.course)
+            cache[spec.course] = c
+            cases.append((c, check_pose(spec.start, "start")))
+        except CourseError as e:
+            raise ConfigError(f"{where}: cases[{i}].course: {e}") from None
+    return cases
+
+
+def run_dir_for(cfg: EvolveConfig, root: str | Path = "results") -> Path:
+    return Path(root) / f"{cfg.experiment}-seed{cfg.seed}"
+
+
+class EvolveRun:
+    """Drives a :class:`SteadyStateGP` and keeps its run folder up to date.
+
+    Every ``summary_every`` individuals it rewrites ``births.parquet`` and
+    ``summary.parquet`` and then the checkpoint (all atomically), so a killed run resumes
+    from the last checkpoint, dropping the rows written after it, to the same tables.
+    """
+
+    def __init__(self, cfg: EvolveConfig, cases: list, out: Path):
+        self.cfg, self.cases, self.out = cfg, cases, Path(out)
+        self.gp = SteadyStateGP(cfg, [(c.segments, s) for c, s in cases], cfg.seed)
+        self.births: list[pd.DataFrame] = []
+        self.summary: list[dict] = []
+        self.critter_steps = 0
+        self.elapsed = 0.0
+        self._next_summary = cfg.summary_every
+
+    # -- folder ----------------------------------------------------------------------
+    def start(self) -> None:
+        self.out.mkdir(parents=True, exist_ok=True)
+        write_text(self.out / "config.toml", dump_toml(to_dict(self.cfg)))
+
+    @classmethod
+    def resume(cls, out: Path, cfg: EvolveConfig, cases: list) -> EvolveRun:
+        run = cls(cfg, cases, out)
+        ck = out / "checkpoint" / "state.json"
+        if not ck.exists():
+            return run  # killed before the first checkpoint: start over
+        state = read_json(ck)
+        run.gp.load_state(state["gp"])
+        run.summary = state["summary"]
+        run.critter_steps = state["critter_steps"]
+        run.elapsed = state["elapsed"]
+        run._next_summary = state["next_summary"]
+        births = pd.read_parquet(out / "births.parquet")
+        run.births = [births[births["id"] < run.gp.born].reset_index(drop=True)]
+        return run
+
+    def _births_frame(self, b: Births) -> pd.DataFrame:
+        cols: dict = {
+            "id": b.ids.astype(np.int64),
+            "parent_a": b.parents[:, 0].astype(np.int64),
+            "parent_b": b.parents[:, 1].astype(np.int64),
+            "birth": b.ids.astype(np.int64),
+            "size": np.array([len(p) for p in b.programs], dtype=np.int64),
+            "program": [p.text for p in b.programs],
+        }
+        for k in range(b.case_fitness.shape[1]):
+            cols[f"case{k}_fitness"] = b.case_fitness[:, k]
+            cols[f"case{k}_steps"] = b.case_steps[:, k].astype(np.int64)
+            cols[f"case{k}_cause"] = np.asarray(CAUSES)[b.case_cause[:, k]]
+        cols["fitness"] = b.fitness
+        cols["inserted"] = b.inserted
+        cols["replaced"] = b.replaced.astype(np.int64)
+        return pd.DataFrame(cols)
+
+    def _summary_row(self) -> dict:
+        pool = self.gp.pool
+        f = pool.fitness
+        best = pool.best()
+        return {"individuals": self.gp.born, "best_fitness": float(f[best]),
+                "mean_fitness": float(f.mean()), "median_fitness": float(np.median(f)),
+                "best_id": int(pool.ids[best]), "best_size": len(pool.genomes[best]),
+                "mean_size": float(np.mean([len(g) for g in pool.genomes])),
+                "best_program": pool.keys[best],
+                **{f"best_case{k}_fitness": float(v)
+                   for k, v in enumerate(self.gp.case_fitness[best])}}
+
+    def _flush(self) -> None:
+        births = pd.concat(self.births, ignore_index=True)
+        self.births = [births]
+        write_parquet(self.out / "births.parquet", births)
+        write_parquet(self.out / "summary.parquet", pd.DataFrame(self.summary))
+        pool = self.gp.pool
+        write_text(self.out / "best.txt", pool.keys[pool.best()] + "\n")
+        write_json(self.out / "checkpoint" / "state.json", {
+            "gp": self.gp.state(), "summary": self.summary,
+            "critter_steps": self.critter_steps, "elapsed": self.elapsed,
+            "next_summary": self._next_summary})
+
+    def run(self, progress: Callable[[dict], None] | None = None,
+            stop_after: int | None = None) -> None:
+        """Run to the configured number of individuals (or ``stop_after`` more batches)."""
+        batches = 0
+        while not self.gp.done:
+            t0 = time.perf_counter()
+            b = self.gp.step()
+            self.elapsed += time.perf_counter() - t0
+            self.critter_steps += b.critter_steps
+            self.births.append(self._births_frame(b))
+            due = self.gp.born >= self._next_summary or self.gp.done
+            if due:
+                self.summary.append(self._summary_row())
+                while self._next_summary <= self.gp.born:
+                    self._next_summary += self.cfg.summary_every
+                self._flush()
+            if progress is not None:
+                f = self.gp.pool.fitness
+                progress({"done": self.gp.born, "total": self.cfg.individuals,
+                          "best": float(f.max()), "mean": float(f.mean()),
+                          "steps_per_s": self.critter_steps / max(self.elapsed, 1e-9)})
+            batches += 1
+            if stop_after is not None and batches >= stop_after:
+                return
+        write_json(self.out / "run.json", {
+            "experiment": self.cfg.experiment, "seed": self.cfg.seed,
+            "individuals": self.gp.born, "critter_steps": self.critter_steps,
+            "compute_seconds": round(self.elapsed, 3), "status": "complete"})

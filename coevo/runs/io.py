@@ -1,0 +1,43 @@
+"""Atomic files: write to a temporary name in the same folder, then rename over the target.
+
+A reader (or a resumed run) sees either the old file or the new one, never a torn one.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import tempfile
+from pathlib import Path
+
+import pandas as pd
+
+
+def _atomic(path: Path, write) -> None:
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    try:
+        with os.fdopen(fd, "wb") as f:
+            write(f)
+            f.flush()
+            os.fsync(f.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+
+
+def write_text(path: str | Path, text: str) -> None:
+    _atomic(Path(path), lambda f: f.write(text.encode()))
+
+
+def write_json(path: str | Path, data) -> None:
+    write_text(path, json.dumps(data, indent=1, sort_keys=False) + "\n")
+
+
+def write_parquet(path: str | Path, df: pd.DataFrame) -> None:
+    _atomic(Path(path), lambda f: df.to_parquet(f, index=False))
+
+
+def read_json(path: str | Path):
+    return json.loads(Path(path).read_text())
