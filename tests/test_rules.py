@@ -20,21 +20,12 @@ from coevo.lang.program import parse
 from coevo.world.course import CourseError, box_walls, course
 from coevo.world.geometry import heading_vector
 
-ENGINES = {"reference": simulate_reference}
-try:
-    from coevo.engine.numba_engine import simulate_numba
-except Exception as e:  # any failure to import means "not usable yet"
-    _NUMBA_MISSING: str | None = f"numba engine not written yet ({type(e).__name__}: {e})"
-else:
-    ENGINES["numba"] = simulate_numba
-    _NUMBA_MISSING = None
+from coevo.engine.batch import simulate as simulate_numba
+
+ENGINES = {"reference": simulate_reference, "numba": simulate_numba}
 
 
-@pytest.fixture(params=[
-    "reference",
-    pytest.param("numba", marks=pytest.mark.skipif(_NUMBA_MISSING is not None,
-                                                   reason=_NUMBA_MISSING or "")),
-])
+@pytest.fixture(params=["reference", "numba"])
 def simulate(request):
     return ENGINES[request.param]
 
@@ -502,7 +493,6 @@ def test_bilat_repeat_1_runs_and_accounts_consistently(simulate, start):
     assert np.allclose(steps, 0.5)
 
 
-@pytest.mark.skipif(_NUMBA_MISSING is not None, reason=_NUMBA_MISSING or "")
 @pytest.mark.parametrize("text", [CIRCUMNAVIGATOR, BILAT_REPEAT_1])
 @pytest.mark.parametrize("start", [tuple(s) for s in BILATERAL.starts.tolist()])
 def test_engines_agree_on_the_paper_programs(text, start):
