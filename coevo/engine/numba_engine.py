@@ -58,15 +58,15 @@ def heading_vector(theta: float) -> tuple[float, float]:
 @nb.njit(**_JIT)
 def ray_distance(segs: np.ndarray, lo: int, hi: int, px: float, py: float, dx: float,
                  dy: float) -> float:
-    """Distance from ``p`` to the nearest point where the ray ``p + t*(dx, dy)``, cut at the
-    fog range, meets one of ``segs[lo:hi]``; ``inf`` if it meets none.
+    """Distance from ``p`` along the unit direction ``(dx, dy)`` to the nearest point where
+    the ray meets one of ``segs[lo:hi]``; ``inf`` if it meets none.
 
-    Branch-free over segments: each one gives a candidate parameter (or inf) by selects, and
-    a collinear overlap gives its nearer end, as the spec says.
+    The distance is pinned to one formula, shared with the reference engine, because the
+    trajectories are chaotic (one ulp in a look value can become a different path):
+    ``d = cross(a - p, s) / cross(u, s)`` for a crossing; for a collinear overlap the nearer
+    end, ``max(0, min(dot(a - p, u), dot(b - p, u)))``. Branch-free over segments: each one
+    gives a candidate (or inf) by selects.
     """
-    rx = FOG * dx
-    ry = FOG * dy
-    rr = rx * rx + ry * ry
     best = np.inf
     for i in range(lo, hi):
         ax = segs[i, 0]
@@ -75,25 +75,25 @@ def ray_distance(segs: np.ndarray, lo: int, hi: int, px: float, py: float, dx: f
         sy = segs[i, 3] - ay
         apx = ax - px
         apy = ay - py
-        denom = rx * sy - ry * sx
+        denom = dx * sy - dy * sx
         tnum = apx * sy - apy * sx
-        unum = apx * ry - apy * rx
+        unum = apx * dy - apy * dx
         t = tnum / denom
         u = unum / denom
-        cross_hit = (denom != 0.0) & (t >= 0.0) & (t <= 1.0) & (u >= 0.0) & (u <= 1.0)
+        cross_hit = (denom != 0.0) & (t >= 0.0) & (u >= 0.0) & (u <= 1.0)
         # collinear: parallel and on the ray's line; project both ends onto the ray
-        ta = (apx * rx + apy * ry) / rr
-        tb = ((apx + sx) * rx + (apy + sy) * ry) / rr
+        ta = apx * dx + apy * dy
+        tb = (apx + sx) * dx + (apy + sy) * dy
         tlo = min(ta, tb)
         thi = max(ta, tb)
-        col_hit = (denom == 0.0) & (unum == 0.0) & (thi >= 0.0) & (tlo <= 1.0)
+        col_hit = (denom == 0.0) & (unum == 0.0) & (thi >= 0.0)
         cand = np.inf
         if cross_hit:
             cand = t
         if col_hit:
             cand = max(tlo, 0.0)
         best = min(best, cand)
-    return best * math.sqrt(rr)
+    return best
 
 
 @nb.njit(**_JIT)

@@ -27,9 +27,9 @@ How each rule is implemented, and why:
   the heading and the step's net turn both change by ``c`` at once, and the value is ``c``.
 * ``(look-for-obstacle a)``: a non-finite ``a`` is an error; otherwise the ray is the segment
   from the centre ``p`` to ``q = p + 15 * heading_vector(heading + a)`` (nothing beyond the
-  fog range matters), ``d`` is the distance from ``p`` to the nearest point of the ray's
-  intersection with the obstacles (Shapely's intersection, then ``Point(p).distance``; a
-  collinear overlap is a line piece whose nearer end is what the distance finds) and the value
+  fog range matters). Shapely's intersection says which segments the ray meets, and how;
+  ``d``, the distance to the nearest meeting, is the project's pinned formula (see
+  ``_World.sight``; a collinear overlap meets at its nearer end) and the value
   is ``(1 - d/15)**2`` where ``d < 15``, else 0 (no intersection: 0).
 * **One step**: net turn 0; evaluate the program once (an error ends the trial, the step not
   counted); ``abs(net) > 0.075`` is whiplash (step not counted); move 0.5 along the heading;
@@ -45,6 +45,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+import shapely
 from shapely.geometry import LineString, MultiLineString, MultiPoint, Point
 
 from coevo.engine.trial import FOG, RADIUS, STEP_LENGTH, STEPS, TURN_LIMIT, WHIPLASH, Trial
@@ -69,6 +70,11 @@ class _World:
         points = [(x1, y1) for x1, y1, x2, y2 in segments.tolist() if (x1, y1) == (x2, y2)]
         self.parts = [g for g in (MultiLineString(lines) if lines else None,
                                   MultiPoint(points) if points else None) if g is not None]
+        # one geometry per segment, for the ray: a line, or a point where both ends agree
+        self.ends = segments.tolist()
+        self.pieces = np.array([Point(x1, y1) if (x1, y1) == (x2, y2)
+                                else LineString([(x1, y1), (x2, y2)])
+                                for x1, y1, x2, y2 in self.ends], dtype=object)
 
     def clearance(self, x: float, y: float) -> float:
         """Distance from ``(x, y)`` to the nearest segment (inf in a world without any)."""
@@ -77,14 +83,28 @@ class _World:
 
     def sight(self, x: float, y: float, dx: float, dy: float) -> float:
         """Distance along the ray ``(x, y) + t (dx, dy)``, ``0 <= t <= FOG``, to the nearest
-        obstacle point it meets; ``inf`` when it meets none within the fog range."""
+        obstacle point it meets; ``inf`` when it meets none within the fog range.
+
+        Shapely decides which segments the ray meets, and whether a meeting is a crossing or
+        a collinear overlap. The distance itself is the project's pinned formula, the same
+        in both engines, because the trajectories are chaotic and one ulp in a look value
+        can grow into a different path: for a crossing ``cross(a - p, s) / cross(u, s)``
+        (``u`` the unit direction, ``s = b - a``); for an overlap, the distance along the ray
+        to its nearer end.
+        """
         ray = LineString([(x, y), (x + FOG * dx, y + FOG * dy)])
-        c = Point(x, y)
+        hits = shapely.intersection(ray, self.pieces)
         best = math.inf
-        for g in self.parts:
-            hit = ray.intersection(g)
-            if not hit.is_empty:
-                best = min(best, c.distance(hit))
+        for k in np.flatnonzero(~shapely.is_empty(hits)):
+            ax, ay, bx, by = self.ends[k]
+            hit = hits[k]
+            if hit.geom_type == "Point" and (ax, ay) != (bx, by):
+                sx, sy = bx - ax, by - ay
+                d = ((ax - x) * sy - (ay - y) * sx) / (dx * sy - dy * sx)
+            else:  # an overlap along the ray, or a point obstacle: its nearer end
+                d = min((cx - x) * dx + (cy - y) * dy
+                        for cx, cy in shapely.get_coordinates(hit).tolist())
+            best = min(best, max(d, 0.0))
         return best
 
 
