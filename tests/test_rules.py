@@ -14,13 +14,12 @@ import math
 import numpy as np
 import pytest
 
+from coevo.engine.batch import simulate as simulate_numba
 from coevo.engine.reference import simulate_reference
 from coevo.engine.trial import CAUSES, Trial, fitness, penalties
 from coevo.lang.program import parse
 from coevo.world.course import CourseError, box_walls, course
 from coevo.world.geometry import heading_vector
-
-from coevo.engine.batch import simulate as simulate_numba
 
 ENGINES = {"reference": simulate_reference, "numba": simulate_numba}
 

@@ -39,8 +39,10 @@ _TWO_PI = 2.0 * math.pi
 @nb.njit(**_JIT)
 def heading_vector(theta: float) -> tuple[float, float]:
     """Quadrant-exact unit vector of ``theta`` revolutions (see coevo.world.geometry)."""
-    r = theta - math.floor(theta)
-    k = math.floor(r * 4.0 + 0.5)
+    # np.floor, not math.floor: Numba's math.floor returns int64, which overflows for
+    # |theta| >= 2**63 (a huge but finite look angle is legal).
+    r = theta - np.floor(theta)
+    k = np.floor(r * 4.0 + 0.5)
     f = r - k * 0.25
     a = _TWO_PI * f
     c = math.cos(a)

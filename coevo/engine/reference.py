@@ -98,10 +98,11 @@ class _World:
         for k in np.flatnonzero(~shapely.is_empty(hits)):
             ax, ay, bx, by = self.ends[k]
             hit = hits[k]
-            if hit.geom_type == "Point" and (ax, ay) != (bx, by):
-                sx, sy = bx - ax, by - ay
-                d = ((ax - x) * sy - (ay - y) * sx) / (dx * sy - dy * sx)
-            else:  # an overlap along the ray, or a point obstacle: its nearer end
+            sx, sy = bx - ax, by - ay
+            denom = dx * sy - dy * sx
+            if hit.geom_type == "Point" and denom != 0.0:
+                d = ((ax - x) * sy - (ay - y) * sx) / denom
+            else:  # an overlap along the ray (a point, where it only touches an end)
                 d = min((cx - x) * dx + (cy - y) * dy
                         for cx, cy in shapely.get_coordinates(hit).tolist())
             best = min(best, max(d, 0.0))

@@ -29,6 +29,7 @@ import numpy as np
 import pandas as pd
 from matplotlib.collections import LineCollection, PolyCollection
 from matplotlib.figure import Figure
+from matplotlib.ticker import MaxNLocator
 
 from coevo.runs.config import ConfigError
 
@@ -177,7 +178,8 @@ def plot_fitness(ax, summary_df: pd.DataFrame, x: str = "individuals",
     ax.set_ylabel("fitness", fontsize=STYLE["axes.labelsize"])
     ax.set_ylim(0.0, 1.0)
     ax.set_xlim(0, max(float(df[x].max()) if len(df) else 1.0, 1.0))
-    ax.legend(loc="lower right", fontsize=STYLE["legend.fontsize"], frameon=False)
+    ax.xaxis.set_major_locator(MaxNLocator(nbins=5, integer=True))
+    ax.legend(loc="best", fontsize=STYLE["legend.fontsize"], frameon=False)
     return _style(ax)
 
 
@@ -226,13 +228,18 @@ def trails_figure(cases: list, trials: list, title: str, every: int = 2) -> Figu
                 draw_trail(ax, t.trail, every=every, color=CASE_COLORS[k % len(CASE_COLORS)],
                            died=died,
                            label=f"start {_fmt_pose(cases[k][1])}: {t.fitness:.3f} ({end})")
-            ax.legend(loc="upper center", bbox_to_anchor=(0.5, 0.0), ncol=1,
-                      borderaxespad=0.2, handlelength=1.5)
+            leg = ax.legend(loc="upper center", bbox_to_anchor=(0.5, 0.0), ncol=1,
+                            borderaxespad=0.2, handlelength=1.5)
+            for line in leg.get_lines():
+                line.set_linewidth(1.5)
             if n > 1:
                 ax.set_title(course.name, fontsize=STYLE["axes.labelsize"])
         for ax in list(axes.flat)[n:]:
             ax.set_visible(False)
-        fig.suptitle(title, fontsize=STYLE["axes.titlesize"])
+        if n == 1:  # on the axes, so the tight bounding box leaves no gap under it
+            axes[0, 0].set_title(title, fontsize=STYLE["axes.titlesize"])
+        else:
+            fig.suptitle(title, fontsize=STYLE["axes.titlesize"])
     return fig
 
 
