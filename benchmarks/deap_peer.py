@@ -11,8 +11,8 @@ plain list of segment tuples, and the ray cast and the point-segment distance ar
 Python loops over it (``math`` only, no numpy in the inner loop).
 
 It implements the model of ``shared/spec/critter-model.md`` with the project's decisions
-(the quadrant-exact heading vector; the ray is the segment from the centre to 15 body lengths
-ahead; a collinear overlap is met at its nearer end; a non-finite argument to ``turn`` or
+(the quadrant-exact heading vector; the pinned formula of the distance along the ray; a
+collinear overlap is met at its nearer end; a non-finite argument to ``turn`` or
 ``look-for-obstacle`` ends the trial with cause ``error``), and nothing of coevo's engines:
 the only coevo import is the opcode table, used by :func:`program_to_tree` to read the
 project's programs.
@@ -57,32 +57,34 @@ def heading_vector(theta):
 # ---------------------------------------------------------------------------------------------
 
 def ray_distance(segments, px, py, dx, dy):
-    """Distance from ``(px, py)`` to the nearest point where the ray to
-    ``(px, py) + FOG * (dx, dy)`` meets a segment; ``inf`` if it meets none."""
-    rx = FOG * dx
-    ry = FOG * dy
-    rr = rx * rx + ry * ry
+    """Distance from ``(px, py)`` along the unit direction ``(dx, dy)`` to the nearest point
+    where the ray meets a segment; ``inf`` if it meets none.
+
+    The project pins the formula (the trajectories are chaotic: one ulp in a look value can
+    grow into another path): for a crossing ``d = cross(a - p, s) / cross(u, s)``, with
+    ``s = b - a``; for a collinear overlap, its nearer end ``max(0, min(dot(a - p, u),
+    dot(b - p, u)))``. The caller treats ``d >= FOG`` as nothing seen.
+    """
     best = math.inf
     for ax, ay, bx, by in segments:
         sx = bx - ax
         sy = by - ay
         apx = ax - px
         apy = ay - py
-        denom = rx * sy - ry * sx
-        unum = apx * ry - apy * rx
+        denom = dx * sy - dy * sx
+        unum = apx * dy - apy * dx
         if denom != 0.0:
-            t = (apx * sy - apy * sx) / denom
-            u = unum / denom
-            if 0.0 <= t <= 1.0 and 0.0 <= u <= 1.0 and t < best:
+            t = (apx * sy - apy * sx) / denom     # along the ray
+            u = unum / denom                      # along the segment
+            if t >= 0.0 and 0.0 <= u <= 1.0 and t < best:
                 best = t
         elif unum == 0.0:
             # parallel and on the ray's line: the overlap's nearer end, if there is an overlap
-            ta = (apx * rx + apy * ry) / rr
-            tb = ((apx + sx) * rx + (apy + sy) * ry) / rr
-            lo, hi = min(ta, tb), max(ta, tb)
-            if hi >= 0.0 and lo <= 1.0:
-                best = min(best, max(lo, 0.0))
-    return best * math.sqrt(rr)
+            ta = apx * dx + apy * dy
+            tb = (apx + sx) * dx + (apy + sy) * dy
+            if max(ta, tb) >= 0.0:
+                best = min(best, max(min(ta, tb), 0.0))
+    return best
 
 
 def collides(segments, px, py):

@@ -77,7 +77,8 @@ def _convert(tp, value, where: str):
 
 
 def _join(where: str, key: str) -> str:
-    """``file.toml: a.b`` + ``c`` -> ``file.toml: a.b.c``; ``file.toml`` + ``c`` -> ``file.toml: c``."""
+    """Key path in messages: ``f.toml`` + ``c`` -> ``f.toml: c``; ``f.toml: a`` + ``c`` ->
+    ``f.toml: a.c``."""
     return f"{where}.{key}" if ": " in where else f"{where}: {key}"
 
 
