@@ -90,7 +90,7 @@ def random_program(rng: np.random.Generator, cfg: GeneratorConfig = GeneratorCon
 
 
 def ramped_programs(rng: np.random.Generator, n: int, cfg: GeneratorConfig = GeneratorConfig(),
-                    unique: bool = True, max_tries: int = 1_000_000) -> list[Program]:
+                    unique: bool = True, max_tries: int | None = None) -> list[Program]:
     """``n`` programs ramped over depths ``min_depth..max_depth``, half full and half grow.
 
     With ``unique`` no two programs print alike (the pool's rule). Depth and method cycle
@@ -100,10 +100,12 @@ def ramped_programs(rng: np.random.Generator, n: int, cfg: GeneratorConfig = Gen
     out: list[Program] = []
     seen: set[str] = set()
     tries = 0
+    max_tries = 1000 * n + 1000 if max_tries is None else max_tries
     while len(out) < n:
-        k = len(out)
-        d = depths[(k // 2) % len(depths)]
-        p = random_program(rng, cfg, depth=d, full=bool(k % 2 == 0))
+        # the ramp advances with every draw, so a depth with few distinct trees (depth 1
+        # has one per terminal) cannot stall the loop on duplicates
+        d = depths[(tries // 2) % len(depths)]
+        p = random_program(rng, cfg, depth=d, full=bool(tries % 2 == 0))
         tries += 1
         if tries > max_tries:
             raise RuntimeError(f"could not draw {n} unique programs in {max_tries} tries")
