@@ -104,13 +104,16 @@ class SteadyStateGP:
         fit = res.fitness
         return res, fit, self._aggregate(fit)
 
-    def step(self) -> Births:
-        """Evaluate the initial pool (first call) or breed, evaluate and insert one batch."""
+    def step(self, limit: int | None = None) -> Births:
+        """Evaluate the initial pool (first call) or breed, evaluate and insert one batch of
+        ``batch_size`` (or fewer: ``limit``, so that a caller's log lands on round numbers)."""
         if self.done:
             raise RuntimeError("the run is complete")
         if self.born == 0:
             return self._initial()
         n = min(self.cfg.batch_size, self.cfg.individuals - self.born)
+        if limit is not None:
+            n = max(1, min(n, limit))
         kids, parents = self._breed(n)
         res, case_fit, fit = self._evaluate(kids)
         ids = np.arange(self.born, self.born + n)

@@ -156,7 +156,7 @@ class EvolveRun:
         batches = 0
         while not self.gp.done:
             t0 = time.perf_counter()
-            b = self.gp.step()
+            b = self.gp.step(limit=self._next_summary - self.gp.born)
             self.elapsed += time.perf_counter() - t0
             self.critter_steps += b.critter_steps
             self.births.append(self._births_frame(b))
