@@ -36,6 +36,7 @@ import deap_peer  # noqa: E402
 from deap import gp  # noqa: E402
 
 import coevo  # noqa: E402
+from coevo.engine.reference import simulate_reference  # noqa: E402
 from coevo.engine.trial import CAUSES  # noqa: E402
 from coevo.lang.generate import ramped_programs  # noqa: E402
 
@@ -44,19 +45,6 @@ FITNESS_TOL = 1e-9
 TARGET_ENGINE = 1.5e6      # (a), critter-steps/s
 TARGET_VS_DEAP = 50.0      # (a) / (d)
 TARGET_BATCH = 1.8         # (b) / (a)
-
-
-def load_reference():
-    """``simulate_reference``, waiting a while for it if its module is not written yet."""
-    deadline = time.monotonic() + float(os.environ.get("COEVO_BENCH_WAIT", "0"))
-    while True:
-        try:
-            from coevo.engine.reference import simulate_reference
-            return simulate_reference
-        except ImportError:
-            if time.monotonic() > deadline:
-                raise
-            time.sleep(10)
 
 
 def critter_steps(trials) -> int:
@@ -140,7 +128,6 @@ def main(argv=None) -> int:
     steps_total = res_a.critter_steps
 
     # -- (c) the reference engine, once ---------------------------------------------------
-    simulate_reference = load_reference()
     t0 = time.perf_counter()
     ref = [simulate_reference(p, segments, START) for p in programs]
     t_c = time.perf_counter() - t0
