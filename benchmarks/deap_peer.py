@@ -34,14 +34,26 @@ WHIPLASH = 0.075
 FOG = 15.0
 
 
+# the project's pinned Taylor coefficients (coevo.world.geometry): 1/n! with alternating signs
+_S = [(-1.0 if k % 2 else 1.0) / math.factorial(2 * k + 1) for k in range(1, 9)]
+_C = [(-1.0 if k % 2 else 1.0) / math.factorial(2 * k) for k in range(1, 10)]
+S3, S5, S7, S9, S11, S13, S15, S17 = _S
+C2, C4, C6, C8, C10, C12, C14, C16, C18 = _C
+TWO_PI = 2.0 * math.pi
+
+
 def heading_vector(theta):
-    """Unit vector of ``theta`` revolutions, reduced to the nearest quarter turn first, so that
-    0.25 is exactly +y (the project's model decision; copied from coevo.world.geometry)."""
+    """Unit vector of ``theta`` revolutions: the project's pinned function (reduced to the
+    nearest quarter turn, so 0.25 is exactly +y, then Taylor polynomials by Horner's rule),
+    copied from coevo.world.geometry in plain-float Python."""
     r = theta - math.floor(theta)
     k = math.floor(r * 4.0 + 0.5)
-    f = r - k * 0.25
-    a = 2.0 * math.pi * f
-    c, s = math.cos(a), math.sin(a)
+    a = TWO_PI * (r - k * 0.25)
+    z = a * a
+    s = a + a * z * (S3 + z * (S5 + z * (S7 + z * (S9 + z * (S11 + z * (
+        S13 + z * (S15 + z * S17)))))))
+    c = 1.0 + z * (C2 + z * (C4 + z * (C6 + z * (C8 + z * (C10 + z * (
+        C12 + z * (C14 + z * (C16 + z * C18))))))))
     q = k % 4
     if q == 0:
         return c, s

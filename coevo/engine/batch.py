@@ -105,19 +105,19 @@ class BatchResult:
 
 def pack_programs(programs: Sequence[Program]) -> tuple[np.ndarray, ...]:
     """Concatenate bytecode; returns ``(op, iarg, farg, offsets, max_len)``."""
-    codes = [p.code for p in programs]
-    lens = np.fromiter((len(c[0]) for c in codes), dtype=np.int64, count=len(codes))
-    off = np.zeros(len(codes) + 1, dtype=np.int64)
+    if not programs:
+        return (np.zeros(0, np.int32), np.zeros(0, np.int32), np.zeros(0, np.float64),
+                np.zeros(1, np.int64), 0)
+    packed = [p.packed for p in programs]
+    lens = np.array([len(c) for c in packed], dtype=np.int64) // 2
+    off = np.zeros(len(packed) + 1, dtype=np.int64)
     np.cumsum(lens, out=off[1:])
-    if codes:
-        cop = np.concatenate([c[0] for c in codes])
-        cia = np.concatenate([c[1] for c in codes])
-        cfa = np.concatenate([c[2] for c in codes])
-    else:
-        cop = np.zeros(0, np.int32)
-        cia = np.zeros(0, np.int32)
-        cfa = np.zeros(0, np.float64)
-    return cop, cia, cfa, off, int(lens.max()) if len(lens) else 0
+    allcode = np.concatenate(packed)
+    word = allcode[0::2]
+    cop = (word & 0xFF).astype(np.int32)
+    cia = (word >> 8).astype(np.int32)
+    cfa = np.ascontiguousarray(allcode[1::2]).view(np.float64)
+    return cop, cia, cfa, off, int(lens.max())
 
 
 def pack_segments(seg_list: Sequence[np.ndarray]) -> tuple[np.ndarray, np.ndarray]:

@@ -25,6 +25,7 @@ from coevo.engine.trial import (
     WHIPLASH_DEATH,
 )
 from coevo.lang import opcodes as oc
+from coevo.world import geometry
 
 _JIT = {"cache": True, "nogil": True, "error_model": "numpy"}
 
@@ -32,29 +33,11 @@ _PUSH, _ADD, _SUB, _MUL, _DIV, _ABS = oc.PUSH, oc.ADD, oc.SUB, oc.MUL, oc.DIV, o
 _TURN, _LOOK, _JNLE, _JMP = oc.TURN, oc.LOOK, oc.JNLE, oc.JMP
 _R2 = RADIUS * RADIUS
 _PAD = 16  # doubles: 128 bytes
-_BLOCK = 64  # tasks dealt to a worker at a time
-_TWO_PI = 2.0 * math.pi
+_BLOCK = 16  # tasks dealt to a worker at a time
 
 
-@nb.njit(**_JIT)
-def heading_vector(theta: float) -> tuple[float, float]:
-    """Quadrant-exact unit vector of ``theta`` revolutions (see coevo.world.geometry)."""
-    # np.floor, not math.floor: Numba's math.floor returns int64, which overflows for
-    # |theta| >= 2**63 (a huge but finite look angle is legal).
-    r = theta - np.floor(theta)
-    k = np.floor(r * 4.0 + 0.5)
-    f = r - k * 0.25
-    a = _TWO_PI * f
-    c = math.cos(a)
-    s = math.sin(a)
-    q = int(k) % 4
-    if q == 0:
-        return c, s
-    if q == 1:
-        return -s, c
-    if q == 2:
-        return -c, -s
-    return s, -c
+#: The shared heading vector (coevo.world.geometry), compiled from the same source.
+heading_vector = nb.njit(**_JIT)(geometry.heading_vector)
 
 
 @nb.njit(**_JIT)
@@ -66,8 +49,9 @@ def ray_distance(segs: np.ndarray, lo: int, hi: int, px: float, py: float, dx: f
     The distance is pinned to one formula, shared with the reference engine, because the
     trajectories are chaotic (one ulp in a look value can become a different path):
     ``d = cross(a - p, s) / cross(u, s)`` for a crossing; for a collinear overlap the nearer
-    end, ``max(0, min(dot(a - p, u), dot(b - p, u)))``. Branch-free over segments: each one
-    gives a candidate (or inf) by selects.
+    end, ``max(0, min(dot(a - p, u), dot(b - p, u)))``. Whether the ray crosses a segment is
+    decided by signs (``t >= 0`` and ``0 <= u <= 1`` without dividing), so the one division
+    is paid only for the segments actually met.
     """
     best = np.inf
     for i in range(lo, hi):
@@ -80,21 +64,18 @@ def ray_distance(segs: np.ndarray, lo: int, hi: int, px: float, py: float, dx: f
         denom = dx * sy - dy * sx
         tnum = apx * sy - apy * sx
         unum = apx * dy - apy * dx
-        t = tnum / denom
-        u = unum / denom
-        cross_hit = (denom != 0.0) & (t >= 0.0) & (u >= 0.0) & (u <= 1.0)
-        # collinear: parallel and on the ray's line; project both ends onto the ray
-        ta = apx * dx + apy * dy
-        tb = (apx + sx) * dx + (apy + sy) * dy
-        tlo = min(ta, tb)
-        thi = max(ta, tb)
-        col_hit = (denom == 0.0) & (unum == 0.0) & (thi >= 0.0)
-        cand = np.inf
-        if cross_hit:
-            cand = t
-        if col_hit:
-            cand = max(tlo, 0.0)
-        best = min(best, cand)
+        if denom > 0.0:
+            if tnum >= 0.0 and unum >= 0.0 and unum <= denom:
+                best = min(best, tnum / denom)
+        elif denom < 0.0:
+            if tnum <= 0.0 and unum <= 0.0 and unum >= denom:
+                best = min(best, tnum / denom)
+        elif unum == 0.0:
+            # collinear: parallel and on the ray's line; project both ends onto the ray
+            ta = apx * dx + apy * dy
+            tb = (apx + sx) * dx + (apy + sy) * dy
+            if max(ta, tb) >= 0.0:
+                best = min(best, max(min(ta, tb), 0.0))
     return best
 
 

@@ -224,6 +224,17 @@ class Program:
             a.setflags(write=False)
         return code
 
+    @cached_property
+    def packed(self) -> np.ndarray:
+        """The bytecode as one int64 array ``[op | iarg << 8, bits of farg, ...]``, so that a
+        batch of programs packs with a single concatenation."""
+        cop, cia, cfa = self.code
+        out = np.empty(2 * len(cop), dtype=np.int64)
+        out[0::2] = cop.astype(np.int64) | (cia.astype(np.int64) << 8)
+        out[1::2] = cfa.view(np.int64)
+        out.setflags(write=False)
+        return out
+
     # -- editing ---------------------------------------------------------------------
     def subtree(self, i: int) -> Program:
         j = i + int(self.size[i])
