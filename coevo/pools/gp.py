@@ -146,30 +146,9 @@ class SteadyStateGP:
                       fit, np.ones(n, dtype=bool), np.full(n, -1), res.critter_steps)
 
     def _breed(self, n: int) -> tuple[list[Program], np.ndarray]:
-        cfg, rng = self.cfg, self.rng_breed
-        pf = self.pool.fitness
-        kids: list[Program] = []
-        parents = np.empty((n, 2), dtype=np.int64)
-        pending: set[str] = set()
-        for k in range(n):
-            for _ in range(cfg.max_breed_tries):
-                a = self._select(rng, pf, cfg.tournament_size)
-                b = self._select(rng, pf, cfg.tournament_size)
-                child = breed(rng, self.pool.genomes[a], self.pool.genomes[b], cfg.variation,
-                              cfg.generator)
-                if len(child) > cfg.variation.max_size:
-                    continue
-                key = child.text
-                if key in self.pool or key in pending:
-                    continue
-                pending.add(key)
-                kids.append(child)
-                parents[k] = (self.pool.ids[a], self.pool.ids[b])
-                break
-            else:
-                raise RuntimeError(f"no new unique offspring within {cfg.max_breed_tries} "
-                                   "tries: the pool has converged")
-        return kids, parents
+        cfg = self.cfg
+        return breed_unique(self.rng_breed, self.pool, n, self._select, cfg.tournament_size,
+                            cfg.variation, cfg.generator, cfg.max_breed_tries)
 
     # -- state, for checkpoints ------------------------------------------------------
     def state(self) -> dict:
@@ -194,3 +173,33 @@ class SteadyStateGP:
         for r, s in zip((self.rng_init, self.rng_breed, self.rng_replace), state["rng"],
                         strict=True):
             r.bit_generator.state = s
+
+
+def breed_unique(rng: np.random.Generator, pool: Pool[Program], n: int, select, tsize: int,
+                 variation: VariationConfig, generator: GeneratorConfig,
+                 max_tries: int) -> tuple[list[Program], np.ndarray]:
+    """``n`` offspring of tournament-selected parents, each new to the pool and to the
+    batch and within the size limit (bred again otherwise); returns them and their parents'
+    ids ``(n, 2)``."""
+    pf = pool.fitness
+    kids: list[Program] = []
+    parents = np.empty((n, 2), dtype=np.int64)
+    pending: set[str] = set()
+    for k in range(n):
+        for _ in range(max_tries):
+            a = select(rng, pf, tsize)
+            b = select(rng, pf, tsize)
+            child = breed(rng, pool.genomes[a], pool.genomes[b], variation, generator)
+            if len(child) > variation.max_size:
+                continue
+            key = child.text
+            if key in pool or key in pending:
+                continue
+            pending.add(key)
+            kids.append(child)
+            parents[k] = (pool.ids[a], pool.ids[b])
+            break
+        else:
+            raise RuntimeError(f"no new unique offspring within {max_tries} tries: the pool "
+                               "has converged")
+    return kids, parents

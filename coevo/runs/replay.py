@@ -18,6 +18,8 @@ def read_program(path: str | Path) -> Program:
         text = path.read_text()
     except FileNotFoundError:
         raise ConfigError(f"{path}: no such program file") from None
+    # champion files open with ';;' comment lines
+    text = "\n".join(line for line in text.splitlines() if not line.lstrip().startswith(";"))
     try:
         return parse(text)
     except ProgramSyntaxError as e:

@@ -1,0 +1,290 @@
+"""The layout genome: interior obstacle segments of a fixed walled arena, and its configuration.
+
+A :class:`Layout` is only its interior segments; the arena's four walls belong to the
+configuration (:class:`LayoutConfig`) and are added when the layout is run
+(:meth:`Layout.with_walls`, :meth:`Layout.to_course`).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from coevo.world.course import Course, CourseError, box_walls, check_segments
+
+#: The critter's body radius (critter-model.md); a start must be at least this far from the walls.
+BODY_RADIUS = 0.5
+
+_PROBABILITIES = ("p_crossover", "p_move_endpoint", "p_move_segment", "p_rotate_segment",
+                  "p_add", "p_delete")
+
+
+@dataclass(frozen=True)
+class LayoutConfig:
+    """Bounds, validity rules and variation rates of the layout pool (TOML table ``[layouts]``).
+
+    Lengths are in body lengths, angles in revolutions. ``starts`` are the poses every layout
+    is run from; ``start_clearance`` keeps every segment that far from each start's (x, y);
+    ``min_free_area`` is the least area of the critter centre's free region connected to
+    each start. The ``p_*`` are per-offspring probabilities, applied in the order listed
+    (crossover first). ``max_tries`` bounds the draws of :func:`random_layout` and
+    :func:`breed_layout`.
+    """
+
+    arena: tuple[float, float, float, float] = (0.0, 0.0, 40.0, 40.0)
+    starts: tuple[tuple[float, float, float], ...] = ((20.0, 4.0, 0.25),)
+    min_segments: int = 1
+    max_segments: int = 12
+    min_length: float = 1.0
+    max_length: float = 12.0
+    max_material: float = 60.0
+    start_clearance: float = 2.0
+    min_free_area: float = 200.0
+    p_crossover: float = 0.5
+    p_move_endpoint: float = 0.5
+    p_move_segment: float = 0.3
+    p_rotate_segment: float = 0.3
+    p_add: float = 0.2
+    p_delete: float = 0.2
+    sigma_move: float = 1.0
+    sigma_rotate: float = 0.05
+    max_tries: int = 10_000
+
+    def __post_init__(self) -> None:
+        def number(name: str, value) -> float:
+            if isinstance(value, bool) or not isinstance(value, int | float | np.floating
+                                                             | np.integer):
+                raise ValueError(f"layouts.{name} must be a number, got {value!r}")
+            v = float(value)
+            if not math.isfinite(v):
+                raise ValueError(f"layouts.{name} must be finite, got {value!r}")
+            return v
+
+        def integer(name: str, value) -> int:
+            if isinstance(value, bool) or not isinstance(value, int | np.integer):
+                raise ValueError(f"layouts.{name} must be an integer, got {value!r}")
+            return int(value)
+
+        try:
+            arena = tuple(number(f"arena[{i}]", v) for i, v in enumerate(self.arena))
+        except TypeError:
+            raise ValueError(f"layouts.arena must be [x0, y0, x1, y1], got {self.arena!r}") \
+                from None
+        if len(arena) != 4:
+            raise ValueError(f"layouts.arena must be 4 numbers [x0, y0, x1, y1], got {arena}")
+        x0, y0, x1, y1 = arena
+        if not (x0 < x1 and y0 < y1):
+            raise ValueError(f"layouts.arena must have x0 < x1 and y0 < y1, got {arena}")
+        object.__setattr__(self, "arena", arena)
+
+        starts = []
+        try:
+            raw_starts = list(self.starts)
+        except TypeError:
+            raise ValueError(f"layouts.starts must be a list of [x, y, heading], "
+                             f"got {self.starts!r}") from None
+        if not raw_starts:
+            raise ValueError("layouts.starts must hold at least one start pose")
+        for i, s in enumerate(raw_starts):
+            try:
+                pose = tuple(number(f"starts[{i}]", v) for v in s)
+            except TypeError:
+                raise ValueError(f"layouts.starts[{i}] must be [x, y, heading], got {s!r}") \
+                    from None
+            if len(pose) != 3:
+                raise ValueError(f"layouts.starts[{i}] must be 3 numbers [x, y, heading], "
+                                 f"got {s!r}")
+            x, y, _ = pose
+            r = BODY_RADIUS
+            if not (x0 + r <= x <= x1 - r and y0 + r <= y <= y1 - r):
+                raise ValueError(f"layouts.starts[{i}] ({x}, {y}) must lie inside the arena "
+                                 f"{arena} at least {r} (the critter's radius) from the walls")
+            starts.append(pose)
+        object.__setattr__(self, "starts", tuple(starts))
+
+        for name in ("min_segments", "max_segments", "max_tries"):
+            object.__setattr__(self, name, integer(name, getattr(self, name)))
+        for name in ("min_length", "max_length", "max_material", "start_clearance",
+                     "min_free_area", "sigma_move", "sigma_rotate", *_PROBABILITIES):
+            object.__setattr__(self, name, number(name, getattr(self, name)))
+
+        if not 0 <= self.min_segments <= self.max_segments:
+            raise ValueError(f"layouts: need 0 <= min_segments <= max_segments, got "
+                             f"{self.min_segments} and {self.max_segments}")
+        if self.max_segments < 1:
+            raise ValueError("layouts.max_segments must be at least 1")
+        if not 0 < self.min_length <= self.max_length:
+            raise ValueError(f"layouts: need 0 < min_length <= max_length, got "
+                             f"{self.min_length} and {self.max_length}")
+        if self.min_length > max(x1 - x0, y1 - y0):
+            raise ValueError(f"layouts.min_length {self.min_length} does not fit in the arena "
+                             f"{arena}")
+        if self.max_material < self.min_segments * self.min_length:
+            raise ValueError(f"layouts.max_material {self.max_material} is less than "
+                             f"min_segments * min_length = "
+                             f"{self.min_segments * self.min_length}: no layout can be valid")
+        for name in ("start_clearance", "min_free_area", "sigma_move", "sigma_rotate"):
+            if getattr(self, name) < 0:
+                raise ValueError(f"layouts.{name} must be >= 0, got {getattr(self, name)}")
+        for name in _PROBABILITIES:
+            p = getattr(self, name)
+            if not 0.0 <= p <= 1.0:
+                raise ValueError(f"layouts.{name} is a probability, must be in [0, 1], got {p}")
+        if self.max_tries < 1:
+            raise ValueError(f"layouts.max_tries must be at least 1, got {self.max_tries}")
+
+    @property
+    def start_xy(self) -> np.ndarray:
+        """``(m, 2)`` start positions."""
+        return np.asarray([s[:2] for s in self.starts], dtype=np.float64)
+
+
+def _canonical(segments: np.ndarray) -> list[tuple[float, float, float, float]]:
+    """Each segment with its lexicographically smaller endpoint first, -0.0 as 0.0, sorted."""
+    out = []
+    for x1, y1, x2, y2 in (segments + 0.0).tolist():
+        out.append((x1, y1, x2, y2) if (x1, y1) <= (x2, y2) else (x2, y2, x1, y1))
+    out.sort()
+    return out
+
+
+@dataclass(frozen=True, eq=False)
+class Layout:
+    """Interior obstacle segments ``(k, 4)`` ``(x1, y1, x2, y2)``, float64, read-only.
+
+    Walls are not part of the genome. Identity is by :attr:`key` (equal segment sets, in any
+    order and direction, have the same key); ``==`` is object identity.
+    """
+
+    segments: np.ndarray
+    _walls: dict = field(default_factory=dict, init=False, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        arr = np.array(self.segments, dtype=np.float64, copy=True)
+        if arr.size == 0:
+            arr = arr.reshape(0, 4)
+        segs = check_segments(arr, "layout")
+        segs = np.array(segs, dtype=np.float64, order="C", copy=True)
+        segs.setflags(write=False)
+        object.__setattr__(self, "segments", segs)
+
+    @property
+    def count(self) -> int:
+        return int(self.segments.shape[0])
+
+    @property
+    def lengths(self) -> np.ndarray:
+        s = self.segments
+        return np.hypot(s[:, 2] - s[:, 0], s[:, 3] - s[:, 1])
+
+    @property
+    def material(self) -> float:
+        """Total length of the segments."""
+        return float(self.lengths.sum())
+
+    @property
+    def key(self) -> str:
+        """Canonical text: endpoints ordered, segments sorted, floats by ``repr``."""
+        k = self.__dict__.get("_key")
+        if k is None:
+            k = ";".join(",".join(repr(v) for v in s) for s in _canonical(self.segments))
+            object.__setattr__(self, "_key", k)
+        return k
+
+    def __repr__(self) -> str:
+        return f"Layout({self.count} segments, material {self.material:.3g})"
+
+    def with_walls(self, arena) -> np.ndarray:
+        """``(k + 4, 4)``: the four walls of ``arena`` (``box_walls``), then the segments.
+
+        C-contiguous and read-only; the same array is returned for the same arena, so a
+        batch of trials on one layout packs its course once.
+        """
+        arena = tuple(float(v) for v in arena)
+        arr = self._walls.get(arena)
+        if arr is None:
+            arr = np.ascontiguousarray(np.vstack([box_walls(*arena), self.segments]))
+            arr.setflags(write=False)
+            self._walls[arena] = arr
+        return arr
+
+    def to_course(self, cfg: LayoutConfig, name: str) -> Course:
+        """A :class:`Course` of the segments with the walls, run from ``cfg.starts``."""
+        return Course(name=name, segments=self.with_walls(cfg.arena),
+                      starts=np.asarray(cfg.starts, dtype=np.float64), arena=cfg.arena)
+
+    def to_json(self, cfg: LayoutConfig, name: str) -> str:
+        """A course JSON (walls included, ``"walls": false``) that ``coevo.course(path)``
+        loads back exactly (floats are written by ``repr``)."""
+        return json.dumps({"name": name, "arena": list(cfg.arena), "walls": False,
+                           "segments": self.with_walls(cfg.arena).tolist(),
+                           "starts": [list(s) for s in cfg.starts]}, indent=1)
+
+    @classmethod
+    def from_json_text(cls, text: str, cfg: LayoutConfig, where: str = "<layout>") -> Layout:
+        """Read a layout from course JSON text (or a bare list of segments).
+
+        Walls of ``cfg.arena`` are dropped; ``starts`` in the text are ignored (the
+        configuration's are used). Raises CourseError naming ``where`` and, for a bad
+        segment, its index in the file's list.
+        """
+        try:
+            data = json.loads(text)
+        except json.JSONDecodeError as e:
+            raise CourseError(f"{where}: not valid JSON ({e})") from None
+        if isinstance(data, dict):
+            if "segments" not in data:
+                raise CourseError(f"{where}: a layout file is a course object with a "
+                                  "'segments' list")
+            raw = data["segments"]
+            if "arena" in data:
+                arena = data["arena"]
+                ok = (isinstance(arena, list) and len(arena) == 4
+                      and all(isinstance(v, int | float) and not isinstance(v, bool)
+                              for v in arena))
+                if not ok or tuple(float(v) for v in arena) != cfg.arena:
+                    raise CourseError(f"{where}: arena {arena!r} is not the configured "
+                                      f"arena {list(cfg.arena)}")
+        else:
+            raw = data
+        if not isinstance(raw, list):
+            raise CourseError(f"{where}: 'segments' must be a list of [x1, y1, x2, y2]")
+        x0, y0, x1, y1 = cfg.arena
+        walls = {tuple(w) for w in box_walls(*cfg.arena).tolist()}
+        walls |= {(w[2], w[3], w[0], w[1]) for w in walls}
+        keep = []
+        for i, s in enumerate(raw):
+            if not isinstance(s, list):
+                raise CourseError(f"{where}: segment {i} must be a list of 4 numbers "
+                                  f"[x1, y1, x2, y2], got {s!r}")
+            if len(s) != 4:
+                raise CourseError(f"{where}: segment {i} must have 4 coordinates "
+                                  f"[x1, y1, x2, y2], got {len(s)}: {s!r}")
+            if not all(isinstance(v, int | float) and not isinstance(v, bool) for v in s):
+                raise CourseError(f"{where}: segment {i} has a value that is not a number: "
+                                  f"{s!r}")
+            v = [float(c) for c in s]
+            if not all(math.isfinite(c) for c in v):
+                raise CourseError(f"{where}: segment {i} is not finite: {s!r}")
+            if not (x0 <= min(v[0], v[2]) and max(v[0], v[2]) <= x1
+                    and y0 <= min(v[1], v[3]) and max(v[1], v[3]) <= y1):
+                raise CourseError(f"{where}: segment {i} {v} lies outside the arena "
+                                  f"{list(cfg.arena)}")
+            if tuple(v) not in walls:
+                keep.append(v)
+        return cls(np.asarray(keep, dtype=np.float64).reshape(-1, 4))
+
+
+def load_layout(path: str | Path, cfg: LayoutConfig) -> Layout:
+    """Read a layout file (course JSON, as :meth:`Layout.to_json` writes); see
+    :meth:`Layout.from_json_text`."""
+    path = Path(path)
+    try:
+        text = path.read_text()
+    except FileNotFoundError:
+        raise CourseError(f"{path}: no such layout file") from None
+    return Layout.from_json_text(text, cfg, str(path))

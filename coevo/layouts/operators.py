@@ -1,0 +1,141 @@
+"""Random layouts and layout variation; every draw takes an explicit ``numpy.random.Generator``.
+
+* :func:`random_layout`: a random *valid* layout (rejection sampling, rejections counted);
+* :func:`vary`: one offspring, by crossover then mutation; it may be invalid;
+* :func:`breed_layout`: :func:`vary` again until the offspring is valid and new.
+
+Crossover is spatial: a random line through the arena (uniform direction, through a
+uniform point) splits it in two; the offspring takes the mother's segments whose midpoints
+lie on one side and the father's on the other, so that neighbouring segments (a trap, a
+corridor) travel together. Mutations each pick one segment uniformly: move an endpoint
+(a Gaussian step of ``sigma_move`` in x and y), translate the segment (the same step for
+both ends), rotate it about its midpoint (a Gaussian angle of ``sigma_rotate``
+revolutions), add a random segment, delete a segment. Nothing is clipped to the arena: an
+offspring that leaves it is rejected as ``outside_arena`` and counted.
+"""
+
+from __future__ import annotations
+
+import math
+from collections import Counter
+
+import numpy as np
+
+from coevo.layouts.genome import Layout, LayoutConfig
+from coevo.layouts.validity import check_layout
+
+_SEGMENT_TRIES = 1000
+
+
+def random_segment(rng: np.random.Generator, cfg: LayoutConfig) -> np.ndarray:
+    """One segment inside the arena: length uniform in ``[min_length, max_length]``,
+    direction uniform, midpoint uniform over the places where it fits."""
+    x0, y0, x1, y1 = cfg.arena
+    for _ in range(_SEGMENT_TRIES):
+        length = rng.uniform(cfg.min_length, cfg.max_length)
+        theta = rng.uniform(0.0, math.pi)
+        hx = 0.5 * length * math.cos(theta)
+        hy = 0.5 * length * math.sin(theta)
+        ax, ay = abs(hx), abs(hy)
+        if x1 - x0 < 2 * ax or y1 - y0 < 2 * ay:
+            continue
+        mx = rng.uniform(x0 + ax, x1 - ax)
+        my = rng.uniform(y0 + ay, y1 - ay)
+        seg = np.array([mx - hx, my - hy, mx + hx, my + hy])
+        # rounding may put an end a hair outside the arena: clamp that hair only
+        seg[0::2] = np.clip(seg[0::2], x0, x1)
+        seg[1::2] = np.clip(seg[1::2], y0, y1)
+        return seg
+    raise RuntimeError(f"no segment of length in [{cfg.min_length}, {cfg.max_length}] fits "
+                       f"the arena {cfg.arena} in {_SEGMENT_TRIES} draws")
+
+
+def random_layout(rng: np.random.Generator, cfg: LayoutConfig) -> tuple[Layout, Counter]:
+    """A random valid layout and the rejections (by reason) it took to find it.
+
+    Draws a segment count uniform in ``[min_segments, max_segments]`` and that many
+    :func:`random_segment`, until :func:`check_layout` accepts (at most ``max_tries``
+    draws, then RuntimeError).
+    """
+    rejected: Counter = Counter()
+    for _ in range(cfg.max_tries):
+        k = int(rng.integers(cfg.min_segments, cfg.max_segments + 1))
+        segs = np.array([random_segment(rng, cfg) for _ in range(k)]).reshape(-1, 4)
+        layout = Layout(segs)
+        reason = check_layout(layout, cfg)
+        if reason is None:
+            return layout, rejected
+        rejected[reason] += 1
+    raise RuntimeError(f"no valid random layout in {cfg.max_tries} draws "
+                       f"(rejections: {dict(rejected)}); relax the [layouts] bounds")
+
+
+def _crossover(rng: np.random.Generator, mother: np.ndarray, father: np.ndarray,
+               cfg: LayoutConfig) -> np.ndarray:
+    x0, y0, x1, y1 = cfg.arena
+    theta = rng.uniform(0.0, 2.0 * math.pi)
+    n = np.array([math.cos(theta), math.sin(theta)])
+    c = np.array([rng.uniform(x0, x1), rng.uniform(y0, y1)]) @ n
+
+    def side(s: np.ndarray) -> np.ndarray:
+        mid = 0.5 * (s[:, 0:2] + s[:, 2:4])
+        return mid @ n <= c
+
+    return np.vstack([mother[side(mother)], father[~side(father)]]).reshape(-1, 4)
+
+
+def vary(rng: np.random.Generator, mother: Layout, father: Layout,
+         cfg: LayoutConfig) -> Layout:
+    """One offspring of ``mother`` (and ``father``, with probability ``p_crossover``).
+
+    Crossover, then each mutation with its probability, in the order of LayoutConfig: move
+    an endpoint, move a segment, rotate a segment, add a segment, delete a segment. The
+    offspring may be invalid (the caller checks it) but its coordinates are finite; it may
+    also equal a parent when no operator changed anything.
+    """
+    segs = np.array(mother.segments, dtype=np.float64)
+    if rng.random() < cfg.p_crossover:
+        segs = _crossover(rng, segs, np.asarray(father.segments, dtype=np.float64), cfg)
+    if rng.random() < cfg.p_move_endpoint and len(segs):
+        i = int(rng.integers(len(segs)))
+        j = 2 * int(rng.integers(2))
+        segs[i, j:j + 2] += rng.normal(0.0, cfg.sigma_move, 2)
+    if rng.random() < cfg.p_move_segment and len(segs):
+        i = int(rng.integers(len(segs)))
+        segs[i] += np.tile(rng.normal(0.0, cfg.sigma_move, 2), 2)
+    if rng.random() < cfg.p_rotate_segment and len(segs):
+        i = int(rng.integers(len(segs)))
+        a = 2.0 * math.pi * rng.normal(0.0, cfg.sigma_rotate)
+        ca, sa = math.cos(a), math.sin(a)
+        mid = 0.5 * (segs[i, 0:2] + segs[i, 2:4])
+        for j in (0, 2):
+            dx, dy = segs[i, j:j + 2] - mid
+            segs[i, j:j + 2] = mid + (ca * dx - sa * dy, sa * dx + ca * dy)
+    if rng.random() < cfg.p_add:
+        segs = np.vstack([segs, random_segment(rng, cfg)])
+    if rng.random() < cfg.p_delete and len(segs):
+        segs = np.delete(segs, int(rng.integers(len(segs))), axis=0)
+    return Layout(segs)
+
+
+def breed_layout(rng: np.random.Generator, mother: Layout, father: Layout, cfg: LayoutConfig,
+                 forbidden: set[str] | frozenset[str] = frozenset()
+                 ) -> tuple[Layout, Counter]:
+    """:func:`vary` until the offspring is valid and its key is not in ``forbidden``.
+
+    Returns the offspring and the rejections by reason (REASONS, and ``"duplicate"`` for a
+    key in ``forbidden``; the duplicate test comes first, as it is the cheaper). At most
+    ``max_tries`` offspring, then RuntimeError.
+    """
+    rejected: Counter = Counter()
+    for _ in range(cfg.max_tries):
+        child = vary(rng, mother, father, cfg)
+        if child.key in forbidden:
+            rejected["duplicate"] += 1
+            continue
+        reason = check_layout(child, cfg)
+        if reason is None:
+            return child, rejected
+        rejected[reason] += 1
+    raise RuntimeError(f"no valid new offspring of these parents in {cfg.max_tries} tries "
+                       f"(rejections: {dict(rejected)})")

@@ -1,0 +1,50 @@
+"""Tables written in parts: ``<run>/<name>.parquet/part-<epoch>.parquet``, one per epoch.
+
+Each part is written atomically, and a resumed run first deletes the parts its checkpoint
+does not cover, so rows are never duplicated; :func:`read_table` reads the parts in order
+(``pandas.read_parquet`` on the folder works too).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pandas as pd
+
+from coevo.runs.io import write_parquet
+
+
+def part_path(run_dir: Path, name: str, index: int) -> Path:
+    return Path(run_dir) / f"{name}.parquet" / f"part-{index:05d}.parquet"
+
+
+def write_part(run_dir: Path, name: str, index: int, rows: list[dict] | pd.DataFrame,
+               columns: list[str] | None = None) -> None:
+    df = rows if isinstance(rows, pd.DataFrame) else pd.DataFrame(rows, columns=columns)
+    write_parquet(part_path(run_dir, name, index), df)
+
+
+def parts(run_dir: Path, name: str) -> list[Path]:
+    folder = Path(run_dir) / f"{name}.parquet"
+    return sorted(folder.glob("part-*.parquet")) if folder.is_dir() else []
+
+
+def read_table(run_dir: str | Path, name: str) -> pd.DataFrame:
+    files = parts(Path(run_dir), name)
+    if not files:
+        raise FileNotFoundError(f"{run_dir}: no table {name!r}")
+    frames = [pd.read_parquet(f) for f in files]
+    frames = [f for f in frames if len(f)] or frames[:1]
+    return pd.concat(frames, ignore_index=True)
+
+
+def drop_parts_after(run_dir: Path, name: str, index: int) -> None:
+    """Delete the parts after ``index`` (and any temporary file a kill left behind)."""
+    folder = Path(run_dir) / f"{name}.parquet"
+    if not folder.is_dir():
+        return
+    for f in folder.iterdir():
+        stale_tmp = f.name.startswith(".") and f.name.endswith(".tmp")
+        later = f.name.startswith("part-") and int(f.stem.split("-")[1]) > index
+        if stale_tmp or later:
+            f.unlink()
