@@ -12,8 +12,19 @@ analysis scripts import them from::
     draw_course(axes[0, 0], course.segments, course.arena)
     draw_trail(axes[0, 0], trial.trail, every=2, died=trial.cause != "survived")
     save_figure(fig, "results/figures/trail")
+
+The host-parasite figures' functions (``plot_pool_fitness``, ``fitness_figure``,
+``champions_figure``, ``pick_epochs``, ``champion_files``) come from
+:mod:`coevo.runs.coplots`.
 """
 
+from coevo.runs.coplots import (
+    champion_files,
+    champions_figure,
+    fitness_figure,
+    pick_epochs,
+    plot_pool_fitness,
+)
 from coevo.runs.plots import (
     CASE_COLORS,
     COLUMN_WIDTH,
@@ -37,11 +48,16 @@ __all__ = [
     "STYLE",
     "TRIANGLE_LENGTH",
     "TRIANGLE_WIDTH",
+    "champion_files",
+    "champions_figure",
     "critter_triangles",
     "draw_course",
     "draw_trail",
+    "fitness_figure",
     "new_figure",
+    "pick_epochs",
     "plot_fitness",
+    "plot_pool_fitness",
     "save_figure",
     "trails_figure",
 ]

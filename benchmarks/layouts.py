@@ -10,9 +10,10 @@ through ``check_layout``:
 
 * ``random``: the pool is 100 random valid layouts and stays so (the offspring of random
   parents);
-* ``adversarial``: a steady-state pool selected for a small free region about the start
-  (tournament of 2 on the area of ``free_region``, each valid offspring replacing the
-  worse of two), i.e. the parasites' pressure towards walling the critter in, so that the
+* ``adversarial``: a steady-state pool started from valid layouts whose segments were
+  drawn within 8 body lengths (in x and y) of the start, then selected for a small free
+  region about the start (tournament of 2 on the area of ``free_region`` within 8 body lengths of the start, each
+  valid new offspring replacing the pool's largest), i.e. the parasites' pressure towards walling the critter in, so that the
   geometric rules (``free_area``, ``turning_circle``) are exercised near their bounds.
 
 Printed: time per check (valid and rejected, by reason), rejections by reason, the time of
@@ -32,18 +33,21 @@ The last line is machine-readable:
 
 with ``check_ms`` the check time spent per *admitted* layout of the random workload (all
 offspring checked, valid or not, divided by the valid ones), ``encounters_ms`` the time of
-one admitted layout's encounters.
+one admitted layout's encounters (median over the layouts of the best of 3 calls; the faster
+of all threads and one thread, as a batch of 50 short trials may not repay the threads).
 """
 
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import math
 import sys
 import time
 from collections import Counter, defaultdict
 
 import numpy as np
+import shapely
 
 import coevo
 from coevo.lang.generate import ramped_programs
@@ -60,6 +64,8 @@ from coevo.layouts.validity import point_segment_distance
 from coevo.world.course import box_walls
 
 POOL = 100
+LOCAL = 8.0
+REPEATS = 3
 GEOMETRIC = ("free_area", "turning_circle")
 
 
@@ -69,11 +75,36 @@ def timed_check(layout, cfg):
     return reason, time.perf_counter() - t0
 
 
+def local_area(layout, cfg, radius=LOCAL):
+    """Area of the start's free region within ``radius`` of the start: what a parasite that
+    crowds the critter lowers step by step (the whole region's area only drops when the
+    start is closed in)."""
+    x, y, _ = cfg.starts[0]
+    disk = shapely.Point(x, y).buffer(radius)
+    return shapely.intersection(free_region(layout, cfg, cfg.starts[0]), disk).area
+
+
+def crowded_pool(rng, cfg):
+    """POOL valid layouts whose segments were drawn in a box of 2 * LOCAL about the start."""
+    x, y, _ = cfg.starts[0]
+    x0, y0, x1, y1 = cfg.arena
+    near = dataclasses.replace(cfg, arena=(max(x0, x - LOCAL), max(y0, y - LOCAL),
+                                           min(x1, x + LOCAL), min(y1, y + LOCAL)),
+                               min_free_area=0.0, starts=(cfg.starts[0],))
+    pool = []
+    while len(pool) < POOL:
+        lay = random_layout(rng, near)[0]
+        if check_layout(lay, cfg) is None:
+            pool.append(lay)
+    return pool
+
+
 def workload(rng, cfg, n, adversarial: bool):
     """``n`` offspring, each checked and timed; returns (records, pool)."""
-    pool = [random_layout(rng, cfg)[0] for _ in range(POOL)]
+    pool = crowded_pool(rng, cfg) if adversarial else [random_layout(rng, cfg)[0]
+                                                        for _ in range(POOL)]
     keys = {p.key for p in pool}
-    area = [free_region(p, cfg, cfg.starts[0]).area for p in pool] if adversarial else None
+    area = [local_area(p, cfg) for p in pool] if adversarial else None
     records = []
     for _ in range(n):
         if adversarial:
@@ -86,12 +117,11 @@ def workload(rng, cfg, n, adversarial: bool):
         reason, dt = timed_check(child, cfg)
         records.append((child, reason, dt))
         if adversarial and reason is None and child.key not in keys:
-            i, j = rng.integers(POOL, size=2)
-            worse = i if area[i] >= area[j] else j
+            worse = int(np.argmax(area))
             keys.discard(pool[worse].key)
             keys.add(child.key)
             pool[worse] = child
-            area[worse] = free_region(child, cfg, cfg.starts[0]).area
+            area[worse] = local_area(child, cfg)
     return records, pool
 
 
@@ -122,7 +152,8 @@ def report_checks(name, records):
 
 
 def encounters(rng, cfg, layouts, trials):
-    """Time of each layout's ``trials`` encounters, one simulate_batch call per layout."""
+    """Time of each layout's ``trials`` encounters, one simulate_batch call per layout (best
+    of REPEATS), on all threads and on one."""
     programs = ramped_programs(rng, trials)
     warm = layouts[0].to_course(cfg, "warm")
     coevo.simulate_batch(programs, warm)                   # compile, start the threads
@@ -130,12 +161,16 @@ def encounters(rng, cfg, layouts, trials):
     per, per1, steps = [], [], 0
     for i, lay in enumerate(layouts):
         course = lay.to_course(cfg, f"l{i}")
-        t0 = time.perf_counter()
-        res = coevo.simulate_batch(programs, course)
-        per.append(time.perf_counter() - t0)
-        t0 = time.perf_counter()
-        coevo.simulate_batch(programs, course, threads=1)
-        per1.append(time.perf_counter() - t0)
+        best, best1 = math.inf, math.inf
+        for _ in range(REPEATS):
+            t0 = time.perf_counter()
+            res = coevo.simulate_batch(programs, course)
+            best = min(best, time.perf_counter() - t0)
+            t0 = time.perf_counter()
+            coevo.simulate_batch(programs, course, threads=1)
+            best1 = min(best1, time.perf_counter() - t0)
+        per.append(best)
+        per1.append(best1)
         steps += res.critter_steps
     n_trials = len(layouts) * len(programs) * len(cfg.starts)
     return np.asarray(per), np.asarray(per1), steps, n_trials
@@ -207,8 +242,11 @@ def get_label():
 
 
 def compare_grid(name, records, cfg, h, n, label):
-    sample = [(lay, r) for lay, r, _ in records
-              if r is None or r in GEOMETRIC][:n]
+    # every geometric rejection, then valid offspring up to n
+    geo = [(lay, r, dt) for lay, r, dt in records if r in GEOMETRIC]
+    ok = [(lay, r, dt) for lay, r, dt in records if r is None]
+    chosen = (geo + ok)[:max(n, len(geo))]
+    sample = [(lay, r) for lay, r, _ in chosen]
     if not sample:
         return
     agree = Counter()
@@ -218,9 +256,10 @@ def compare_grid(name, records, cfg, h, n, label):
         g = grid_verdict(lay, cfg, h, label)
         times.append(time.perf_counter() - t0)
         agree[(exact, g)] += 1
-    ex_t = [dt for lay, r, dt in records if r is None or r in GEOMETRIC][:n]
+    ex_t = [dt for _, _, dt in chosen]
     dis = sum(v for (e, g), v in agree.items() if e != g)
-    print(f"\n[{name}] grid h={h} on {len(sample)} offspring past the cheap rules: "
+    print(f"\n[{name}] grid h={h} on {len(sample)} offspring past the cheap rules "
+          f"({len(geo)} rejected by the exact check): "
           f"{np.mean(times) * 1e3:.2f} ms per check (exact: {np.mean(ex_t) * 1e3:.3f} ms, "
           f"{np.mean(times) / np.mean(ex_t):.0f}x faster)")
     print(f"  disagreements: {dis} of {len(sample)} ({dis / len(sample):.1%})")
@@ -255,23 +294,26 @@ def main(argv=None) -> int:
     rec_a, pool_a = workload(rng, cfg, args.offspring, adversarial=True)
     report_checks("adversarial", rec_a)
     areas = [free_region(p, cfg, cfg.starts[0]).area for p in pool_a]
-    print(f"  adversarial pool after the run: free area about the start median "
-          f"{np.median(areas):.0f}, min {np.min(areas):.0f} (bound {cfg.min_free_area})")
+    local = [local_area(p, cfg) for p in pool_a]
+    print(f"  adversarial pool after the run: start's free region median {np.median(areas):.0f}, "
+          f"min {np.min(areas):.0f} (bound {cfg.min_free_area}); within {LOCAL} of the start "
+          f"median {np.median(local):.0f} (of {math.pi * LOCAL ** 2:.0f} at most)")
 
     admitted = [lay for lay, r, _ in rec_r if r is None][: args.layouts]
     per, per1, steps, n_trials = encounters(rng, cfg, admitted, args.trials)
-    enc = float(np.median(per))
+    enc = float(min(np.median(per), np.median(per1)))
     rate = steps / per1.sum()
     full = args.trials * len(cfg.starts) * 300 / rate
     print(f"\nencounters: {args.trials} random programs x {len(cfg.starts)} start(s) on each of "
           f"{len(admitted)} admitted layouts ({n_trials} trials, {steps / n_trials:.1f} "
           f"critter-steps per trial on average)")
-    print(f"  per layout, one simulate_batch call: median {enc * 1e3:.3f} ms (all threads), "
+    print(f"  per layout, one simulate_batch call: median {np.median(per) * 1e3:.3f} ms (all threads), "
           f"{np.median(per1) * 1e3:.3f} ms (1 thread); {rate / 1e6:.2f} M critter-steps/s "
           f"on 1 thread")
     print(f"  at full length ({args.trials} trials x 300 steps, evolved critters) that rate "
           f"gives {full * 1e3:.2f} ms per layout")
-    print(f"  check / encounters: {per_admitted / enc:.3f} (random programs), "
+    print(f"  encounters_ms = {enc * 1e3:.3f}; check / encounters: {per_admitted / enc:.3f} "
+          f"(random programs), "
           f"{per_admitted / full:.3f} (full-length trials); "
           f"one valid check {valid_mean * 1e3:.3f} ms")
 

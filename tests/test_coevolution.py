@@ -20,8 +20,8 @@ from coevo.coevolution.config import CoevolveConfig, layout_score
 from coevo.coevolution.engine import Coevolution, fitness_entropy
 from coevo.coevolution.sampling import Sampler, parse_sampling
 from coevo.pools.aggregators import AGGREGATORS
-from coevo.runs.config import read_toml
 from coevo.runs.coevolve import load_coevolve_config
+from coevo.runs.config import read_toml
 from coevo.runs.tables import read_table
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -101,7 +101,8 @@ def test_hall_of_fame_holds_one_champion_per_epoch():
     assert [h["epoch"] for h in eng.layouts.hof] == [0, 1, 2, 3]
     for log, h in zip(logs, eng.critters.hof, strict=True):
         stats = {r["pool"]: r for r in log.stats}
-        assert stats["critter"]["best"] == h["fitness"] and stats["critter"]["champion_id"] == h["id"]
+        assert stats["critter"]["best"] == h["fitness"]
+        assert stats["critter"]["champion_id"] == h["id"]
 
 
 def test_hall_of_fame_sampling_meets_champions():
@@ -152,7 +153,8 @@ def test_same_seed_same_tables_other_seed_differs(tmp_path):
         outs.append(out)
     for t in TABLES:
         pd.testing.assert_frame_equal(read_table(outs[0], t), read_table(outs[1], t))
-    assert not read_table(outs[0], "births")["genome"].equals(read_table(outs[2], "births")["genome"])
+    other = read_table(outs[2], "births")["genome"]
+    assert not read_table(outs[0], "births")["genome"].equals(other)
 
 
 def test_run_folder_contents(tmp_path, capsys):
