@@ -14,12 +14,13 @@ analysis scripts import them from::
     save_figure(fig, "results/figures/trail")
 
 The host-parasite figures' functions (``plot_pool_fitness``, ``fitness_figure``,
-``champions_figure``, ``pick_epochs``, ``champion_files``) come from
+``champions_figure``, ``champion_panels``, ``champion_files``, ``pick_epochs``) come from
 :mod:`coevo.runs.coplots`.
 """
 
 from coevo.runs.coplots import (
     champion_files,
+    champion_panels,
     champions_figure,
     fitness_figure,
     pick_epochs,
@@ -49,6 +50,7 @@ __all__ = [
     "TRIANGLE_LENGTH",
     "TRIANGLE_WIDTH",
     "champion_files",
+    "champion_panels",
     "champions_figure",
     "critter_triangles",
     "draw_course",

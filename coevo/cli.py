@@ -169,9 +169,11 @@ def _replay_champions(run_dir: Path, cfg, program: str | None) -> int:
 
 
 def cmd_plot(args) -> int:
+    from coevo.runs.coplots import is_coevolution_run, plot_coevolution
     from coevo.runs.plots import plot_run
 
-    paths = plot_run(Path(args.run_dir))
+    d = Path(args.run_dir)
+    paths = plot_coevolution(d) if is_coevolution_run(d) else plot_run(d)
     for p in paths:
         print(p)
     return 0

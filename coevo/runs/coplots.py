@@ -142,6 +142,27 @@ def champion_files(run_dir: str | Path) -> dict[int, tuple[Path, Path]]:
     return {e: (found["critter"][e], found["layout"][e]) for e in both}
 
 
+def champion_panels(run_dir: str | Path, steps: int = 300,
+                    n: int = MAX_CHAMPION_PANELS) -> list[tuple[int, object, list]]:
+    """``(epoch, course, trials)`` of up to ``n`` epochs (``pick_epochs``): the epoch's
+    champion layout as a Course and its champion critter's trial from each of the course's
+    starts (``steps`` long). Raises ConfigError if the run folder has no champions."""
+    files = champion_files(run_dir)
+    if not files:
+        raise ConfigError(f"{run_dir}: no champions (champions/critter-epochNNNN.lisp with "
+                          "champions/layout-epochNNNN.json)")
+    panels = []
+    for e in pick_epochs(files, n):
+        critter_path, layout_path = files[e]
+        program = read_program(critter_path)
+        course = coevo.course(layout_path)
+        trials = [coevo.simulate(program, course.segments,
+                                 start=tuple(float(v) for v in s), steps=steps)
+                  for s in course.starts]
+        panels.append((e, course, trials))
+    return panels
+
+
 def _ending(trial) -> str:
     died = trial.cause != "survived"
     return f"{trial.cause} at step {trial.steps + 1}" if died else f"{trial.steps} steps"
@@ -214,19 +235,7 @@ def plot_coevolution(run_dir: Path) -> list[Path]:
     if missing:
         raise ConfigError(f"{run_dir}: the epochs table has no rows of pool "
                           f"{', '.join(missing)}")
-    files = champion_files(run_dir)
-    if not files:
-        raise ConfigError(f"{run_dir}: no champions (champions/critter-epochNNNN.lisp with "
-                          "champions/layout-epochNNNN.json)")
-    panels = []  # everything is read before anything is written
-    for e in pick_epochs(files):
-        critter_path, layout_path = files[e]
-        program = read_program(critter_path)
-        course = coevo.course(layout_path)
-        trials = [coevo.simulate(program, course.segments,
-                                 start=tuple(float(v) for v in s), steps=cfg.steps)
-                  for s in course.starts]
-        panels.append((e, course, trials))
+    panels = champion_panels(run_dir, cfg.steps)  # read everything before writing anything
 
     out = run_dir / "figures"
     paths = save_figure(fitness_figure(epochs, cfg.experiment), out / "fitness")

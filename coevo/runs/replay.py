@@ -45,12 +45,13 @@ def replay(program: Program, cases: list, steps: int = 300,
 def format_replay(program: Program, cases: list, trials: list[Trial], agg_name: str,
                   agg: float) -> str:
     lines = [f"program: {program}", f"size: {len(program)}", ""]
-    head = (f"{'case':>4} {'course':<12} {'start':<22} {'steps':>5} {'cause':<10} {'raw':>8} "
+    width = max(6, *(len(c.name) for c, _ in cases))
+    head = (f"{'case':>4} {'course':<{width}} {'start':<22} {'steps':>5} {'cause':<10} {'raw':>8} "
             f"{'excess':>8} {'unbal':>8} {'fitness':>10} {'left':>5} {'right':>5}")
     lines.append(head)
     for k, ((c, s), t) in enumerate(zip(cases, trials, strict=True)):
         start = "(" + ", ".join(f"{v:g}" for v in s) + ")"
-        lines.append(f"{k:>4} {c.name:<12} {start:<22} {t.steps:>5} {t.cause:<10} "
+        lines.append(f"{k:>4} {c.name:<{width}} {start:<22} {t.steps:>5} {t.cause:<10} "
                      f"{t.raw:>8.4f} {t.excess_penalty:>8.4f} {t.unbalance_penalty:>8.4f} "
                      f"{t.fitness:>10.6f} {t.left:>5} {t.right:>5}")
     lines.append("")
