@@ -1,6 +1,6 @@
 """Layout validity benchmark: the cost of ``check_layout`` against the encounters it admits.
 
-    python benchmarks/layouts.py               # 2000 offspring per workload, grid on 400
+    python benchmarks/layouts.py               # 2000 offspring per workload, grid on 200
     python benchmarks/layouts.py --quick       # 300 offspring, grid on 100
     python benchmarks/layouts.py --seed 3 --offspring 5000 --grid 1000 --grid-h 0.1
 
@@ -11,10 +11,11 @@ through ``check_layout``:
 * ``random``: the pool is 100 random valid layouts and stays so (the offspring of random
   parents);
 * ``adversarial``: a steady-state pool started from valid layouts whose segments were
-  drawn within 8 body lengths (in x and y) of the start, then selected for a small free
-  region about the start (tournament of 2 on the area of ``free_region`` within 8 body lengths of the start, each
-  valid new offspring replacing the pool's largest), i.e. the parasites' pressure towards walling the critter in, so that the
-  geometric rules (``free_area``, ``turning_circle``) are exercised near their bounds.
+  drawn within 6 body lengths (in x and y) of the start, then selected for a small free
+  region about the start (tournament of 2 on the area of ``free_region`` within 6 body
+  lengths of the start, each valid new offspring replacing the pool's largest), i.e. the
+  parasites' pressure towards walling the critter in, so that the geometric rules
+  (``free_area``, ``turning_circle``) are exercised near their bounds.
 
 Printed: time per check (valid and rejected, by reason), rejections by reason, the time of
 the encounters an admitted layout then plays (``--trials`` random programs of
@@ -64,7 +65,7 @@ from coevo.layouts.validity import point_segment_distance
 from coevo.world.course import box_walls
 
 POOL = 100
-LOCAL = 8.0
+LOCAL = 6.0
 REPEATS = 3
 GEOMETRIC = ("free_area", "turning_circle")
 
@@ -176,9 +177,10 @@ def encounters(rng, cfg, layouts, trials):
     return np.asarray(per), np.asarray(per1), steps, n_trials
 
 
-def grid_verdict(layout, cfg, h, label):
+def grid_verdict(layout, cfg, h, label, detail=False):
     """The grid approximation of the two geometric rules: None, 'free_area' or
-    'turning_circle'."""
+    'turning_circle' (with ``detail``: and the first start's component area and best
+    clearance)."""
     x0, y0, x1, y1 = cfg.arena
     xs = np.arange(x0 + h / 2, x1, h)
     ys = np.arange(y0 + h / 2, y1, h)
@@ -189,6 +191,13 @@ def grid_verdict(layout, cfg, h, label):
     free = clear >= 0.5
     lab = label(free)
     need = 0.5 + turning_radius()
+    if detail:
+        sx, sy, _ = cfg.starts[0]
+        i = min(int((sx - x0) / h), len(xs) - 1)
+        j = min(int((sy - y0) / h), len(ys) - 1)
+        comp = (lab == lab[i, j]) & (lab[i, j] > 0)
+        return (grid_verdict(layout, cfg, h, label), comp.sum() * h * h,
+                clear[comp].max() if comp.any() else 0.0)
     for sx, sy, _ in cfg.starts:
         i = min(int((sx - x0) / h), len(xs) - 1)
         j = min(int((sy - y0) / h), len(ys) - 1)
@@ -205,26 +214,27 @@ def grid_verdict(layout, cfg, h, label):
     return None
 
 
+def _runs_reached(m, reached):
+    """Cells of ``m`` in a row run of ``m`` that holds a cell of ``reached``."""
+    starts = m & ~np.pad(m, ((0, 0), (1, 0)))[:, :-1]
+    ids = np.cumsum(starts.ravel()).reshape(m.shape)
+    hit = np.zeros(ids.max() + 1, dtype=bool)
+    hit[ids[reached & m]] = True
+    return m & hit[ids]
+
+
 def _label_numpy(mask):
-    """4-connected labels without SciPy: sweeps of row and column runs."""
+    """4-connected labels without SciPy: sweeps of row and column runs from each seed."""
     lab = np.zeros(mask.shape, dtype=np.int64)
     todo = mask.copy()
     n = 0
     while todo.any():
         n += 1
-        seed = np.unravel_index(np.argmax(todo), mask.shape)
         reached = np.zeros_like(mask)
-        reached[seed] = True
+        reached[np.unravel_index(np.argmax(todo), mask.shape)] = True
         while True:
-            new = reached
-            for m, r, tr in ((mask, new, False), (mask.T, None, True)):
-                cur = new.T if tr else new
-                starts = m & ~np.pad(m, ((0, 0), (1, 0)))[:, :-1]
-                ids = np.cumsum(starts.ravel()).reshape(m.shape)
-                hit = np.zeros(ids.max() + 1, dtype=bool)
-                hit[ids[cur & m]] = True
-                out = m & hit[ids]
-                new = out.T if tr else out
+            new = _runs_reached(mask, reached)
+            new = _runs_reached(mask.T, new.T).T
             if (new == reached).all():
                 break
             reached = new
@@ -239,6 +249,17 @@ def get_label():
         return (lambda m: ndimage.label(m)[0]), "scipy.ndimage.label"
     except ImportError:
         return _label_numpy, "numpy run sweeps (SciPy not installed)"
+
+
+def fine_area(layout, cfg):
+    """Area of the start's free region by another route: buffers of 64 segments per quarter
+    circle, not inflated (slightly larger than the true region), subtracted one by one."""
+    x0, y0, x1, y1 = cfg.arena
+    free = shapely.box(x0 + 0.5, y0 + 0.5, x1 - 0.5, y1 - 0.5)
+    for seg in layout.segments:
+        free = free.difference(shapely.LineString(seg.reshape(2, 2)).buffer(0.5, quad_segs=64))
+    p = shapely.Point(*cfg.starts[0][:2])
+    return sum(part.area for part in shapely.get_parts(free) if part.intersects(p))
 
 
 def compare_grid(name, records, cfg, h, n, label):
@@ -260,11 +281,20 @@ def compare_grid(name, records, cfg, h, n, label):
     dis = sum(v for (e, g), v in agree.items() if e != g)
     print(f"\n[{name}] grid h={h} on {len(sample)} offspring past the cheap rules "
           f"({len(geo)} rejected by the exact check): "
-          f"{np.mean(times) * 1e3:.2f} ms per check (exact: {np.mean(ex_t) * 1e3:.3f} ms, "
-          f"{np.mean(times) / np.mean(ex_t):.0f}x faster)")
+          f"{np.mean(times) * 1e3:.2f} ms per check (exact check: {np.mean(ex_t) * 1e3:.3f} ms, "
+          f"{np.mean(times) / np.mean(ex_t):.0f}x faster than the grid)")
     print(f"  disagreements: {dis} of {len(sample)} ({dis / len(sample):.1%})")
     for (e, g), v in sorted(agree.items(), key=lambda kv: -kv[1]):
         print(f"    exact={str(e):15s} grid={str(g):15s} {v}")
+    shown = 0
+    for lay, exact in sample:
+        g, g_area, g_clear = grid_verdict(lay, cfg, h, label, detail=True)
+        if g != exact and shown < 5:
+            shown += 1
+            region = free_region(lay, cfg, cfg.starts[0])
+            print(f"    differs: exact {exact} (area {region.area:.2f}; by fine buffers "
+                  f"{fine_area(lay, cfg):.2f}), grid {g} (area {g_area:.2f}, best clearance "
+                  f"{g_clear:.3f} of {0.5 + turning_radius():.3f} needed); layout {lay.key}")
 
 
 def main(argv=None) -> int:
@@ -274,7 +304,7 @@ def main(argv=None) -> int:
     ap.add_argument("--trials", type=int, default=50, help="encounters per admitted layout")
     ap.add_argument("--layouts", type=int, default=50,
                     help="admitted layouts whose encounters are timed")
-    ap.add_argument("--grid", type=int, default=400,
+    ap.add_argument("--grid", type=int, default=200,
                     help="offspring per workload compared with the grid approximation")
     ap.add_argument("--grid-h", type=float, default=0.1)
     ap.add_argument("--quick", action="store_true")
@@ -307,7 +337,8 @@ def main(argv=None) -> int:
     print(f"\nencounters: {args.trials} random programs x {len(cfg.starts)} start(s) on each of "
           f"{len(admitted)} admitted layouts ({n_trials} trials, {steps / n_trials:.1f} "
           f"critter-steps per trial on average)")
-    print(f"  per layout, one simulate_batch call: median {np.median(per) * 1e3:.3f} ms (all threads), "
+    print(f"  per layout, one simulate_batch call: median {np.median(per) * 1e3:.3f} ms "
+          f"(all threads), "
           f"{np.median(per1) * 1e3:.3f} ms (1 thread); {rate / 1e6:.2f} M critter-steps/s "
           f"on 1 thread")
     print(f"  at full length ({args.trials} trials x 300 steps, evolved critters) that rate "

@@ -13,6 +13,8 @@ from coevo.engine.trial import CAUSES, STEPS, TURN_LIMIT, Trial
 from coevo.lang.program import Program, parse
 from coevo.world.course import Course, CourseError, check_pose, check_segments
 
+_SERIAL_BELOW = 32  # tasks
+
 
 def as_program(prog: Program | str) -> Program:
     if isinstance(prog, Program):
@@ -192,7 +194,9 @@ def simulate_batch(programs: Sequence[Program | str], cases, *, pairs=None,
         t_pose = np.ascontiguousarray(case_pose[t_case])
         args = (cop, cia, cfa, code_off, segs, seg_off, t_prog, t_course, t_pose, steps,
                 max_code, *outs)
-        workers = nb.get_num_threads() if threads is None else int(threads)
+        # a few trials are not worth waking the thread pool for (same results either way)
+        workers = (1 if n_tasks < _SERIAL_BELOW else nb.get_num_threads()) if threads is None \
+            else int(threads)
         if workers < 1:
             raise ValueError(f"threads must be at least 1, got {threads}")
         if workers == 1:

@@ -198,6 +198,10 @@ class Layout:
     def __repr__(self) -> str:
         return f"Layout({self.count} segments, material {self.material:.3g})"
 
+    def __reduce__(self):
+        # pickle (checkpoints) and deepcopy rebuild through __init__: read-only again
+        return (type(self), (np.array(self.segments),))
+
     def with_walls(self, arena) -> np.ndarray:
         """``(k + 4, 4)``: the four walls of ``arena`` (``box_walls``), then the segments.
 

@@ -19,6 +19,13 @@ free space lies inside the true one, and the check errs only on the safe side. A
 accepts truly has the area and a truly clear circle connected to the start; it may reject
 a layout whose margin is within about ``0.5 * (1 / cos(pi / 32) - 1) = 0.0024`` (free space)
 or ``0.01`` (circle centre clearance) of the bound.
+
+Speed (``benchmarks/layouts.py``): when the buffered segments form hole-free polygons clear
+of the shrunk arena's boundary, the free space is connected, its area is the box's less
+theirs, and no difference or component is computed; a circle centre is first looked for
+among a coarse grid of candidates whose clearance is computed exactly (numpy), and only
+when none is clear, in the exact region of centres (a second buffer). Otherwise the free
+space is computed, split into parts, and the start located in them.
 """
 
 from __future__ import annotations
