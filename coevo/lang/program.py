@@ -15,6 +15,7 @@ from functools import cached_property
 
 import numpy as np
 
+from coevo.lang import kernels
 from coevo.lang import opcodes as oc
 
 
@@ -53,6 +54,10 @@ def format_number(v: float) -> str:
     return repr(float(v))
 
 
+#: printed form of each literal seen, by its bits (so 0.0 and -0.0 stay apart)
+_NUMBERS: dict[int, str] = {}
+
+
 class Program:
     """An immutable critter program: prefix arrays plus cached text and bytecode.
 
@@ -76,38 +81,27 @@ class Program:
 
     # -- construction -----------------------------------------------------------------
     def _validate(self) -> None:
-        need = 1
-        for i in range(self.op.size):
-            if need == 0:
-                raise ProgramError(f"nodes after the end of the program, from index {i}")
-            o, n = int(self.op[i]), int(self.arity[i])
-            if o == oc.CONST:
-                if n != 0:
-                    raise ProgramError(f"constant at index {i} has arity {n}")
-                if not math.isfinite(self.value[i]):
-                    raise ProgramError(f"constant at index {i} is not finite: {self.value[i]}")
-            elif o in oc.NAMES:
-                msg = oc.check_arity(o, n)
-                if msg:
-                    raise ProgramError(f"{msg} (node {i})")
-            else:
-                raise ProgramError(f"unknown opcode {o} at index {i}")
-            need += n - 1
-        if need != 0:
+        problem, i, need = kernels.check_program(self.op, self.arity, self.value,
+                                                 kernels.FIXED, kernels.MINIMUM)
+        if problem == kernels.OK:
+            return
+        if problem == kernels.AFTER_END:
+            raise ProgramError(f"nodes after the end of the program, from index {i}")
+        if problem == kernels.INCOMPLETE:
             raise ProgramError(f"program is incomplete: {need} argument(s) missing")
+        o, n = int(self.op[i]), int(self.arity[i])
+        if problem == kernels.CONST_ARITY:
+            raise ProgramError(f"constant at index {i} has arity {n}")
+        if problem == kernels.NOT_FINITE:
+            raise ProgramError(f"constant at index {i} is not finite: {self.value[i]}")
+        if problem == kernels.BAD_ARITY:
+            raise ProgramError(f"{oc.check_arity(o, n)} (node {i})")
+        raise ProgramError(f"unknown opcode {o} at index {i}")
 
     @cached_property
     def size(self) -> np.ndarray:
-        """Subtree sizes in prefix order (computed right to left with a stack)."""
-        n = self.op.size
-        size = np.empty(n, dtype=np.int32)
-        stack: list[int] = []
-        for i in range(n - 1, -1, -1):
-            s = 1
-            for _ in range(int(self.arity[i])):
-                s += stack.pop()
-            size[i] = s
-            stack.append(s)
+        """Subtree sizes in prefix order."""
+        size = kernels.subtree_sizes(self.arity)
         size.setflags(write=False)
         return size
 
@@ -135,30 +129,31 @@ class Program:
     # -- text ------------------------------------------------------------------------
     @cached_property
     def text(self) -> str:
-        """The Lisp form, e.g. ``(turn (look-for-obstacle 0.1))``."""
-        out: list[str] = []
-        stack: list[int] = []
-        for i in range(self.op.size):
-            o, n = int(self.op[i]), int(self.arity[i])
-            if stack and out and out[-1] != "(":
-                out.append(" ")
+        """The Lisp form, e.g. ``(turn (look-for-obstacle 0.1))``: one token per node, the
+        closing parentheses glued to the token that completes them, joined by spaces."""
+        ops, ar = self.op.tolist(), self.arity.tolist()
+        bits = self.value.view(np.int64).tolist()
+        tokens: list[str] = []
+        pending: list[int] = []  # arguments still missing, per open list
+        for i, o in enumerate(ops):
+            n = ar[i]
             if o == oc.CONST:
-                out.append(format_number(float(self.value[i])))
+                tok = _NUMBERS.get(bits[i])
+                if tok is None:
+                    tok = _NUMBERS[bits[i]] = format_number(float(self.value[i]))
             else:
-                out.append("(")
-                out.append(oc.NAMES[o])
-                if n == 0:
-                    out.append(")")
+                tok = "(" + oc.NAMES[o] + (")" if n == 0 else "")
             if n:
-                stack.append(n)
+                pending.append(n)
             else:
-                while stack:
-                    stack[-1] -= 1
-                    if stack[-1]:
+                while pending:
+                    pending[-1] -= 1
+                    if pending[-1]:
                         break
-                    stack.pop()
-                    out.append(")")
-        return "".join(out)
+                    pending.pop()
+                    tok += ")"
+            tokens.append(tok)
+        return " ".join(tokens)
 
     def __str__(self) -> str:
         return self.text
@@ -181,45 +176,7 @@ class Program:
         taken is evaluated; arguments are emitted left to right, so side effects of ``turn``
         happen in reading order.
         """
-        ops: list[int] = []
-        iarg: list[int] = []
-        farg: list[float] = []
-
-        def emit(o: int, ia: int = 0, fa: float = 0.0) -> int:
-            ops.append(o)
-            iarg.append(ia)
-            farg.append(fa)
-            return len(ops) - 1
-
-        # Explicit stack of frames: [node index, next child index, children done, patch slot].
-        size = self.size
-        frames: list[list[int]] = [[0, 1, 0, -1]]
-        while frames:
-            fr = frames[-1]
-            i = fr[0]
-            o, n = int(self.op[i]), int(self.arity[i])
-            if o == oc.CONST:
-                emit(oc.PUSH, 0, float(self.value[i]))
-                frames.pop()
-                continue
-            if fr[2] < n:
-                if o == oc.IFLTE and fr[2] == 2:
-                    fr[3] = emit(oc.JNLE, -1)
-                elif o == oc.IFLTE and fr[2] == 3:
-                    iarg[fr[3]] = len(ops) + 1  # else-branch starts after the JMP
-                    fr[3] = emit(oc.JMP, -1)
-                child = fr[1]
-                fr[1] += int(size[child])
-                fr[2] += 1
-                frames.append([child, child + 1, 0, -1])
-                continue
-            if o == oc.IFLTE:
-                iarg[fr[3]] = len(ops)
-            else:
-                emit(o, n)
-            frames.pop()
-        code = (np.array(ops, dtype=np.int32), np.array(iarg, dtype=np.int32),
-                np.array(farg, dtype=np.float64))
+        code = kernels.compile_code(self.op, self.arity, self.value, self.size)
         for a in code:
             a.setflags(write=False)
         return code
