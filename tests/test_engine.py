@@ -121,3 +121,29 @@ def test_empty_batch_and_steps_argument(programs):
     assert short.steps.max() <= 10
     with pytest.raises(ValueError, match="steps"):
         coevo.simulate("0", BILATERAL.segments, start=START, steps=-1)
+
+
+@pytest.mark.parametrize(("text", "match"), [
+    ('{"segments": [[1, 1, 2, 2], [10, 10, 50, 10]]}', r"bad.json: segment 1 .* outside the arena"),
+    ('{"segments": [[1, 1, 2, 2], [10, 10, NaN, 10]]}', r"bad.json: segment 1 is not finite"),
+    ('{"segments": [[1, 1, 2, 2], [10, 10, 20]]}', r"bad.json: segment 1 must be 4 numbers"),
+    ('{"segments": [[1, 1, 2, "x"]]}', r"bad.json: segment 0 has a value that is not a number"),
+    ('{"segs": []}', r"bad.json: a course file is an object with a 'segments' list"),
+    ('{"segments": [[1, 1, 2, 2]], "starts": [[1, 2]]}', r"bad.json: start 0"),
+    ("[1, 2", r"bad.json: not valid JSON"),
+])
+def test_bad_course_files_name_the_file_and_segment(tmp_path, text, match):
+    p = tmp_path / "bad.json"
+    p.write_text(text)
+    with pytest.raises(CourseError, match=match):
+        coevo.course(p)
+
+
+def test_course_file_round_trip(tmp_path):
+    p = tmp_path / "c.json"
+    p.write_text(BILATERAL.to_json())
+    again = coevo.course(p)
+    assert np.array_equal(again.segments, BILATERAL.segments)
+    assert np.array_equal(again.starts, BILATERAL.starts)
+    with pytest.raises(CourseError, match="unknown course 'nowhere'; shipped courses: bilateral"):
+        coevo.course("nowhere")

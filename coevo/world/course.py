@@ -114,19 +114,20 @@ def load_course(path: str | Path) -> Course:
     arena = tuple(float(v) for v in data.get("arena", (0.0, 0.0, 40.0, 40.0)))
     if len(arena) != 4 or not all(math.isfinite(v) for v in arena):
         raise CourseError(f"{path}: 'arena' must be 4 finite numbers [x0, y0, x1, y1]")
-    if data.get("walls", "auto") is not False:
-        walls = box_walls(*arena)
-        have = {tuple(s) for s in segs.tolist()}
-        missing = [w for w in walls if tuple(w.tolist()) not in have]
-        if missing:
-            segs = np.vstack([np.asarray(missing), segs])
     x0, y0, x1, y1 = arena
     outside = ((np.minimum(segs[:, 0], segs[:, 2]) < x0) | (np.maximum(segs[:, 0], segs[:, 2]) > x1)
                | (np.minimum(segs[:, 1], segs[:, 3]) < y0)
                | (np.maximum(segs[:, 1], segs[:, 3]) > y1))
     if outside.any():
         i = int(np.flatnonzero(outside)[0])
-        raise CourseError(f"{path}: segment {segs[i].tolist()} lies outside the arena {arena}")
+        raise CourseError(f"{path}: segment {i} {segs[i].tolist()} lies outside the arena "
+                          f"{list(arena)}")
+    if data.get("walls", "auto") is not False:
+        walls = box_walls(*arena)
+        have = {tuple(s) for s in segs.tolist()}
+        missing = [w for w in walls if tuple(w.tolist()) not in have]
+        if missing:
+            segs = np.vstack([np.asarray(missing), segs])
     starts = data.get("starts", [])
     for i, s in enumerate(starts):
         check_pose(s, f"{path}: start {i}")
