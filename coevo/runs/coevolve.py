@@ -21,9 +21,6 @@ def load_coevolve_config(data: dict, where: str) -> CoevolveConfig:
     return from_dict(CoevolveConfig, data, where)
 
 
-def run_dir_for(cfg: CoevolveConfig, root: str | Path = "results") -> Path:
-    return Path(root) / f"{cfg.experiment}-seed{cfg.seed}"
-
 
 class CoevolveRun:
     """Drives a :class:`Coevolution` and writes its folder.

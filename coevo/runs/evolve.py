@@ -66,9 +66,6 @@ def resolve_cases(cfg: EvolveConfig, where: str) -> list[tuple[Course, tuple]]:
     return cases
 
 
-def run_dir_for(cfg: EvolveConfig, root: str | Path = "results") -> Path:
-    return Path(root) / f"{cfg.experiment}-seed{cfg.seed}"
-
 
 class EvolveRun:
     """Drives a :class:`SteadyStateGP` and keeps its run folder up to date.
