@@ -6,6 +6,10 @@ The curated public API::
     course = coevo.course("bilateral")
     trial = coevo.simulate(prog, course.segments, start=(20, 4, 0.25), steps=300)
     batch = coevo.simulate_batch(programs, course)     # programs x cases, both cores
+    coevo.read_table("results/hosts-parasites-mean-seed1", "epochs")   # a run's tables
+
+Layouts (``Layout``, ``LayoutConfig``, ``check_layout``) and ``read_table`` load on first use,
+so ``import coevo`` does not pull in pandas.
 """
 
 from coevo.engine import CAUSES, BatchResult, Trial, simulate, simulate_batch
@@ -14,18 +18,38 @@ from coevo.world import Course, CourseError, course, load_course
 
 __version__ = "0.1.0"
 
+_LAZY = {
+    "Layout": ("coevo.layouts.genome", "Layout"),
+    "LayoutConfig": ("coevo.layouts.genome", "LayoutConfig"),
+    "check_layout": ("coevo.layouts.validity", "check_layout"),
+    "read_table": ("coevo.runs.tables", "read_table"),
+}
+
+
+def __getattr__(name: str):
+    if name in _LAZY:
+        import importlib
+
+        module, attr = _LAZY[name]
+        return getattr(importlib.import_module(module), attr)
+    raise AttributeError(f"module 'coevo' has no attribute {name!r}")
+
 __all__ = [
     "CAUSES",
     "BatchResult",
     "Course",
     "CourseError",
+    "Layout",
+    "LayoutConfig",
     "Program",
     "ProgramError",
     "ProgramSyntaxError",
     "Trial",
+    "check_layout",
     "course",
     "load_course",
     "parse",
+    "read_table",
     "simulate",
     "simulate_batch",
 ]

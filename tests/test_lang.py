@@ -192,5 +192,7 @@ def test_number_format_round_trips(v):
 
 
 def test_public_api_exports():
-    for name in ("parse", "course", "simulate", "simulate_batch", "Program", "Trial"):
-        assert hasattr(coevo, name)
+    for name in coevo.__all__:
+        assert getattr(coevo, name) is not None, name
+    with pytest.raises(AttributeError, match="no attribute 'nonesuch'"):
+        coevo.nonesuch  # noqa: B018
