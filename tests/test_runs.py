@@ -43,7 +43,7 @@ def write(tmp_path, text: str) -> Path:
     ("pool_sise = 10\n", [], r"exp.toml: pool_sise: unknown key"),
     ("pool_size = 'ten'\n", [], r"exp.toml: pool_size: expected an integer"),
     ("pool_size = 10.5\n", [], r"exp.toml: pool_size: expected an integer"),
-    ("aggregate = 'avg'\n", [], r"exp.toml: unknown aggregate 'avg'; known: max, mean"),
+    ("aggregate = 'avg'\n", [], r"exp.toml: aggregate: unknown aggregate 'avg'; known: max"),
     ("[generator]\nmax_sise = 3\n", [], r"exp.toml: generator.max_sise: unknown key"),
     ("[variation]\nmutation_rate = 2.0\n", [], r"exp.toml: variation: mutation_rate must be"),
     ("[[cases]]\ncourse = 'nowhere'\nstart = [1, 2, 0]\n", [],

@@ -34,7 +34,7 @@ class PoolSettings:
             raise ValueError("batch_size must be >= 1 and births_per_epoch >= 0")
         for name, reg in (("selection", SELECTION), ("replacement", REPLACEMENT)):
             if getattr(self, name) not in reg:
-                raise ValueError(f"unknown {name} {getattr(self, name)!r}; known: "
+                raise ValueError(f"{name}: unknown {name} {getattr(self, name)!r}; known: "
                                  f"{', '.join(reg.names())}")
         parse_sampling(self.sampling)
 
@@ -81,7 +81,7 @@ class CoevolveConfig:
         if self.epochs < 0 or self.encounters < 1 or self.steps < 1:
             raise ValueError("need epochs >= 0, encounters >= 1 and steps >= 1")
         if self.aggregate not in AGGREGATORS:
-            raise ValueError(f"unknown aggregate {self.aggregate!r}; known: "
+            raise ValueError(f"aggregate: unknown aggregate {self.aggregate!r}; known: "
                              f"{', '.join(AGGREGATORS.names())}")
         if not 0.5 <= self.virulence <= 1.0:
             raise ValueError(f"virulence must be in [0.5, 1], got {self.virulence}")

@@ -50,7 +50,7 @@ class GPConfig:
         for name, reg in (("selection", SELECTION), ("replacement", REPLACEMENT),
                           ("aggregate", AGGREGATORS)):
             if getattr(self, name) not in reg:
-                raise ValueError(f"unknown {name} {getattr(self, name)!r}; known: "
+                raise ValueError(f"{name}: unknown {name} {getattr(self, name)!r}; known: "
                                  f"{', '.join(reg.names())}")
         if self.insertion not in ("always", "if_better"):
             raise ValueError(f"insertion must be 'always' or 'if_better', not {self.insertion!r}")
