@@ -23,7 +23,9 @@ def read_program(path: str | Path) -> Program:
     try:
         return parse(text)
     except ProgramSyntaxError as e:
-        raise ProgramSyntaxError(f"{path}: {e}", e.token, e.position) from None
+        err = ProgramSyntaxError(f"{path}: {e}")
+        err.token, err.position = e.token, e.position
+        raise err from None
 
 
 def load_run(run_dir: str | Path):
