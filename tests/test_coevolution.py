@@ -255,3 +255,16 @@ def test_coevolution_config_errors(tmp_path, capsys, sets, match):
     err = capsys.readouterr().err
     assert "hosts-parasites-mean.toml" in err and pytest.importorskip("re").search(match, err), err
     assert not (tmp_path / "o").exists()
+
+
+def test_force_replaces_a_longer_run_without_leftovers(tmp_path):
+    out = tmp_path / "run"
+    assert main(["run", str(EXP), "--out", str(out), *TINY]) == 0
+    assert main(["run", str(EXP), "--out", str(out), *TINY]) == 2  # refuses to overwrite
+    assert main(["run", str(EXP), "--out", str(out), *TINY, "--set", "epochs=1", "--force"]) == 0
+    assert sorted(read_table(out, "epochs")["epoch"].unique()) == [0, 1]
+    assert len(list((out / "champions").glob("layout-*.json"))) == 2
+    fresh = tmp_path / "fresh"
+    assert main(["run", str(EXP), "--out", str(fresh), *TINY, "--set", "epochs=1"]) == 0
+    for t in TABLES:
+        pd.testing.assert_frame_equal(read_table(out, t), read_table(fresh, t))
