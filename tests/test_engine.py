@@ -147,3 +147,20 @@ def test_course_file_round_trip(tmp_path):
     assert np.array_equal(again.starts, BILATERAL.starts)
     with pytest.raises(CourseError, match="unknown course 'nowhere'; shipped courses: bilateral"):
         coevo.course("nowhere")
+
+
+def test_compiled_heading_vector_has_the_same_bits_as_the_python_one():
+    """Guards the pinned trig against fused multiply-adds or a different libm creeping in."""
+    from coevo.engine.numba_engine import heading_vector as compiled
+    from coevo.world.geometry import heading_vector as plain
+
+    rng = np.random.default_rng(11)
+    thetas = [*rng.uniform(-50, 50, 3000).tolist(), *rng.normal(0, 1e-3, 1000).tolist(),
+              0.0, -0.0, 0.25, 0.5, 0.75, 1.0, -0.25, 0.125, 1e300, -1e300]
+    for t in thetas:
+        assert compiled(t) == plain(t), t
+    c, s = plain(0.25)
+    assert (c, s) == (0.0, 1.0) and plain(0.5) == (-1.0, 0.0) and plain(0.75) == (0.0, -1.0)
+    for t in rng.uniform(-3, 3, 2000).tolist():
+        c, s = plain(t)
+        assert abs(c - np.cos(2 * np.pi * t)) < 4e-15 and abs(s - np.sin(2 * np.pi * t)) < 4e-15
