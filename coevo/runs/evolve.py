@@ -78,7 +78,8 @@ class EvolveRun:
     def __init__(self, cfg: EvolveConfig, cases: list, out: Path):
         self.cfg, self.cases, self.out = cfg, cases, Path(out)
         self.gp = SteadyStateGP(cfg, [(c.segments, s) for c, s in cases], cfg.seed)
-        self.births: list[pd.DataFrame] = []
+        self.births: list[pd.DataFrame] = []  # written rows (one frame after each flush)
+        self._pending: list[Births] = []  # batches since the last flush
         self.summary: list[dict] = []
         self.critter_steps = 0
         self.elapsed = 0.0
@@ -105,22 +106,30 @@ class EvolveRun:
         run.births = [births[births["id"] < run.gp.born].reset_index(drop=True)]
         return run
 
-    def _births_frame(self, b: Births) -> pd.DataFrame:
-        cols: dict = {
-            "id": b.ids.astype(np.int64),
-            "parent_a": b.parents[:, 0].astype(np.int64),
-            "parent_b": b.parents[:, 1].astype(np.int64),
-            "birth": b.ids.astype(np.int64),
-            "size": np.array([len(p) for p in b.programs], dtype=np.int64),
-            "program": [p.text for p in b.programs],
-        }
-        for k in range(b.case_fitness.shape[1]):
-            cols[f"case{k}_fitness"] = b.case_fitness[:, k]
-            cols[f"case{k}_steps"] = b.case_steps[:, k].astype(np.int64)
-            cols[f"case{k}_cause"] = np.asarray(CAUSES)[b.case_cause[:, k]]
-        cols["fitness"] = b.fitness
-        cols["inserted"] = b.inserted
-        cols["replaced"] = b.replaced.astype(np.int64)
+    @staticmethod
+    def _births_frame(batches: list[Births]) -> pd.DataFrame:
+        """The births table rows of several batches, built in one go (a DataFrame per
+        batch of one cost more than the whole evolution)."""
+        def cat(f):
+            return np.concatenate([f(b) for b in batches])
+
+        ids = cat(lambda b: b.ids).astype(np.int64)
+        parents = cat(lambda b: b.parents).astype(np.int64)
+        programs = [p for b in batches for p in b.programs]
+        case_fitness, case_steps, case_cause = (cat(lambda b: b.case_fitness),
+                                                cat(lambda b: b.case_steps),
+                                                cat(lambda b: b.case_cause))
+        cols: dict = {"id": ids, "parent_a": parents[:, 0], "parent_b": parents[:, 1],
+                      "birth": ids.copy(),
+                      "size": np.array([len(p) for p in programs], dtype=np.int64),
+                      "program": [p.text for p in programs]}
+        for k in range(case_fitness.shape[1]):
+            cols[f"case{k}_fitness"] = case_fitness[:, k]
+            cols[f"case{k}_steps"] = case_steps[:, k].astype(np.int64)
+            cols[f"case{k}_cause"] = np.asarray(CAUSES)[case_cause[:, k]]
+        cols["fitness"] = cat(lambda b: b.fitness)
+        cols["inserted"] = cat(lambda b: b.inserted)
+        cols["replaced"] = cat(lambda b: b.replaced).astype(np.int64)
         return pd.DataFrame(cols)
 
     def _summary_row(self) -> dict:
@@ -136,7 +145,9 @@ class EvolveRun:
                    for k, v in enumerate(self.gp.case_fitness[best])}}
 
     def _flush(self) -> None:
-        births = pd.concat(self.births, ignore_index=True)
+        births = pd.concat([*self.births, self._births_frame(self._pending)],
+                           ignore_index=True)
+        self._pending = []
         self.births = [births]
         write_parquet(self.out / "births.parquet", births)
         write_parquet(self.out / "summary.parquet", pd.DataFrame(self.summary))
@@ -156,7 +167,7 @@ class EvolveRun:
             b = self.gp.step(limit=self._next_summary - self.gp.born)
             self.elapsed += time.perf_counter() - t0
             self.critter_steps += b.critter_steps
-            self.births.append(self._births_frame(b))
+            self._pending.append(b)
             due = self.gp.born >= self._next_summary or self.gp.done
             if due:
                 self.summary.append(self._summary_row())
