@@ -30,10 +30,13 @@ from coevo.layouts import (
 from coevo.world.course import CourseError, box_walls
 
 CFG = LayoutConfig()
+#: the spec page's rules alone (no escape circle), for the tests of free_area / turning_circle
+SPEC = LayoutConfig(escape_circle=False)
 R = turning_radius()
 CLEAR = 0.5 + R                      # clearance a turning circle's centre needs
 # a configuration for hand-built traps: start in the middle, small area bound
-TRAP = LayoutConfig(starts=((20.0, 20.0, 0.0),), start_clearance=0.6, min_free_area=5.0)
+TRAP = LayoutConfig(starts=((20.0, 20.0, 0.0),), start_clearance=0.6, min_free_area=5.0,
+                    escape_circle=False)
 
 FAST = settings(max_examples=25, deadline=None,
                 suppress_health_check=[HealthCheck.too_slow])
@@ -206,16 +209,16 @@ def test_segment_through_start_is_start_clearance():
 
 def test_box_around_start_is_free_area():
     box = Layout(box_around(20, 4, 3, 2.5))
-    assert check_layout(box, CFG) == "free_area"
-    assert free_region(box, CFG, CFG.starts[0]).area < 30
+    assert check_layout(box, SPEC) == "free_area"
+    assert free_region(box, SPEC, SPEC.starts[0]).area < 30
     # a gap of 1.2 lets the centre out: valid
-    assert check_layout(Layout(box_around(20, 4, 3, 2.5, gap=(2, 1.2))), CFG) is None
+    assert check_layout(Layout(box_around(20, 4, 3, 2.5, gap=(2, 1.2))), SPEC) is None
     # a gap under 1 body length does not
-    assert check_layout(Layout(box_around(20, 4, 3, 2.5, gap=(2, 0.95))), CFG) == "free_area"
+    assert check_layout(Layout(box_around(20, 4, 3, 2.5, gap=(2, 0.95))), SPEC) == "free_area"
 
 
 def test_small_box_is_turning_circle():
-    cfg = dataclasses.replace(CFG, min_free_area=1.0, start_clearance=1.5)
+    cfg = dataclasses.replace(SPEC, min_free_area=1.0, start_clearance=1.5)
     assert check_layout(Layout(box_around(20, 4, 2, 2)), cfg) == "turning_circle"
     assert check_layout(Layout(box_around(20, 4, 2.2, 2.2)), cfg) is None
 
@@ -236,14 +239,14 @@ def test_corridor_at_the_turning_circle(delta, expected):
 
 
 def test_every_start_must_pass():
-    cfg = dataclasses.replace(CFG, starts=((20.0, 4.0, 0.25), (20.0, 30.0, 0.0)))
+    cfg = dataclasses.replace(SPEC, starts=((20.0, 4.0, 0.25), (20.0, 30.0, 0.0)))
     ring = Layout(box_around(20, 30, 3, 3))
     assert check_layout(ring, cfg) == "free_area"
     assert check_layout(ring, dataclasses.replace(cfg, starts=cfg.starts[:1])) is None
 
 
 def test_free_region_empty_when_start_blocked():
-    cfg = dataclasses.replace(CFG, start_clearance=0.0)
+    cfg = dataclasses.replace(SPEC, start_clearance=0.0)
     lay = Layout([[15, 4, 25, 4]])
     assert free_region(lay, cfg, (20, 4, 0)).is_empty
     assert check_layout(lay, cfg) == "free_area"
@@ -484,10 +487,12 @@ def test_connected_shortcut_agrees_with_components(monkeypatch):
 def test_turning_circle_in_a_small_open_arena():
     """A free space that is connected but too cramped for the circle (the shortcut's own
     circle test), and one just roomy enough."""
-    cfg = LayoutConfig(arena=(0, 0, 5, 5), starts=((1.0, 4.0, 0.0),), min_free_area=5.0)
+    cfg = LayoutConfig(arena=(0, 0, 5, 5), starts=((1.0, 4.0, 0.0),), min_free_area=5.0,
+                       escape_circle=False)
     lay = Layout([[2.5, 1.2, 2.5, 2.2]])
     assert check_consistent(lay, cfg) == "turning_circle"
-    cfg6 = LayoutConfig(arena=(0, 0, 6, 6), starts=((1.0, 5.0, 0.0),), min_free_area=5.0)
+    cfg6 = LayoutConfig(arena=(0, 0, 6, 6), starts=((1.0, 5.0, 0.0),), min_free_area=5.0,
+                       escape_circle=False)
     lay6 = Layout([[1.2, 1.2, 2.2, 1.2]])
     assert check_consistent(lay6, cfg6) is None
 
@@ -498,3 +503,52 @@ def test_pickle_keeps_layout_read_only():
     lay, _ = random_layout(np.random.default_rng(11), CFG)
     back = pickle.loads(pickle.dumps(lay))
     assert back.key == lay.key and not back.segments.flags.writeable
+
+
+# ---------------------------------------------------------------- the escape circle
+
+def test_walls_past_the_clearance_on_both_sides_are_start_circle():
+    """Segments beyond the start clearance can still wall in a critter that cannot turn on the
+    spot: both limit circles blocked is "start_circle", and the engine agrees that neither
+    (turn 1) nor (turn -1) survives; with one side a little farther away, that side's circle
+    is clear and the critter circling to it survives all 300 steps."""
+    x, y, h = CFG.starts[0]
+    caged = Layout([[16.4, 1.0, 16.4, 9.0], [23.6, 1.0, 23.6, 9.0]])
+    assert check_layout(caged, CFG) == "start_circle"
+    assert check_layout(caged, SPEC) is None  # the spec's rules alone let it through
+    for prog in ("(turn 1)", "(turn -1)"):
+        assert coevo.simulate(prog, caged.with_walls(CFG.arena), start=(x, y, h)).cause \
+            == "collision"
+    half = Layout([[16.2, 1.0, 16.2, 9.0], [23.6, 1.0, 23.6, 9.0]])
+    assert check_layout(half, CFG) is None
+    left = coevo.simulate("(turn 1)", half.with_walls(CFG.arena), start=(x, y, h))
+    assert (left.steps, left.cause) == (300, "survived")
+
+
+def test_escape_centres_are_where_the_engine_circles():
+    from coevo.layouts.validity import escape_centres
+
+    cfg = dataclasses.replace(CFG, starts=((20.0, 4.0, 0.25), (10.0, 30.0, -0.37)))
+    centres = escape_centres(cfg)
+    for i, start in enumerate(cfg.starts):
+        for j, prog in enumerate(("(turn 1)", "(turn -1)")):
+            t = coevo.simulate(prog, box_walls(*cfg.arena), start=start, steps=60)
+            d = np.hypot(*(t.trail[:, :2] - centres[i, j]).T)
+            assert np.allclose(d, R, atol=1e-9)
+
+
+@FAST
+@given(st.integers(0, 2**32 - 1))
+def test_a_valid_layout_always_lets_a_critter_survive(seed):
+    """The promise of the validity rules, checked in the engine: from every start, turning
+    at the limit one way or the other survives the whole trial."""
+    rng = np.random.default_rng(seed)
+    a, _ = random_layout(rng, CFG)
+    b, _ = random_layout(rng, CFG)
+    for lay in (a, vary(rng, a, b, CFG)):
+        if check_layout(lay, CFG) is not None:
+            continue
+        for start in CFG.starts:
+            results = [coevo.simulate(p, lay.with_walls(CFG.arena), start=start)
+                       for p in ("(turn 1)", "(turn -1)")]
+            assert any(t.cause == "survived" and t.steps == 300 for t in results)

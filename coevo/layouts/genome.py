@@ -30,7 +30,10 @@ class LayoutConfig:
     Lengths are in body lengths, angles in revolutions. ``starts`` are the poses every layout
     is run from; ``start_clearance`` keeps every segment that far from each start's (x, y);
     ``min_free_area`` is the least area of the critter centre's free region connected to
-    each start. The ``p_*`` are per-offspring probabilities, applied in the order listed
+    each start. With ``escape_circle`` a critter must be able to survive from each start by
+    turning at the limit every step, to one side or the other (the "perfect controller can
+    always survive" of the spec, for a critter that cannot turn on the spot). The ``p_*``
+    are per-offspring probabilities, applied in the order listed
     (crossover first). ``max_tries`` bounds the draws of :func:`random_layout` and
     :func:`breed_layout`.
     """
@@ -44,6 +47,7 @@ class LayoutConfig:
     max_material: float = 60.0
     start_clearance: float = 2.0
     min_free_area: float = 200.0
+    escape_circle: bool = True
     p_crossover: float = 0.5
     p_move_endpoint: float = 0.5
     p_move_segment: float = 0.3
@@ -106,6 +110,9 @@ class LayoutConfig:
             starts.append(pose)
         object.__setattr__(self, "starts", tuple(starts))
 
+        if not isinstance(self.escape_circle, bool):
+            raise ValueError(f"layouts.escape_circle must be true or false, got "
+                             f"{self.escape_circle!r}")
         for name in ("min_segments", "max_segments", "max_tries"):
             object.__setattr__(self, name, integer(name, getattr(self, name)))
         for name in ("min_length", "max_length", "max_material", "start_clearance",

@@ -10,7 +10,14 @@ clearance); Shapely is used only for the last two, on exact geometry (no grid):
 * ``free_area``: the connected part of the free space that holds each start's (x, y) must
   have at least ``min_free_area``;
 * ``turning_circle``: that part must hold a disk of radius :func:`turning_radius`, i.e. it
-  must hold a point at distance >= ``0.5 + turning_radius()`` from every segment and wall.
+  must hold a point at distance >= ``0.5 + turning_radius()`` from every segment and wall;
+* ``start_circle`` (with ``escape_circle``, the default): from each start, one of the two
+  circles a critter traces by turning at the limit every step (left or right) must be clear
+  (its centre at least ``0.5 + turning_radius()`` from every segment and wall). The two
+  rules above are for a point that can go anywhere in its region; a critter that cannot turn
+  on the spot can be walled in by segments just past the start clearance, across its
+  heading, while its region stays large (seen in the first coevolution runs: the layouts
+  learned exactly that). This rule makes "a perfect controller can always survive" true.
 
 Shapely's round buffers are polygons whose vertices lie on the circle and whose edges cut
 inside it. Every buffer here is therefore drawn with its radius divided by
@@ -41,7 +48,7 @@ from coevo.engine.trial import RADIUS, STEP_LENGTH, TURN_LIMIT
 from coevo.layouts.genome import Layout, LayoutConfig
 
 REASONS = ("outside_arena", "segment_count", "segment_length", "material", "start_clearance",
-           "free_area", "turning_circle")
+           "start_circle", "free_area", "turning_circle")
 
 #: Segments per quarter circle of the Shapely buffers.
 QUAD_SEGS = 8
@@ -199,6 +206,31 @@ def _circle_centre(layout: Layout, g: _Geometry, part) -> tuple[float, float] | 
     return float(pt.x), float(pt.y)
 
 
+def escape_centres(cfg: LayoutConfig) -> np.ndarray:
+    """``(m, 2, 2)``: for each start, the centres of the circles traced by ``(turn 1)`` and
+    ``(turn -1)``. The first step turns, then moves, so the first chord points at
+    ``heading +- turn_limit`` and the centre lies at ``heading +- (0.25 + turn_limit / 2)``
+    revolutions (0.275), ``turning_radius()`` away."""
+    R = turning_radius()
+    out = np.empty((len(cfg.starts), 2, 2))
+    for i, (x, y, h) in enumerate(cfg.starts):
+        for j, side in enumerate((1.0, -1.0)):
+            a = 2.0 * math.pi * (h + side * (0.25 + TURN_LIMIT / 2.0))
+            out[i, j] = (x + R * math.cos(a), y + R * math.sin(a))
+    return out
+
+
+def _escape_ok(layout: Layout, cfg: LayoutConfig, g: _Geometry) -> bool:
+    """Whether every start has a clear circle at the turn limit, to one side or the other."""
+    need = RADIUS + g.radius
+    c = escape_centres(cfg)  # (m, 2, 2)
+    flat = c.reshape(-1, 2)
+    clear = np.minimum(flat - g.lo, g.hi - flat).min(axis=1) >= need  # walls
+    if layout.count:
+        clear &= point_segment_distance(flat, layout.segments).min(axis=1) >= need
+    return bool(clear.reshape(-1, 2).any(axis=1).all())
+
+
 def _start_xy(start) -> np.ndarray:
     xy = np.asarray(start, dtype=np.float64).ravel()[:2]
     if xy.shape != (2,) or not np.isfinite(xy).all():
@@ -242,6 +274,8 @@ def check_layout(layout: Layout, cfg: LayoutConfig) -> str | None:
         return "material"
     if len(s) and point_segment_distance(g.starts, s).min() < cfg.start_clearance:
         return "start_clearance"
+    if cfg.escape_circle and not _escape_ok(layout, cfg, g):
+        return "start_circle"
     blocked = _blocked(layout, g)
     if _simple_holes(blocked, g):
         # the free space is connected: one area, and any clear centre will do
