@@ -268,3 +268,16 @@ def test_force_replaces_a_longer_run_without_leftovers(tmp_path):
     assert main(["run", str(EXP), "--out", str(fresh), *TINY, "--set", "epochs=1"]) == 0
     for t in TABLES:
         pd.testing.assert_frame_equal(read_table(out, t), read_table(fresh, t))
+
+
+def test_read_table_reads_parts_or_one_consolidated_file(tmp_path):
+    out = tmp_path / "run"
+    assert main(["run", str(EXP), "--out", str(out), *TINY]) == 0
+    parts = read_table(out, "epochs")
+    assert sorted(parts["epoch"].unique()) == [0, 1, 2, 3]
+    flat = tmp_path / "flat"
+    flat.mkdir()
+    parts.to_parquet(flat / "epochs.parquet", index=False)
+    pd.testing.assert_frame_equal(read_table(flat, "epochs"), parts)
+    with pytest.raises(FileNotFoundError, match="no table 'nothing'"):
+        read_table(out, "nothing")

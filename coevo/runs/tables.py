@@ -30,6 +30,11 @@ def parts(run_dir: Path, name: str) -> list[Path]:
 
 
 def read_table(run_dir: str | Path, name: str) -> pd.DataFrame:
+    """A table of a run folder as one DataFrame: its parts in order, or a single Parquet
+    file of that name (as in the consolidated reference results)."""
+    single = Path(run_dir) / f"{name}.parquet"
+    if single.is_file():
+        return pd.read_parquet(single)
     files = parts(Path(run_dir), name)
     if not files:
         raise FileNotFoundError(f"{run_dir}: no table {name!r}")
