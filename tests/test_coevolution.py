@@ -3,16 +3,12 @@ and resume after a real SIGKILL."""
 
 from __future__ import annotations
 
-import os
-import signal
-import subprocess
-import sys
-import time
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
 import pytest
+from helpers import checkpoint_value, run_and_kill
 
 import coevo
 from coevo.cli import main
@@ -181,36 +177,14 @@ def test_run_folder_contents(tmp_path, capsys):
     assert "champion layout" in capsys.readouterr().out
 
 
-def _epochs_checkpointed(out: Path) -> int:
-    ck = out / "checkpoint" / "state.json"
-    try:
-        import json
-        return json.loads(ck.read_text())["engine"]["epochs_done"]
-    except (FileNotFoundError, ValueError, KeyError):
-        return -1
-
-
 def _kill_and_resume(tmp_path: Path, name: str, after_epoch: int, delay: float,
                      reference: Path) -> int:
     """Start a real run, SIGKILL it ``delay`` s after its checkpoint reaches ``after_epoch``
     (-2: as soon as its folder exists), resume it, and compare every table."""
     out = tmp_path / name
-    cmd = [sys.executable, "-m", "coevo", "run", str(EXP), "--out", str(out), *TINY,
-           "--set", "epochs=8"]
-    proc = subprocess.Popen(cmd, cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    try:
-        deadline = time.time() + 120
-        while proc.poll() is None and time.time() < deadline:
-            if (out / "config.toml").exists() and _epochs_checkpointed(out) >= after_epoch:
-                break
-            time.sleep(0.002)
-        time.sleep(delay)
-        alive = proc.poll() is None
-        os.kill(proc.pid, signal.SIGKILL)
-    finally:
-        proc.wait()
-    assert alive, "the run finished before it could be killed"
-    at = _epochs_checkpointed(out)
+    run_and_kill(["run", str(EXP), "--out", str(out), *TINY, "--set", "epochs=8"], out,
+                 lambda: checkpoint_value(out, "engine", "epochs_done") >= after_epoch, delay)
+    at = checkpoint_value(out, "engine", "epochs_done")
     assert main(["resume", str(out)]) == 0
     for t in TABLES:
         pd.testing.assert_frame_equal(read_table(reference, t), read_table(out, t))

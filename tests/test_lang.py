@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from helpers import BILAT_REPEAT_1, CIRCUMNAVIGATOR
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -12,32 +13,9 @@ from coevo.lang import opcodes as oc
 from coevo.lang.generate import GeneratorConfig, ramped_programs, random_program
 from coevo.lang.program import Program, ProgramError, ProgramSyntaxError, format_number, parse
 
-CIRCUMNAVIGATOR = """
-(turn (- 0.1
-      0.02
-      (% 0.02
-        (look-for-obstacle 0.01))
-      1
-      (look-for-obstacle 0.1)
-      (* (look-for-obstacle 0)
-        (look-for-obstacle 0.01))
-      0.1))
-"""
-REPEAT_BEST = """
-(iflte (look-for-obstacle (look-for-obstacle 0.01))
-  (* 2
-    (look-for-obstacle 2)
-    (look-for-obstacle -0.001))
-  (turn (* (look-for-obstacle -0.01)
-    (look-for-obstacle 0.1)))
-  (+ (turn (+ (look-for-obstacle 0.1)
-    (look-for-obstacle 0.1)))
-    (turn 0.01)))
-"""
-
 
 def test_paper_programs_parse_and_print_back():
-    for text in (CIRCUMNAVIGATOR, REPEAT_BEST):
+    for text in (CIRCUMNAVIGATOR, BILAT_REPEAT_1):
         p = parse(text)
         assert parse(str(p)) == p
         assert str(parse(str(p))) == str(p)

@@ -13,6 +13,7 @@ import math
 
 import numpy as np
 import pytest
+from helpers import BILAT_REPEAT_1, CIRCUMNAVIGATOR
 
 from coevo.engine.batch import simulate as simulate_numba
 from coevo.engine.reference import simulate_reference
@@ -34,27 +35,6 @@ BILATERAL = course("bilateral")
 BILAT_START = (20.0, 4.0, 0.25)
 INF = "(* 1e308 10)"
 NAN = f"(- {INF} {INF})"
-
-CIRCUMNAVIGATOR = """(turn (- 0.1
-      0.02
-      (% 0.02
-        (look-for-obstacle 0.01))
-      1
-      (look-for-obstacle 0.1)
-      (* (look-for-obstacle 0)
-        (look-for-obstacle 0.01))
-      0.1))"""
-
-BILAT_REPEAT_1 = """(iflte (look-for-obstacle (look-for-obstacle 0.01))
-  (* 2
-    (look-for-obstacle 2)
-    (look-for-obstacle -0.001))
-  (turn (* (look-for-obstacle -0.01)
-    (look-for-obstacle 0.1)))
-  (+ (turn (+ (look-for-obstacle 0.1)
-    (look-for-obstacle 0.1)))
-    (turn 0.01)))"""
-
 
 def run(simulate, text: str, segments=BOX, start=(20.0, 20.0, 0.0), steps: int = 300) -> Trial:
     return simulate(parse(text), segments, start, steps=steps)

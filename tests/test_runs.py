@@ -6,6 +6,7 @@ from pathlib import Path
 
 import pandas as pd
 import pytest
+from helpers import checkpoint_value, run_and_kill
 
 from coevo.cli import main
 from coevo.runs.config import ConfigError, apply_overrides, dump_toml, read_toml
@@ -161,40 +162,14 @@ def test_default_config_is_the_paper():
 
 
 def test_sigkill_then_resume_gives_the_same_tables(tmp_path):
-    import os
-    import signal
-    import subprocess
-    import sys
-    import time
-
     sets = [*QUICK, "--set", "individuals=600", "--set", "summary_every=100"]
     reference = tmp_path / "reference"
     assert main(["run", str(EXP / "bilat-repeat-1.toml"), "--out", str(reference), *sets]) == 0
-
-    def checkpointed(out: Path) -> int:
-        try:
-            import json
-            return json.loads((out / "checkpoint" / "state.json").read_text())["gp"]["born"]
-        except (FileNotFoundError, ValueError, KeyError):
-            return -1
-
     for i, (after, delay) in enumerate(((-2, 0.0), (100, 0.007), (300, 0.0))):
         out = tmp_path / f"killed{i}"
-        proc = subprocess.Popen([sys.executable, "-m", "coevo", "run",
-                                 str(EXP / "bilat-repeat-1.toml"), "--out", str(out), *sets],
-                                cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-        try:
-            deadline = time.time() + 120
-            while proc.poll() is None and time.time() < deadline:
-                if (out / "config.toml").exists() and checkpointed(out) >= after:
-                    break
-                time.sleep(0.002)
-            time.sleep(delay)
-            alive = proc.poll() is None
-            os.kill(proc.pid, signal.SIGKILL)
-        finally:
-            proc.wait()
-        assert alive, "the run finished before it could be killed"
+        run_and_kill(["run", str(EXP / "bilat-repeat-1.toml"), "--out", str(out), *sets], out,
+                     lambda out=out, after=after: checkpoint_value(out, "gp", "born") >= after,
+                     delay)
         assert main(["resume", str(out)]) == 0
         for table in ("births.parquet", "summary.parquet"):
             pd.testing.assert_frame_equal(pd.read_parquet(reference / table),
