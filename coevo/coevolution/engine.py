@@ -43,6 +43,21 @@ def fitness_entropy(fitness: np.ndarray, bins: int = 100) -> float:
     return float(-(p * np.log2(p)).sum())
 
 
+def _distinct(opps: list[list[tuple[int, object]]]):
+    """The distinct opponents ``(id, genome)`` of a batch's newborns, in first-met order, and
+    ``(newborn, opponent index)`` for every encounter, newborn by newborn."""
+    unique: list[tuple[int, object]] = []
+    index: dict[int, int] = {}
+    which: list[tuple[int, int]] = []
+    for i, row in enumerate(opps):
+        for ident, genome in row:
+            if ident not in index:
+                index[ident] = len(unique)
+                unique.append((ident, genome))
+            which.append((i, index[ident]))
+    return unique, which
+
+
 @dataclass
 class Side:
     """One pool of the arms race, with every member's recorded encounter scores."""
@@ -238,15 +253,7 @@ class Coevolution:
         ids = list(range(side.next_id, side.next_id + n))
         side.next_id += n
         opps = self._opponents("critter", n)
-        lays: list[tuple[int, Layout]] = []
-        index: dict[int, int] = {}
-        pairs = []
-        for i, row in enumerate(opps):
-            for lid, lay in row:
-                if lid not in index:
-                    index[lid] = len(lays)
-                    lays.append((lid, lay))
-                pairs.append((i, index[lid]))
+        lays, pairs = _distinct(opps)
         scores = self._play(log, list(zip(ids, kids, strict=True)), lays, pairs, "critter")
         k = self.cfg.encounters
         for i in range(n):
@@ -276,15 +283,8 @@ class Coevolution:
         ids = list(range(side.next_id, side.next_id + n))
         side.next_id += n
         opps = self._opponents("layout", n)
-        progs: list[tuple[int, Program]] = []
-        index: dict[int, int] = {}
-        pairs = []
-        for i, row in enumerate(opps):
-            for cid, prog in row:
-                if cid not in index:
-                    index[cid] = len(progs)
-                    progs.append((cid, prog))
-                pairs.append((index[cid], i))
+        progs, which = _distinct(opps)
+        pairs = [(j, i) for i, j in which]
         scores = self._play(log, progs, list(zip(ids, kids, strict=True)), pairs, "layout")
         k = self.cfg.encounters
         for i in range(n):
