@@ -9,7 +9,7 @@ import numba as nb
 import numpy as np
 
 from coevo.engine import numba_engine as ne
-from coevo.engine.trial import CAUSES, STEPS, TURN_LIMIT, Trial
+from coevo.engine.trial import CAUSES, STEP_LIMIT, Trial, penalties, trial_score
 from coevo.lang.program import Program, parse
 from coevo.world.course import Course, CourseError, check_pose, check_segments
 
@@ -24,10 +24,11 @@ def as_program(prog: Program | str) -> Program:
     raise TypeError(f"expected a Program or its Lisp text, got {type(prog).__name__}")
 
 
-def _check_steps(steps: int) -> int:
-    if isinstance(steps, bool) or not isinstance(steps, int | np.integer) or steps < 0:
-        raise ValueError(f"steps must be a non-negative integer, got {steps!r}")
-    return int(steps)
+def _check_step_limit(step_limit: int) -> int:
+    if isinstance(step_limit, bool) or not isinstance(step_limit, int | np.integer) \
+            or step_limit < 0:
+        raise ValueError(f"step_limit must be a non-negative integer, got {step_limit!r}")
+    return int(step_limit)
 
 
 def _segments_of(course_or_segments, where: str) -> np.ndarray:
@@ -36,7 +37,7 @@ def _segments_of(course_or_segments, where: str) -> np.ndarray:
     return check_segments(course_or_segments, where)
 
 
-def simulate(prog: Program | str, segments, start=None, steps: int = STEPS) -> Trial:
+def simulate(prog: Program | str, segments, start=None, step_limit: int = STEP_LIMIT) -> Trial:
     """Run one trial of ``prog`` on ``segments`` (an ``(n, 4)`` array or a Course) from
     ``start`` ``(x, y, heading)``; a Course's first start is the default."""
     prog = as_program(prog)
@@ -46,7 +47,7 @@ def simulate(prog: Program | str, segments, start=None, steps: int = STEPS) -> T
         start = segments.starts[0]
     segs = _segments_of(segments, "segments")
     x, y, h = check_pose(start)
-    steps = _check_steps(steps)
+    steps = _check_step_limit(step_limit)
     cop, cia, cfa = prog.code
     trail = np.empty((steps + 1, 3), dtype=np.float64)
     stack = np.empty(len(cop) + 1, dtype=np.float64)
@@ -55,7 +56,7 @@ def simulate(prog: Program | str, segments, start=None, steps: int = STEPS) -> T
     trail = trail[: n + 1].copy()
     trail.setflags(write=False)
     return Trial(steps=int(n), cause=CAUSES[cause], trail=trail, sum_abs_turn=float(sabs),
-                 sum_turn=float(ssig), left=int(left), right=int(right), max_steps=steps)
+                 sum_turn=float(ssig), left=int(left), right=int(right), step_limit=steps)
 
 
 @dataclass(frozen=True, eq=False)
@@ -71,29 +72,24 @@ class BatchResult:
     sum_turn: np.ndarray
     left: np.ndarray
     right: np.ndarray
-    max_steps: int
+    step_limit: int
 
     @property
     def raw(self) -> np.ndarray:
-        return self.steps / self.max_steps
-
-    def _penalty(self, total: np.ndarray) -> np.ndarray:
-        n = self.steps
-        with np.errstate(divide="ignore", invalid="ignore"):
-            p = 1.0 - 0.5 * np.minimum(1.0, total / (n * TURN_LIMIT))
-        return np.where(n == 0, 1.0, p)
+        return self.steps / self.step_limit if self.step_limit else np.zeros(self.steps.shape)
 
     @property
     def excess_penalty(self) -> np.ndarray:
-        return self._penalty(self.sum_abs_turn)
+        return penalties(self.steps, self.sum_abs_turn, self.sum_turn)[0]
 
     @property
     def unbalance_penalty(self) -> np.ndarray:
-        return self._penalty(np.abs(self.sum_turn))
+        return penalties(self.steps, self.sum_abs_turn, self.sum_turn)[1]
 
     @property
-    def fitness(self) -> np.ndarray:
-        return self.raw * self.excess_penalty * self.unbalance_penalty
+    def score(self) -> np.ndarray:
+        """Each trial's score (the paper's: survival with the style penalties)."""
+        return trial_score(self.steps, self.step_limit, self.sum_abs_turn, self.sum_turn)
 
     @property
     def cause_names(self) -> np.ndarray:
@@ -147,7 +143,7 @@ def _expand_cases(cases) -> list[tuple[np.ndarray, tuple[float, float, float]]]:
 
 
 def simulate_batch(programs: Sequence[Program | str], cases, *, pairs=None,
-                   steps: int = STEPS, threads: int | None = None) -> BatchResult:
+                   step_limit: int = STEP_LIMIT, threads: int | None = None) -> BatchResult:
     """Many trials in one compiled call, on ``threads`` cores (default: all).
 
     ``cases`` is a Course (each start is a case) or a sequence of fitness cases, each a
@@ -157,7 +153,7 @@ def simulate_batch(programs: Sequence[Program | str], cases, *, pairs=None,
     Results are identical whatever the thread count.
     """
     progs = [as_program(p) for p in programs]
-    steps = _check_steps(steps)
+    steps = _check_step_limit(step_limit)
     flat = _expand_cases(cases)
     # one packed course per distinct segments array
     seg_ids: dict[int, int] = {}
@@ -208,4 +204,4 @@ def simulate_batch(programs: Sequence[Program | str], cases, *, pairs=None,
                 ne.run_tasks_parallel(*args, nb.get_num_threads())
             finally:
                 nb.set_num_threads(prev)
-    return BatchResult(*(o.reshape(shape) for o in outs), max_steps=steps)
+    return BatchResult(*(o.reshape(shape) for o in outs), step_limit=steps)

@@ -48,7 +48,7 @@ import numpy as np
 import shapely
 from shapely.geometry import LineString, MultiLineString, MultiPoint, Point
 
-from coevo.engine.trial import FOG, RADIUS, STEP_LENGTH, STEPS, TURN_LIMIT, WHIPLASH, Trial
+from coevo.engine.trial import FOG, RADIUS, STEP_LENGTH, STEP_LIMIT, TURN_LIMIT, WHIPLASH, Trial
 from coevo.lang import opcodes as oc
 from coevo.lang.program import Program, parse
 from coevo.world.course import check_pose, check_segments
@@ -241,8 +241,9 @@ def _evaluate(tree: _Tree, critter: _Critter) -> float:
     return result
 
 
-def simulate_reference(program: Program | str, segments, start, steps: int = STEPS) -> Trial:
-    """Run ``program`` for up to ``steps`` steps among ``segments`` from pose ``start``.
+def simulate_reference(program: Program | str, segments, start,
+                       step_limit: int = STEP_LIMIT) -> Trial:
+    """Run ``program`` for up to ``step_limit`` steps among ``segments`` from pose ``start``.
 
     ``segments`` is ``(n, 4)`` ``(x1, y1, x2, y2)`` (walls included), ``start`` is
     ``(x, y, heading in revolutions)``; both are checked first (:class:`CourseError`).
@@ -254,9 +255,10 @@ def simulate_reference(program: Program | str, segments, start, steps: int = STE
         program = parse(program)
     segs = check_segments(segments)
     x, y, heading = check_pose(start)
-    if isinstance(steps, bool) or not isinstance(steps, int | np.integer) or steps < 1:
-        raise ValueError(f"steps must be a positive integer, got {steps!r}")
-    steps = int(steps)
+    if isinstance(step_limit, bool) or not isinstance(step_limit, int | np.integer) \
+            or step_limit < 1:
+        raise ValueError(f"step_limit must be a positive integer, got {step_limit!r}")
+    step_limit = int(step_limit)
 
     world = _World(segs)
     tree = _Tree(program)
@@ -265,7 +267,7 @@ def simulate_reference(program: Program | str, segments, start, steps: int = STE
     sum_abs = sum_signed = 0.0
     left = right = 0
     cause = "survived"
-    for _ in range(steps):
+    for _ in range(step_limit):
         critter.net = 0.0
         try:
             _evaluate(tree, critter)
@@ -288,4 +290,4 @@ def simulate_reference(program: Program | str, segments, start, steps: int = STE
     return Trial(steps=len(trail) - 1, cause=cause,
                  trail=np.array(trail, dtype=np.float64).reshape(-1, 3),
                  sum_abs_turn=sum_abs, sum_turn=sum_signed, left=int(left), right=int(right),
-                 max_steps=steps)
+                 step_limit=step_limit)

@@ -1,4 +1,9 @@
-"""The score of one trial (critter-model.md, "Score of one trial") and its record."""
+"""The score of one trial (critter-model.md, "Score of one trial") and its record.
+
+Glossary, used everywhere in the project: a trial's value is its ``score``; ``fitness`` is an
+aggregate of scores; ``steps`` are the steps survived; ``step_limit`` is the length of a
+trial (300 in the paper); ``critter_steps`` counts the work done (steps simulated).
+"""
 
 from __future__ import annotations
 
@@ -7,9 +12,9 @@ from dataclasses import dataclass
 import numpy as np
 
 #: Trial constants of the model (critter-model.md).
-STEPS = 300
+STEP_LIMIT = 300
 STEP_LENGTH = 0.5
-RADIUS = 0.5
+RADIUS = 0.5  # the critter is a disk of diameter 1 body length
 TURN_LIMIT = 0.05
 WHIPLASH = 0.075
 FOG = 15.0
@@ -19,24 +24,29 @@ SURVIVED, COLLISION, WHIPLASH_DEATH, ERROR = 0, 1, 2, 3
 CAUSES: tuple[str, ...] = ("survived", "collision", "whiplash", "error")
 
 
-def penalties(n: int, sum_abs_turn: float, sum_turn: float) -> tuple[float, float]:
-    """``(excess_penalty, unbalance_penalty)`` of a trial that survived ``n`` steps.
+def penalties(steps, sum_abs_turn, sum_turn) -> tuple[np.ndarray, np.ndarray]:
+    """``(excess_penalty, unbalance_penalty)`` of trials that survived ``steps`` steps
+    (scalars or arrays of one shape).
 
     1.0 for a critter that never turns, 0.5 for one at the legal maximum every step; both
-    are 1 when no step survived.
+    are 1 when no step survived. The one formula of the project: :class:`Trial` and
+    :class:`~coevo.engine.batch.BatchResult` both call it.
     """
-    if n == 0:
-        return 1.0, 1.0
+    n = np.asarray(steps)
     full = n * TURN_LIMIT
-    excess = 1.0 - 0.5 * min(1.0, sum_abs_turn / full)
-    unbalance = 1.0 - 0.5 * min(1.0, abs(sum_turn) / full)
-    return excess, unbalance
+    with np.errstate(divide="ignore", invalid="ignore"):
+        excess = 1.0 - 0.5 * np.minimum(1.0, np.asarray(sum_abs_turn) / full)
+        unbalance = 1.0 - 0.5 * np.minimum(1.0, np.abs(sum_turn) / full)
+    return np.where(n == 0, 1.0, excess), np.where(n == 0, 1.0, unbalance)
 
 
-def fitness(raw: float, excess_penalty: float, unbalance_penalty: float) -> float:
-    """``raw * excess_penalty * unbalance_penalty`` (the paper's circumnavigator: 1.0, 0.69
-    and 0.93 give 0.64)."""
-    return raw * excess_penalty * unbalance_penalty
+def trial_score(steps, step_limit: int, sum_abs_turn, sum_turn) -> np.ndarray:
+    """The paper's score, ``raw * excess_penalty * unbalance_penalty`` with ``raw = steps /
+    step_limit`` (its circumnavigator: 1.0, 0.69 and 0.93 give 0.64); 0 when
+    ``step_limit`` is 0."""
+    excess, unbalance = penalties(steps, sum_abs_turn, sum_turn)
+    raw = np.asarray(steps) / step_limit if step_limit else np.zeros_like(excess)
+    return raw * excess * unbalance
 
 
 @dataclass(frozen=True, eq=False)
@@ -54,26 +64,20 @@ class Trial:
     sum_turn: float
     left: int
     right: int
-    max_steps: int = STEPS
+    step_limit: int = STEP_LIMIT
 
     @property
     def raw(self) -> float:
-        return self.steps / self.max_steps
+        return self.steps / self.step_limit if self.step_limit else 0.0
 
     @property
     def excess_penalty(self) -> float:
-        return penalties(self.steps, self.sum_abs_turn, self.sum_turn)[0]
+        return float(penalties(self.steps, self.sum_abs_turn, self.sum_turn)[0])
 
     @property
     def unbalance_penalty(self) -> float:
-        return penalties(self.steps, self.sum_abs_turn, self.sum_turn)[1]
+        return float(penalties(self.steps, self.sum_abs_turn, self.sum_turn)[1])
 
     @property
-    def fitness(self) -> float:
-        return fitness(self.raw, self.excess_penalty, self.unbalance_penalty)
-
-    def summary(self) -> dict:
-        return {"steps": self.steps, "cause": self.cause, "raw": self.raw,
-                "excess_penalty": self.excess_penalty,
-                "unbalance_penalty": self.unbalance_penalty, "fitness": self.fitness,
-                "left": self.left, "right": self.right}
+    def score(self) -> float:
+        return float(trial_score(self.steps, self.step_limit, self.sum_abs_turn, self.sum_turn))

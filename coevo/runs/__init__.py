@@ -1,1 +1,2 @@
-"""Runs: configuration, run folders, Parquet tables, checkpoints and resume."""
+"""Runs: configuration, the registry of run kinds, run folders, declared tables, Parquet,
+checkpoints and resume. Only this package (with ``studies`` and the CLI) touches files."""

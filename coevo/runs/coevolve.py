@@ -1,25 +1,26 @@
-"""Host-parasite runs: configuration, the run folder, per-epoch checkpoints and resume."""
+"""Host-parasite runs: configuration, the run folder, per-epoch checkpoints, resume, replay."""
 
 from __future__ import annotations
 
-import shutil
 import time
 from collections.abc import Callable
 from pathlib import Path
 
 from coevo.coevolution.config import CoevolveConfig
-from coevo.coevolution.engine import Coevolution, EpochLog
-from coevo.runs.config import dump_toml, from_dict, to_dict
+from coevo.coevolution.loop import Coevolution, EpochLog
+from coevo.runs.config import ConfigError, dump_toml, from_dict, to_dict
+from coevo.runs.folder import RunFolder
 from coevo.runs.io import read_json, write_json, write_text
-from coevo.runs.tables import drop_parts_after, write_part
+from coevo.runs.kinds import RUN_KINDS
+from coevo.runs.replay import format_replay, read_program, replay
+from coevo.runs.schema import table
+from coevo.runs.tables import drop_parts_after, read_table, write_part
 
 TABLES = ("births", "encounters", "epochs", "rejections")
-REJECTION_COLUMNS = ["epoch", "reason", "count"]
 
 
 def load_coevolve_config(data: dict, where: str) -> CoevolveConfig:
     return from_dict(CoevolveConfig, data, where)
-
 
 
 class CoevolveRun:
@@ -30,62 +31,71 @@ class CoevolveRun:
     last checkpoint, dropping table parts written after it, to the same tables.
     """
 
-    def __init__(self, cfg: CoevolveConfig, out: Path):
-        self.cfg, self.out = cfg, Path(out)
-        self.engine = Coevolution(cfg)
+    unit = "epoch"
+
+    def __init__(self, cfg: CoevolveConfig, folder: RunFolder):
+        self.cfg, self.folder = cfg, folder
+        self.loop = Coevolution(cfg)
         self.critter_steps = 0
         self.elapsed = 0.0
 
-    def start(self) -> None:
-        self.out.mkdir(parents=True, exist_ok=True)
-        write_text(self.out / "config.toml", dump_toml(to_dict(self.cfg)))
+    @property
+    def done(self) -> bool:
+        return self.loop.done
 
-    @classmethod
-    def resume(cls, out: Path, cfg: CoevolveConfig) -> CoevolveRun:
-        run = cls(cfg, out)
-        ck = out / "checkpoint" / "state.json"
+    @property
+    def position(self) -> int:
+        return max(self.loop.epochs_done, 0)
+
+    @property
+    def total(self) -> int:
+        return self.cfg.epochs
+
+    def start(self) -> None:
+        self.folder.path.mkdir(parents=True, exist_ok=True)
+        write_text(self.folder.config, dump_toml(to_dict(self.cfg)))
+
+    def load_checkpoint(self) -> None:
+        """Continue from the checkpoint, dropping what was written after it."""
+        ck = self.folder.checkpoint
         last = -1
         if ck.exists():
             state = read_json(ck)
-            run.engine.load_state(state["engine"])
-            run.critter_steps = state["critter_steps"]
-            run.elapsed = state["elapsed"]
-            last = run.engine.epochs_done
+            self.loop.load_state(state["loop"])
+            self.critter_steps = state["critter_steps"]
+            self.elapsed = state["elapsed"]
+            last = self.loop.epochs_done
         for name in TABLES:
-            drop_parts_after(out, name, last)
-        champions = out / "champions"
+            drop_parts_after(self.folder.path, name, last)
+        champions = self.folder.champions
         if champions.is_dir():
             for f in champions.iterdir():
                 if f.name.startswith(".") or int(f.stem.rsplit("epoch", 1)[1]) > last:
                     f.unlink()
-        return run
 
     def _write_epoch(self, log: EpochLog) -> None:
-        e = log.epoch
-        write_part(self.out, "births", e, log.births)
-        write_part(self.out, "encounters", e, log.encounters)
-        write_part(self.out, "epochs", e, log.stats)
-        write_part(self.out, "rejections", e,
-                   [{"epoch": e, "reason": r, "count": int(c)}
-                    for r, c in sorted(log.rejections.items())], columns=REJECTION_COLUMNS)
-        cid, critter = log.champions["critter"]
-        lid, layout = log.champions["layout"]
-        ch = self.out / "champions"
-        write_text(ch / f"critter-epoch{e:04d}.lisp", f";; critter {cid}, epoch {e}\n"
-                   f"{critter.text}\n")
-        write_text(ch / f"layout-epoch{e:04d}.json",
-                   layout.to_json(self.cfg.layouts.genome, f"{self.cfg.experiment} layout {lid} "
-                                  f"epoch {e}"))
-        write_json(self.out / "checkpoint" / "state.json", {
-            "engine": self.engine.state(), "critter_steps": self.critter_steps,
+        e, out = log.epoch, self.folder.path
+        write_part(out, table("coevolve", "births"), e, log.births)
+        write_part(out, table("coevolve", "encounters"), e, log.encounters)
+        write_part(out, table("coevolve", "epochs"), e, log.stats)
+        write_part(out, table("coevolve", "rejections"), e,
+                   [{"pool": pool, "epoch": e, "reason": r, "count": int(c)}
+                    for pool, counts in log.rejections.items()
+                    for r, c in sorted(counts.items())])
+        for side in self.loop.sides:
+            ident, genome = log.champions[side.name]
+            suffix, text = side.species.champion_file(genome, ident, e, self.cfg.experiment)
+            write_text(self.folder.champions / f"{side.name}-epoch{e:04d}.{suffix}", text)
+        write_json(self.folder.checkpoint, {
+            "loop": self.loop.state(), "critter_steps": self.critter_steps,
             "elapsed": self.elapsed})
 
     def run(self, progress: Callable[[dict], None] | None = None,
             stop_after: int | None = None) -> None:
         epochs = 0
-        while not self.engine.done:
+        while not self.loop.done:
             t0 = time.perf_counter()
-            log = self.engine.step()
+            log = self.loop.step()
             self.elapsed += time.perf_counter() - t0
             self.critter_steps += log.critter_steps
             self._write_epoch(log)
@@ -98,16 +108,64 @@ class CoevolveRun:
             epochs += 1
             if stop_after is not None and epochs >= stop_after:
                 return
-        write_json(self.out / "run.json", {
+        write_json(self.folder.run_json, {
             "experiment": self.cfg.experiment, "seed": self.cfg.seed, "kind": "coevolve",
-            "epochs": self.engine.epochs_done, "births": self.engine.births,
-            "encounters": self.engine.encounter_count, "critter_steps": self.critter_steps,
+            "epochs": self.loop.epochs_done, "births": self.loop.births,
+            "encounters": self.loop.encounters.count, "critter_steps": self.critter_steps,
             "compute_seconds": round(self.elapsed, 3), "status": "complete"})
 
+    def report(self) -> str:
+        rate = self.critter_steps / max(self.elapsed, 1e-9)
+        ep = read_table(self.folder.path, "epochs")
+        last = ep[ep["epoch"] == ep["epoch"].max()].set_index("pool")
+        return (f"{self.cfg.experiment}: {int(ep['epoch'].max())} epochs, "
+                f"{self.loop.encounters.count} encounters; critters best "
+                f"{last.loc['critter', 'best']:.4f} mean {last.loc['critter', 'mean']:.4f}; "
+                f"layouts best {last.loc['layout', 'best']:.4f} mean "
+                f"{last.loc['layout', 'mean']:.4f}; {rate:.3g} critter-steps/s")
 
-def reset(out: Path) -> None:
-    """Remove a run folder's outputs (for ``--force``)."""
-    for name in (*TABLES, "champions", "checkpoint", "figures"):
-        p = out / (f"{name}.parquet" if name in TABLES else name)
-        if p.is_dir():
-            shutil.rmtree(p)
+
+@RUN_KINDS.register("coevolve")
+class CoevolveKind:
+    """Host-parasite coevolution: critters against obstacle layouts."""
+
+    name = "coevolve"
+    tables = TABLES
+
+    @staticmethod
+    def load(data: dict, where: str) -> CoevolveConfig:
+        return load_coevolve_config(data, where)
+
+    @staticmethod
+    def new(cfg: CoevolveConfig, folder: RunFolder) -> CoevolveRun:
+        return CoevolveRun(cfg, folder)
+
+    @staticmethod
+    def resume(cfg: CoevolveConfig, folder: RunFolder) -> CoevolveRun:
+        run = CoevolveRun(cfg, folder)
+        run.load_checkpoint()
+        return run
+
+    @staticmethod
+    def replay(folder: RunFolder, program: str | Path | None = None) -> str:
+        """The last epoch's champion critter (or ``program``) on the last champion layout,
+        from each start."""
+        from coevo.world.course import course
+
+        cfg = load_coevolve_config(folder.read_config(), str(folder.config))
+        layouts = sorted(folder.champions.glob("layout-epoch*.json"))
+        critters = sorted(folder.champions.glob("critter-epoch*.lisp"))
+        if not layouts or not critters:
+            raise ConfigError(f"{folder}: no champions to replay")
+        prog = read_program(program or critters[-1])
+        lay = course(layouts[-1])
+        trials, value = replay(prog, lay.cases, step_limit=cfg.step_limit,
+                               aggregate=cfg.aggregate)
+        return f"champion layout: {layouts[-1]}\n" + format_replay(
+            prog, lay.cases, trials, cfg.aggregate, value)
+
+    @staticmethod
+    def replay_program(cfg: CoevolveConfig, program: str | Path) -> str:
+        raise ConfigError(f"{cfg.experiment}: a host-parasite experiment has no fixed fitness "
+                          "cases to replay a program on; replay one of its run folders "
+                          "(`coevo replay RUN_DIR --program FILE`)")

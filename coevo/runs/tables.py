@@ -2,7 +2,8 @@
 
 Each part is written atomically, and a resumed run first deletes the parts its checkpoint
 does not cover, so rows are never duplicated; :func:`read_table` reads the parts in order
-(``pandas.read_parquet`` on the folder works too).
+(``pandas.read_parquet`` on the folder works too). Every part is checked against its
+declared schema (:mod:`coevo.runs.schema`) before it is written.
 """
 
 from __future__ import annotations
@@ -12,16 +13,15 @@ from pathlib import Path
 import pandas as pd
 
 from coevo.runs.io import write_parquet
+from coevo.runs.schema import Table
 
 
 def part_path(run_dir: Path, name: str, index: int) -> Path:
     return Path(run_dir) / f"{name}.parquet" / f"part-{index:05d}.parquet"
 
 
-def write_part(run_dir: Path, name: str, index: int, rows: list[dict] | pd.DataFrame,
-               columns: list[str] | None = None) -> None:
-    df = rows if isinstance(rows, pd.DataFrame) else pd.DataFrame(rows, columns=columns)
-    write_parquet(part_path(run_dir, name, index), df)
+def write_part(run_dir: Path, table: Table, index: int, rows: list[dict] | pd.DataFrame) -> None:
+    write_parquet(part_path(run_dir, table.name, index), table.frame(rows))
 
 
 def parts(run_dir: Path, name: str) -> list[Path]:
@@ -31,7 +31,7 @@ def parts(run_dir: Path, name: str) -> list[Path]:
 
 def read_table(run_dir: str | Path, name: str) -> pd.DataFrame:
     """A table of a run folder as one DataFrame: its parts in order, or a single Parquet
-    file of that name (as in the consolidated reference results)."""
+    file of that name (single-pool runs, and the consolidated reference results)."""
     single = Path(run_dir) / f"{name}.parquet"
     if single.is_file():
         return pd.read_parquet(single)

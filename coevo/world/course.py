@@ -146,7 +146,3 @@ def course(name_or_path: str | Path) -> Course:
         names = sorted(p.stem for p in _COURSES.glob("*.json"))
         raise CourseError(f"unknown course {s!r}; shipped courses: {', '.join(names)}")
     return load_course(s)
-
-
-def shipped_courses() -> list[str]:
-    return sorted(p.stem for p in _COURSES.glob("*.json"))

@@ -8,54 +8,46 @@ draw comes from streams spawned off the run's ``SeedSequence``.
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
+from coevo.critters.config import CritterConfig
+from coevo.critters.species import CritterSpecies
 from coevo.engine.batch import simulate_batch
-from coevo.lang.generate import GeneratorConfig, ramped_programs
+from coevo.engine.trial import STEP_LIMIT
 from coevo.lang.program import Program, parse
-from coevo.lang.variation import VariationConfig, breed
 from coevo.pools.aggregators import AGGREGATORS
 from coevo.pools.pool import Pool
-from coevo.pools.selection import REPLACEMENT, SELECTION
+from coevo.pools.selection import REPLACEMENT
 
 
 @dataclass(frozen=True)
-class GPConfig:
-    """The steady-state GP of one pool (defaults: the paper's, where it says)."""
+class GPConfig(CritterConfig):
+    """The steady-state GP of one pool on fixed fitness cases (defaults: the paper's).
 
-    pool_size: int = 1000
+    ``individuals`` counts every individual evaluated, the initial pool included;
+    ``insertion`` ``"if_better"`` inserts a newborn only where it beats the one it would
+    replace; ``aggregate`` names how case scores make a fitness.
+    """
+
     individuals: int = 40000
-    batch_size: int = 1
-    selection: str = "tournament"
-    tournament_size: int = 7
-    replacement: str = "inverse_tournament"
-    replacement_size: int = 7
-    insertion: str = "always"  # or "if_better": the newborn must beat the one it replaces
+    insertion: str = "always"
     aggregate: str = "mean"
-    steps: int = 300
-    max_breed_tries: int = 10_000
-    generator: GeneratorConfig = field(default_factory=GeneratorConfig)
-    variation: VariationConfig = field(default_factory=VariationConfig)
+    step_limit: int = STEP_LIMIT
 
     def __post_init__(self) -> None:
-        if self.pool_size < 2:
-            raise ValueError("pool_size must be at least 2")
+        super().__post_init__()
         if self.individuals < self.pool_size:
             raise ValueError(f"individuals ({self.individuals}) counts the initial pool, so it "
                              f"must be at least pool_size ({self.pool_size})")
-        if not self.batch_size >= 1:
-            raise ValueError("batch_size must be at least 1")
-        for name, reg in (("selection", SELECTION), ("replacement", REPLACEMENT),
-                          ("aggregate", AGGREGATORS)):
-            if getattr(self, name) not in reg:
-                raise ValueError(f"{name}: unknown {name} {getattr(self, name)!r}; known: "
-                                 f"{', '.join(reg.names())}")
+        if self.aggregate not in AGGREGATORS:
+            raise ValueError(f"aggregate: unknown aggregate {self.aggregate!r}; known: "
+                             f"{', '.join(AGGREGATORS.names())}")
         if self.insertion not in ("always", "if_better"):
             raise ValueError(f"insertion must be 'always' or 'if_better', not {self.insertion!r}")
-        if self.tournament_size < 1 or self.replacement_size < 1:
-            raise ValueError("tournament sizes must be at least 1")
+        if self.step_limit < 1:
+            raise ValueError("step_limit must be at least 1")
 
 
 @dataclass
@@ -65,7 +57,7 @@ class Births:
     ids: np.ndarray
     parents: np.ndarray  # (n, 2), -1 for the initial pool
     programs: list[Program]
-    case_fitness: np.ndarray  # (n, n_cases)
+    case_score: np.ndarray  # (n, n_cases)
     case_steps: np.ndarray
     case_cause: np.ndarray
     fitness: np.ndarray
@@ -79,6 +71,7 @@ class SteadyStateGP:
 
     def __init__(self, cfg: GPConfig, cases: Sequence, seed: int | np.random.SeedSequence):
         self.cfg = cfg
+        self.species = CritterSpecies(cfg)
         self.cases = list(cases)
         self.n_cases = len(self.cases)
         if self.n_cases == 0:
@@ -88,11 +81,10 @@ class SteadyStateGP:
         self.rng_init = np.random.default_rng(init_ss)
         self.rng_breed = np.random.default_rng(breed_ss)
         self.rng_replace = np.random.default_rng(replace_ss)
-        self.pool: Pool[Program] = Pool(key=str)
-        self.case_fitness: list[np.ndarray] = []  # per slot
+        self.pool: Pool[Program] = Pool(key=self.species.key)
+        self.case_score: list[np.ndarray] = []  # per slot
         self.born = 0
         self._aggregate = AGGREGATORS[cfg.aggregate]
-        self._select = SELECTION[cfg.selection]
         self._replace = REPLACEMENT[cfg.replacement]
 
     @property
@@ -100,9 +92,9 @@ class SteadyStateGP:
         return self.born >= self.cfg.individuals
 
     def _evaluate(self, programs: list[Program]):
-        res = simulate_batch(programs, self.cases, steps=self.cfg.steps)
-        fit = res.fitness
-        return res, fit, self._aggregate(fit)
+        res = simulate_batch(programs, self.cases, step_limit=self.cfg.step_limit)
+        score = res.score
+        return res, score, self._aggregate(score)
 
     def step(self, limit: int | None = None) -> Births:
         """Evaluate the initial pool (first call) or breed, evaluate and insert one batch of
@@ -114,8 +106,8 @@ class SteadyStateGP:
         n = min(self.cfg.batch_size, self.cfg.individuals - self.born)
         if limit is not None:
             n = max(1, min(n, limit))
-        kids, parents = self._breed(n)
-        res, case_fit, fit = self._evaluate(kids)
+        kids, parents, _ = self.species.breed(self.rng_breed, self.pool, n)
+        res, case_score, fit = self._evaluate(kids)
         ids = np.arange(self.born, self.born + n)
         inserted = np.zeros(n, dtype=bool)
         replaced = np.full(n, -1, dtype=np.int64)
@@ -126,29 +118,23 @@ class SteadyStateGP:
                 continue
             replaced[k] = self.pool.ids[slot]
             self.pool.replace(slot, kids[k], int(ids[k]), float(fit[k]))
-            self.case_fitness[slot] = case_fit[k]
+            self.case_score[slot] = case_score[k]
             pf[slot] = fit[k]
             inserted[k] = True
         self.born += n
-        return Births(ids, parents, kids, case_fit, res.steps, res.cause, fit, inserted, replaced,
-                      res.critter_steps)
+        return Births(ids, parents, kids, case_score, res.steps, res.cause, fit, inserted,
+                      replaced, res.critter_steps)
 
     def _initial(self) -> Births:
-        cfg = self.cfg
-        progs = ramped_programs(self.rng_init, cfg.pool_size, cfg.generator)
-        res, case_fit, fit = self._evaluate(progs)
+        progs, _ = self.species.initial(self.rng_init, self.cfg.pool_size)
+        res, case_score, fit = self._evaluate(progs)
         for k, p in enumerate(progs):
             self.pool.add(p, k, float(fit[k]))
-            self.case_fitness.append(case_fit[k])
+            self.case_score.append(case_score[k])
         n = len(progs)
         self.born = n
-        return Births(np.arange(n), np.full((n, 2), -1), progs, case_fit, res.steps, res.cause,
-                      fit, np.ones(n, dtype=bool), np.full(n, -1), res.critter_steps)
-
-    def _breed(self, n: int) -> tuple[list[Program], np.ndarray]:
-        cfg = self.cfg
-        return breed_unique(self.rng_breed, self.pool, n, self._select, cfg.tournament_size,
-                            cfg.variation, cfg.generator, cfg.max_breed_tries)
+        return Births(np.arange(n), np.full((n, 2), -1), progs, case_score, res.steps,
+                      res.cause, fit, np.ones(n, dtype=bool), np.full(n, -1), res.critter_steps)
 
     # -- state, for checkpoints ------------------------------------------------------
     def state(self) -> dict:
@@ -158,48 +144,18 @@ class SteadyStateGP:
             "programs": list(self.pool.keys),
             "ids": list(self.pool.ids),
             "fitness": self.pool.fitness.tolist(),
-            "case_fitness": [c.tolist() for c in self.case_fitness],
+            "case_score": [c.tolist() for c in self.case_score],
             "rng": [r.bit_generator.state for r in
                     (self.rng_init, self.rng_breed, self.rng_replace)],
         }
 
     def load_state(self, state: dict) -> None:
         self.born = int(state["born"])
-        self.pool = Pool(key=str)
+        self.pool = Pool(key=self.species.key)
         for text, ident, f in zip(state["programs"], state["ids"], state["fitness"],
                                   strict=True):
             self.pool.add(parse(text), int(ident), float(f), key=text)
-        self.case_fitness = [np.asarray(c, dtype=np.float64) for c in state["case_fitness"]]
+        self.case_score = [np.asarray(c, dtype=np.float64) for c in state["case_score"]]
         for r, s in zip((self.rng_init, self.rng_breed, self.rng_replace), state["rng"],
                         strict=True):
             r.bit_generator.state = s
-
-
-def breed_unique(rng: np.random.Generator, pool: Pool[Program], n: int, select, tsize: int,
-                 variation: VariationConfig, generator: GeneratorConfig,
-                 max_tries: int) -> tuple[list[Program], np.ndarray]:
-    """``n`` offspring of tournament-selected parents, each new to the pool and to the
-    batch and within the size limit (bred again otherwise); returns them and their parents'
-    ids ``(n, 2)``."""
-    pf = pool.fitness
-    kids: list[Program] = []
-    parents = np.empty((n, 2), dtype=np.int64)
-    pending: set[str] = set()
-    for k in range(n):
-        for _ in range(max_tries):
-            a = select(rng, pf, tsize)
-            b = select(rng, pf, tsize)
-            child = breed(rng, pool.genomes[a], pool.genomes[b], variation, generator)
-            if len(child) > variation.max_size:
-                continue
-            key = child.text
-            if key in pool or key in pending:
-                continue
-            pending.add(key)
-            kids.append(child)
-            parents[k] = (pool.ids[a], pool.ids[b])
-            break
-        else:
-            raise RuntimeError(f"no new unique offspring within {max_tries} tries: the pool "
-                               "has converged")
-    return kids, parents

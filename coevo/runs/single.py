@@ -1,4 +1,4 @@
-"""Single-pool experiments (the paper's runs): configuration, run folder, resume."""
+"""Single-pool experiments (the paper's runs): configuration, run folder, resume, replay."""
 
 from __future__ import annotations
 
@@ -10,11 +10,18 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from coevo.critters.gp import Births, GPConfig, SteadyStateGP
 from coevo.engine.trial import CAUSES
-from coevo.pools.gp import Births, GPConfig, SteadyStateGP
 from coevo.runs.config import ConfigError, dump_toml, from_dict, to_dict
+from coevo.runs.folder import RunFolder
 from coevo.runs.io import read_json, write_json, write_parquet, write_text
+from coevo.runs.kinds import RUN_KINDS
+from coevo.runs.replay import format_replay, read_program, replay
+from coevo.runs.schema import table
 from coevo.world.course import Course, CourseError, check_pose, course
+
+BIRTHS = table("evolve", "births")
+SUMMARY = table("evolve", "summary")
 
 
 @dataclass(frozen=True)
@@ -66,18 +73,20 @@ def resolve_cases(cfg: EvolveConfig, where: str) -> list[tuple[Course, tuple]]:
     return cases
 
 
-
 class EvolveRun:
     """Drives a :class:`SteadyStateGP` and keeps its run folder up to date.
 
-    Every ``summary_every`` individuals it rewrites ``births.parquet`` and
-    ``summary.parquet`` and then the checkpoint (all atomically), so a killed run resumes
-    from the last checkpoint, dropping the rows written after it, to the same tables.
+    Every ``summary_every`` individuals it rewrites the births and summary tables and then
+    the checkpoint (all atomically), so a killed run resumes from the last checkpoint,
+    dropping the rows written after it, to the same tables.
     """
 
-    def __init__(self, cfg: EvolveConfig, cases: list, out: Path):
-        self.cfg, self.cases, self.out = cfg, cases, Path(out)
-        self.gp = SteadyStateGP(cfg, [(c.segments, s) for c, s in cases], cfg.seed)
+    unit = "ind"
+
+    def __init__(self, cfg: EvolveConfig, folder: RunFolder, cases: list | None = None):
+        self.cfg, self.folder = cfg, folder
+        self.cases = resolve_cases(cfg, str(folder.config)) if cases is None else cases
+        self.gp = SteadyStateGP(cfg, [(c.segments, s) for c, s in self.cases], cfg.seed)
         self.births: list[pd.DataFrame] = []  # written rows (one frame after each flush)
         self._pending: list[Births] = []  # batches since the last flush
         self.summary: list[dict] = []
@@ -85,29 +94,39 @@ class EvolveRun:
         self.elapsed = 0.0
         self._next_summary = cfg.summary_every
 
+    # -- progress --------------------------------------------------------------------
+    @property
+    def done(self) -> bool:
+        return self.gp.done
+
+    @property
+    def position(self) -> int:
+        return self.gp.born
+
+    @property
+    def total(self) -> int:
+        return self.cfg.individuals
+
     # -- folder ----------------------------------------------------------------------
     def start(self) -> None:
-        self.out.mkdir(parents=True, exist_ok=True)
-        write_text(self.out / "config.toml", dump_toml(to_dict(self.cfg)))
+        self.folder.path.mkdir(parents=True, exist_ok=True)
+        write_text(self.folder.config, dump_toml(to_dict(self.cfg)))
 
-    @classmethod
-    def resume(cls, out: Path, cfg: EvolveConfig, cases: list) -> EvolveRun:
-        run = cls(cfg, cases, out)
-        ck = out / "checkpoint" / "state.json"
+    def load_checkpoint(self) -> None:
+        """Continue from the checkpoint (none: the run was killed before it, start over)."""
+        ck = self.folder.checkpoint
         if not ck.exists():
-            return run  # killed before the first checkpoint: start over
+            return
         state = read_json(ck)
-        run.gp.load_state(state["gp"])
-        run.summary = state["summary"]
-        run.critter_steps = state["critter_steps"]
-        run.elapsed = state["elapsed"]
-        run._next_summary = state["next_summary"]
-        births = pd.read_parquet(out / "births.parquet")
-        run.births = [births[births["id"] < run.gp.born].reset_index(drop=True)]
-        return run
+        self.gp.load_state(state["gp"])
+        self.summary = state["summary"]
+        self.critter_steps = state["critter_steps"]
+        self.elapsed = state["elapsed"]
+        self._next_summary = state["next_summary"]
+        births = pd.read_parquet(self.folder.table("births"))
+        self.births = [births[births["id"] < self.gp.born].reset_index(drop=True)]
 
-    @staticmethod
-    def _births_frame(batches: list[Births]) -> pd.DataFrame:
+    def _births_frame(self, batches: list[Births]) -> pd.DataFrame:
         """The births table rows of several batches, built in one go (a DataFrame per
         batch of one cost more than the whole evolution)."""
         def cat(f):
@@ -116,21 +135,21 @@ class EvolveRun:
         ids = cat(lambda b: b.ids).astype(np.int64)
         parents = cat(lambda b: b.parents).astype(np.int64)
         programs = [p for b in batches for p in b.programs]
-        case_fitness, case_steps, case_cause = (cat(lambda b: b.case_fitness),
-                                                cat(lambda b: b.case_steps),
-                                                cat(lambda b: b.case_cause))
+        case_score, case_steps, case_cause = (cat(lambda b: b.case_score),
+                                              cat(lambda b: b.case_steps),
+                                              cat(lambda b: b.case_cause))
         cols: dict = {"id": ids, "parent_a": parents[:, 0], "parent_b": parents[:, 1],
                       "birth": ids.copy(),
                       "size": np.array([len(p) for p in programs], dtype=np.int64),
                       "program": [p.text for p in programs]}
-        for k in range(case_fitness.shape[1]):
-            cols[f"case{k}_fitness"] = case_fitness[:, k]
+        for k in range(case_score.shape[1]):
+            cols[f"case{k}_score"] = case_score[:, k]
             cols[f"case{k}_steps"] = case_steps[:, k].astype(np.int64)
-            cols[f"case{k}_cause"] = np.asarray(CAUSES)[case_cause[:, k]]
+            cols[f"case{k}_cause"] = np.asarray(CAUSES, dtype=object)[case_cause[:, k]]
         cols["fitness"] = cat(lambda b: b.fitness)
         cols["inserted"] = cat(lambda b: b.inserted)
         cols["replaced"] = cat(lambda b: b.replaced).astype(np.int64)
-        return pd.DataFrame(cols)
+        return BIRTHS.frame(cols, len(self.cases))
 
     def _summary_row(self) -> dict:
         pool = self.gp.pool
@@ -141,19 +160,20 @@ class EvolveRun:
                 "best_id": int(pool.ids[best]), "best_size": len(pool.genomes[best]),
                 "mean_size": float(np.mean([len(g) for g in pool.genomes])),
                 "best_program": pool.keys[best],
-                **{f"best_case{k}_fitness": float(v)
-                   for k, v in enumerate(self.gp.case_fitness[best])}}
+                **{f"best_case{k}_score": float(v)
+                   for k, v in enumerate(self.gp.case_score[best])}}
 
     def _flush(self) -> None:
         births = pd.concat([*self.births, self._births_frame(self._pending)],
                            ignore_index=True)
         self._pending = []
         self.births = [births]
-        write_parquet(self.out / "births.parquet", births)
-        write_parquet(self.out / "summary.parquet", pd.DataFrame(self.summary))
+        write_parquet(self.folder.table("births"), births)
+        write_parquet(self.folder.table("summary"),
+                      SUMMARY.frame(self.summary, len(self.cases)))
         pool = self.gp.pool
-        write_text(self.out / "best.txt", pool.keys[pool.best()] + "\n")
-        write_json(self.out / "checkpoint" / "state.json", {
+        write_text(self.folder.best, pool.keys[pool.best()] + "\n")
+        write_json(self.folder.checkpoint, {
             "gp": self.gp.state(), "summary": self.summary,
             "critter_steps": self.critter_steps, "elapsed": self.elapsed,
             "next_summary": self._next_summary})
@@ -182,7 +202,57 @@ class EvolveRun:
             batches += 1
             if stop_after is not None and batches >= stop_after:
                 return
-        write_json(self.out / "run.json", {
-            "experiment": self.cfg.experiment, "seed": self.cfg.seed,
+        write_json(self.folder.run_json, {
+            "experiment": self.cfg.experiment, "seed": self.cfg.seed, "kind": "evolve",
             "individuals": self.gp.born, "critter_steps": self.critter_steps,
             "compute_seconds": round(self.elapsed, 3), "status": "complete"})
+
+    def report(self) -> str:
+        rate = self.critter_steps / max(self.elapsed, 1e-9)
+        last = self.summary[-1]
+        return (f"{self.cfg.experiment}: {last['individuals']} individuals, best fitness "
+                f"{last['best_fitness']:.4f} (id {last['best_id']}, size {last['best_size']}), "
+                f"pool mean {last['mean_fitness']:.4f}; {rate:.3g} critter-steps/s")
+
+
+@RUN_KINDS.register("evolve")
+class EvolveKind:
+    """The paper's runs: one pool of critters on fixed fitness cases."""
+
+    name = "evolve"
+    tables = ("births", "summary")
+
+    @staticmethod
+    def load(data: dict, where: str) -> EvolveConfig:
+        return load_evolve_config(data, where)[0]
+
+    @staticmethod
+    def new(cfg: EvolveConfig, folder: RunFolder) -> EvolveRun:
+        return EvolveRun(cfg, folder)
+
+    @staticmethod
+    def resume(cfg: EvolveConfig, folder: RunFolder) -> EvolveRun:
+        run = EvolveRun(cfg, folder)
+        run.load_checkpoint()
+        return run
+
+    @staticmethod
+    def replay(folder: RunFolder, program: str | Path | None = None) -> str:
+        """The run's best program (or ``program``) on each of its fitness cases."""
+        cfg, cases = load_evolve_config(folder.read_config(), str(folder.config))
+        prog = read_program(folder.best if program is None else program)
+        trials, value = replay(prog, cases, step_limit=cfg.step_limit,
+                               aggregate=cfg.aggregate)
+        return format_replay(prog, cases, trials, cfg.aggregate, value)
+
+    @staticmethod
+    def replay_program(cfg: EvolveConfig | None, program: str | Path) -> str:
+        """A program file on the fitness cases of ``cfg`` (default: an unnamed
+        experiment's)."""
+        cfg = EvolveConfig() if cfg is None else cfg
+        cases = resolve_cases(cfg, "defaults" if cfg.experiment == "unnamed" else
+                              cfg.experiment)
+        prog = read_program(program)
+        trials, value = replay(prog, cases, step_limit=cfg.step_limit,
+                               aggregate=cfg.aggregate)
+        return format_replay(prog, cases, trials, cfg.aggregate, value)

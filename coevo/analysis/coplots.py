@@ -7,9 +7,9 @@
 - ``champions.pdf`` / ``champions.png``: a grid of up to six epochs' champion layouts (spread
   evenly from epoch 0 to the last, the last always among them), each drawn as a course with
   the trail of that epoch's champion critter from each start, titled with the epoch and the
-  critter's fitness, steps and end on that layout.
+  critter's score, steps and end on that layout.
 
-The drawing uses the house style and helpers of :mod:`coevo.runs.plots` (``new_figure``,
+The drawing uses the house style and helpers of :mod:`coevo.analysis.plots` (``new_figure``,
 ``draw_course``, ``draw_trail``, ``save_figure``); like them, ``plot_pool_fitness`` takes an
 ``Axes`` and data, draws, and returns the ``Axes``. Nothing here prints.
 """
@@ -26,9 +26,8 @@ from matplotlib.figure import Figure
 from matplotlib.ticker import MaxNLocator
 
 import coevo
-from coevo.runs.coevolve import load_coevolve_config
 from coevo.runs.config import ConfigError, read_toml
-from coevo.runs.plots import (
+from coevo.analysis.plots import (
     CASE_COLORS,
     COLUMN_WIDTH,
     PAGE_WIDTH,
@@ -142,11 +141,11 @@ def champion_files(run_dir: str | Path) -> dict[int, tuple[Path, Path]]:
     return {e: (found["critter"][e], found["layout"][e]) for e in both}
 
 
-def champion_panels(run_dir: str | Path, steps: int = 300,
+def champion_panels(run_dir: str | Path, step_limit: int = 300,
                     n: int = MAX_CHAMPION_PANELS) -> list[tuple[int, object, list]]:
     """``(epoch, course, trials)`` of up to ``n`` epochs (``pick_epochs``): the epoch's
     champion layout as a Course and its champion critter's trial from each of the course's
-    starts (``steps`` long). Raises ConfigError if the run folder has no champions."""
+    starts (``step_limit`` long). Raises ConfigError if the run folder has no champions."""
     files = champion_files(run_dir)
     if not files:
         raise ConfigError(f"{run_dir}: no champions (champions/critter-epochNNNN.lisp with "
@@ -157,7 +156,8 @@ def champion_panels(run_dir: str | Path, steps: int = 300,
         program = read_program(critter_path)
         course = coevo.course(layout_path)
         trials = [coevo.simulate(program, course.segments,
-                                 start=tuple(float(v) for v in s), steps=steps)
+                                 start=tuple(float(v) for v in s),
+                                 step_limit=step_limit)
                   for s in course.starts]
         panels.append((e, course, trials))
     return panels
@@ -172,9 +172,9 @@ def champions_figure(panels: list[tuple[int, object, list]], title: str | None =
                      every: int = 3) -> Figure:
     """A grid of champion layouts, one panel per ``(epoch, course, trials)``: the course,
     and the champion critter's trail from each start (``trials``, one per start of the
-    course, one colour each). With one start the panel's title gives the critter's fitness
-    and end; with several, the title gives the mean fitness and a legend under the panel
-    each start's fitness and end (starts numbered from 1; the filled triangles)."""
+    course, one colour each). With one start the panel's title gives that trial's score
+    and end; with several, the title gives the mean score and a legend under the panel
+    each start's score and end (starts numbered from 1; the filled triangles)."""
     n = len(panels)
     ncols = min(n, CHAMPION_COLUMNS)
     nrows = -(-n // ncols)
@@ -190,13 +190,13 @@ def champions_figure(panels: list[tuple[int, object, list]], title: str | None =
             for k, t in enumerate(trials):
                 draw_trail(ax, t.trail, every=every, color=CASE_COLORS[k % len(CASE_COLORS)],
                            died=t.cause != "survived",
-                           label=f"start {k + 1}: {t.fitness:.3f}, {_ending(t)}")
+                           label=f"start {k + 1}: score {t.score:.3f}, {_ending(t)}")
             if len(trials) == 1:
                 t = trials[0]
-                head = f"epoch {epoch}\nfitness {t.fitness:.3f}, {_ending(t)}"
+                head = f"epoch {epoch}\nscore {t.score:.3f}, {_ending(t)}"
             else:
-                mean = float(np.mean([t.fitness for t in trials]))
-                head = f"epoch {epoch}\nfitness {mean:.3f} (mean of {len(trials)} starts)"
+                mean = float(np.mean([t.score for t in trials]))
+                head = f"epoch {epoch}\nmean score {mean:.3f} over {len(trials)} starts"
                 leg = ax.legend(loc="upper center", bbox_to_anchor=(0.5, 0.0), ncol=1,
                                 borderaxespad=0.2, handlelength=1.5)
                 for line in leg.get_lines():
@@ -223,6 +223,8 @@ def plot_coevolution(run_dir: Path) -> list[Path]:
     if data.get("kind") != "coevolve":
         raise ConfigError(f"{run_dir}: not a host-parasite run (config.toml kind is "
                           f"{data.get('kind', 'evolve')!r}, not 'coevolve')")
+    from coevo.runs.coevolve import load_coevolve_config
+
     cfg = load_coevolve_config(data, str(cfg_path))
     try:
         epochs = read_table(run_dir, "epochs")
@@ -235,7 +237,7 @@ def plot_coevolution(run_dir: Path) -> list[Path]:
     if missing:
         raise ConfigError(f"{run_dir}: the epochs table has no rows of pool "
                           f"{', '.join(missing)}")
-    panels = champion_panels(run_dir, cfg.steps)  # read everything before writing anything
+    panels = champion_panels(run_dir, cfg.step_limit)  # read everything before writing anything
 
     out = run_dir / "figures"
     paths = save_figure(fitness_figure(epochs, cfg.experiment), out / "fitness")

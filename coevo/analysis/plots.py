@@ -1,6 +1,6 @@
 """A run folder's figures (``coevo plot RUN_DIR``), and the house-style drawing functions.
 
-``plot_run`` replays the run's ``best.txt`` on each of its fitness cases and writes, under
+``plot_single`` replays the run's ``best.txt`` on each of its fitness cases and writes, under
 ``RUN_DIR/figures/``:
 
 - ``trails.pdf`` / ``trails.png``: the best program's trail on the course, one colour per
@@ -9,7 +9,7 @@
   processed (the paper's Figures 3 and 5).
 
 The drawing functions (``draw_course``, ``draw_trail``, ``plot_fitness``, ``save_figure``,
-``new_figure``) are re-exported by ``analysis/figures.py`` for the paper's figures. Each
+``new_figure``) are the public plot functions of :mod:`coevo.analysis`. Each
 drawing function takes a Matplotlib ``Axes`` and data, draws, and returns the ``Axes``; none
 shows or saves anything. Everything uses the ``matplotlib.figure.Figure`` API, so no
 backend (and no display) is needed.
@@ -32,6 +32,7 @@ from matplotlib.figure import Figure
 from matplotlib.ticker import MaxNLocator
 
 from coevo.runs.config import ConfigError
+from coevo.runs.folder import RunFolder
 
 log = logging.getLogger(__name__)
 
@@ -227,7 +228,7 @@ def trails_figure(cases: list, trials: list, title: str, every: int = 2) -> Figu
                 end = f"{t.cause} at step {t.steps + 1}" if died else f"{t.steps} steps"
                 draw_trail(ax, t.trail, every=every, color=CASE_COLORS[k % len(CASE_COLORS)],
                            died=died,
-                           label=f"start {_fmt_pose(cases[k][1])}: {t.fitness:.3f} ({end})")
+                           label=f"start {_fmt_pose(cases[k][1])}: score {t.score:.3f} ({end})")
             leg = ax.legend(loc="upper center", bbox_to_anchor=(0.5, 0.0), ncol=1,
                             borderaxespad=0.2, handlelength=1.5)
             for line in leg.get_lines():
@@ -243,10 +244,11 @@ def trails_figure(cases: list, trials: list, title: str, every: int = 2) -> Figu
     return fig
 
 
-def plot_run(run_dir: Path) -> list[Path]:
+def plot_single(run_dir: Path) -> list[Path]:
     """Draw a run folder's figures into ``run_dir/figures``; returns the files written
     (``trails.pdf``, ``trails.png``, ``fitness.pdf``, ``fitness.png``)."""
-    from coevo.runs.replay import load_run, read_program, replay
+    from coevo.runs.replay import read_program, replay
+    from coevo.runs.single import load_evolve_config
 
     run_dir = Path(run_dir)
     missing = [f for f in ("config.toml", "summary.parquet", "best.txt")
@@ -254,12 +256,14 @@ def plot_run(run_dir: Path) -> list[Path]:
     if missing:
         raise ConfigError(f"{run_dir}: not a complete run folder, missing "
                           f"{', '.join(missing)}")
-    cfg, cases = load_run(run_dir)
+    cfg, cases = load_evolve_config(RunFolder(run_dir).read_config(),
+                                    str(run_dir / "config.toml"))
     summary = pd.read_parquet(run_dir / "summary.parquet")
     if summary.empty:
         raise ConfigError(f"{run_dir}: summary.parquet has no rows")
     program = read_program(run_dir / "best.txt")
-    trials, value = replay(program, cases, steps=cfg.steps, aggregate=cfg.aggregate)
+    trials, value = replay(program, cases, step_limit=cfg.step_limit,
+                           aggregate=cfg.aggregate)
     logged = float(summary.sort_values("individuals")["best_fitness"].iloc[-1])
     if abs(logged - value) > 1e-9:
         log.warning("%s: best.txt replays to %s fitness %.10g, the summary's last row "

@@ -1,0 +1,335 @@
+"""Hillis-style host-parasite coevolution: two steady-state pools scored against each other.
+
+Every newborn meets ``k`` opponents of the other pool; every encounter (one critter, one
+layout, one start: a trial) is recorded for both sides with the opponent's id, and an
+individual's fitness is the configured aggregate of its recorded scores. Batches of births
+alternate between the pools at the ratio of their births per epoch; each batch's encounters
+run in one call of the engine's batch entry point. The loop is written once for any two
+species: side ``r`` plays role ``r`` of :data:`~coevo.coevolution.encounters.ROLES`.
+All randomness comes from named streams spawned off the run's ``SeedSequence``, and
+:meth:`Coevolution.state` captures everything, so a run resumed from a checkpoint continues
+exactly.
+"""
+
+from __future__ import annotations
+
+from collections import Counter
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from coevo.coevolution.config import CoevolveConfig
+from coevo.coevolution.encounters import ROLES, Encounters
+from coevo.coevolution.sampling import Sampler
+from coevo.critters.species import CritterSpecies
+from coevo.layouts.species import LayoutSpecies
+from coevo.pools.aggregators import AGGREGATORS
+from coevo.pools.pool import Pool
+from coevo.pools.selection import REPLACEMENT
+from coevo.pools.species import Species
+
+
+def fitness_entropy(fitness: np.ndarray, bins: int = 100) -> float:
+    """Rosca's (1995) phenotypic entropy: Shannon entropy (bits) of the pool over fitness
+    classes (here ``bins`` equal classes of [0, 1])."""
+    counts = np.bincount(np.clip((np.asarray(fitness) * bins).astype(int), 0, bins - 1),
+                         minlength=bins)
+    p = counts[counts > 0] / counts.sum()
+    return float(-(p * np.log2(p)).sum())
+
+
+def _distinct(opps: list[list[tuple[int, object]]]):
+    """The distinct opponents ``(id, genome)`` of a batch's newborns, in first-met order, and
+    ``(newborn, opponent index)`` for every encounter, newborn by newborn."""
+    unique: list[tuple[int, object]] = []
+    index: dict[int, int] = {}
+    which: list[tuple[int, int]] = []
+    for i, row in enumerate(opps):
+        for ident, genome in row:
+            if ident not in index:
+                index[ident] = len(unique)
+                unique.append((ident, genome))
+            which.append((i, index[ident]))
+    return unique, which
+
+
+@dataclass
+class Side:
+    """One pool of the arms race: its species and rules, and every member's recorded
+    encounters as ``(opponent id, score)``."""
+
+    species: Species
+    cfg: object  # the pool's configuration (selection, replacement, sampling, sizes)
+    pool: Pool
+    sampler: Sampler
+    records: list[list[tuple[int, float]]] = field(default_factory=list)
+    slot_of: dict[int, int] = field(default_factory=dict)
+    hof: list[dict] = field(default_factory=list)  # epoch, id, fitness
+    hof_genomes: list = field(default_factory=list)
+    next_id: int = 0
+    births: int = 0
+
+    @property
+    def name(self) -> str:
+        return self.species.name
+
+    def scores(self, slot: int) -> np.ndarray:
+        return np.asarray([s for _, s in self.records[slot]], dtype=np.float64)
+
+    def add(self, genome, ident: int, record: list[tuple[int, float]], fitness: float) -> None:
+        self.pool.add(genome, ident, fitness)
+        self.records.append(list(record))
+        self.slot_of[ident] = len(self.pool) - 1
+
+    def replace(self, slot: int, genome, ident: int, record: list[tuple[int, float]],
+                fitness: float) -> int:
+        old = self.pool.ids[slot]
+        del self.slot_of[old]
+        self.pool.replace(slot, genome, ident, fitness)
+        self.records[slot] = list(record)
+        self.slot_of[ident] = slot
+        return old
+
+
+@dataclass
+class EpochLog:
+    """Rows produced by one epoch (epoch 0: the initial pools), column lists per table."""
+
+    epoch: int
+    births: list[dict] = field(default_factory=list)
+    encounters: list[dict] = field(default_factory=list)
+    rejections: dict[str, Counter] = field(default_factory=dict)  # pool -> reason -> count
+    stats: list[dict] = field(default_factory=list)
+    champions: dict = field(default_factory=dict)  # pool -> (id, genome)
+    critter_steps: int = 0
+
+
+def default_species(cfg: CoevolveConfig) -> tuple[Species, Species]:
+    """The project's arms race: GP critters against obstacle layouts."""
+    return (CritterSpecies(cfg.critters),
+            LayoutSpecies(cfg.layouts, cfg.layouts.genome))
+
+
+class Coevolution:
+    """The two-pool loop. ``initial()`` makes epoch 0, then ``epoch()`` one epoch at a time.
+
+    ``species`` are the two sides, in the roles' order (host, parasite); by default
+    :func:`default_species` of the configuration.
+    """
+
+    def __init__(self, cfg: CoevolveConfig, species: tuple[Species, Species] | None = None):
+        self.cfg = cfg
+        species = default_species(cfg) if species is None else species
+        pool_cfgs = (cfg.critters, cfg.layouts)
+        self.sides = tuple(
+            Side(sp, pc, Pool(key=sp.key), Sampler(pc.sampling, pc.sampling_size))
+            for sp, pc in zip(species, pool_cfgs, strict=True))
+        names = [s.name for s in self.sides]
+        if tuple(names) != ROLES:
+            raise ValueError(f"species must play the roles {ROLES}, got {tuple(names)}")
+        streams = ([f"{n}_init" for n in names] + [f"{n}_breed" for n in names]
+                   + ["opponents", "starts", "replace"])
+        seq = np.random.SeedSequence(cfg.seed)
+        self.rng = {name: np.random.default_rng(s)
+                    for name, s in zip(streams, seq.spawn(len(streams)), strict=True)}
+        self.encounters = Encounters(cfg.layouts.genome.starts, cfg.layouts.genome.arena,
+                                     cfg.step_limit, cfg.virulence, self.rng["starts"])
+        self.epochs_done = -1  # -1: not even the initial pools
+        self._agg = AGGREGATORS[cfg.aggregate]
+
+    def _fitness(self, record: list[tuple[int, float]]) -> float:
+        return float(self._agg(np.asarray([s for _, s in record], dtype=np.float64)))
+
+    def _play(self, log: EpochLog, members, pairs, initiator: str) -> np.ndarray:
+        scores, rows, work = self.encounters.play(members, np.asarray(pairs, dtype=np.int64)
+                                                  .reshape(-1, 2), log.epoch, initiator)
+        log.encounters.extend(rows)
+        log.critter_steps += work
+        return scores
+
+    def _credit(self, side: Side, ident: int, opponent: int, score: float) -> None:
+        """Record an encounter on an opponent, if it is still in its pool."""
+        slot = side.slot_of.get(ident)
+        if slot is not None:
+            side.records[slot].append((opponent, float(score)))
+            side.pool.set_fitness(slot, self._fitness(side.records[slot]))
+
+    # -- epoch 0 ---------------------------------------------------------------------
+    def initial(self) -> EpochLog:
+        cfg = self.cfg
+        log = EpochLog(epoch=0)
+        members = []
+        for side in self.sides:
+            genomes, rej = side.species.initial(self.rng[f"{side.name}_init"],
+                                                side.cfg.pool_size)
+            log.rejections[side.name] = rej
+            members.append(list(enumerate(genomes)))
+        # each initial member of a side meets k initial members of the other side
+        k = cfg.encounters
+        opp = self.rng["opponents"]
+        pairs = []
+        for r in range(2):
+            n_other = len(members[1 - r])
+            for m in range(len(members[r])):
+                for j in opp.choice(n_other, size=min(k, n_other), replace=False):
+                    pair = [0, 0]
+                    pair[r], pair[1 - r] = m, int(j)
+                    pairs.append(pair)
+        scores = self._play(log, members, pairs, "initial")
+        records: list[list[list]] = [[[] for _ in m] for m in members]
+        for t, pair in enumerate(pairs):
+            for r in range(2):
+                opponent = members[1 - r][pair[1 - r]][0]
+                records[r][pair[r]].append((opponent, float(scores[t, r])))
+        for r, side in enumerate(self.sides):
+            for (i, g), rec in zip(members[r], records[r], strict=True):
+                fit = self._fitness(rec)
+                side.add(g, i, rec, fit)
+                log.births.append(self._birth_row(side, i, 0, i, (-1, -1), g, rec, fit, -1))
+            side.next_id = side.births = len(members[r])
+        self._close_epoch(log)
+        return log
+
+    # -- one epoch of births -----------------------------------------------------------
+    def epoch(self) -> EpochLog:
+        if self.epochs_done < 0:
+            raise RuntimeError("call initial() first")
+        log = EpochLog(epoch=self.epochs_done + 1)
+        for side in self.sides:
+            log.rejections[side.name] = Counter()
+        want = [side.cfg.epoch_births for side in self.sides]
+        done = [0, 0]
+        while done[0] < want[0] or done[1] < want[1]:
+            # the pool further behind its share of the epoch goes next (the host on ties)
+            frac = [d / w if w else 1.0 for d, w in zip(done, want, strict=True)]
+            r = 0 if frac[0] <= frac[1] else 1
+            n = min(self.sides[r].cfg.batch_size, want[r] - done[r])
+            self._batch(log, r, n)
+            done[r] += n
+        self._close_epoch(log)
+        return log
+
+    def _opponents(self, r: int, n: int) -> list[list[tuple[int, object]]]:
+        """For ``n`` newborns of side ``r``: k opponents ``(id, genome)`` from the other."""
+        me, other = self.sides[r], self.sides[1 - r]
+        fit = other.pool.fitness
+        out = []
+        for _ in range(n):
+            picks = me.sampler.draw(self.rng["opponents"], fit, len(other.hof),
+                                    self.cfg.encounters)
+            row = []
+            for where, idx in picks:
+                if where == "pool":
+                    row.append((other.pool.ids[idx], other.pool.genomes[idx]))
+                else:
+                    row.append((other.hof[idx]["id"], other.hof_genomes[idx]))
+            out.append(row)
+        return out
+
+    def _batch(self, log: EpochLog, r: int, n: int) -> None:
+        """Breed ``n`` newborns of side ``r``, play them against their opponents, credit
+        both sides, insert the newborns."""
+        me, other = self.sides[r], self.sides[1 - r]
+        kids, parents, rej = me.species.breed(self.rng[f"{me.name}_breed"], me.pool, n)
+        log.rejections[me.name].update(rej)
+        ids = list(range(me.next_id, me.next_id + n))
+        me.next_id += n
+        opps = self._opponents(r, n)
+        distinct, which = _distinct(opps)
+        members: list = [None, None]
+        members[r], members[1 - r] = list(zip(ids, kids, strict=True)), distinct
+        pairs = np.empty((len(which), 2), dtype=np.int64)
+        for t, (i, j) in enumerate(which):
+            pairs[t, r], pairs[t, 1 - r] = i, j
+        scores = self._play(log, members, pairs, me.name)
+        k = self.cfg.encounters
+        for i in range(n):
+            s = scores[i * k:(i + 1) * k]
+            for (oid, _), v in zip(opps[i], s[:, 1 - r], strict=True):
+                self._credit(other, oid, ids[i], v)
+            record = [(oid, float(v)) for (oid, _), v in zip(opps[i], s[:, r], strict=True)]
+            self._insert(log, me, kids[i], ids[i], parents[i], record)
+
+    def _insert(self, log: EpochLog, side: Side, genome, ident: int, parents, record) -> None:
+        fit = self._fitness(record)
+        slot = REPLACEMENT[side.cfg.replacement](self.rng["replace"], side.pool.fitness,
+                                                 side.cfg.replacement_size)
+        old = side.replace(slot, genome, ident, record, fit)
+        log.births.append(self._birth_row(side, ident, log.epoch, side.births, parents, genome,
+                                          record, fit, old))
+        side.births += 1
+
+    @staticmethod
+    def _birth_row(side: Side, ident: int, epoch: int, birth: int, parents, genome, record,
+                   fitness: float, replaced: int) -> dict:
+        """One row of the births table; ``fitness`` is the aggregate of the newborn's own
+        first encounters (it changes later, as opponents meet it: see the encounters)."""
+        return {"pool": side.name, "id": int(ident), "epoch": epoch, "birth": int(birth),
+                "parent_a": int(parents[0]), "parent_b": int(parents[1]),
+                **side.species.describe(genome), "encounters": len(record),
+                "fitness": fitness, "replaced": int(replaced)}
+
+    # -- epoch end -------------------------------------------------------------------
+    def _close_epoch(self, log: EpochLog) -> None:
+        self.epochs_done = log.epoch
+        for side in self.sides:
+            pool = side.pool
+            f = pool.fitness
+            best = pool.best()
+            genome = pool.genomes[best]
+            side.hof.append({"epoch": log.epoch, "id": int(pool.ids[best]),
+                             "fitness": float(f[best])})
+            side.hof_genomes.append(genome)
+            log.champions[side.name] = (int(pool.ids[best]), genome)
+            log.stats.append({
+                "pool": side.name, "epoch": log.epoch, "best": float(f[best]),
+                "median": float(np.median(f)), "mean": float(f.mean()),
+                "diversity": fitness_entropy(f), "champion_id": int(pool.ids[best]),
+                "births": side.births,
+                "mean_encounters": float(np.mean([len(r) for r in side.records])),
+                **side.species.stats(pool.genomes),
+                "rejections": int(sum(log.rejections[side.name].values()))})
+
+    @property
+    def done(self) -> bool:
+        return self.epochs_done >= self.cfg.epochs
+
+    def step(self) -> EpochLog:
+        return self.initial() if self.epochs_done < 0 else self.epoch()
+
+    @property
+    def births(self) -> dict[str, int]:
+        return {side.name: side.births for side in self.sides}
+
+    # -- checkpoints -------------------------------------------------------------------
+    def state(self) -> dict:
+        def side_state(side: Side) -> dict:
+            enc = side.species.encode
+            return {"genomes": [enc(g) for g in side.pool.genomes], "ids": list(side.pool.ids),
+                    "fitness": side.pool.fitness.tolist(),
+                    "records": [[[o, s] for o, s in rec] for rec in side.records],
+                    "hof": side.hof, "hof_genomes": [enc(g) for g in side.hof_genomes],
+                    "next_id": side.next_id, "births": side.births}
+        return {"epochs_done": self.epochs_done, "encounter_count": self.encounters.count,
+                "sides": {side.name: side_state(side) for side in self.sides},
+                "rng": {k: r.bit_generator.state for k, r in self.rng.items()}}
+
+    def load_state(self, state: dict) -> None:
+        for side in self.sides:
+            st = state["sides"][side.name]
+            dec = side.species.decode
+            side.pool = Pool(key=side.pool.key)
+            side.records, side.slot_of = [], {}
+            for g, i, f, rec in zip(st["genomes"], st["ids"], st["fitness"], st["records"],
+                                    strict=True):
+                side.pool.add(dec(g), int(i), float(f))
+                side.records.append([(int(o), float(s)) for o, s in rec])
+                side.slot_of[int(i)] = len(side.pool) - 1
+            side.hof = [dict(h) for h in st["hof"]]
+            side.hof_genomes = [dec(g) for g in st["hof_genomes"]]
+            side.next_id, side.births = int(st["next_id"]), int(st["births"])
+        self.epochs_done = int(state["epochs_done"])
+        self.encounters.count = int(state["encounter_count"])
+        for k, r in self.rng.items():
+            r.bit_generator.state = state["rng"][k]
+        self.encounters.forget()

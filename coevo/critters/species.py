@@ -1,0 +1,86 @@
+"""Critters as a species: GP programs, unique by their printed form."""
+
+from __future__ import annotations
+
+from collections import Counter
+
+import numpy as np
+
+from coevo.critters.config import CritterConfig
+from coevo.lang.generate import GeneratorConfig, ramped_programs
+from coevo.lang.program import Program, parse
+from coevo.lang.variation import VariationConfig, breed
+from coevo.pools.pool import Pool
+from coevo.pools.selection import SELECTION
+from coevo.pools.species import SPECIES
+
+
+def breed_unique(rng: np.random.Generator, pool: Pool[Program], n: int, select, tsize: int,
+                 variation: VariationConfig, generator: GeneratorConfig,
+                 max_tries: int) -> tuple[list[Program], np.ndarray]:
+    """``n`` offspring of tournament-selected parents, each new to the pool and to the
+    batch and within the size limit (bred again otherwise); returns them and their parents'
+    ids ``(n, 2)``."""
+    pf = pool.fitness
+    kids: list[Program] = []
+    parents = np.empty((n, 2), dtype=np.int64)
+    pending: set[str] = set()
+    for k in range(n):
+        for _ in range(max_tries):
+            a = select(rng, pf, tsize)
+            b = select(rng, pf, tsize)
+            child = breed(rng, pool.genomes[a], pool.genomes[b], variation, generator)
+            if len(child) > variation.max_size:
+                continue
+            key = child.text
+            if key in pool or key in pending:
+                continue
+            pending.add(key)
+            kids.append(child)
+            parents[k] = (pool.ids[a], pool.ids[b])
+            break
+        else:
+            raise RuntimeError(f"no new unique offspring within {max_tries} tries: the pool "
+                               "has converged")
+    return kids, parents
+
+
+@SPECIES.register("critter")
+class CritterSpecies:
+    """GP programs (flat prefix arrays), keyed by their Lisp text."""
+
+    name = "critter"
+
+    def __init__(self, cfg: CritterConfig):
+        self.cfg = cfg
+        self._select = SELECTION[cfg.selection]
+
+    def key(self, genome: Program) -> str:
+        return genome.text
+
+    def initial(self, rng: np.random.Generator, n: int) -> tuple[list[Program], Counter]:
+        return ramped_programs(rng, n, self.cfg.generator), Counter()
+
+    def breed(self, rng: np.random.Generator, pool: Pool[Program], n: int
+              ) -> tuple[list[Program], np.ndarray, Counter]:
+        c = self.cfg
+        kids, parents = breed_unique(rng, pool, n, self._select, c.tournament_size,
+                                     c.variation, c.generator, c.max_breed_tries)
+        return kids, parents, Counter()
+
+    def describe(self, genome: Program) -> dict:
+        return {"genome": genome.text, "size": len(genome), "material": float("nan")}
+
+    def stats(self, genomes: list[Program]) -> dict[str, float]:
+        return {"mean_size": float(np.mean([len(g) for g in genomes])),
+                "mean_material": float("nan")}
+
+    def encode(self, genome: Program) -> str:
+        return genome.text
+
+    def decode(self, data: str) -> Program:
+        return parse(data)
+
+    def champion_file(self, genome: Program, ident: int, epoch: int, run_name: str
+                      ) -> tuple[str, str]:
+        return "lisp", f";; critter {ident}, epoch {epoch}\n{genome.text}\n"

@@ -1,0 +1,80 @@
+"""Obstacle layouts as a species: segment lists, valid under the Shapely rules, unique by
+their canonical key."""
+
+from __future__ import annotations
+
+import json
+from collections import Counter
+
+import numpy as np
+
+from coevo.layouts.genome import Layout, LayoutConfig
+from coevo.layouts.operators import breed_layout, random_layout
+from coevo.pools.config import PoolConfig
+from coevo.pools.pool import Pool
+from coevo.pools.selection import SELECTION
+from coevo.pools.species import SPECIES
+
+
+@SPECIES.register("layout")
+class LayoutSpecies:
+    """Layouts of the arena of ``genome`` (a :class:`LayoutConfig`), bred by the selection
+    rule of ``pool``; every offspring is valid (rejections counted by reason)."""
+
+    name = "layout"
+
+    def __init__(self, pool: PoolConfig, genome: LayoutConfig):
+        self.pool_cfg, self.genome = pool, genome
+        self._select = SELECTION[pool.selection]
+
+    def key(self, genome: Layout) -> str:
+        return genome.key
+
+    def initial(self, rng: np.random.Generator, n: int) -> tuple[list[Layout], Counter]:
+        rejections: Counter = Counter()
+        lays: list[Layout] = []
+        keys: set[str] = set()
+        while len(lays) < n:
+            lay, rej = random_layout(rng, self.genome)
+            rejections.update(rej)
+            if lay.key not in keys:
+                keys.add(lay.key)
+                lays.append(lay)
+        return lays, rejections
+
+    def breed(self, rng: np.random.Generator, pool: Pool[Layout], n: int
+              ) -> tuple[list[Layout], np.ndarray, Counter]:
+        pf = pool.fitness
+        tsize = self.pool_cfg.tournament_size
+        kids: list[Layout] = []
+        parents = np.empty((n, 2), dtype=np.int64)
+        rejections: Counter = Counter()
+        forbidden = set(pool.keys)
+        for i in range(n):
+            a = self._select(rng, pf, tsize)
+            b = self._select(rng, pf, tsize)
+            kid, rej = breed_layout(rng, pool.genomes[a], pool.genomes[b], self.genome,
+                                    forbidden)
+            rejections.update(rej)
+            forbidden.add(kid.key)
+            kids.append(kid)
+            parents[i] = (pool.ids[a], pool.ids[b])
+        return kids, parents, rejections
+
+    def describe(self, genome: Layout) -> dict:
+        return {"genome": json.dumps(genome.segments.tolist()), "size": genome.count,
+                "material": genome.material}
+
+    def stats(self, genomes: list[Layout]) -> dict[str, float]:
+        return {"mean_size": float(np.mean([g.count for g in genomes])),
+                "mean_material": float(np.mean([g.material for g in genomes]))}
+
+    def encode(self, genome: Layout) -> list:
+        return genome.segments.tolist()
+
+    def decode(self, data: list) -> Layout:
+        return Layout(np.asarray(data, dtype=np.float64).reshape(-1, 4))
+
+    def champion_file(self, genome: Layout, ident: int, epoch: int, run_name: str
+                      ) -> tuple[str, str]:
+        return "json", genome.to_json(self.genome, f"{run_name} layout {ident} epoch {epoch}")

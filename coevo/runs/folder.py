@@ -1,0 +1,92 @@
+"""A run folder: the one place that knows the names of the files a run writes.
+
+    <run>/config.toml            the resolved configuration (read back to resume or replay)
+    <run>/run.json               written last, when the run is complete
+    <run>/checkpoint/state.json  everything needed to continue exactly
+    <run>/<table>.parquet        a table: one file, or a folder of per-epoch parts
+    <run>/best.txt               single-pool runs: the best program
+    <run>/champions/             coevolution runs: each epoch's champions
+    <run>/figures/, analysis/    what ``coevo plot`` and ``coevo analyze`` draw
+"""
+
+from __future__ import annotations
+
+import shutil
+from pathlib import Path
+
+from coevo.runs.config import ConfigError, read_toml
+from coevo.runs.io import read_json
+
+#: What a run writes (removed by :meth:`RunFolder.clear`, for ``--force``).
+OUTPUTS: tuple[str, ...] = ("run.json", "best.txt", "checkpoint", "champions", "figures",
+                            "analysis")
+
+
+class RunFolder:
+    """Paths and simple queries of one run folder (which need not exist yet)."""
+
+    def __init__(self, path: str | Path):
+        self.path = Path(path)
+
+    def __fspath__(self) -> str:
+        return str(self.path)
+
+    def __str__(self) -> str:
+        return str(self.path)
+
+    @property
+    def config(self) -> Path:
+        return self.path / "config.toml"
+
+    @property
+    def checkpoint(self) -> Path:
+        return self.path / "checkpoint" / "state.json"
+
+    @property
+    def run_json(self) -> Path:
+        return self.path / "run.json"
+
+    @property
+    def best(self) -> Path:
+        return self.path / "best.txt"
+
+    @property
+    def champions(self) -> Path:
+        return self.path / "champions"
+
+    @property
+    def figures(self) -> Path:
+        return self.path / "figures"
+
+    @property
+    def analysis(self) -> Path:
+        return self.path / "analysis"
+
+    def table(self, name: str) -> Path:
+        return self.path / f"{name}.parquet"
+
+    def is_run(self) -> bool:
+        return self.config.is_file()
+
+    def is_complete(self) -> bool:
+        if not self.run_json.is_file():
+            return False
+        return read_json(self.run_json).get("status") == "complete"
+
+    def read_config(self) -> dict:
+        """The resolved configuration as a dict; ConfigError if this is not a run folder."""
+        if not self.is_run():
+            raise ConfigError(f"{self.path}: not a run folder (no config.toml)")
+        return read_toml(self.config)
+
+    def kind(self) -> str:
+        return self.read_config().get("kind", "evolve")
+
+    def clear(self, tables: tuple[str, ...]) -> None:
+        """Remove every output of a run (its ``tables`` and :data:`OUTPUTS`), keeping the
+        folder itself and anything else in it."""
+        for p in [self.table(t) for t in tables] + [self.path / n for n in OUTPUTS]:
+            if p.is_dir():
+                shutil.rmtree(p)
+            elif p.exists():
+                p.unlink()
