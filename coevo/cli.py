@@ -68,7 +68,7 @@ def cmd_resume(args) -> int:
 
 def cmd_replay(args) -> int:
     from coevo.runs.folder import RunFolder
-    from coevo.runs.kinds import folder_run, load_experiment, run_kind
+    from coevo.runs.kinds import DEFAULT_KIND, folder_run, load_experiment, run_kind
 
     folder = RunFolder(args.target)
     if folder.path.is_dir():
@@ -78,7 +78,7 @@ def cmd_replay(args) -> int:
         kind, cfg = load_experiment(args.config)
         print(kind.replay_program(cfg, args.target))
     else:
-        print(run_kind("evolve").replay_program(None, args.target))
+        print(run_kind(DEFAULT_KIND).replay_program(None, args.target))
     return 0
 
 

@@ -26,7 +26,6 @@ from matplotlib.figure import Figure
 from matplotlib.ticker import MaxNLocator
 
 import coevo
-from coevo.runs.config import ConfigError, read_toml
 from coevo.analysis.plots import (
     CASE_COLORS,
     COLUMN_WIDTH,
@@ -38,6 +37,7 @@ from coevo.analysis.plots import (
     new_figure,
     save_figure,
 )
+from coevo.runs.config import ConfigError, read_toml
 from coevo.runs.replay import read_program
 from coevo.runs.tables import read_table
 

@@ -32,7 +32,6 @@ from matplotlib.figure import Figure
 from matplotlib.ticker import MaxNLocator
 
 from coevo.runs.config import ConfigError
-from coevo.runs.folder import RunFolder
 
 log = logging.getLogger(__name__)
 
@@ -248,7 +247,7 @@ def plot_single(run_dir: Path) -> list[Path]:
     """Draw a run folder's figures into ``run_dir/figures``; returns the files written
     (``trails.pdf``, ``trails.png``, ``fitness.pdf``, ``fitness.png``)."""
     from coevo.runs.replay import read_program, replay
-    from coevo.runs.single import load_evolve_config
+    from coevo.runs.single import load_run
 
     run_dir = Path(run_dir)
     missing = [f for f in ("config.toml", "summary.parquet", "best.txt")
@@ -256,8 +255,7 @@ def plot_single(run_dir: Path) -> list[Path]:
     if missing:
         raise ConfigError(f"{run_dir}: not a complete run folder, missing "
                           f"{', '.join(missing)}")
-    cfg, cases = load_evolve_config(RunFolder(run_dir).read_config(),
-                                    str(run_dir / "config.toml"))
+    cfg, cases = load_run(run_dir)
     summary = pd.read_parquet(run_dir / "summary.parquet")
     if summary.empty:
         raise ConfigError(f"{run_dir}: summary.parquet has no rows")

@@ -80,7 +80,9 @@ class RunFolder:
         return read_toml(self.config)
 
     def kind(self) -> str:
-        return self.read_config().get("kind", "evolve")
+        from coevo.runs.kinds import DEFAULT_KIND
+
+        return self.read_config().get("kind", DEFAULT_KIND)
 
     def clear(self, tables: tuple[str, ...]) -> None:
         """Remove every output of a run (its ``tables`` and :data:`OUTPUTS`), keeping the

@@ -64,6 +64,9 @@ class RunKind(Protocol):
 
 RUN_KINDS: Registry = Registry("experiment kind")
 
+#: The kind of an experiment file without a ``kind`` key (the paper's runs).
+DEFAULT_KIND = "evolve"
+
 
 def _registered() -> Registry:
     # the kinds register themselves on import; importing them here keeps this module light
@@ -88,14 +91,14 @@ def load_experiment(path: str | Path, seed: int | None = None,
     data = apply_overrides(read_toml(path), sets or [])
     if seed is not None:
         data["seed"] = seed
-    kind = run_kind(data.get("kind", "evolve"), where)
+    kind = run_kind(data.get("kind", DEFAULT_KIND), where)
     return kind, kind.load(data, where)
 
 
 def folder_run(folder: RunFolder) -> tuple[RunKind, Any]:
     """The kind and configuration of an existing run folder."""
     data = folder.read_config()
-    kind = run_kind(data.get("kind", "evolve"), str(folder.config))
+    kind = run_kind(data.get("kind", DEFAULT_KIND), str(folder.config))
     return kind, kind.load(data, str(folder.config))
 
 

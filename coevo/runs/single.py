@@ -60,6 +60,12 @@ def load_evolve_config(data: dict, where: str) -> tuple[EvolveConfig, list]:
     return cfg, resolve_cases(cfg, where)
 
 
+def load_run(run_dir: str | Path) -> tuple[EvolveConfig, list]:
+    """``(config, cases)`` of a single-pool run folder, from its resolved ``config.toml``."""
+    folder = RunFolder(run_dir)
+    return load_evolve_config(folder.read_config(), str(folder.config))
+
+
 def resolve_cases(cfg: EvolveConfig, where: str) -> list[tuple[Course, tuple]]:
     cache: dict[str, Course] = {}
     cases = []

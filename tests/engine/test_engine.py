@@ -33,7 +33,7 @@ def test_simulate_api_fields():
     assert trial.trail.shape == (trial.steps + 1, 3)
     assert trial.trail[0].tolist() == list(START)
     assert trial.left + trial.right <= trial.steps
-    assert trial.fitness == pytest.approx(
+    assert trial.score == pytest.approx(
         trial.raw * trial.excess_penalty * trial.unbalance_penalty)
 
 
@@ -88,7 +88,7 @@ def test_batch_equals_single_trials(programs):
             t = coevo.simulate(programs[i], BILATERAL.segments, start=start)
             assert res.steps[i, k] == t.steps
             assert CAUSES[res.cause[i, k]] == t.cause
-            assert res.fitness[i, k] == t.fitness
+            assert res.score[i, k] == t.score
             assert res.excess_penalty[i, k] == t.excess_penalty
             assert res.unbalance_penalty[i, k] == t.unbalance_penalty
             assert res.left[i, k] == t.left and res.right[i, k] == t.right
@@ -110,17 +110,17 @@ def test_batch_pairs_and_several_courses(programs):
     pairs = np.array([[i, k] for i in range(40) for k in range(len(cases))][::3])
     part = coevo.simulate_batch(programs[:40], cases, pairs=pairs)
     assert part.steps.shape == (len(pairs),)
-    assert np.array_equal(part.fitness, full.fitness[pairs[:, 0], pairs[:, 1]])
+    assert np.array_equal(part.score, full.score[pairs[:, 0], pairs[:, 1]])
     with pytest.raises(IndexError):
         coevo.simulate_batch(programs[:2], cases, pairs=[[2, 0]])
 
 
 def test_empty_batch_and_steps_argument(programs):
     assert coevo.simulate_batch([], BILATERAL).steps.shape == (0, 4)
-    short = coevo.simulate_batch(programs[:20], BILATERAL, steps=10)
+    short = coevo.simulate_batch(programs[:20], BILATERAL, step_limit=10)
     assert short.steps.max() <= 10
-    with pytest.raises(ValueError, match="steps"):
-        coevo.simulate("0", BILATERAL.segments, start=START, steps=-1)
+    with pytest.raises(ValueError, match="step_limit"):
+        coevo.simulate("0", BILATERAL.segments, start=START, step_limit=-1)
 
 
 @pytest.mark.parametrize(("text", "match"), [

@@ -177,7 +177,7 @@ def test_turning_radius_derived():
 
 def test_turning_radius_is_the_engines_circle():
     trial = coevo.simulate("(turn 0.05)", box_walls(0, 0, 40, 40), start=(20, 20, 0.0),
-                           steps=60)
+                           step_limit=60)
     assert trial.cause == "survived"
     pts = trial.trail[:, :2]
     centre = pts[:20].mean(axis=0)
@@ -532,7 +532,7 @@ def test_escape_centres_are_where_the_engine_circles():
     centres = escape_centres(cfg)
     for i, start in enumerate(cfg.starts):
         for j, prog in enumerate(("(turn 1)", "(turn -1)")):
-            t = coevo.simulate(prog, box_walls(*cfg.arena), start=start, steps=60)
+            t = coevo.simulate(prog, box_walls(*cfg.arena), start=start, step_limit=60)
             d = np.hypot(*(t.trail[:, :2] - centres[i, j]).T)
             assert np.allclose(d, R, atol=1e-9)
 

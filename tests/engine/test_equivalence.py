@@ -81,7 +81,7 @@ def assert_same(a, b):
     assert np.allclose(a.trail, b.trail, rtol=0, atol=1e-9)
     assert abs(a.sum_abs_turn - b.sum_abs_turn) <= 1e-9
     assert abs(a.sum_turn - b.sum_turn) <= 1e-9
-    assert abs(a.fitness - b.fitness) <= 1e-9
+    assert abs(a.score - b.score) <= 1e-9
 
 
 @settings(max_examples=EXAMPLES, deadline=None,
@@ -102,4 +102,4 @@ def test_batch_equals_reference(progs, segs, start_list):
             ref = simulate_reference(p, segs, s)
             assert res.steps[i, k] == ref.steps
             assert CAUSES[res.cause[i, k]] == ref.cause
-            assert abs(res.fitness[i, k] - ref.fitness) <= 1e-9
+            assert abs(res.score[i, k] - ref.score) <= 1e-9

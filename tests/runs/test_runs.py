@@ -10,10 +10,11 @@ from helpers import checkpoint_value, run_and_kill
 
 from coevo.cli import main
 from coevo.runs.config import ConfigError, apply_overrides, dump_toml, read_toml
-from coevo.runs.evolve import EvolveConfig, load_evolve_config
-from coevo.runs.replay import load_run, read_program, replay
+from coevo.runs.folder import RunFolder
+from coevo.runs.replay import read_program, replay
+from coevo.runs.single import EvolveConfig, load_evolve_config, load_run
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 EXP = ROOT / "experiments"
 QUICK = ["--set", "pool_size=30", "--set", "individuals=150", "--set", "summary_every=50",
          "--set", "batch_size=4"]
@@ -93,8 +94,8 @@ def test_small_run_end_to_end(tmp_path, capsys):
         assert (out / name).exists(), name
     births = pd.read_parquet(out / "births.parquet")
     assert len(births) == 150 and births["id"].tolist() == list(range(150))
-    assert {"parent_a", "parent_b", "birth", "size", "program", "case0_fitness",
-            "case2_fitness", "fitness", "inserted"} <= set(births.columns)
+    assert {"parent_a", "parent_b", "birth", "size", "program", "case0_score",
+            "case2_score", "fitness", "inserted"} <= set(births.columns)
     assert (births.loc[:29, "parent_a"] == -1).all() and (births.loc[30:, "parent_a"] >= 0).all()
     summary = pd.read_parquet(out / "summary.parquet")
     assert summary["individuals"].tolist() == [50, 100, 150]
@@ -104,7 +105,7 @@ def test_small_run_end_to_end(tmp_path, capsys):
     assert cfg.pool_size == 30 and cfg.individuals == 150 and len(cases) == 3
     # the logged best fitness is what replay recomputes
     prog = read_program(out / "best.txt")
-    _, value = replay(prog, cases, cfg.steps, cfg.aggregate)
+    _, value = replay(prog, cases, cfg.step_limit, cfg.aggregate)
     assert value == summary["best_fitness"].iloc[-1]
     row = births[births["program"] == str(prog)]
     assert row["fitness"].iloc[0] == value
@@ -131,10 +132,10 @@ def test_existing_run_folder_is_not_overwritten(tmp_path, capsys):
 def test_resume_after_interruption_gives_the_same_tables(tmp_path):
     full = run_cli(tmp_path, "full")
     # interrupt a second run part-way by hand: build it, stop after a few batches
-    from coevo.runs.evolve import EvolveRun
+    from coevo.runs.single import EvolveRun
     cfg, cases = load_run(full)
     part = tmp_path / "part"
-    run = EvolveRun(cfg, cases, part)
+    run = EvolveRun(cfg, RunFolder(part), cases)
     run.start()
     run.run(stop_after=12)  # past the first checkpoint at 50, not at the end
     assert not (part / "run.json").exists()

@@ -8,11 +8,11 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import coevo
+from coevo.critters.gp import GPConfig, SteadyStateGP
 from coevo.lang.generate import GeneratorConfig, random_program
 from coevo.lang.program import parse
 from coevo.lang.variation import MUTATIONS, VariationConfig, crossover, pick_point
 from coevo.pools.aggregators import AGGREGATORS, aggregate
-from coevo.pools.gp import GPConfig, SteadyStateGP
 from coevo.pools.selection import REPLACEMENT, SELECTION
 
 BILATERAL = coevo.course("bilateral")
@@ -69,7 +69,7 @@ def test_mutations_give_well_formed_programs(seed, name):
     prog = random_program(rng)
     child = MUTATIONS[name](rng, prog, GeneratorConfig())
     assert parse(str(child)) == child
-    coevo.simulate(child, BILATERAL.segments, start=(20, 4, 0.25), steps=5)
+    coevo.simulate(child, BILATERAL.segments, start=(20, 4, 0.25), step_limit=5)
 
 
 def test_aggregates():
@@ -119,7 +119,7 @@ def test_batch_aggregate_is_the_configured_one():
     for name in ("mean", "min"):
         gp = small_gp(aggregate=name, individuals=80)
         for b in run_to_end(gp):
-            assert np.allclose(b.fitness, AGGREGATORS[name](b.case_fitness))
+            assert np.allclose(b.fitness, AGGREGATORS[name](b.case_score))
 
 
 def test_insertion_if_better_never_lowers_the_pool():

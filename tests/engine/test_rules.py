@@ -17,7 +17,7 @@ from helpers import BILAT_REPEAT_1, CIRCUMNAVIGATOR
 
 from coevo.engine.batch import simulate as simulate_numba
 from coevo.engine.reference import simulate_reference
-from coevo.engine.trial import CAUSES, Trial, fitness, penalties
+from coevo.engine.trial import CAUSES, Trial, penalties, trial_score
 from coevo.lang.program import parse
 from coevo.world.course import CourseError, box_walls, course
 from coevo.world.geometry import heading_vector
@@ -36,13 +36,13 @@ BILAT_START = (20.0, 4.0, 0.25)
 INF = "(* 1e308 10)"
 NAN = f"(- {INF} {INF})"
 
-def run(simulate, text: str, segments=BOX, start=(20.0, 20.0, 0.0), steps: int = 300) -> Trial:
-    return simulate(parse(text), segments, start, steps=steps)
+def run(simulate, text: str, segments=BOX, start=(20.0, 20.0, 0.0), step_limit: int = 300) -> Trial:
+    return simulate(parse(text), segments, start, step_limit=step_limit)
 
 
 def first_turn(simulate, text: str, segments=BOX, start=(20.0, 20.0, 0.0)) -> float:
     """The net turn of the first step, read off the trail (the step must survive)."""
-    t = run(simulate, text, segments, start, steps=1)
+    t = run(simulate, text, segments, start, step_limit=1)
     assert t.steps == 1, f"{text}: first step did not survive ({t.cause})"
     return float(t.trail[1, 2] - start[2])
 
@@ -63,7 +63,7 @@ def assert_dead_at_first_step(t: Trial, cause: str, start) -> None:
     assert t.trail.shape == (1, 3)
     assert tuple(t.trail[0]) == tuple(start)
     assert (t.sum_abs_turn, t.sum_turn, t.left, t.right) == (0.0, 0.0, 0, 0)
-    assert t.fitness == 0.0
+    assert t.score == 0.0
 
 
 # -- turn: clamp, immediate effect, value -----------------------------------------------------
@@ -92,7 +92,7 @@ def test_turn_returns_the_clamped_angle(simulate):
 
 
 def test_move_follows_the_heading_after_the_turns(simulate):
-    t = run(simulate, "(turn 1)", steps=20)
+    t = run(simulate, "(turn 1)", step_limit=20)
     for k in range(1, 21):
         dx, dy = heading_vector(t.trail[k, 2])
         assert t.trail[k, 0] == pytest.approx(t.trail[k - 1, 0] + 0.5 * dx, abs=1e-12)
@@ -114,7 +114,7 @@ def test_whiplash_above_0_075(simulate, text):
                                        ("(+ (turn 0.05) (turn 0.024999999999999994))", 0.075)])
 def test_net_turn_of_exactly_0_075_is_not_whiplash(simulate, text, net):
     # 2 * double(0.0375) is exactly double(0.075): the net equals the threshold
-    t = run(simulate, text, steps=10)
+    t = run(simulate, text, step_limit=10)
     assert t.cause == "survived" and t.steps == 10
     assert t.trail[1, 2] == net
     assert t.sum_abs_turn == pytest.approx(0.75)
@@ -131,14 +131,14 @@ def test_whiplash_threshold_is_compared_in_ieee_doubles(simulate):
 
 def test_whiplash_is_judged_on_the_net_turn_after_the_whole_program(simulate):
     # +0.05 +0.05 -0.05: the running total passes 0.075 but the step's net is 0.05
-    t = run(simulate, "(+ (turn 0.05) (turn 0.05) (turn -0.05))", steps=10)
+    t = run(simulate, "(+ (turn 0.05) (turn 0.05) (turn -0.05))", step_limit=10)
     assert t.cause == "survived" and t.steps == 10
     assert t.trail[1, 2] == pytest.approx(0.05, abs=1e-15)
 
 
 def test_net_turn_is_the_signed_sum_per_step(simulate):
     # turns that cancel: no net turn, no left or right step, no excess penalty
-    t = run(simulate, "(+ (turn 0.05) (turn -0.05))", steps=10)
+    t = run(simulate, "(+ (turn 0.05) (turn -0.05))", step_limit=10)
     assert t.cause == "survived" and t.steps == 10
     assert (t.left, t.right) == (0, 0)
     assert t.sum_abs_turn == 0.0 and t.sum_turn == 0.0
@@ -171,12 +171,12 @@ def test_collision_is_strictly_nearer_than_0_5(simulate):
 def test_collision_distance_is_to_the_segment_not_its_line(simulate):
     # passing the end (19.5, 10) of a segment at exactly 0.5: survives; its line would be 0 away
     segs = np.vstack([BOX, [[10.0, 10.0, 19.5, 10.0]]])
-    t = run(simulate, "0", segments=segs, start=(20.0, 4.0, 0.25), steps=20)
+    t = run(simulate, "0", segments=segs, start=(20.0, 4.0, 0.25), step_limit=20)
     assert t.cause == "survived" and t.steps == 20
     assert 10.0 in t.trail[:, 1]
     # a segment end 0.25 away is hit at y = 10 (step 12)
     segs = np.vstack([BOX, [[10.0, 10.0, 19.75, 10.0]]])
-    t = run(simulate, "0", segments=segs, start=(20.0, 4.0, 0.25), steps=20)
+    t = run(simulate, "0", segments=segs, start=(20.0, 4.0, 0.25), step_limit=20)
     assert t.cause == "collision" and t.steps == 11
 
 
@@ -249,7 +249,7 @@ def test_bilateral_start_sees_the_axis_segment(simulate):
 
 
 def test_huge_finite_look_angle_is_not_an_error(simulate):
-    t = run(simulate, "(look-for-obstacle 1e300)", steps=1)
+    t = run(simulate, "(look-for-obstacle 1e300)", step_limit=1)
     assert t.cause == "survived" and t.steps == 1
 
 
@@ -315,7 +315,7 @@ def test_arguments_are_evaluated_left_to_right(simulate):
 
 def test_program_value_is_ignored(simulate):
     for text in (INF, NAN, "(look-for-obstacle 0)", "(* 1e308 1e308 (look-for-obstacle 0))"):
-        t = run(simulate, text, steps=5)
+        t = run(simulate, text, step_limit=5)
         assert t.cause == "survived" and t.steps == 5, text
 
 
@@ -353,12 +353,12 @@ def test_trail_starts_with_the_start_pose(simulate, text, start):
     assert t.trail.shape == (t.steps + 1, 3)
     assert t.trail.dtype == np.float64
     assert tuple(t.trail[0]) == start
-    assert t.max_steps == 300
+    assert t.step_limit == 300
 
 
 def test_steps_argument(simulate):
-    t = run(simulate, "(turn 0.01)", steps=7)
-    assert t.cause == "survived" and t.steps == 7 and t.max_steps == 7
+    t = run(simulate, "(turn 0.01)", step_limit=7)
+    assert t.cause == "survived" and t.steps == 7 and t.step_limit == 7
     assert t.trail.shape == (8, 3)
     assert t.raw == 1.0
 
@@ -366,7 +366,7 @@ def test_steps_argument(simulate):
 @pytest.mark.parametrize("text, left, right", [("(turn 0.01)", 10, 0), ("(turn -0.01)", 0, 10),
                                                ("(turn 0)", 0, 0), ("0", 0, 0)])
 def test_left_right_counts(simulate, text, left, right):
-    t = run(simulate, text, steps=10)
+    t = run(simulate, text, step_limit=10)
     assert (t.left, t.right) == (left, right)
 
 
@@ -385,9 +385,9 @@ def test_validates_segments_and_start(simulate):
 # -- score ------------------------------------------------------------------------------------
 
 def test_never_turning_critter_has_no_penalty(simulate):
-    t = run(simulate, "0", start=(20.0, 4.0, 0.25), steps=20)
+    t = run(simulate, "0", start=(20.0, 4.0, 0.25), step_limit=20)
     assert t.cause == "survived" and t.steps == 20
-    assert (t.excess_penalty, t.unbalance_penalty, t.fitness) == (1.0, 1.0, 1.0)
+    assert (t.excess_penalty, t.unbalance_penalty, t.score) == (1.0, 1.0, 1.0)
 
 
 @pytest.mark.parametrize("text", ["(turn 1)", "(turn -1)"])
@@ -397,7 +397,7 @@ def test_critter_at_the_legal_maximum_has_penalties_one_half(simulate, text):
     assert t.cause == "survived" and t.steps == 300
     assert t.excess_penalty == pytest.approx(0.5)
     assert t.unbalance_penalty == pytest.approx(0.5)
-    assert t.fitness == pytest.approx(0.25)
+    assert t.score == pytest.approx(0.25)
 
 
 def test_half_the_limit_every_step_has_penalties_three_quarters(simulate):
@@ -411,7 +411,7 @@ def test_no_step_survived_means_no_penalty(simulate):
     t = run(simulate, "(+ (turn 1) (turn 1))")
     assert t.steps == 0
     assert (t.excess_penalty, t.unbalance_penalty) == (1.0, 1.0)
-    assert t.raw == 0.0 and t.fitness == 0.0
+    assert t.raw == 0.0 and t.score == 0.0
 
 
 def test_penalties_formula():
@@ -425,15 +425,15 @@ def test_penalties_formula():
 
 
 def test_circumnavigator_worked_case():
-    # the paper: raw 1.0, excess 0.69, unbalance 0.93, fitness 0.64
-    assert round(fitness(1.0, 0.69, 0.93), 2) == 0.64
-    assert fitness(1.0, 0.69, 0.93) == pytest.approx(0.6417)
+    # the paper: raw 1.0, excess 0.69, unbalance 0.93, score 0.64
+    assert trial_score(300, 300, 0.62 * 15, -0.14 * 15) == pytest.approx(0.69 * 0.93)
+    assert trial_score(150, 300, 0.0, 0.0) == 0.5
     t = Trial(steps=300, cause="survived", trail=np.zeros((301, 3)), sum_abs_turn=0.62 * 15,
               sum_turn=-0.14 * 15, left=100, right=200)
     assert t.excess_penalty == pytest.approx(0.69)
     assert t.unbalance_penalty == pytest.approx(0.93)
     assert t.raw == 1.0
-    assert round(t.fitness, 2) == 0.64
+    assert round(t.score, 2) == 0.64
 
 
 # -- the paper's two printed programs -------------------------------------------------------

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import importlib.util
 import shutil
 from pathlib import Path
 
@@ -13,21 +12,21 @@ import pytest
 from matplotlib.collections import LineCollection, PolyCollection
 
 import coevo
-from coevo.cli import main
-from coevo.runs.config import ConfigError
-from coevo.runs.plots import (
+from coevo.analysis import plot_run
+from coevo.analysis.plots import (
     critter_triangles,
     draw_course,
     draw_trail,
     new_figure,
     plot_fitness,
-    plot_run,
     save_figure,
     trails_figure,
 )
+from coevo.cli import main
+from coevo.runs.config import ConfigError
 from coevo.world.course import Course, box_walls
 
-REPO = Path(__file__).resolve().parents[1]
+REPO = Path(__file__).resolve().parents[2]
 FIGURES = ("trails.pdf", "trails.png", "fitness.pdf", "fitness.png")
 
 
@@ -106,7 +105,7 @@ def test_triangles_point_along_the_heading():
 @pytest.mark.parametrize("died", [False, True])
 def test_draw_trail_line_triangles_and_death_mark(died):
     trail = coevo.simulate("(turn 0.01)", coevo.course("bilateral").segments,
-                           start=(20, 4, 0.25), steps=25).trail
+                           start=(20, 4, 0.25), step_limit=25).trail
     fig, axes = new_figure()
     ax = axes[0, 0]
     assert draw_trail(ax, trail, every=3, color="red", label="case", died=died) is ax
@@ -142,7 +141,7 @@ def test_trails_figure_one_panel_per_course():
     box = Course(name="box", segments=box_walls(0, 0, 10, 10), starts=[(5, 5, 0)],
                  arena=(0, 0, 10, 10))
     cases = [(bil, (20.0, 4.0, 0.25)), (box, (5.0, 5.0, 0.0)), (bil, (19.75, 4.0, 0.25))]
-    trials = [coevo.simulate("(turn 0.02)", c.segments, start=s, steps=20) for c, s in cases]
+    trials = [coevo.simulate("(turn 0.02)", c.segments, start=s, step_limit=20) for c, s in cases]
     fig = trails_figure(cases, trials, "two courses")
     visible = [ax for ax in fig.axes if ax.get_visible()]
     assert len(visible) == 2
@@ -157,10 +156,8 @@ def test_save_figure_pdf_and_png_keeps_dots_in_names(tmp_path):
     assert all(p.stat().st_size > 0 for p in paths)
 
 
-def test_analysis_figures_reexports_the_house_functions():
-    spec = importlib.util.spec_from_file_location("analysis_figures",
-                                                  REPO / "analysis" / "figures.py")
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
+def test_coevo_analysis_exports_the_house_functions():
+    import coevo.analysis as mod
+
     for name in ("draw_course", "draw_trail", "plot_fitness", "save_figure", "new_figure"):
         assert getattr(mod, name) is globals()[name]

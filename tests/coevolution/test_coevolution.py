@@ -12,15 +12,16 @@ from helpers import checkpoint_value, run_and_kill
 
 import coevo
 from coevo.cli import main
-from coevo.coevolution.config import CoevolveConfig, layout_score
-from coevo.coevolution.engine import Coevolution, fitness_entropy
+from coevo.coevolution.config import CoevolveConfig
+from coevo.coevolution.encounters import layout_score
+from coevo.coevolution.loop import Coevolution, fitness_entropy
 from coevo.coevolution.sampling import Sampler, parse_sampling
 from coevo.pools.aggregators import AGGREGATORS
 from coevo.runs.coevolve import load_coevolve_config
 from coevo.runs.config import read_toml
 from coevo.runs.tables import read_table
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 EXP = ROOT / "experiments" / "hosts-parasites-mean.toml"
 TINY = ["--set", "critters.pool_size=30", "--set", "layouts.pool_size=10", "--set", "epochs=3",
         "--set", "critters.batch_size=8", "--set", "layouts.batch_size=3"]
@@ -67,13 +68,14 @@ def test_every_encounter_is_recorded_on_both_sides(agg):
     enc = frames(logs, "encounters")
     assert (enc["layout_score"] == 1 - enc["score"]).all()  # zero-sum at virulence 1
     f = AGGREGATORS[agg]
-    for side, col, score in ((eng.critters, "critter_id", "score"),
-                             (eng.layouts, "layout_id", "layout_score")):
+    for side, col, other, score in ((eng.sides[0], "critter_id", "layout_id", "score"),
+                                    (eng.sides[1], "layout_id", "critter_id", "layout_score")):
         for slot, ident in enumerate(side.pool.ids):
-            mine = enc.loc[enc[col] == ident, score].to_numpy()
-            assert sorted(mine.tolist()) == sorted(side.records[slot])
+            mine = enc.loc[enc[col] == ident, [other, score]]
+            # every score is kept with its opponent's id
+            assert sorted(map(tuple, mine.to_numpy().tolist())) == sorted(side.records[slot])
             assert side.pool.fitness[slot] == pytest.approx(float(f(np.asarray(
-                side.records[slot]))), abs=0)
+                [v for _, v in side.records[slot]]))), abs=0)
 
 
 def test_births_per_epoch_and_newborn_encounters():
@@ -87,15 +89,15 @@ def test_births_per_epoch_and_newborn_encounters():
     assert set(newborn.index) == set(births.query("pool == 'critter' and epoch > 0")["id"])
     # ids are unique per pool, and every pool stays unique by genome
     assert not births.duplicated(["pool", "id"]).any()
-    assert len(set(eng.layouts.pool.keys)) == len(eng.layouts.pool)
-    assert len(set(eng.critters.pool.keys)) == len(eng.critters.pool)
+    assert len(set(eng.sides[1].pool.keys)) == len(eng.sides[1].pool)
+    assert len(set(eng.sides[0].pool.keys)) == len(eng.sides[0].pool)
 
 
 def test_hall_of_fame_holds_one_champion_per_epoch():
     eng, logs = run_engine(tiny_config())
-    assert [h["epoch"] for h in eng.critters.hof] == [0, 1, 2, 3]
-    assert [h["epoch"] for h in eng.layouts.hof] == [0, 1, 2, 3]
-    for log, h in zip(logs, eng.critters.hof, strict=True):
+    assert [h["epoch"] for h in eng.sides[0].hof] == [0, 1, 2, 3]
+    assert [h["epoch"] for h in eng.sides[1].hof] == [0, 1, 2, 3]
+    for log, h in zip(logs, eng.sides[0].hof, strict=True):
         stats = {r["pool"]: r for r in log.stats}
         assert stats["critter"]["best"] == h["fitness"]
         assert stats["critter"]["champion_id"] == h["id"]
@@ -104,7 +106,7 @@ def test_hall_of_fame_holds_one_champion_per_epoch():
 def test_hall_of_fame_sampling_meets_champions():
     eng, logs = run_engine(tiny_config(**{"critters.sampling": "hall_of_fame"}))
     enc = frames(logs, "encounters")
-    champs = {h["id"] for h in eng.layouts.hof}
+    champs = {h["id"] for h in eng.sides[1].hof}
     later = enc[(enc["initiator"] == "critter") & (enc["epoch"] >= 1)]
     assert set(later["layout_id"]) <= champs
 
@@ -165,7 +167,7 @@ def test_run_folder_contents(tmp_path, capsys):
     ep = read_table(out, "epochs")
     assert sorted(ep["epoch"].unique()) == [0, 1, 2, 3]
     lay = ep[ep["pool"] == "layout"]
-    assert (lay["mean_segments"] >= 1).all() and (lay["mean_material"] > 0).all()
+    assert (lay["mean_size"] >= 1).all() and (lay["mean_material"] > 0).all()
     for e in range(4):
         c = coevo.course(out / "champions" / f"layout-epoch{e:04d}.json")
         assert c.segments.shape[1] == 4 and len(c.starts) == 1
@@ -183,8 +185,8 @@ def _kill_and_resume(tmp_path: Path, name: str, after_epoch: int, delay: float,
     (-2: as soon as its folder exists), resume it, and compare every table."""
     out = tmp_path / name
     run_and_kill(["run", str(EXP), "--out", str(out), *TINY, "--set", "epochs=8"], out,
-                 lambda: checkpoint_value(out, "engine", "epochs_done") >= after_epoch, delay)
-    at = checkpoint_value(out, "engine", "epochs_done")
+                 lambda: checkpoint_value(out, "loop", "epochs_done") >= after_epoch, delay)
+    at = checkpoint_value(out, "loop", "epochs_done")
     assert main(["resume", str(out)]) == 0
     for t in TABLES:
         pd.testing.assert_frame_equal(read_table(reference, t), read_table(out, t))

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import importlib.util
 import shutil
 from pathlib import Path
 
@@ -11,9 +10,7 @@ import numpy as np
 import pytest
 
 import coevo
-from coevo.cli import main
-from coevo.runs.config import ConfigError
-from coevo.runs.coplots import (
+from coevo.analysis.coplots import (
     champion_files,
     champion_panels,
     champions_figure,
@@ -23,10 +20,12 @@ from coevo.runs.coplots import (
     plot_coevolution,
     plot_pool_fitness,
 )
-from coevo.runs.plots import new_figure
+from coevo.analysis.plots import new_figure
+from coevo.cli import main
+from coevo.runs.config import ConfigError
 from coevo.runs.tables import read_table
 
-REPO = Path(__file__).resolve().parents[1]
+REPO = Path(__file__).resolve().parents[2]
 FIGURES = ("fitness.pdf", "fitness.png", "champions.pdf", "champions.png")
 
 
@@ -116,7 +115,7 @@ def test_champions_one_panel_per_epoch_with_the_champions_trail(run_dir):
         course = coevo.course(lay)
         prog = coevo.parse("\n".join(line for line in crit.read_text().splitlines()
                                      if not line.startswith(";;")))
-        trials = [coevo.simulate(prog, course.segments, start=tuple(s), steps=300)
+        trials = [coevo.simulate(prog, course.segments, start=tuple(s), step_limit=300)
                   for s in course.starts]
         panels.append((e, course, trials))
     fig = champions_figure(panels, "t")
@@ -125,23 +124,24 @@ def test_champions_one_panel_per_epoch_with_the_champions_trail(run_dir):
     for ax, (e, _, trials) in zip(visible, panels, strict=True):
         title = ax.get_title()
         assert title.startswith(f"epoch {e}\n")
-        assert f"fitness {trials[0].fitness:.3f}" in title
+        assert f"score {trials[0].score:.3f}" in title
         assert np.allclose(ax.lines[0].get_xdata(), trials[0].trail[:, 0])
 
 
 def test_champions_figure_legend_per_start_with_several():
     course = coevo.course("bilateral")
     starts = [(20.0, 4.0, 0.25), (20.0, 36.0, 0.75)]
-    trials = [coevo.simulate("(turn 0.02)", course.segments, start=s, steps=20) for s in starts]
+    trials = [coevo.simulate("(turn 0.02)", course.segments, start=s, step_limit=20)
+              for s in starts]
     fig = champions_figure([(0, course, trials), (5, course, trials)])
     visible = [ax for ax in fig.axes if ax.get_visible()]
     assert len(visible) == 2
     assert [len(ax.get_legend().get_texts()) for ax in visible] == [2, 2]
-    assert "mean of 2 starts" in visible[1].get_title()
+    assert "mean score" in visible[1].get_title() and "over 2 starts" in visible[1].get_title()
 
 
 def test_plot_coevolution_champions_grid_one_panel_per_chosen_epoch(run_dir, monkeypatch):
-    import coevo.runs.coplots as coplots
+    import coevo.analysis.coplots as coplots
 
     drawn = {}
     real = coplots.save_figure
@@ -163,9 +163,9 @@ def test_plot_coevolution_champions_grid_one_panel_per_chosen_epoch(run_dir, mon
 
 
 def test_champion_panels_picks_first_and_last(run_dir):
-    panels = champion_panels(run_dir, steps=50, n=2)
+    panels = champion_panels(run_dir, step_limit=50, n=2)
     assert [e for e, _, _ in panels] == [0, 2]
-    assert all(len(trials) == 1 and trials[0].max_steps == 50 for _, _, trials in panels)
+    assert all(len(trials) == 1 and trials[0].step_limit == 50 for _, _, trials in panels)
 
 
 @pytest.mark.parametrize("what, match", [
@@ -202,11 +202,9 @@ def test_not_a_coevolution_run_is_refused(tmp_path):
         plot_coevolution(tmp_path)
 
 
-def test_analysis_figures_reexports_the_coevolution_functions():
-    spec = importlib.util.spec_from_file_location("analysis_figures",
-                                                  REPO / "analysis" / "figures.py")
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
+def test_coevo_analysis_exports_the_coevolution_functions():
+    import coevo.analysis as mod
+
     for name in ("plot_pool_fitness", "fitness_figure", "champions_figure", "pick_epochs",
                  "champion_files", "champion_panels"):
         assert getattr(mod, name) is globals()[name]
