@@ -130,7 +130,7 @@ def test_champions_one_panel_per_epoch_with_the_champions_trail(run_dir):
 
 
 def test_champions_figure_legend_per_start_with_several():
-    course = coevo.course("bilateral")
+    course = coevo.course("open-40")
     starts = [(20.0, 4.0, 0.25), (20.0, 36.0, 0.75)]
     trials = [coevo.simulate("(turn 0.02)", course.segments, start=s, steps=20) for s in starts]
     fig = champions_figure([(0, course, trials), (5, course, trials)])

@@ -10,12 +10,15 @@ from coevo.engine.trial import CAUSES
 from coevo.lang.generate import ramped_programs
 from coevo.world.course import CourseError, box_walls
 
-BILATERAL = coevo.course("bilateral")
+# The engine tests run on the first reconstruction, whose geometry they were written for
+# (the start looks straight up the axis segment at x = 20); the calibrated Bilateral course
+# has its own tests in test_calibration.py.
+OPEN40 = coevo.course("open-40")
 START = (20.0, 4.0, 0.25)
 
 
-def test_bilateral_course_as_the_spec_reconstructs_it():
-    segs = BILATERAL.segments
+def test_open_40_is_the_first_reconstruction():
+    segs = OPEN40.segments
     assert segs.shape == (12, 4) and segs.dtype == np.float64
     walls = {tuple(w) for w in box_walls(0, 0, 40, 40).tolist()}
     assert walls <= {tuple(s) for s in segs.tolist()}
@@ -23,12 +26,12 @@ def test_bilateral_course_as_the_spec_reconstructs_it():
     mirrored = {(40 - x1, y1, 40 - x2, y2) for x1, y1, x2, y2 in interior}
     canon = {tuple(s) for s in interior} | {(s[2], s[3], s[0], s[1]) for s in interior}
     assert mirrored <= canon  # obstacles mirrored about x = 20
-    assert BILATERAL.starts[0].tolist() == [20, 4, 0.25]
-    assert np.all(np.hypot(BILATERAL.starts[1:, 0] - 20, BILATERAL.starts[1:, 1] - 4) <= 1 / 3)
+    assert OPEN40.starts[0].tolist() == [20, 4, 0.25]
+    assert np.all(np.hypot(OPEN40.starts[1:, 0] - 20, OPEN40.starts[1:, 1] - 4) <= 1 / 3)
 
 
 def test_simulate_api_fields():
-    trial = coevo.simulate("(turn (look-for-obstacle 0.1))", BILATERAL.segments, start=START)
+    trial = coevo.simulate("(turn (look-for-obstacle 0.1))", OPEN40.segments, start=START)
     assert trial.cause in CAUSES
     assert trial.trail.shape == (trial.steps + 1, 3)
     assert trial.trail[0].tolist() == list(START)
@@ -39,7 +42,7 @@ def test_simulate_api_fields():
 
 def test_straight_ahead_runs_up_the_axis_into_the_centre_segment():
     # (20, 4) facing +y: the 12th step reaches y = 10, the end of segment (20,10)-(20,22).
-    trial = coevo.simulate("0", BILATERAL.segments, start=START)
+    trial = coevo.simulate("0", OPEN40.segments, start=START)
     assert (trial.steps, trial.cause) == (11, "collision")
     assert np.all(trial.trail[:, 0] == 20.0)
     assert trial.trail[-1, 1] == 9.5
@@ -66,12 +69,12 @@ def test_bad_segments_are_refused(segments, match):
                                    None])
 def test_bad_starts_are_refused(start):
     with pytest.raises(CourseError):
-        coevo.simulate("0", BILATERAL.segments, start=start)
+        coevo.simulate("0", OPEN40.segments, start=start)
 
 
 def test_bad_program_text_is_refused():
     with pytest.raises(coevo.ProgramSyntaxError):
-        coevo.simulate("(turn", BILATERAL.segments, start=START)
+        coevo.simulate("(turn", OPEN40.segments, start=START)
 
 
 @pytest.fixture(scope="module")
@@ -80,12 +83,12 @@ def programs():
 
 
 def test_batch_equals_single_trials(programs):
-    cases = BILATERAL.cases
+    cases = OPEN40.cases
     res = coevo.simulate_batch(programs, cases)
     assert res.steps.shape == (len(programs), len(cases))
     for i in range(0, len(programs), 7):
         for k, (_, start) in enumerate(cases):
-            t = coevo.simulate(programs[i], BILATERAL.segments, start=start)
+            t = coevo.simulate(programs[i], OPEN40.segments, start=start)
             assert res.steps[i, k] == t.steps
             assert CAUSES[res.cause[i, k]] == t.cause
             assert res.fitness[i, k] == t.fitness
@@ -95,9 +98,9 @@ def test_batch_equals_single_trials(programs):
 
 
 def test_batch_is_the_same_on_any_thread_count(programs):
-    a = coevo.simulate_batch(programs, BILATERAL, threads=1)
-    b = coevo.simulate_batch(programs, BILATERAL, threads=2)
-    c = coevo.simulate_batch(programs, BILATERAL)
+    a = coevo.simulate_batch(programs, OPEN40, threads=1)
+    b = coevo.simulate_batch(programs, OPEN40, threads=2)
+    c = coevo.simulate_batch(programs, OPEN40)
     for f in ("steps", "cause", "sum_abs_turn", "sum_turn", "left", "right"):
         assert np.array_equal(getattr(a, f), getattr(b, f))
         assert np.array_equal(getattr(a, f), getattr(c, f))
@@ -105,7 +108,7 @@ def test_batch_is_the_same_on_any_thread_count(programs):
 
 def test_batch_pairs_and_several_courses(programs):
     box = coevo.Course("box", box_walls(0, 0, 40, 40), [[20, 20, 0.0]])
-    cases = [*BILATERAL.cases, *box.cases]
+    cases = [*OPEN40.cases, *box.cases]
     full = coevo.simulate_batch(programs[:40], cases)
     pairs = np.array([[i, k] for i in range(40) for k in range(len(cases))][::3])
     part = coevo.simulate_batch(programs[:40], cases, pairs=pairs)
@@ -116,11 +119,11 @@ def test_batch_pairs_and_several_courses(programs):
 
 
 def test_empty_batch_and_steps_argument(programs):
-    assert coevo.simulate_batch([], BILATERAL).steps.shape == (0, 4)
-    short = coevo.simulate_batch(programs[:20], BILATERAL, steps=10)
+    assert coevo.simulate_batch([], OPEN40).steps.shape == (0, 4)
+    short = coevo.simulate_batch(programs[:20], OPEN40, steps=10)
     assert short.steps.max() <= 10
     with pytest.raises(ValueError, match="steps"):
-        coevo.simulate("0", BILATERAL.segments, start=START, steps=-1)
+        coevo.simulate("0", OPEN40.segments, start=START, steps=-1)
 
 
 @pytest.mark.parametrize(("text", "match"), [
@@ -139,13 +142,17 @@ def test_bad_course_files_name_the_file_and_segment(tmp_path, text, match):
         coevo.course(p)
 
 
-def test_course_file_round_trip(tmp_path):
+@pytest.mark.parametrize("name", ["bilateral", "open-40"])
+def test_course_file_round_trip(tmp_path, name):
+    shipped = coevo.course(name)
     p = tmp_path / "c.json"
-    p.write_text(BILATERAL.to_json())
+    p.write_text(shipped.to_json())
     again = coevo.course(p)
-    assert np.array_equal(again.segments, BILATERAL.segments)
-    assert np.array_equal(again.starts, BILATERAL.starts)
-    with pytest.raises(CourseError, match="unknown course 'nowhere'; shipped courses: bilateral"):
+    assert again.name == name and again.arena == shipped.arena and again.meta == shipped.meta
+    assert np.array_equal(again.segments, shipped.segments)
+    assert np.array_equal(again.starts, shipped.starts)
+    with pytest.raises(CourseError,
+                       match="unknown course 'nowhere'; shipped courses: bilateral, open-40$"):
         coevo.course("nowhere")
 
 

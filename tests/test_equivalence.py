@@ -21,7 +21,8 @@ from coevo.lang.program import format_number, parse
 from coevo.world.course import box_walls, course
 
 EXAMPLES = int(os.environ.get("COEVO_EQUIVALENCE_EXAMPLES", "60"))
-BILATERAL = course("bilateral")
+# both shipped courses: the calibrated one, and open-40 whose start looks along a segment
+SHIPPED = [course("bilateral").segments, course("open-40").segments]
 
 literals = st.one_of(
     st.sampled_from([0.0, 0.01, 0.1, 0.5, 2.0, 1.0, -0.001, 0.25, -0.25, 0.05, 0.075, -0.0]),
@@ -59,7 +60,7 @@ def layouts(draw):
         c = grid if draw(st.booleans()) else coord
         segs.append([draw(c), draw(c), draw(c), draw(c)])
     if draw(st.integers(0, 4)) == 0:
-        return BILATERAL.segments
+        return draw(st.sampled_from(SHIPPED))
     return np.vstack([box_walls(0, 0, 40, 40), np.asarray(segs, dtype=float).reshape(-1, 4)])
 
 

@@ -69,7 +69,7 @@ def test_mutations_give_well_formed_programs(seed, name):
     prog = random_program(rng)
     child = MUTATIONS[name](rng, prog, GeneratorConfig())
     assert parse(str(child)) == child
-    coevo.simulate(child, BILATERAL.segments, start=(20, 4, 0.25), steps=5)
+    coevo.simulate(child, BILATERAL.segments, start=BILATERAL.starts[0], steps=5)
 
 
 def test_aggregates():

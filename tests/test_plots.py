@@ -105,7 +105,7 @@ def test_triangles_point_along_the_heading():
 
 @pytest.mark.parametrize("died", [False, True])
 def test_draw_trail_line_triangles_and_death_mark(died):
-    trail = coevo.simulate("(turn 0.01)", coevo.course("bilateral").segments,
+    trail = coevo.simulate("(turn 0.01)", coevo.course("open-40").segments,
                            start=(20, 4, 0.25), steps=25).trail
     fig, axes = new_figure()
     ax = axes[0, 0]
@@ -138,7 +138,7 @@ def test_plot_fitness_two_lines_on_the_summary_x(run_dir):
 
 
 def test_trails_figure_one_panel_per_course():
-    bil = coevo.course("bilateral")
+    bil = coevo.course("open-40")
     box = Course(name="box", segments=box_walls(0, 0, 10, 10), starts=[(5, 5, 0)],
                  arena=(0, 0, 10, 10))
     cases = [(bil, (20.0, 4.0, 0.25)), (box, (5.0, 5.0, 0.0)), (bil, (19.75, 4.0, 0.25))]

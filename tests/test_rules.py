@@ -31,8 +31,13 @@ def simulate(request):
 
 
 BOX = box_walls(0.0, 0.0, 40.0, 40.0)
+# The first reconstruction: its start looks exactly along the axis segment (20,10)-(20,22),
+# and a circler survives there, which several rule tests below use.
+OPEN40 = course("open-40")
+OPEN40_START = (20.0, 4.0, 0.25)
+# The paper's course as calibrated in critter-model.md.
 BILATERAL = course("bilateral")
-BILAT_START = (20.0, 4.0, 0.25)
+COURSES = {"bilateral": BILATERAL, "open-40": OPEN40}
 INF = "(* 1e308 10)"
 NAN = f"(- {INF} {INF})"
 
@@ -180,9 +185,9 @@ def test_collision_distance_is_to_the_segment_not_its_line(simulate):
     assert t.cause == "collision" and t.steps == 11
 
 
-def test_bilateral_axis_straight_ahead(simulate):
+def test_open_40_axis_straight_ahead(simulate):
     # facing exactly up the axis: y = 9.5 is 0.5 from the end (20, 10) and survives, 10 collides
-    t = run(simulate, "0", segments=BILATERAL.segments, start=BILAT_START)
+    t = run(simulate, "0", segments=OPEN40.segments, start=OPEN40_START)
     assert t.cause == "collision" and t.steps == 11
     assert tuple(t.trail[-1]) == (20.0, 9.5, 0.25)
 
@@ -242,9 +247,9 @@ def test_ray_along_a_segment_meets_its_nearer_point(simulate, segment, d):
     assert v == pytest.approx(fog(d), rel=1e-9)
 
 
-def test_bilateral_start_sees_the_axis_segment(simulate):
-    # the Bilateral start looks straight along the axis segment (20,10)-(20,22): d = 6
-    v = look_value(simulate, 0.0, segments=BILATERAL.segments, start=BILAT_START)
+def test_open_40_start_sees_the_axis_segment(simulate):
+    # the open-40 start looks straight along the axis segment (20,10)-(20,22): d = 6
+    v = look_value(simulate, 0.0, segments=OPEN40.segments, start=OPEN40_START)
     assert v == pytest.approx(0.36, rel=1e-9)
 
 
@@ -392,8 +397,9 @@ def test_never_turning_critter_has_no_penalty(simulate):
 
 @pytest.mark.parametrize("text", ["(turn 1)", "(turn -1)"])
 def test_critter_at_the_legal_maximum_has_penalties_one_half(simulate, text):
-    # turning at the limit every step circles in place near the Bilateral start
-    t = run(simulate, text, segments=BILATERAL.segments, start=BILAT_START)
+    # turning at the limit every step circles in place near the open-40 start (on the
+    # calibrated Bilateral course a circler dies: test_calibration.py)
+    t = run(simulate, text, segments=OPEN40.segments, start=OPEN40_START)
     assert t.cause == "survived" and t.steps == 300
     assert t.excess_penalty == pytest.approx(0.5)
     assert t.unbalance_penalty == pytest.approx(0.5)
@@ -446,7 +452,8 @@ def test_paper_programs_parse_and_print_back(text):
 
 
 def test_circumnavigator_turns_right_at_the_limit_and_circles_in_place(simulate):
-    t = run(simulate, CIRCUMNAVIGATOR, segments=BILATERAL.segments, start=BILAT_START)
+    # on open-40, where circling in place survives (on the calibrated course it dies)
+    t = run(simulate, CIRCUMNAVIGATOR, segments=OPEN40.segments, start=OPEN40_START)
     assert t.cause == "survived" and t.steps == 300
     assert (t.left, t.right) == (0, 300)
     expected = [0.25]
@@ -458,9 +465,10 @@ def test_circumnavigator_turns_right_at_the_limit_and_circles_in_place(simulate)
     assert (t.excess_penalty, t.unbalance_penalty) == pytest.approx((0.5, 0.5))
 
 
-@pytest.mark.parametrize("start", [tuple(s) for s in BILATERAL.starts.tolist()])
-def test_bilat_repeat_1_runs_and_accounts_consistently(simulate, start):
-    t = run(simulate, BILAT_REPEAT_1, segments=BILATERAL.segments, start=start)
+@pytest.mark.parametrize(("name", "start"), [(n, tuple(s)) for n, c in COURSES.items()
+                                             for s in c.starts.tolist()])
+def test_bilat_repeat_1_runs_and_accounts_consistently(simulate, name, start):
+    t = run(simulate, BILAT_REPEAT_1, segments=COURSES[name].segments, start=start)
     assert t.cause in CAUSES and 0 < t.steps <= 300
     assert t.trail.shape == (t.steps + 1, 3) and tuple(t.trail[0]) == start
     turns = np.diff(t.trail[:, 2])
@@ -473,10 +481,12 @@ def test_bilat_repeat_1_runs_and_accounts_consistently(simulate, start):
 
 
 @pytest.mark.parametrize("text", [CIRCUMNAVIGATOR, BILAT_REPEAT_1])
-@pytest.mark.parametrize("start", [tuple(s) for s in BILATERAL.starts.tolist()])
-def test_engines_agree_on_the_paper_programs(text, start):
-    a = simulate_reference(parse(text), BILATERAL.segments, start)
-    b = ENGINES["numba"](parse(text), BILATERAL.segments, start)
+@pytest.mark.parametrize(("name", "start"), [(n, tuple(s)) for n, c in COURSES.items()
+                                             for s in c.starts.tolist()])
+def test_engines_agree_on_the_paper_programs(text, name, start):
+    segs = COURSES[name].segments
+    a = simulate_reference(parse(text), segs, start)
+    b = ENGINES["numba"](parse(text), segs, start)
     assert (a.steps, a.cause, a.left, a.right) == (b.steps, b.cause, b.left, b.right)
     assert np.allclose(a.trail, b.trail, rtol=0, atol=1e-9)
     assert a.sum_abs_turn == pytest.approx(b.sum_abs_turn, abs=1e-9)
