@@ -4,7 +4,8 @@
     python benchmarks/engine.py --quick    # 100 programs, a smoke test
 
 The workload is ``--programs`` random programs of the project's generator (ramped
-half-and-half, unique, size at most 50), one trial each on Bilateral from (20, 4, 0.25), run by
+half-and-half, unique, size at most 50), one trial each on open-40 (the first reconstruction
+of Bilateral, on which benchmarks/README.md was measured) from (20, 4, 0.25), run by
 
   (a) the Numba engine on one thread      ``simulate_batch(..., threads=1)``
   (b) its batch entry point on all cores  ``simulate_batch(..., threads=None)``
@@ -90,7 +91,7 @@ def main(argv=None) -> int:
 
     rng = np.random.default_rng(np.random.SeedSequence(args.seed))
     programs = ramped_programs(rng, n_prog)
-    course = coevo.course("bilateral")
+    course = coevo.course("open-40")
     segments = course.segments
     cases = [(segments, START)]
     seg_list = [tuple(s) for s in segments.tolist()]

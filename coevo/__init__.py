@@ -4,7 +4,7 @@ The curated public API::
 
     prog = coevo.parse("(turn (look-for-obstacle 0.1))")
     course = coevo.course("bilateral")
-    trial = coevo.simulate(prog, course.segments, start=(20, 4, 0.25), steps=300)
+    trial = coevo.simulate(prog, course.segments, start=course.starts[0], steps=300)
     batch = coevo.simulate_batch(programs, course)     # programs x cases, both cores
     coevo.read_table("results/hosts-parasites-mean-seed1", "epochs")   # a run's tables
 
