@@ -105,6 +105,9 @@ def test_circlers_die_by_collision():
 
 # -- 2. no program of a random initial pool reaches 0.64 from the single start -----------------
 
+# The first three seeds. The constraint does not hold for every pool: 7 of seeds 1..100 hold
+# a one-rule wall follower at 0.83 to 0.84 (seeds 13, 22, 25, 47, 60, 65, 66; see
+# `python benchmarks/calibration.py --pools 100` and FOLLOWER below).
 POOL_SEEDS = [1, 2, 3]
 
 
@@ -136,7 +139,7 @@ def test_no_random_program_reaches_0_64_from_the_single_start(pools, seed, name,
     assert len(pools[seed]) == 1000
     fit = coevo.simulate_batch(pools[seed], [(c, single_start(c))]).fitness[:, 0]
     assert (fit.max() < 0.64) == holds, fit.max()
-    if holds:  # not an empty test: the best of the pool still lives the whole trial
+    if holds:  # not an empty pool: its best scores at least what a surviving circler does
         assert fit.max() >= 0.25
 
 
