@@ -29,7 +29,7 @@ class CaseSpec:
     """One fitness case: a course (shipped name or JSON path) and a start pose."""
 
     course: str = "bilateral"
-    start: tuple[float, float, float] = (20.0, 4.0, 0.25)
+    start: tuple[float, float, float] = (12.0, 2.0, 0.25)
 
 
 @dataclass(frozen=True)
