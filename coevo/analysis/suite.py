@@ -119,16 +119,20 @@ def layout_config(c: Course, *, escape_circle: bool | None = None) -> LayoutConf
 
 
 def check_course(c: Course) -> str | None:
-    """None if the course is fit for the suite, else why not: a reason of
-    :data:`coevo.layouts.validity.REASONS` under :func:`layout_config`, or
-    ``"too_few_starts"`` (fewer than 3), ``"wall_clearance"`` (a start nearer than
-    :data:`START_CLEARANCE` to a wall), ``"start_on_line"`` (a start on the line through a
-    segment, where a look along it would hinge on one ulp: critter-model.md rule 3)."""
+    """None if the course is valid under the layout rules (:func:`layout_config`) and has
+    at least 3 starts, else the first failing reason of
+    :data:`coevo.layouts.validity.REASONS`, or ``"too_few_starts"``."""
     if len(c.starts) < 3:
         return "too_few_starts"
-    why = check_layout(interior(c), layout_config(c))
-    if why is not None:
-        return why
+    return check_layout(interior(c), layout_config(c))
+
+
+def check_starts(c: Course) -> str | None:
+    """Stricter placement for the courses designed for the suite (not a layout rule: the
+    old ``open-40`` breaks it on purpose): None, or ``"wall_clearance"`` (a start nearer
+    than :data:`START_CLEARANCE` to a wall), or ``"start_on_line"`` (a start within 0.05
+    of the line through a segment, where a look along it would hinge on one ulp:
+    critter-model.md, calibration rule 3)."""
     xy = c.starts[:, :2]
     if point_segment_distance(xy, c.segments).min() < START_CLEARANCE:
         return "wall_clearance"
@@ -169,7 +173,7 @@ def generate_clutter(seed: np.random.SeedSequence | None = None, *, count: int =
             continue
         trial = Course("clutter", np.vstack([box_walls(*arena), np.asarray([*segs, s])]),
                        np.asarray(starts), arena=tuple(arena))
-        if check_course(trial) is None:
+        if check_course(trial) is None and check_starts(trial) is None:
             segs.append(s)
     return Course("clutter", np.vstack([box_walls(*arena), np.asarray(segs).reshape(-1, 4)]),
                   np.asarray(starts), arena=tuple(arena),
