@@ -23,7 +23,7 @@ import numpy as np
 import pandas as pd
 
 from coevo.engine.batch import as_program, simulate_batch
-from coevo.engine.trial import CAUSES, STEPS
+from coevo.engine.trial import CAUSES, STEP_LIMIT
 from coevo.lang.program import Program, parse
 from coevo.layouts.genome import Layout, LayoutConfig
 from coevo.layouts.validity import check_layout, point_segment_distance
@@ -198,12 +198,6 @@ def reference_critters() -> dict[str, Program]:
 
 # --------------------------------------------------------------------------- evaluation
 
-def _scores(res) -> np.ndarray:
-    """A batch result's trial scores (``score`` on main after the rename, ``fitness`` before)."""
-    s = getattr(res, "score", None)
-    return np.asarray(res.fitness if s is None else s)
-
-
 class Evaluation(NamedTuple):
     """``trials``: one row per program, course and start; ``summary``: one per program and
     course (plus a ``(suite)`` row per program over all its trials), one column per
@@ -246,7 +240,7 @@ def summarize(trials: pd.DataFrame, aggregates: Iterable[str] = ("mean", "min"),
 
 def evaluate(programs: Mapping[str, Program | str] | Sequence[Program | str],
              courses: Sequence[Course] | None = None, aggregates: Iterable[str] = ("mean", "min"),
-             steps: int = STEPS) -> Evaluation:
+             step_limit: int = STEP_LIMIT) -> Evaluation:
     """Every program on every start of every course (default: the held-out suite), in one
     :func:`coevo.simulate_batch` call.
 
@@ -257,8 +251,9 @@ def evaluate(programs: Mapping[str, Program | str] | Sequence[Program | str],
     progs = _as_programs(programs)
     courses = suite_courses() if courses is None else list(courses)
     cases = [(c, i, tuple(map(float, s))) for c in courses for i, s in enumerate(c.starts)]
-    res = simulate_batch(list(progs.values()), [(c, s) for c, _, s in cases], steps=steps)
-    score, nsteps, cause = _scores(res), res.steps, res.cause
+    res = simulate_batch(list(progs.values()), [(c, s) for c, _, s in cases],
+                         step_limit=step_limit)
+    score, nsteps, cause = res.score, res.steps, res.cause
     rows = []
     for p, name in enumerate(progs):
         for k, (c, i, (x, y, h)) in enumerate(cases):
@@ -273,7 +268,7 @@ def evaluate_layouts(layouts: Mapping[str, Layout | Course] | Sequence[Course],
                      critters: Mapping[str, Program | str] | None = None, *,
                      config: LayoutConfig | None = None,
                      aggregates: Iterable[str] = ("mean", "min"),
-                     steps: int = STEPS) -> Evaluation:
+                     step_limit: int = STEP_LIMIT) -> Evaluation:
     """The other way round: layouts scored by the reference critters (default).
 
     A :class:`Layout` is run in ``config``'s arena from its starts (required for layouts);
@@ -298,7 +293,8 @@ def evaluate_layouts(layouts: Mapping[str, Layout | Course] | Sequence[Course],
         elif lay.name != str(name):
             lay = Course(str(name), lay.segments, lay.starts, arena=lay.arena, meta=lay.meta)
         courses.append(lay)
-    ev = evaluate(reference_critters() if critters is None else critters, courses, (), steps)
+    ev = evaluate(reference_critters() if critters is None else critters, courses, (),
+                  step_limit)
     t = ev.trials.rename(columns={"program": "critter", "course": "layout"})
     t.insert(t.columns.get_loc("score") + 1, "layout_score", 1.0 - t["score"])
     t = t[["layout", "critter", *[c for c in t.columns if c not in ("layout", "critter")]]]

@@ -146,3 +146,8 @@ def course(name_or_path: str | Path) -> Course:
         names = sorted(p.stem for p in _COURSES.glob("*.json"))
         raise CourseError(f"unknown course {s!r}; shipped courses: {', '.join(names)}")
     return load_course(s)
+
+
+def shipped_courses() -> list[str]:
+    """The names of the courses that ship with the package."""
+    return sorted(p.stem for p in _COURSES.glob("*.json"))

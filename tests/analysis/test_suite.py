@@ -14,7 +14,7 @@ from coevo.layouts.genome import Layout, LayoutConfig
 from coevo.layouts.validity import check_layout
 from coevo.world.course import CourseError, shipped_courses
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 LISTED = suite.SUITES["heldout"]
 SHIPPED = [n for n in LISTED if n in shipped_courses()]
 
@@ -102,7 +102,7 @@ def test_circler_scores_a_quarter_where_it_survives_and_dies_where_tight():
     box = coevo.course("empty-box")
     t = coevo.simulate(circler, box, start=box.starts[0])
     # raw 1, excess and unbalance penalties 0.5 each (at the limit, always left)
-    assert t.cause == "survived" and t.fitness == pytest.approx(0.25)
+    assert t.cause == "survived" and t.score == pytest.approx(0.25)
     ev = suite.evaluate({"circler": circler}, suite.suite_courses(missing="skip"))
     survived = ev.trials[ev.trials.cause == "survived"]
     np.testing.assert_allclose(survived.score, 0.25)
@@ -170,7 +170,7 @@ def test_evaluate_matches_simulate_and_takes_other_aggregates():
         c = courses[0] if row.course == "rooms" else courses[1]
         tr = coevo.simulate(prog, c, start=c.starts[row.start])
         assert (tr.steps, tr.cause) == (row.steps, row.cause)
-        assert tr.fitness == pytest.approx(row.score)
+        assert tr.score == pytest.approx(row.score)
     assert {"median", "max"} <= set(ev.summary.columns)
     with pytest.raises(KeyError):
         suite.evaluate([prog], courses, aggregates=("nope",))
@@ -192,15 +192,3 @@ def test_evaluate_layouts_zero_sum_per_layout_and_critter():
     assert s.loc[("box", "(suite)"), "trials"] == 2 * 4
     with pytest.raises(ValueError, match="LayoutConfig"):
         suite.evaluate_layouts({"wall": wall}, {"s": "(turn 0)"})
-
-
-def test_scores_helper_prefers_score_then_fitness():
-    class Old:
-        fitness = np.array([0.5])
-
-    class New:
-        score = np.array([0.25])
-        fitness = np.array([0.5])
-
-    assert suite._scores(Old()).tolist() == [0.5]
-    assert suite._scores(New()).tolist() == [0.25]
