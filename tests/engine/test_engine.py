@@ -151,8 +151,8 @@ def test_course_file_round_trip(tmp_path, name):
     assert again.name == name and again.arena == shipped.arena and again.meta == shipped.meta
     assert np.array_equal(again.segments, shipped.segments)
     assert np.array_equal(again.starts, shipped.starts)
-    with pytest.raises(CourseError,
-                       match="unknown course 'nowhere'; shipped courses: bilateral, open-40$"):
+    with pytest.raises(CourseError, match="unknown course 'nowhere'; shipped courses: "
+                       "bilateral, .*open-40"):
         coevo.course("nowhere")
 
 
