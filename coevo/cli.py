@@ -1,4 +1,5 @@
-"""The command line: ``coevo run | resume | plot | replay``. Only this module prints.
+"""The command line: ``coevo run | resume | plot | replay | analyze | evaluate | compare |
+animate``. Only this module prints.
 
 Every command goes through the run-kind registry (:mod:`coevo.runs.kinds`): nothing here
 knows which kinds exist or what files a run folder holds.
@@ -90,6 +91,83 @@ def cmd_plot(args) -> int:
     return 0
 
 
+def cmd_analyze(args) -> int:
+    from coevo.analysis.analyze import analyze_run
+
+    for p in analyze_run(args.run_dir, args.suite):
+        print(p)
+    return 0
+
+
+def _critters_of(target: str) -> dict:
+    """``{name: Program}``: a run folder's final champion, or a program file or text."""
+    from coevo.analysis.analyze import final_champion
+    from coevo.lang.program import parse
+    from coevo.runs.folder import RunFolder
+    from coevo.runs.replay import read_program
+
+    folder = RunFolder(target)
+    if folder.path.is_dir():
+        folder.read_config()  # refuses a folder that is not a run
+        name, prog = final_champion(folder)
+        return {name: prog}
+    if folder.path.is_file():
+        return {folder.path.stem: read_program(folder.path)}
+    if target.lstrip().startswith("("):
+        return {"program": parse(target)}
+    from coevo.runs.config import ConfigError
+    raise ConfigError(f"{target}: no such run folder or program file")
+
+
+def cmd_evaluate(args) -> int:
+    from coevo.analysis import suite
+    from coevo.analysis.stats import to_markdown, write_tables
+    from coevo.runs.config import ConfigError
+
+    if args.suite not in suite.SUITES:
+        raise ConfigError(f"--suite: unknown suite {args.suite!r}; known: "
+                          f"{', '.join(sorted(suite.SUITES))}")
+    ev = suite.evaluate(_critters_of(args.target), suite.suite_courses(args.suite),
+                        aggregates=tuple(args.aggregate or ("mean", "min")))
+    print(to_markdown(ev.summary))
+    if Path(args.target).is_dir():
+        for p in write_tables(ev.summary, Path(args.target) / "analysis" /
+                              f"evaluate-{args.suite}"):
+            print(p)
+    return 0
+
+
+def cmd_compare(args) -> int:
+    from coevo.analysis.compare import compare_runs
+
+    out = Path(args.out) if args.out else Path(args.dirs[0]) / "compare"
+    for p in compare_runs(args.dirs, out, seed=args.seed):
+        print(p)
+    return 0
+
+
+def cmd_animate(args) -> int:
+    from coevo.analysis.animate import save_animation, trial_animation
+    from coevo.engine.batch import simulate
+    from coevo.world.course import course
+
+    (name, prog), = _critters_of(args.target).items()
+    c = course(args.course)
+    k = args.start
+    if not 0 <= k < len(c.starts):
+        from coevo.runs.config import ConfigError
+        raise ConfigError(f"--start {k}: course {c.name} has starts 0..{len(c.starts) - 1}")
+    out = Path(args.out or (Path(args.target) / "analysis" / f"{c.name}-start{k}.gif"
+                            if Path(args.target).is_dir() else f"{name}-{c.name}-start{k}.gif"))
+    if out.suffix not in (".gif", ".mp4"):
+        from coevo.runs.config import ConfigError
+        raise ConfigError(f"{out}: an animation is written as .gif or .mp4")
+    trial = simulate(prog, c, start=tuple(c.starts[k]))
+    _, anim = trial_animation(trial, c, f"{name} on {c.name}", every=args.every)
+    print(save_animation(anim, out))
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(
         prog="coevo", description="Evolve obstacle avoidance (Reynolds 1994), and obstacles "
@@ -120,6 +198,35 @@ def build_parser() -> argparse.ArgumentParser:
     rp.add_argument("--program", help="with a run folder: replay this program file instead")
     rp.add_argument("--config", help="with a program file: the experiment whose cases to run")
     rp.set_defaults(fn=cmd_replay)
+
+    an = sub.add_parser("analyze", help="CIAO, master and dominance tournaments, coverage "
+                        "maps and held-out scores of a run, into RUN_DIR/analysis/")
+    an.add_argument("run_dir")
+    an.add_argument("--suite", default="heldout", help="held-out suite (default heldout)")
+    an.set_defaults(fn=cmd_analyze)
+
+    ev = sub.add_parser("evaluate", help="score a run's champion or a program on the "
+                        "held-out suite, as a table")
+    ev.add_argument("target", help="a run folder, a program file, or program text")
+    ev.add_argument("--suite", default="heldout", help="suite name (default heldout)")
+    ev.add_argument("--aggregate", action="append", help="aggregate over trials, repeatable "
+                    "(default mean and min)")
+    ev.set_defaults(fn=cmd_evaluate)
+
+    cp = sub.add_parser("compare", help="compare conditions over replicate runs: medians, "
+                        "IQR, bootstrap intervals, Mann-Whitney U with Holm, A12")
+    cp.add_argument("dirs", nargs="+", help="run folders, or folders holding them")
+    cp.add_argument("--out", help="output folder (default FIRST_DIR/compare)")
+    cp.add_argument("--seed", type=int, default=0, help="seed of the bootstrap")
+    cp.set_defaults(fn=cmd_compare)
+
+    am = sub.add_parser("animate", help="a trial as a GIF or MP4")
+    am.add_argument("target", help="a run folder (its champion), a program file, or text")
+    am.add_argument("--course", default="bilateral", help="course name or JSON file")
+    am.add_argument("--start", type=int, default=0, help="index of the course's start")
+    am.add_argument("--every", type=int, default=2, help="draw every n-th step")
+    am.add_argument("--out", help="output file, .gif or .mp4")
+    am.set_defaults(fn=cmd_animate)
     return p
 
 

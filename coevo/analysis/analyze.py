@@ -1,0 +1,163 @@
+"""``coevo analyze RUN_DIR``: everything a paper needs from one run folder, into
+``RUN_DIR/analysis/``.
+
+For every run: the final champion (a single-pool run's ``best.txt``, a coevolution's last
+champion critter) scored on the held-out suite (``heldout.csv`` / ``.md``), and its coverage
+maps on the suite's courses (``coverage.pdf/.png``). For a coevolution also: the champion
+encounters (``champion_encounters.parquet``, cached), both sides' CIAO matrices
+(``ciao.pdf/.png``, ``ciao_critter.csv``, ``ciao_layout.csv``), the master tournament with the
+dominant champions (``master.pdf/.png``, ``master.csv``, ``dominance.csv``), and every
+epoch's champion critter on the held-out suite (``heldout_by_epoch.csv``,
+``heldout_by_epoch.pdf/.png``).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import matplotlib as mpl
+import numpy as np
+import pandas as pd
+
+from coevo.analysis import suite
+from coevo.analysis.plots import PAGE_WIDTH, STYLE, new_figure, save_figure
+from coevo.analysis.raceplots import (
+    ciao_figure,
+    coverage_grid,
+    master_figure,
+    plot_coverage,
+)
+from coevo.analysis.stats import write_tables
+from coevo.analysis.tournaments import arms_race, read_champions, run_champion_encounters
+from coevo.engine.batch import simulate
+from coevo.runs.config import ConfigError
+from coevo.runs.folder import RunFolder
+from coevo.runs.io import write_text
+from coevo.runs.replay import read_program
+
+
+def final_champion(folder: RunFolder):
+    """``(name, Program)`` of the run's final champion critter."""
+    if folder.best.is_file():
+        return "best", read_program(folder.best)
+    critters = sorted(folder.champions.glob("critter-epoch*.lisp"))
+    if not critters:
+        raise ConfigError(f"{folder}: neither best.txt nor champion critters to analyse")
+    return critters[-1].stem, read_program(critters[-1])
+
+
+def coverage_figure(program, courses, step_limit: int = 300, cell: float = 1.0,
+                    title: str | None = None):
+    """One panel per course: the program's trails from every start, as a coverage map."""
+    n = len(courses)
+    ncols = min(n, 5)
+    nrows = -(-n // ncols)
+    fig, axes = new_figure(PAGE_WIDTH, nrows * PAGE_WIDTH / ncols * 1.05 + 0.5, nrows, ncols)
+    most = max(len(c.starts) for c in courses)
+    with mpl.rc_context(STYLE):
+        for ax, c in zip(axes.flat, courses, strict=False):
+            trials = [simulate(program, c.segments, start=tuple(map(float, s)),
+                               step_limit=step_limit) for s in c.starts]
+            grid = coverage_grid([t.trail for t in trials], c.arena, cell)
+            plot_coverage(ax, grid, c.arena, c.segments, vmax=most)
+            cells = int((grid > 0).sum())
+            ax.set_title(f"{c.name}\n{cells} cells visited", fontsize=STYLE["legend.fontsize"])
+        for ax in list(axes.flat)[n:]:
+            ax.set_visible(False)
+        bar = fig.colorbar(axes.flat[0].images[-1], ax=axes, location="bottom", shrink=0.4,
+                           aspect=30)
+        bar.set_label(f"trails (of the course's starts) visiting the {cell:g} x {cell:g} cell",
+                      fontsize=STYLE["axes.labelsize"])
+        bar.ax.tick_params(labelsize=STYLE["xtick.labelsize"])
+        if title:
+            fig.suptitle(title, fontsize=STYLE["axes.labelsize"])
+    return fig
+
+
+def analyze_run(run_dir: str | Path, suite_name: str = "heldout") -> list[Path]:
+    """Write the analysis of one run folder; returns the files written."""
+    from coevo.runs.kinds import folder_run
+
+    folder = RunFolder(run_dir)
+    kind, cfg = folder_run(folder)
+    out = folder.analysis
+    paths: list[Path] = []
+    step_limit = cfg.step_limit
+    courses = suite.suite_courses(suite_name)
+
+    name, champion = final_champion(folder)
+    ev = suite.evaluate({name: champion}, courses, step_limit=step_limit)
+    paths += write_tables(ev.summary, out / "heldout")
+    paths += save_figure(coverage_figure(champion, courses, step_limit,
+                                         title=f"{cfg.experiment}: {name} on the "
+                                         f"{suite_name} suite (coverage)"),
+                         out / "coverage")
+
+    if kind.name == "coevolve":
+        enc = run_champion_encounters(folder.path, step_limit)
+        paths.append(out / "champion_encounters.parquet")
+        race = arms_race(enc, cfg.virulence)
+        for side in ("critter", "layout"):
+            p = out / f"ciao_{side}.csv"
+            write_text(p, race[f"{side}_ciao"].to_csv())
+            paths.append(p)
+        paths += save_figure(ciao_figure(race["critter_ciao"], race["layout_ciao"],
+                                         f"{cfg.experiment}: CIAO"), out / "ciao")
+        curves = {"critter": race["critter_master"], "layout": race["layout_master"]}
+        dominant = {"critter": race["critter_dominance"], "layout": race["layout_dominance"]}
+        master = pd.DataFrame({"epoch": curves["critter"].index.to_numpy(),
+                               "critter": curves["critter"].to_numpy(),
+                               "layout": curves["layout"].reindex(
+                                   curves["critter"].index).to_numpy()})
+        write_text(out / "master.csv", master.to_csv(index=False))
+        dom = pd.DataFrame([{"side": s, "rank": r, "epoch": e}
+                            for s, seq in dominant.items() for r, e in enumerate(seq)])
+        write_text(out / "dominance.csv", dom.to_csv(index=False))
+        paths += [out / "master.csv", out / "dominance.csv"]
+        paths += save_figure(master_figure(curves, dominant,
+                                           f"{cfg.experiment}: master tournament"),
+                             out / "master")
+        critters, _ = read_champions(folder.path)
+        by_epoch = suite.evaluate({f"epoch {e}": p for e, p in critters.items()}, courses,
+                                  step_limit=step_limit).summary
+        by_epoch = by_epoch[by_epoch["course"] == "(suite)"].copy()
+        by_epoch.insert(0, "epoch", [int(s.split()[1]) for s in by_epoch["program"]])
+        write_text(out / "heldout_by_epoch.csv", by_epoch.to_csv(index=False))
+        paths.append(out / "heldout_by_epoch.csv")
+        paths += save_figure(heldout_epoch_figure(by_epoch, cfg.experiment),
+                             out / "heldout_by_epoch")
+    return paths
+
+
+def heldout_epoch_figure(by_epoch: pd.DataFrame, title: str):
+    """Each epoch's champion critter on the held-out suite: mean and min score over the
+    suite's trials."""
+    from coevo.analysis.plots import COLUMN_WIDTH, _style
+
+    fig, axes = new_figure(COLUMN_WIDTH, 2.2)
+    ax = axes[0, 0]
+    with mpl.rc_context(STYLE):
+        x = by_epoch["epoch"].to_numpy()
+        ax.plot(x, by_epoch["mean"].to_numpy(), color="#0072B2", label="mean over trials")
+        if "min" in by_epoch:
+            ax.plot(x, by_epoch["min"].to_numpy(), color="#D55E00", linestyle="--",
+                    label="min over trials")
+        ax.plot(x, by_epoch["survived"].to_numpy(), color="#009E73", linestyle=":",
+                label="share of trials survived")
+        ax.set_xlabel("epoch of the champion critter", fontsize=STYLE["axes.labelsize"])
+        ax.set_ylabel("held-out score", fontsize=STYLE["axes.labelsize"])
+        ax.set_ylim(0, 1)
+        ax.legend(loc="best", fontsize=STYLE["legend.fontsize"], frameon=False)
+        ax.set_title(f"{title}: champions on the held-out suite",
+                     fontsize=STYLE["axes.labelsize"])
+        _style(ax)
+    return fig
+
+
+def grid_cells(trail: np.ndarray, arena, cell: float = 1.0) -> int:
+    """The pinned ``cells`` count of one trail (distinct grid cells of its poses)."""
+    x0, y0 = float(arena[0]), float(arena[1])
+    t = np.asarray(trail).reshape(-1, 3)
+    keys = set(zip(np.floor((t[:, 0] - x0) / cell).tolist(),
+                   np.floor((t[:, 1] - y0) / cell).tolist(), strict=True))
+    return len(keys)

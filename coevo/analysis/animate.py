@@ -1,0 +1,62 @@
+"""A trial as an animation (``coevo animate``): the course, and the critter moving along its
+trail, written as a GIF (Pillow) or an MP4 (ffmpeg, where installed) through
+``matplotlib.animation``."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import matplotlib as mpl
+import numpy as np
+from matplotlib.animation import FFMpegWriter, FuncAnimation, PillowWriter
+from matplotlib.collections import PolyCollection
+
+from coevo.analysis.plots import CASE_COLORS, COLUMN_WIDTH, STYLE, critter_triangles, draw_course
+from coevo.analysis.plots import new_figure as _new_figure
+from coevo.runs.config import ConfigError
+
+
+def trial_animation(trial, course, title: str = "", every: int = 1, fps: int = 20):
+    """``(Figure, FuncAnimation)`` of ``trial`` on ``course``: the trail so far as a line,
+    the critter as a triangle, the step count in the title."""
+    fig, axes = _new_figure(COLUMN_WIDTH, COLUMN_WIDTH)
+    ax = axes[0, 0]
+    trail = np.asarray(trial.trail)
+    frames = list(range(0, len(trail), max(1, every)))
+    if frames[-1] != len(trail) - 1:
+        frames.append(len(trail) - 1)
+    with mpl.rc_context(STYLE):
+        draw_course(ax, course.segments, course.arena)
+        (line,) = ax.plot([], [], color=CASE_COLORS[0], linewidth=0.8)
+        body = PolyCollection([], facecolors=CASE_COLORS[0], edgecolors="none", zorder=3)
+        ax.add_collection(body)
+        head = ax.set_title("", fontsize=STYLE["axes.labelsize"])
+
+    def draw(k: int):
+        line.set_data(trail[: k + 1, 0], trail[: k + 1, 1])
+        body.set_verts(critter_triangles(trail[k: k + 1]))
+        end = f", {trial.cause}" if k == len(trail) - 1 and trial.cause != "survived" else ""
+        head.set_text(f"{title}\nstep {k} of {trial.step_limit}{end}".strip())
+        return line, body, head
+
+    anim = FuncAnimation(fig, draw, frames=frames, interval=1000 / fps, blit=False)
+    return fig, anim
+
+
+def save_animation(anim, path: str | Path, fps: int = 20) -> Path:
+    """Write ``anim`` to ``path``: ``.gif`` with Pillow, ``.mp4`` with ffmpeg."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    if path.suffix == ".gif":
+        writer = PillowWriter(fps=fps)
+    elif path.suffix == ".mp4":
+        if not FFMpegWriter.isAvailable():
+            raise ConfigError(f"{path}: writing MP4 needs ffmpeg, which is not installed; "
+                              "write a .gif instead")
+        writer = FFMpegWriter(fps=fps)
+    else:
+        raise ConfigError(f"{path}: an animation is written as .gif or .mp4")
+    tmp = path.with_name(f".{path.stem}.tmp{path.suffix}")
+    anim.save(tmp, writer=writer)
+    tmp.replace(path)
+    return path

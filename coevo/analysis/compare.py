@@ -1,0 +1,174 @@
+"""``coevo compare DIR...``: conditions compared over replicate runs.
+
+The runs are run folders, or folders holding them (a sweep's study folder, any tree of run
+folders). Runs are grouped into conditions by the configuration keys whose values differ
+between them (the seed excepted), so no study file is needed: two folders of
+``hosts-parasites-mean`` and ``-min`` runs become the conditions ``aggregate=mean`` and
+``aggregate=min`` (with ``experiment=`` when the names differ). For each end-of-run measure
+(:func:`end_measures`), the statistics of :mod:`coevo.analysis.stats` are written as
+Markdown, LaTeX and CSV, and the figures as PDF and PNG: curves over the run (median and
+IQR band per condition) and strip plots of the end measures.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import matplotlib as mpl
+import numpy as np
+import pandas as pd
+
+from coevo.analysis.plots import CASE_COLORS, COLUMN_WIDTH, STYLE, _style, new_figure, save_figure
+from coevo.analysis.stats import compare, describe, write_tables
+from coevo.runs.config import ConfigError, to_dict
+from coevo.runs.folder import RunFolder
+from coevo.runs.tables import read_table
+
+
+def find_runs(paths: list[str | Path]) -> list[RunFolder]:
+    """Every run folder at or under ``paths``, in sorted order."""
+    found: list[RunFolder] = []
+    for p in map(Path, paths):
+        if not p.exists():
+            raise ConfigError(f"{p}: no such folder")
+        if (p / "config.toml").is_file():
+            found.append(RunFolder(p))
+        else:
+            found += [RunFolder(c.parent) for c in sorted(p.rglob("config.toml"))
+                      if "checkpoint" not in c.parts]
+    if not found:
+        raise ConfigError(f"no run folders (with a config.toml) under {', '.join(map(str, paths))}")
+    return found
+
+
+def _flatten(d: dict, prefix: str = "") -> dict:
+    out = {}
+    for k, v in d.items():
+        key = f"{prefix}{k}"
+        if isinstance(v, dict):
+            out.update(_flatten(v, key + "."))
+        else:
+            out[key] = repr(v) if isinstance(v, list) else v
+    return out
+
+
+def conditions(runs: list[RunFolder]) -> pd.DataFrame:
+    """One row per run: folder, seed, kind, and ``condition`` named by the differing keys."""
+    from coevo.runs.kinds import folder_run
+
+    flat = []
+    for r in runs:
+        kind, cfg = folder_run(r)
+        flat.append({"kind": kind.name, **_flatten(to_dict(cfg))})
+    keys = sorted({k for f in flat for k in f})
+    differing = [k for k in keys if k not in ("seed", "description")
+                 and len({repr(f.get(k)) for f in flat}) > 1]
+    rows = []
+    for r, f in zip(runs, flat, strict=True):
+        name = ",".join(f"{k}={f.get(k)}" for k in differing) or "all"
+        rows.append({"run": str(r), "seed": f.get("seed"), "kind": f["kind"],
+                     "condition": name, **{k: f.get(k) for k in differing}})
+    return pd.DataFrame(rows)
+
+
+def end_measures(folder: RunFolder, kind: str) -> dict[str, float]:
+    """What a run ends with. Single pool: the best fitness at the end. Coevolution: the
+    critters' best and median fitness and the layouts' mean at the last epoch, and the
+    engagement over the last fifth of epochs (median encounter steps, share survived)."""
+    if kind == "evolve":
+        s = read_table(folder.path, "summary")
+        return {"best_fitness": float(s["best_fitness"].iloc[-1]),
+                "mean_fitness": float(s["mean_fitness"].iloc[-1])}
+    ep = read_table(folder.path, "epochs")
+    last = ep[ep["epoch"] == ep["epoch"].max()].set_index("pool")
+    out = {"critter_best": float(last.loc["critter", "best"]),
+           "critter_median": float(last.loc["critter", "median"]),
+           "layout_mean": float(last.loc["layout", "mean"])}
+    enc = read_table(folder.path, "encounters")
+    top = int(enc["epoch"].max())
+    tail = enc[enc["epoch"] > top - max(1, round(top / 5))]
+    out["median_steps_last_fifth"] = float(tail["steps"].median())
+    out["survived_last_fifth"] = float((tail["cause"] == "survived").mean())
+    return out
+
+
+def curves(folder: RunFolder, kind: str) -> pd.DataFrame:
+    """The run's progress curve: ``x`` (individuals or epoch) and ``y`` (best fitness, or
+    the critters' best)."""
+    if kind == "evolve":
+        s = read_table(folder.path, "summary")
+        return pd.DataFrame({"x": s["individuals"], "y": s["best_fitness"]})
+    ep = read_table(folder.path, "epochs")
+    c = ep[ep["pool"] == "critter"]
+    return pd.DataFrame({"x": c["epoch"], "y": c["best"]})
+
+
+def plot_bands(ax, df: pd.DataFrame, xlabel: str, ylabel: str):
+    """Median line and IQR band per condition of a tidy ``condition, seed, x, y`` frame."""
+    for k, (cond, g) in enumerate(df.groupby("condition", sort=True)):
+        q = g.groupby("x")["y"].quantile([0.25, 0.5, 0.75]).unstack()
+        color = CASE_COLORS[k % len(CASE_COLORS)]
+        ax.fill_between(q.index.to_numpy(), q[0.25].to_numpy(), q[0.75].to_numpy(),
+                        color=color, alpha=0.25, linewidth=0)
+        ax.plot(q.index.to_numpy(), q[0.5].to_numpy(), color=color,
+                label=f"{cond} (n={g['seed'].nunique()})")
+    ax.set_xlabel(xlabel, fontsize=STYLE["axes.labelsize"])
+    ax.set_ylabel(ylabel, fontsize=STYLE["axes.labelsize"])
+    ax.legend(loc="best", fontsize=STYLE["legend.fontsize"], frameon=False,
+              title="median and IQR", title_fontsize=STYLE["legend.fontsize"])
+    return _style(ax)
+
+
+def plot_strip(ax, df: pd.DataFrame, value: str, seed: int = 0):
+    """End-of-run values per condition: a box (median, IQR) with every run as a point."""
+    conds = sorted(df["condition"].unique())
+    data = [df.loc[df["condition"] == c, value].to_numpy(dtype=float) for c in conds]
+    ax.boxplot(data, positions=range(len(conds)), widths=0.5, showfliers=False,
+               medianprops={"color": "black"})
+    rng = np.random.default_rng(seed)
+    for k, d in enumerate(data):
+        ax.plot(k + rng.uniform(-0.12, 0.12, len(d)), d, linestyle="none", marker="o",
+                markersize=2.5, color=CASE_COLORS[k % len(CASE_COLORS)], alpha=0.8)
+    ax.set_xticks(range(len(conds)), conds, rotation=20, ha="right")
+    ax.set_ylabel(value.replace("_", " "), fontsize=STYLE["axes.labelsize"])
+    return _style(ax)
+
+
+def compare_runs(paths: list[str | Path], out: str | Path, seed: int = 0) -> list[Path]:
+    """The statistics and figures of the runs under ``paths``, into ``out``."""
+    runs = find_runs(paths)
+    cond = conditions(runs)
+    kinds = set(cond["kind"])
+    if len(kinds) > 1:
+        raise ConfigError(f"cannot compare runs of different kinds ({', '.join(sorted(kinds))})")
+    kind = kinds.pop()
+    rows, curve_rows = [], []
+    for r, (_, c) in zip(runs, cond.iterrows(), strict=True):
+        rows.append({"condition": c["condition"], "seed": c["seed"], **end_measures(r, kind)})
+        cv = curves(r, kind)
+        cv.insert(0, "seed", c["seed"])
+        cv.insert(0, "condition", c["condition"])
+        curve_rows.append(cv)
+    ends = pd.DataFrame(rows)
+    out = Path(out)
+    paths_out: list[Path] = []
+    paths_out += write_tables(cond.drop(columns=["run"]).assign(run=[str(r) for r in runs]),
+                              out / "runs")
+    measures = [c for c in ends.columns if c not in ("condition", "seed")]
+    for k, m in enumerate(measures):
+        paths_out += write_tables(describe(ends, m, seed=np.random.SeedSequence([seed, k])),
+                                  out / f"{m}_summary")
+        if ends["condition"].nunique() > 1:
+            paths_out += write_tables(compare(ends, m), out / f"{m}_tests")
+    fig, axes = new_figure(COLUMN_WIDTH, 2.4)
+    with mpl.rc_context(STYLE):
+        plot_bands(axes[0, 0], pd.concat(curve_rows, ignore_index=True),
+                   "individuals" if kind == "evolve" else "epoch",
+                   "best fitness" if kind == "evolve" else "critters' best fitness")
+    paths_out += save_figure(fig, out / "curves")
+    fig, axes = new_figure(COLUMN_WIDTH * 2, 2.4, 1, len(measures))
+    with mpl.rc_context(STYLE):
+        for ax, m in zip(axes[0], measures, strict=True):
+            plot_strip(ax, ends, m, seed)
+    paths_out += save_figure(fig, out / "end_measures")
+    return paths_out

@@ -1,0 +1,189 @@
+"""CIAO, master and dominance tournaments, on a matrix and on a run whose outcome is known by
+construction; the analysis commands on quick runs; the figures' labels."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+
+import coevo
+from coevo.analysis.raceplots import ciao_figure, coverage_grid, master_figure
+from coevo.analysis.tournaments import (
+    arms_race,
+    ciao,
+    dominance_sequence,
+    dominates,
+    master_tournament,
+    run_champion_encounters,
+    score_matrix,
+)
+from coevo.cli import main
+from coevo.runs.tables import read_table
+
+ROOT = Path(__file__).resolve().parents[2]
+EXP = ROOT / "experiments"
+
+
+def test_ciao_masks_later_opponents_and_master_averages_all():
+    m = pd.DataFrame([[0.1, 0.2, 0.3], [0.4, 0.5, 0.6], [0.7, 0.8, 0.9]], index=[0, 1, 2],
+                     columns=[0, 1, 2])
+    c = ciao(m)
+    assert np.isnan(c.loc[0, 1]) and np.isnan(c.loc[0, 2]) and np.isnan(c.loc[1, 2])
+    assert c.loc[2, 0] == 0.7 and c.loc[1, 1] == 0.5
+    assert master_tournament(m).tolist() == pytest.approx([0.2, 0.5, 0.8])
+
+
+def test_dominance_needs_to_beat_every_earlier_dominant():
+    # rows: champions 0..3 of one side; columns: opponents 0..3
+    m = pd.DataFrame([[0.5, 0.5, 0.5, 0.5],
+                      [0.9, 0.9, 0.1, 0.1],   # beats 0 on opponents 0..1
+                      [0.6, 0.4, 0.2, 0.2],   # beats 0 (0.6 > 0.5) but not 1
+                      [0.95, 0.95, 0.9, 0.9]],  # beats everyone
+                     index=range(4), columns=range(4))
+    assert dominates(m, 1, 0) and not dominates(m, 0, 1)
+    assert not dominates(m, 2, 1)
+    assert dominance_sequence(m) == [0, 1, 3]
+
+
+def _fake_run(tmp_path: Path) -> Path:
+    """Champions known by construction: critter 0 runs straight up, critter 1 circles at the
+    turn limit; layout j is a wall across the arena at y = 15 + 2j, beyond the circle."""
+    run = tmp_path / "run"
+    ch = run / "champions"
+    ch.mkdir(parents=True)
+    for e, prog in enumerate(["(turn 0)", "(turn 0.05)", "(turn 0.05)"]):
+        (ch / f"critter-epoch{e:04d}.lisp").write_text(f";; critter {e}, epoch {e}\n{prog}\n")
+        wall = 15.0 + 2 * e
+        (ch / f"layout-epoch{e:04d}.json").write_text(json.dumps({
+            "name": f"l{e}", "arena": [0, 0, 40, 40],
+            "segments": [[1.0, wall, 39.0, wall]], "starts": [[12.0, 12.0, 0.25],
+                                                             [20.0, 12.0, 0.25]]}))
+    return run
+
+
+def test_champion_encounters_on_a_run_known_by_construction(tmp_path):
+    run = _fake_run(tmp_path)
+    enc = run_champion_encounters(run)
+    assert (run / "analysis" / "champion_encounters.parquet").is_file()
+    m = score_matrix(enc)
+    # straight up from y = 12: survives while the centre stays 0.5 short of the wall
+    for j in range(3):
+        wall = 15.0 + 2 * j
+        n = int(np.floor(2 * (wall - 12.0 - 0.5)))  # exactly 0.5 away is not a collision
+        assert m.loc[0, j] == pytest.approx(n / 300)
+        assert m.loc[1, j] == pytest.approx(0.25)   # the circler survives, penalties 1/2
+    race = arms_race(enc, virulence=1.0)
+    assert race["critter_dominance"] == [0, 1]
+    assert race["critter_master"].loc[1] == pytest.approx(0.25)
+    assert race["layout_matrix"].loc[0, 0] == pytest.approx(1 - m.loc[0, 0])
+    # the cache is reused, and recomputed when the champions change
+    assert run_champion_encounters(run).equals(enc)
+    (run / "champions" / "critter-epoch0002.lisp").unlink()
+    (run / "champions" / "layout-epoch0002.json").unlink()
+    assert sorted(run_champion_encounters(run)["critter_epoch"].unique()) == [0, 1]
+
+
+def test_coverage_grid_counts_trails_per_cell():
+    t1 = np.array([[0.5, 0.5, 0], [0.7, 0.6, 0], [1.5, 0.5, 0]])
+    t2 = np.array([[0.2, 0.2, 0], [5.0, 5.0, 0]])  # the second pose is outside the 2 x 2 arena
+    g = coverage_grid([t1, t2], (0, 0, 2, 2))
+    assert g.tolist() == [[2, 1], [0, 0]]
+
+
+def test_figures_carry_their_labels():
+    m = pd.DataFrame(np.full((3, 3), 0.5), index=range(3), columns=range(3))
+    fig = ciao_figure(ciao(m), ciao(m), "t")
+    labels = [(a.get_xlabel(), a.get_ylabel()) for a in fig.axes]
+    assert ("layout champion of epoch", "critter champion of epoch") in labels
+    assert ("critter champion of epoch", "layout champion of epoch") in labels
+    assert any("score" in a.get_ylabel() for a in fig.axes)  # the colour bar
+    fig = master_figure({"critter": master_tournament(m), "layout": master_tournament(m)},
+                        {"critter": [0], "layout": [0, 2]})
+    ax = fig.axes[0]
+    assert ax.get_xlabel() == "epoch" and "mean score" in ax.get_ylabel()
+    assert [t.get_text() for t in ax.get_legend().get_texts()] == [
+        "critter champions", "layout champions", "dominant champion"]
+
+
+@pytest.fixture(scope="module")
+def quick_runs(tmp_path_factory):
+    tmp = tmp_path_factory.mktemp("analysis")
+    co = tmp / "co"
+    assert main(["run", str(EXP / "hosts-parasites-mean.toml"), "--out", str(co),
+                 "--set", "critters.pool_size=20", "--set", "layouts.pool_size=5",
+                 "--set", "epochs=2"]) == 0
+    singles = []
+    for agg in ("mean", "min"):
+        for seed in (1, 2):
+            d = tmp / f"single-{agg}-{seed}"
+            assert main(["run", str(EXP / "bilat-repeat-1.toml"), "--out", str(d), "--seed",
+                         str(seed), "--set", "pool_size=20", "--set", "individuals=60",
+                         "--set", "summary_every=20", "--set", f'aggregate="{agg}"']) == 0
+            singles.append(d)
+    return co, singles
+
+
+def test_analyze_a_coevolution_run(quick_runs):
+    co, _ = quick_runs
+    assert main(["analyze", str(co)]) == 0
+    a = co / "analysis"
+    for name in ("ciao.pdf", "ciao.png", "master.pdf", "master.png", "coverage.png",
+                 "heldout.md", "heldout.tex", "heldout.csv", "dominance.csv",
+                 "heldout_by_epoch.csv", "ciao_critter.csv"):
+        assert (a / name).is_file(), name
+    master = pd.read_csv(a / "master.csv")
+    assert master["epoch"].tolist() == [0, 1, 2]
+    held = pd.read_csv(a / "heldout_by_epoch.csv")
+    assert held["epoch"].tolist() == [0, 1, 2] and held["mean"].between(0, 1).all()
+
+
+def test_analyze_and_evaluate_a_single_pool_run(quick_runs, capsys):
+    _, singles = quick_runs
+    assert main(["analyze", str(singles[0])]) == 0
+    assert (singles[0] / "analysis" / "heldout.csv").is_file()
+    assert not (singles[0] / "analysis" / "ciao.png").exists()
+    capsys.readouterr()
+    assert main(["evaluate", "(turn 0.05)", "--suite", "heldout"]) == 0
+    out = capsys.readouterr().out
+    assert "empty-box" in out and "| mean" in out.replace("|  mean", "| mean") or "mean" in out
+    assert main(["evaluate", str(singles[0])]) == 0
+    assert (singles[0] / "analysis" / "evaluate-heldout.md").is_file()
+    assert main(["evaluate", "(turn 0)", "--suite", "nope"]) == 2
+
+
+def test_compare_groups_runs_by_their_differing_keys(quick_runs, tmp_path):
+    _, singles = quick_runs
+    out = tmp_path / "cmp"
+    assert main(["compare", *map(str, singles), "--out", str(out)]) == 0
+    summary = pd.read_csv(out / "best_fitness_summary.csv")
+    assert summary["condition"].tolist() == ["aggregate=mean", "aggregate=min"]
+    assert summary["n"].tolist() == [2, 2]
+    tests = pd.read_csv(out / "best_fitness_tests.csv")
+    assert len(tests) == 1 and {"p_holm", "A12"} <= set(tests.columns)
+    ends = [read_table(d, "summary")["best_fitness"].iloc[-1] for d in singles[:2]]
+    assert summary.loc[0, "median"] == pytest.approx(np.median(ends))
+    for name in ("curves.pdf", "curves.png", "end_measures.png", "runs.md"):
+        assert (out / name).is_file()
+
+
+def test_animate_writes_a_gif(tmp_path):
+    out = tmp_path / "a.gif"
+    assert main(["animate", "(turn 0.02)", "--course", "empty-box", "--out", str(out),
+                 "--every", "30"]) == 0
+    from PIL import Image
+
+    with Image.open(out) as im:
+        assert im.n_frames >= 10
+    assert main(["animate", "(turn 0.02)", "--out", str(tmp_path / "a.avi")]) == 2
+
+
+def test_public_plot_functions_take_an_ax():
+    from coevo.analysis import plots
+
+    fig, axes = plots.new_figure()
+    c = coevo.course("empty-box")
+    assert plots.draw_course(axes[0, 0], c.segments, c.arena) is axes[0, 0]
