@@ -1,0 +1,3 @@
+from coevo.studies.command import main
+
+raise SystemExit(main())

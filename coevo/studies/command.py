@@ -1,0 +1,96 @@
+"""``coevo sweep STUDY.toml [--out DIR] [--scheduler ADDRESS] [--workers N]``.
+
+:func:`add_parser` registers the sub-command on ``coevo``'s sub-parsers; :func:`main` runs it
+alone (``python -m coevo.studies sweep ...``) until it is wired into ``coevo.cli``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import logging
+import sys
+
+log = logging.getLogger("coevo")
+
+
+def cmd_sweep(args) -> int:
+    """Run the study; 0 when every run is done, 1 when some failed (see the manifest)."""
+    from coevo.runs.config import ConfigError
+    from coevo.studies.manifest import MANIFEST
+    from coevo.studies.study import load_study
+    from coevo.studies.sweep import default_out, run_sweep
+
+    if args.workers is not None and args.scheduler:
+        raise ConfigError("--workers: only without --scheduler (an existing cluster has the "
+                          "workers it was started with)")
+    if args.workers is not None and args.workers < 1:
+        raise ConfigError(f"--workers: expected at least 1, got {args.workers}")
+    study = load_study(args.study)
+    if not logging.getLogger().isEnabledFor(logging.DEBUG):  # dask's INFO chatter
+        logging.getLogger("distributed").setLevel(logging.WARNING)
+    out = args.out or str(default_out(study))
+    bar = None
+
+    def progress(counts: dict[str, int]) -> None:
+        nonlocal bar
+        finished = counts["done"] + counts["failed"]
+        if bar is None:
+            from tqdm import tqdm
+
+            bar = tqdm(total=sum(counts.values()), initial=finished, desc=study.name,
+                       unit="run", dynamic_ncols=True, file=sys.stderr)
+        bar.n = finished
+        bar.set_postfix(done=counts["done"], failed=counts["failed"],
+                        running=counts["running"], refresh=False)
+        bar.refresh()
+
+    try:
+        manifest = run_sweep(study, out, scheduler=args.scheduler, workers=args.workers,
+                             progress=progress)
+    finally:
+        if bar is not None:
+            bar.close()
+    n_done = int((manifest["status"] == "done").sum())
+    failed = manifest[manifest["status"] == "failed"]
+    print(f"{study.name}: {n_done} of {len(manifest)} runs done, {len(failed)} failed; "
+          f"manifest: {out}/{MANIFEST}")
+    for rec in failed.itertuples():
+        print(f"  failed {rec.run} after {rec.attempts} attempt(s): {rec.error}")
+    return 1 if len(failed) else 0
+
+
+def add_parser(subparsers) -> argparse.ArgumentParser:
+    """Register ``sweep`` on ``coevo``'s sub-parsers (``build_parser``'s ``sub``)."""
+    p = subparsers.add_parser(
+        "sweep", help="run a study (conditions x seeds) on dask.distributed",
+        description="Run every run of a study file not yet complete: skip finished runs, "
+                    "resume interrupted ones, retry failed ones.")
+    p.add_argument("study", help="study TOML, e.g. experiments/studies/aggregates.toml")
+    p.add_argument("--out", help="study folder (default results/studies/<study>/)")
+    p.add_argument("--scheduler", metavar="ADDRESS",
+                   help="an existing dask scheduler, e.g. tcp://HOST:8786 (default: start a "
+                        "local cluster)")
+    p.add_argument("--workers", type=int, metavar="N",
+                   help="local cluster: worker processes (default: the core count)")
+    p.set_defaults(fn=cmd_sweep)
+    return p
+
+
+def main(argv: list[str] | None = None) -> int:
+    """``coevo sweep`` on its own, with ``coevo.cli.main``'s error handling."""
+    from coevo.runs.config import ConfigError
+
+    parser = argparse.ArgumentParser(prog="coevo")
+    parser.add_argument("-v", "--verbose", action="store_true", help="debug logging")
+    add_parser(parser.add_subparsers(dest="command", required=True))
+    args = parser.parse_args(argv)
+    logging.basicConfig(level=logging.DEBUG if args.verbose else logging.INFO,
+                        format="%(levelname)s %(message)s")
+    try:
+        return args.fn(args)
+    except ConfigError as e:
+        print(f"coevo: error: {e}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print("coevo: interrupted; run `coevo sweep` again to continue", file=sys.stderr)
+        return 130

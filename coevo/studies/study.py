@@ -1,0 +1,301 @@
+"""The study file: base experiments, overrides for every run, a grid of conditions, seeds.
+
+Read with ``tomllib`` into frozen dataclasses. Every error is one line naming the file and
+the key (``studies/x.toml: grid.aggregate: ...``), as the experiment files' errors do, so a
+typo stops the sweep before any run starts.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import itertools
+import math
+import re
+import tomllib
+import urllib.parse
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from coevo.runs.config import ConfigError
+
+#: The keys a study file may hold.
+STUDY_KEYS = ("study", "description", "experiments", "seeds", "retries", "set", "grid")
+#: Keys the study sets itself (``seed`` comes from ``seeds``), refused in ``[set]``/``[grid]``.
+RESERVED_KEYS = ("seed",)
+#: Longest condition name accepted: it is a folder name, with room for the study path.
+MAX_CONDITION_NAME = 200
+
+_NAME = re.compile(r"^[A-Za-z0-9][A-Za-z0-9._-]*$")
+_KEY_PART = re.compile(r"^[A-Za-z0-9_-]+$")
+
+
+@dataclass(frozen=True)
+class Experiment:
+    """A base experiment file: the path as written (relative to the working folder), its
+    stem (the condition axis value when there are several) and its content's SHA-256."""
+
+    path: str
+    stem: str
+    sha256: str
+
+
+@dataclass(frozen=True)
+class Condition:
+    """One point of the grid (times the experiment when there are several)."""
+
+    name: str
+    experiment: Experiment
+    overrides: tuple[tuple[str, Any], ...]  # the grid point, in grid order
+
+
+@dataclass(frozen=True)
+class RunSpec:
+    """One run: a condition and a seed, and the exact ``--set`` strings it is run with."""
+
+    condition: Condition
+    seed: int
+    sets: tuple[str, ...]
+
+    @property
+    def run_id(self) -> str:
+        """``<condition>/seed-<n>``: the run folder relative to the study folder."""
+        return f"{self.condition.name}/seed-{self.seed}"
+
+
+@dataclass(frozen=True)
+class Study:
+    """A parsed study file."""
+
+    path: str
+    name: str
+    description: str
+    experiments: tuple[Experiment, ...]
+    seeds: tuple[int, ...]
+    set: tuple[tuple[str, Any], ...]
+    grid: tuple[tuple[str, tuple[Any, ...]], ...]
+    retries: int = 1
+
+    @property
+    def grid_keys(self) -> tuple[str, ...]:
+        return tuple(k for k, _ in self.grid)
+
+    def conditions(self) -> list[Condition]:
+        """The product of the experiments and the grid axes, in file order."""
+        keys = self.grid_keys
+        out = []
+        for exp in self.experiments:
+            for point in itertools.product(*(values for _, values in self.grid)):
+                overrides = tuple(zip(keys, point, strict=True))
+                parts = [f"experiment={exp.stem}"] if len(self.experiments) > 1 else []
+                parts += [f"{k}={_name_value(v)}" for k, v in overrides]
+                out.append(Condition(",".join(parts) or "base", exp, overrides))
+        return out
+
+    def runs(self) -> list[RunSpec]:
+        """Every run, condition-major (the manifest's order)."""
+        common = tuple(f"{k}={toml_value(v)}" for k, v in self.set)
+        return [RunSpec(c, seed, common + tuple(f"{k}={toml_value(v)}" for k, v in c.overrides))
+                for c in self.conditions() for seed in self.seeds]
+
+
+def toml_value(value: Any) -> str:
+    """``value`` as TOML text, for ``--set key=<text>`` (which parses it back as TOML)."""
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, int):
+        return str(value)
+    if isinstance(value, float):
+        if math.isnan(value):
+            return "nan"
+        if math.isinf(value):
+            return "inf" if value > 0 else "-inf"
+        return repr(value)
+    if isinstance(value, str):
+        return _toml_string(value)
+    if isinstance(value, list | tuple):
+        return "[" + ", ".join(toml_value(v) for v in value) + "]"
+    if isinstance(value, dict):
+        return "{" + ", ".join(f"{_toml_string(k)} = {toml_value(v)}"
+                               for k, v in value.items()) + "}"
+    raise TypeError(f"cannot write {type(value).__name__} as a --set value")
+
+
+def _toml_string(s: str) -> str:
+    out = []
+    for ch in s:
+        if ch in ('"', "\\"):
+            out.append("\\" + ch)
+        elif ord(ch) < 0x20 or ord(ch) == 0x7F:
+            out.append(f"\\u{ord(ch):04X}")
+        else:
+            out.append(ch)
+    return '"' + "".join(out) + '"'
+
+
+def _name_value(v: Any) -> str:
+    """A grid value as it appears in a condition name: plain for strings and numbers,
+    percent-encoded where a character is unsafe in a folder name or ambiguous (``,`` ``=``)."""
+    text = v if isinstance(v, str) else toml_value(v)
+    return urllib.parse.quote(text, safe="._-+")
+
+
+def _check_value(value: Any, where: str) -> None:
+    """Only what a configuration can hold: TOML dates and times are refused."""
+    if isinstance(value, dict):
+        for k, v in value.items():
+            _check_value(v, f"{where}.{k}")
+    elif isinstance(value, list):
+        for i, v in enumerate(value):
+            _check_value(v, f"{where}[{i}]")
+    elif not isinstance(value, bool | int | float | str):
+        raise ConfigError(f"{where}: a {type(value).__name__} cannot be a configuration value")
+
+
+def _flatten(table: dict, where: str, prefix: str = "") -> list[tuple[str, Any]]:
+    """``{"critters": {"pool_size": 60}}`` and ``{"critters.pool_size": 60}`` both give
+    ``[("critters.pool_size", 60)]``: a study may write keys either way."""
+    out: list[tuple[str, Any]] = []
+    for k, v in table.items():
+        key = f"{prefix}{k}"
+        if not all(_KEY_PART.match(part) for part in key.split(".")):
+            raise ConfigError(f"{where}.{key}: not a configuration key (letters, digits, _ "
+                              "and - between dots)")
+        if isinstance(v, dict):
+            out += _flatten(v, where, f"{key}.")
+        else:
+            out.append((key, v))
+    return out
+
+
+def _keyed(table: Any, name: str, where: str) -> list[tuple[str, Any]]:
+    if not isinstance(table, dict):
+        raise ConfigError(f"{where}: {name}: expected a table, got {type(table).__name__}")
+    items = _flatten(table, f"{where}: {name}")
+    seen: set[str] = set()
+    for key, _ in items:
+        if key in seen:
+            raise ConfigError(f"{where}: {name}.{key}: given twice")
+        if key in RESERVED_KEYS:
+            raise ConfigError(f"{where}: {name}.{key}: the seed comes from `seeds`, not "
+                              f"[{name}]")
+        seen.add(key)
+    return items
+
+
+def _experiment(path: Any, i: int, where: str) -> Experiment:
+    key = f"{where}: experiments[{i}]"
+    if not isinstance(path, str) or not path:
+        raise ConfigError(f"{key}: expected a path to an experiment TOML, got {path!r}")
+    p = Path(path)
+    try:
+        data = p.read_bytes()
+    except FileNotFoundError:
+        raise ConfigError(f"{key}: no such experiment file {path!r}") from None
+    except IsADirectoryError:
+        raise ConfigError(f"{key}: {path!r} is a directory, not an experiment file") from None
+    try:
+        tomllib.loads(data.decode())
+    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as e:
+        raise ConfigError(f"{key}: {path} is not valid TOML ({e})") from None
+    if not _NAME.match(p.stem):
+        raise ConfigError(f"{key}: file name {p.name!r} cannot name a condition")
+    return Experiment(path, p.stem, hashlib.sha256(data).hexdigest())
+
+
+def _seeds(value: Any, where: str) -> tuple[int, ...]:
+    key = f"{where}: seeds"
+    if isinstance(value, int) and not isinstance(value, bool):
+        if value < 1:
+            raise ConfigError(f"{key}: a count must be at least 1, got {value}")
+        return tuple(range(1, value + 1))
+    if not isinstance(value, list) or not value:
+        raise ConfigError(f"{key}: expected a count (seeds 1..N) or a non-empty list of "
+                          f"integers, got {value!r}")
+    for i, s in enumerate(value):
+        if isinstance(s, bool) or not isinstance(s, int) or s < 0:
+            raise ConfigError(f"{key}[{i}]: expected a non-negative integer, got {s!r}")
+    if len(set(value)) != len(value):
+        dup = next(s for s in value if value.count(s) > 1)
+        raise ConfigError(f"{key}: seed {dup} is listed twice")
+    return tuple(value)
+
+
+def load_study(path: str | Path) -> Study:
+    """Read and check a study file; raise :class:`ConfigError` naming the file and key."""
+    where = str(path)
+    try:
+        with Path(path).open("rb") as f:
+            data = tomllib.load(f)
+    except FileNotFoundError:
+        raise ConfigError(f"{where}: no such study file") from None
+    except IsADirectoryError:
+        raise ConfigError(f"{where}: is a directory, not a study file") from None
+    except tomllib.TOMLDecodeError as e:
+        raise ConfigError(f"{where}: not valid TOML ({e})") from None
+
+    for key in data:
+        if key not in STUDY_KEYS:
+            raise ConfigError(f"{where}: {key}: unknown key; known keys here: "
+                              f"{', '.join(sorted(STUDY_KEYS))}")
+    for key in ("study", "experiments", "seeds"):
+        if key not in data:
+            raise ConfigError(f"{where}: {key}: missing (a study needs study, experiments "
+                              "and seeds)")
+    name = data["study"]
+    if not isinstance(name, str) or not _NAME.match(name):
+        raise ConfigError(f"{where}: study: expected a name of letters, digits, . _ and - "
+                          f"(it names the study folder), got {name!r}")
+    description = data.get("description", "")
+    if not isinstance(description, str):
+        raise ConfigError(f"{where}: description: expected a string, got {description!r}")
+    exps = data["experiments"]
+    if isinstance(exps, str):
+        exps = [exps]
+    if not isinstance(exps, list) or not exps:
+        raise ConfigError(f"{where}: experiments: expected a non-empty list of experiment "
+                          f"paths, got {exps!r}")
+    experiments = tuple(_experiment(p, i, where) for i, p in enumerate(exps))
+    stems = [e.stem for e in experiments]
+    for i, s in enumerate(stems):
+        if stems.index(s) != i:
+            raise ConfigError(f"{where}: experiments[{i}]: another experiment is also named "
+                              f"{s!r} (file names name the conditions)")
+    retries = data.get("retries", 1)
+    if isinstance(retries, bool) or not isinstance(retries, int) or retries < 0:
+        raise ConfigError(f"{where}: retries: expected a non-negative integer, got "
+                          f"{retries!r}")
+
+    sets = _keyed(data.get("set", {}), "set", where)
+    for key, value in sets:
+        _check_value(value, f"{where}: set.{key}")
+    axes = _keyed(data.get("grid", {}), "grid", where)
+    grid = []
+    set_keys = {k for k, _ in sets}
+    for key, values in axes:
+        k = f"{where}: grid.{key}"
+        if not isinstance(values, list):
+            raise ConfigError(f"{k}: an axis is a list of values, got {values!r}")
+        if not values:
+            raise ConfigError(f"{k}: empty axis (give at least one value)")
+        if key in set_keys:
+            raise ConfigError(f"{k}: also in [set]; give a key in one of them")
+        texts: list[str] = []
+        for i, v in enumerate(values):
+            _check_value(v, f"{k}[{i}]")
+            texts.append(toml_value(v))
+            if texts.index(texts[-1]) != i:
+                raise ConfigError(f"{k}[{i}]: value {v!r} is listed twice")
+        grid.append((key, tuple(values)))
+
+    study = Study(where, name, description, experiments, _seeds(data["seeds"], where),
+                  tuple(sets), tuple(grid), retries)
+    names = [c.name for c in study.conditions()]
+    for n in names:
+        if len(n) > MAX_CONDITION_NAME:
+            raise ConfigError(f"{where}: grid: condition name {n[:60]!r}... is longer than "
+                              f"{MAX_CONDITION_NAME} characters (it names a folder)")
+    if len(set(names)) != len(names):
+        dup = next(n for n in names if names.count(n) > 1)
+        raise ConfigError(f"{where}: grid: two conditions share the name {dup!r}")
+    return study

@@ -1,0 +1,389 @@
+"""Run a study on dask.distributed: the study folder, the per-run task, and the driver.
+
+Each run is an ordinary run folder ``<study folder>/<condition>/seed-<n>/`` written by the
+same code as ``coevo run`` (:func:`_execute`), so a sweep's runs are bit-identical to runs
+started by hand, whichever worker ran them. Fault tolerance rests on the run folders, not on
+the scheduler: a task first looks at its folder (complete: nothing to do; a config but no
+complete ``run.json``: resume from the checkpoint; else: start), under a per-run file lock so
+that two attempts of one run (a killed driver's task still running on an external cluster,
+or a task dask rescheduled) never write one folder at the same time.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import fcntl
+import io
+import json
+import logging
+import os
+import queue
+import time
+import traceback
+import uuid
+from collections.abc import Callable, Iterator
+from dataclasses import asdict, dataclass
+from datetime import UTC, datetime
+from pathlib import Path
+
+import pandas as pd
+
+from coevo.runs.config import ConfigError
+from coevo.studies.manifest import Manifest, atomic_write
+from coevo.studies.study import RunSpec, Study
+
+log = logging.getLogger("coevo.studies")
+
+DEFINITION = "study"  # folder of the saved definition inside the study folder
+RESOLVED = "resolved.json"
+LOCKS = ".locks"
+
+
+def default_out(study: Study) -> Path:
+    return Path("results") / "studies" / study.name
+
+
+def run_state(run_dir: str | Path) -> str:
+    """``complete`` (``run.json`` says so), ``interrupted`` (a ``config.toml`` without a
+    complete ``run.json``: resume it) or ``new`` (start it; a folder a kill left without a
+    config holds nothing to keep)."""
+    d = Path(run_dir)
+    try:
+        if json.loads((d / "run.json").read_text()).get("status") == "complete":
+            return "complete"
+    except (FileNotFoundError, ValueError, AttributeError):
+        pass
+    return "interrupted" if (d / "config.toml").exists() else "new"
+
+
+# -- the study folder ------------------------------------------------------------------------
+
+def _definition(study: Study, folder: Path) -> dict:
+    exp_dir = folder / DEFINITION / "experiments"
+    return {
+        "study": study.name, "description": study.description, "source": study.path,
+        "experiments": [{**asdict(e), "copy": str(exp_dir / f"{e.stem}.toml")}
+                        for e in study.experiments],
+        "seeds": list(study.seeds), "set": [list(kv) for kv in study.set],
+        "grid": [[k, list(v)] for k, v in study.grid], "retries": study.retries,
+        "runs": [{"run": s.run_id, "condition": s.condition.name,
+                  "experiment": s.condition.experiment.path,
+                  "experiment_sha256": s.condition.experiment.sha256, "seed": s.seed,
+                  "sets": list(s.sets), "overrides": dict(s.condition.overrides)}
+                 for s in study.runs()],
+    }
+
+
+def prepare_folder(study: Study, folder: Path) -> dict:
+    """Save the study's resolved definition (and copies of its base experiments, which the
+    runs are started from) in ``folder/study/``; refuse a folder made by another study, or
+    by this one with any existing run defined differently. Adding seeds or grid values is
+    accepted: every earlier run stays what it was."""
+    folder = Path(folder)
+    new = _definition(study, folder)
+    old_path = folder / DEFINITION / RESOLVED
+    if old_path.exists():
+        old = json.loads(old_path.read_text())
+        if old["study"] != study.name:
+            raise ConfigError(f"{folder}: holds study {old['study']!r}, not {study.name!r}; "
+                              "give another --out")
+        runs = {r["run"]: r for r in new["runs"]}
+        for r in old["runs"]:
+            now = runs.get(r["run"])
+            what = None
+            if now is None:
+                what = "is no longer in the study"
+            elif now["sets"] != r["sets"]:
+                what = f"had overrides {r['sets']}, now {now['sets']}"
+            elif now["experiment_sha256"] != r["experiment_sha256"]:
+                what = f"experiment file {now['experiment']} has changed since it was run"
+            if what:
+                raise ConfigError(f"{study.path}: differs from the study in {folder}: run "
+                                  f"{r['run']} {what}; restore the study file or give "
+                                  "another --out")
+    elif folder.exists() and any(p.name != DEFINITION for p in folder.iterdir()):
+        raise ConfigError(f"{folder}: exists and is not a study folder; give another --out")
+    text = json.dumps(new, indent=1) + "\n"
+    atomic_write(old_path, lambda f: f.write(text.encode()))
+    for e in study.experiments:
+        copy = folder / DEFINITION / "experiments" / f"{e.stem}.toml"
+        data = Path(e.path).read_bytes()
+        if not copy.exists() or copy.read_bytes() != data:
+            atomic_write(copy, lambda f, d=data: f.write(d))
+    src = Path(study.path).read_bytes()
+    atomic_write(folder / DEFINITION / "study.toml", lambda f: f.write(src))
+    return new
+
+
+# -- one run, on a worker ---------------------------------------------------------------------
+
+@dataclass(frozen=True)
+class Job:
+    """What a worker needs for one attempt of one run (absolute paths: the worker's working
+    folder is not the driver's)."""
+
+    run_id: str
+    run_dir: str
+    experiment: str
+    seed: int
+    sets: tuple[str, ...]
+    lock: str
+    topic: str
+    token: str
+
+
+def _argv(job: Job, state: str) -> list[str]:
+    if state == "interrupted":
+        return ["resume", job.run_dir]
+    argv = ["run", job.experiment, "--out", job.run_dir, "--seed", str(job.seed)]
+    for s in job.sets:
+        argv += ["--set", s]
+    return argv
+
+
+class _Errors(logging.Handler):
+    def __init__(self) -> None:
+        super().__init__(logging.ERROR)
+        self.lines: list[str] = []
+
+    def emit(self, record: logging.LogRecord) -> None:
+        self.lines.append(record.getMessage())
+
+
+def _execute(argv: list[str]) -> str | None:
+    """Run one ``coevo run|resume`` in this process; the error text, or None on success.
+
+    The one place that knows how a run is started: swap it for the library-level call
+    when there is one.
+    """
+    from coevo.cli import main
+
+    root = logging.getLogger()
+    if not root.handlers:  # else main's basicConfig would bind to our captured stderr
+        root.addHandler(logging.NullHandler())
+    errors = _Errors()
+    logging.getLogger("coevo").addHandler(errors)
+    err = io.StringIO()
+    try:
+        with contextlib.redirect_stderr(err), contextlib.redirect_stdout(io.StringIO()):
+            rc = main(argv)
+    except SystemExit as e:  # argparse
+        rc = e.code if isinstance(e.code, int) else 2
+    except Exception as e:
+        where = traceback.extract_tb(e.__traceback__)[-1]
+        return f"{type(e).__name__}: {e} (at {Path(where.filename).name}:{where.lineno})"
+    finally:
+        logging.getLogger("coevo").removeHandler(errors)
+    if rc == 0:
+        return None
+    lines = [ln.strip() for ln in err.getvalue().replace("\r", "\n").splitlines()]
+    said = [ln for ln in lines if ln.startswith(("coevo: error", "usage:", "coevo: "))]
+    return "; ".join(said + errors.lines) or f"exit status {rc}"
+
+
+@contextlib.contextmanager
+def _locked(path: str) -> Iterator[None]:
+    """An exclusive ``flock`` on the run's lock file (released by the kernel if the process
+    dies, so a killed worker never leaves a run locked)."""
+    Path(path).parent.mkdir(parents=True, exist_ok=True)
+    with open(path, "a") as f:
+        fcntl.flock(f.fileno(), fcntl.LOCK_EX)
+        try:
+            yield
+        finally:
+            fcntl.flock(f.fileno(), fcntl.LOCK_UN)
+
+
+def _worker_address() -> str:
+    try:
+        from distributed import get_worker
+
+        return get_worker().address
+    except (ImportError, ValueError):
+        return f"pid {os.getpid()}"
+
+
+def _announce(job: Job, worker: str) -> None:
+    """Tell the driver the run has started (dask events; the driver alone writes files)."""
+    try:
+        from distributed import get_worker
+
+        get_worker().log_event(job.topic, {"token": job.token, "worker": worker,
+                                           "started": _now()})
+    except (ImportError, ValueError):
+        pass
+
+
+def _now() -> str:
+    return datetime.now(UTC).isoformat(timespec="seconds")
+
+
+def run_task(job: Job) -> dict:
+    """One attempt at one run, on a worker: skip, resume or start it. Never raises for a
+    failing run: the error comes back as data, so the driver records and retries it."""
+    import numba
+
+    numba.set_num_threads(1)  # one core per worker, also on clusters started by hand
+    worker = _worker_address()
+    _announce(job, worker)
+    with _locked(job.lock):
+        state = run_state(job.run_dir)
+        result = {"token": job.token, "worker": worker, "resumed": state == "interrupted",
+                  "skipped": state == "complete", "error": "", "wall_seconds": 0.0}
+        if state == "complete":
+            return {**result, "status": "done"}
+        t0 = time.perf_counter()
+        error = _execute(_argv(job, state))
+        result["wall_seconds"] = round(time.perf_counter() - t0, 3)
+        if error is None and run_state(job.run_dir) != "complete":
+            error = "the run ended without a complete run.json"
+    return {**result, "status": "failed" if error else "done", "error": error or ""}
+
+
+# -- the driver ------------------------------------------------------------------------------
+
+@contextlib.contextmanager
+def _client(scheduler: str | None, workers: int | None) -> Iterator:
+    from distributed import Client, LocalCluster
+
+    if scheduler:
+        try:
+            client = Client(scheduler, timeout="20s")
+        except (OSError, TimeoutError) as e:
+            raise ConfigError(f"--scheduler {scheduler}: cannot connect ({e})") from None
+        try:
+            yield client
+        finally:
+            client.close()
+        return
+    n = workers or os.cpu_count() or 1
+    with LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
+                      env={"NUMBA_NUM_THREADS": "1"}) as cluster, Client(cluster) as client:
+        yield client
+
+
+def _order(specs: list[RunSpec]) -> list[RunSpec]:
+    """Seed-major: the first results cover every condition."""
+    return sorted(specs, key=lambda s: s.seed)
+
+
+def run_sweep(study: Study, out: str | Path | None = None, *, scheduler: str | None = None,
+              workers: int | None = None,
+              progress: Callable[[dict[str, int]], None] | None = None) -> pd.DataFrame:
+    """Run every run of ``study`` not yet complete in ``out`` (default
+    ``results/studies/<study>/``); return the manifest.
+
+    Complete runs are skipped, interrupted ones resumed, failed ones retried (up to
+    ``study.retries`` more times in this call). ``progress`` gets the status counts after
+    every change. With ``scheduler`` None a LocalCluster of ``workers`` processes (default:
+    the core count) is started and stopped here.
+    """
+    folder = Path(out if out is not None else default_out(study)).resolve()
+    prepare_folder(study, folder)
+    manifest = Manifest(study, folder)
+    manifest.load_previous()
+    for rid, row in manifest.rows.items():
+        if run_state(folder / rid) == "complete":
+            if row["status"] != "done":
+                row.update(status="done", error="")
+        elif row["status"] != "failed":
+            row["status"] = "pending"
+    todo = _order([s for rid, s in manifest.specs.items()
+                   if manifest.rows[rid]["status"] != "done"])
+    manifest.write()
+    counts = manifest.counts()
+    log.info("study %s: %d runs, %d done, %d to run -> %s", study.name, len(manifest.rows),
+             counts["done"], len(todo), folder)
+    if progress:
+        progress(counts)
+    if not todo:
+        return manifest.frame()
+
+    from distributed import as_completed
+
+    exp_copies = {e.path: str(folder / DEFINITION / "experiments" / f"{e.stem}.toml")
+                  for e in study.experiments}
+    topic = f"coevo-sweep-{uuid.uuid4().hex[:12]}"
+    live: dict[str, str] = {}  # token -> run id, of submitted attempts
+    tries: dict[str, int] = {}  # attempts submitted in this call
+
+    with _client(scheduler, workers) as client:
+        link = _dashboard(client)
+        if link:
+            log.info("dask dashboard: %s", link)
+        events: queue.SimpleQueue = queue.SimpleQueue()
+        client.subscribe_topic(topic, lambda ev: events.put(ev[1]))
+        pending = as_completed()
+
+        def submit(spec: RunSpec) -> None:
+            token = uuid.uuid4().hex
+            job = Job(spec.run_id, str(folder / spec.run_id),
+                      exp_copies[spec.condition.experiment.path], spec.seed, spec.sets,
+                      str(folder / LOCKS / f"{spec.run_id}.lock"), topic, token)
+            live[token] = spec.run_id
+            tries[spec.run_id] = tries.get(spec.run_id, 0) + 1
+            manifest.rows[spec.run_id]["status"] = "pending"
+            pending.add(client.submit(run_task, job, key=f"coevo-run-{token}", pure=False))
+
+        try:
+            for spec in todo:
+                submit(spec)
+            manifest.write()
+            while not pending.is_empty():
+                changed = False
+                while not events.empty():
+                    msg = events.get()
+                    rid = live.get(msg.get("token"))
+                    if rid and manifest.rows[rid]["status"] == "pending":
+                        manifest.rows[rid].update(status="running", worker=msg["worker"],
+                                                  started=msg["started"])
+                        changed = True
+                for fut in pending.next_batch(block=False):
+                    token = fut.key.removeprefix("coevo-run-")
+                    rid = live.pop(token)
+                    _record(manifest.rows[rid], fut)
+                    changed = True
+                    row = manifest.rows[rid]
+                    if row["status"] == "failed":
+                        log.warning("run %s failed (attempt %d): %s", rid, row["attempts"],
+                                    row["error"])
+                        if tries[rid] <= study.retries:
+                            submit(manifest.specs[rid])
+                if changed:
+                    manifest.write()
+                    if progress:
+                        progress(manifest.counts())
+                else:
+                    time.sleep(0.1)
+        finally:
+            for row in manifest.rows.values():
+                if row["status"] == "running":
+                    row["status"] = "pending"  # stopped with the driver; a rerun resumes it
+            manifest.write()
+            with contextlib.suppress(Exception):
+                client.unsubscribe_topic(topic)
+    return manifest.frame()
+
+
+def _record(row: dict, fut) -> None:
+    """Put one finished attempt into its manifest row."""
+    try:
+        res = fut.result()
+    except Exception as e:  # the task never returned: KilledWorker, lost scheduler, ...
+        res = {"status": "failed", "error": f"{type(e).__name__}: {e}", "worker": row["worker"],
+               "wall_seconds": float("nan"), "resumed": False, "skipped": False}
+    if not res.get("skipped"):
+        row["attempts"] += 1
+        row["wall_seconds"] = res["wall_seconds"]
+        row["resumed"] = bool(res["resumed"])
+    row.update(status=res["status"], error=res["error"], worker=res["worker"],
+               finished=_now())
+
+
+def _dashboard(client) -> str | None:
+    try:
+        if "dashboard" in client.scheduler_info().get("services", {}):
+            return client.dashboard_link
+    except Exception:  # noqa: BLE001 - an address to show, not worth failing over
+        return None
+    return None
