@@ -27,7 +27,11 @@ def cmd_sweep(args) -> int:
         raise ConfigError(f"--workers: expected at least 1, got {args.workers}")
     study = load_study(args.study)
     if not logging.getLogger().isEnabledFor(logging.DEBUG):  # dask's INFO chatter
-        logging.getLogger("distributed").setLevel(logging.WARNING)
+        import distributed  # noqa: F401 - its import sets its loggers' levels; then ours
+
+        for name in list(logging.root.manager.loggerDict):
+            if name == "distributed" or name.startswith("distributed."):
+                logging.getLogger(name).setLevel(logging.WARNING)
     out = args.out or str(default_out(study))
     bar = None
 

@@ -63,8 +63,8 @@ def axis_series(values: list[Any]) -> pd.Series:
     if kinds <= {int, float}:
         return pd.Series([float(v) for v in values], dtype="float64")
     if kinds <= {str}:
-        return pd.Series(values, dtype=object)
-    return pd.Series([toml_value(v) for v in values], dtype=object)
+        return pd.Series(values)
+    return pd.Series([toml_value(v) for v in values])
 
 
 def new_row(spec: RunSpec) -> dict:

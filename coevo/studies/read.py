@@ -51,8 +51,8 @@ def read_study(folder: str | Path, table: str, *, incomplete: bool = False) -> p
         return [v for v, n in zip(values, lengths, strict=True) for _ in range(n)]
 
     head = pd.DataFrame({
-        "condition": pd.Series(repeat([r["condition"] for r in tags]), dtype=object),
-        "experiment": pd.Series(repeat([r["experiment"] for r in tags]), dtype=object),
+        "condition": pd.Series(repeat([r["condition"] for r in tags])),
+        "experiment": pd.Series(repeat([r["experiment"] for r in tags])),
         "seed": pd.Series(repeat([r["seed"] for r in tags]), dtype="int64"),
     })
     taken = {*head.columns, *body.columns}

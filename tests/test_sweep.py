@@ -1,0 +1,400 @@
+"""``coevo sweep``: a study's runs on a LocalCluster and on a real ``dask scheduler`` with two
+``dask worker`` processes equal ``coevo run`` of the same configuration and seed; a failing
+run is recorded and retried while the others finish; a SIGKILLed driver, or killed workers,
+lose and duplicate nothing; study-file errors are one line naming the file and the key."""
+
+from __future__ import annotations
+
+import contextlib
+import json
+import os
+import signal
+import socket
+import subprocess
+import sys
+import time
+import tomllib
+from pathlib import Path
+
+import pandas as pd
+import psutil
+import pytest
+
+from coevo.cli import main as coevo_main
+from coevo.runs.config import ConfigError
+from coevo.runs.tables import read_table
+from coevo.studies import load_study, read_manifest, read_study, toml_value
+from coevo.studies.command import main as sweep_main
+from coevo.studies.sweep import prepare_folder, run_state
+
+ROOT = Path(__file__).resolve().parents[1]
+EXP = ROOT / "experiments" / "hosts-parasites-mean.toml"
+TABLES = ("births", "encounters", "epochs", "rejections")
+TINY = {"critters.pool_size": 20, "layouts.pool_size": 4, "epochs": 1,
+        "critters.batch_size": 5, "layouts.batch_size": 2}
+AGGREGATES = ("mean", "min")
+SEEDS = (1, 2)
+DASK = Path(sys.executable).parent / "dask"
+
+
+def study_text(name: str, grid: dict, seeds=SEEDS, extra_set: dict | None = None,
+               head: str = "") -> str:
+    lines = [f'study = "{name}"', f"experiments = [{toml_value(str(EXP))}]",
+             f"seeds = {toml_value(list(seeds))}", head, "[set]"]
+    lines += [f'"{k}" = {toml_value(v)}' for k, v in {**TINY, **(extra_set or {})}.items()]
+    lines += ["[grid]", *(f'"{k}" = {toml_value(v)}' for k, v in grid.items())]
+    return "\n".join(lines) + "\n"
+
+
+def write_study(tmp: Path, name: str, grid: dict, **kw) -> Path:
+    path = tmp / f"{name}.toml"
+    path.write_text(study_text(name, grid, **kw))
+    return path
+
+
+def tiny_argv(out: Path, seed: int, **sets) -> list[str]:
+    argv = ["run", str(EXP), "--out", str(out), "--seed", str(seed)]
+    for k, v in {**TINY, **sets}.items():
+        argv += ["--set", f"{k}={toml_value(v)}"]
+    return argv
+
+
+@pytest.fixture(scope="module")
+def references(tmp_path_factory) -> dict[tuple[str, int], Path]:
+    """The four runs of the aggregates study, each by ``coevo run`` directly."""
+    base = tmp_path_factory.mktemp("reference")
+    refs = {}
+    for agg in AGGREGATES:
+        for seed in SEEDS:
+            out = base / f"{agg}-{seed}"
+            assert coevo_main(tiny_argv(out, seed, aggregate=agg)) == 0
+            refs[agg, seed] = out
+    return refs
+
+
+def assert_same_run(reference: Path, run: Path, config: bool = True) -> None:
+    assert run_state(run) == "complete"
+    for t in TABLES:
+        pd.testing.assert_frame_equal(read_table(reference, t), read_table(run, t))
+    if config:
+        assert (reference / "config.toml").read_text() == (run / "config.toml").read_text()
+    names = sorted(p.name for p in (reference / "champions").iterdir())
+    assert sorted(p.name for p in (run / "champions").iterdir()) == names
+    for n in names:
+        assert (reference / "champions" / n).read_bytes() == (run / "champions" / n).read_bytes()
+
+
+def assert_aggregates_study(out: Path, references) -> pd.DataFrame:
+    """Every run of the aggregates study done once, equal to its reference."""
+    m = read_manifest(out)
+    assert sorted(m["run"]) == sorted(f"aggregate={a}/seed-{s}" for a in AGGREGATES
+                                      for s in SEEDS)
+    assert list(m["status"]) == ["done"] * 4, m[["run", "status", "error"]]
+    for rec in m.itertuples():
+        assert_same_run(references[rec.aggregate, rec.seed], out / rec.run)
+    return m
+
+
+def free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def stop(procs: list[subprocess.Popen]) -> None:
+    """Stop processes this test started, and their children (worker processes)."""
+    for p in procs:
+        with_children = []
+        with contextlib.suppress(psutil.NoSuchProcess):
+            with_children = [*psutil.Process(p.pid).children(recursive=True)]
+        if p.poll() is None:
+            p.terminate()
+        for c in with_children:
+            with contextlib.suppress(psutil.NoSuchProcess):
+                c.terminate()
+    for p in procs:
+        try:
+            p.wait(timeout=15)
+        except subprocess.TimeoutExpired:
+            p.kill()
+            p.wait()
+
+
+@pytest.fixture(scope="module")
+def scheduler(tmp_path_factory):
+    """A real cluster on 127.0.0.1: ``dask scheduler`` and two ``dask worker`` (one
+    process, one thread each), started from the venv's ``dask`` command."""
+    from distributed import Client
+
+    logs = tmp_path_factory.mktemp("dask-logs")
+    port = free_port()
+    address = f"tcp://127.0.0.1:{port}"
+    env = {**os.environ, "NUMBA_NUM_THREADS": "1"}
+    procs: list[subprocess.Popen] = []
+    try:
+        procs.append(subprocess.Popen(
+            [str(DASK), "scheduler", "--host", "127.0.0.1", "--port", str(port),
+             "--no-dashboard"], stdout=subprocess.DEVNULL,
+            stderr=(logs / "scheduler.log").open("w"), cwd=logs, env=env))
+        workers = []
+        for i in range(2):
+            workers.append(subprocess.Popen(
+                [str(DASK), "worker", address, "--host", "127.0.0.1", "--nworkers", "1",
+                 "--nthreads", "1", "--no-dashboard", "--name", f"w{i}"],
+                stdout=subprocess.DEVNULL, stderr=(logs / f"worker{i}.log").open("w"),
+                cwd=logs, env=env))
+            procs.append(workers[-1])
+        deadline = time.time() + 60
+        while True:
+            try:
+                with Client(address, timeout="5s") as c:
+                    c.wait_for_workers(2, timeout=60)
+                break
+            except OSError:
+                if time.time() > deadline:
+                    raise
+                time.sleep(0.3)
+        yield address, workers
+    finally:
+        stop(procs)
+
+
+# -- the study runs -------------------------------------------------------------------------
+
+def test_local_cluster_runs_equal_coevo_run(tmp_path, references):
+    study = write_study(tmp_path, "aggregates", {"aggregate": list(AGGREGATES)})
+    out = tmp_path / "study"
+    assert sweep_main(["sweep", str(study), "--out", str(out), "--workers", "2"]) == 0
+    m = assert_aggregates_study(out, references)
+    assert (m["attempts"] == 1).all() and not m["resumed"].any()
+    assert (m["worker"].str.startswith("tcp://127.0.0.1:")).all()
+    assert (m["wall_seconds"] > 0).all() and (m["error"] == "").all()
+    assert pd.read_csv(out / "manifest.csv")["run"].tolist() == m["run"].tolist()
+    assert [json.loads(o) for o in m["overrides"]] == [{"aggregate": a} for a in m["aggregate"]]
+    # read back as one table, tagged with condition, override and seed
+    ep = read_study(out, "epochs")
+    assert list(ep.columns[:4]) == ["condition", "experiment", "seed", "aggregate"]
+    parts = []
+    for agg in AGGREGATES:
+        for seed in SEEDS:
+            df = read_table(references[agg, seed], "epochs")
+            df.insert(0, "aggregate", agg)
+            df.insert(0, "seed", seed)
+            df.insert(0, "experiment", str(EXP))
+            df.insert(0, "condition", f"aggregate={agg}")
+            parts.append(df)
+    pd.testing.assert_frame_equal(ep, pd.concat(parts, ignore_index=True))
+    # a second sweep of the finished study runs nothing and changes nothing
+    before = {p: p.stat().st_mtime_ns for p in out.rglob("*.parquet") if "manifest" not in
+              p.name}
+    assert sweep_main(["sweep", str(study), "--out", str(out), "--workers", "2"]) == 0
+    assert {p: p.stat().st_mtime_ns for p in before} == before
+    pd.testing.assert_frame_equal(read_manifest(out), m)
+
+
+def test_external_scheduler_runs_equal_coevo_run(tmp_path, references, scheduler):
+    address, _ = scheduler
+    study = write_study(tmp_path, "aggregates", {"aggregate": list(AGGREGATES)})
+    out = tmp_path / "study"
+    assert sweep_main(["sweep", str(study), "--out", str(out), "--scheduler", address]) == 0
+    m = assert_aggregates_study(out, references)
+    assert (m["attempts"] == 1).all() and m["worker"].str.startswith("tcp://127.0.0.1:").all()
+
+
+def test_failing_run_is_recorded_and_retried_the_others_done(tmp_path, references,
+                                                              scheduler, capsys):
+    address, _ = scheduler
+    # min_free_area 1e9 passes the configuration checks but no layout can meet it: the run
+    # raises (RuntimeError after max_tries draws) once it starts drawing layouts
+    study = write_study(tmp_path, "failing", {"layouts.genome.min_free_area": [200.0, 1e9]},
+                        seeds=[1], extra_set={"layouts.genome.max_tries": 200},
+                        head="retries = 1")
+    out = tmp_path / "study"
+    assert sweep_main(["sweep", str(study), "--out", str(out), "--scheduler", address]) == 1
+    printed = capsys.readouterr().out
+    m = read_manifest(out).set_index("layouts.genome.min_free_area")
+    assert m.loc[200.0, "status"] == "done" and m.loc[200.0, "attempts"] == 1
+    assert_same_run(references["mean", 1], out / m.loc[200.0, "run"], config=False)
+    bad = m.loc[1e9]
+    assert bad["status"] == "failed" and bad["attempts"] == 2  # the first try and 1 retry
+    assert bad["error"].startswith("RuntimeError: no valid random layout in 200 draws"), bad
+    assert bad["run"] == "layouts.genome.min_free_area=1000000000.0/seed-1"
+    assert "failed layouts.genome.min_free_area=1000000000.0/seed-1 after 2" in printed
+    # a rerun retries the failed run (and only it)
+    done_mtime = (out / m.loc[200.0, "run"] / "run.json").stat().st_mtime_ns
+    assert sweep_main(["sweep", str(study), "--out", str(out), "--scheduler", address]) == 1
+    again = read_manifest(out).set_index("layouts.genome.min_free_area")
+    assert again.loc[1e9, "attempts"] == 4 and again.loc[200.0, "attempts"] == 1
+    assert (out / m.loc[200.0, "run"] / "run.json").stat().st_mtime_ns == done_mtime
+
+
+# -- faults ---------------------------------------------------------------------------------
+
+def _wait_for(cond, proc: subprocess.Popen | None, timeout: float = 90) -> None:
+    deadline = time.time() + timeout
+    while not cond():
+        assert proc is None or proc.poll() is None, "the sweep ended before the kill"
+        assert time.time() < deadline, "timed out"
+        time.sleep(0.002)
+
+
+def _states(out: Path) -> list[str]:
+    return [run_state(out / f"aggregate={a}" / f"seed-{s}") for a in AGGREGATES
+            for s in SEEDS]
+
+
+def test_driver_sigkilled_mid_sweep_then_rerun(tmp_path, references):
+    study = write_study(tmp_path, "aggregates", {"aggregate": list(AGGREGATES)})
+    out = tmp_path / "study"
+    driver = subprocess.Popen(
+        [sys.executable, "-m", "coevo.studies", "sweep", str(study), "--out", str(out),
+         "--workers", "1"], cwd=tmp_path, stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL, start_new_session=True)
+    try:
+        # kill once one run is complete and another is under way
+        _wait_for(lambda: "complete" in (s := _states(out)) and "interrupted" in s, driver)
+        driver.send_signal(signal.SIGKILL)
+        driver.wait()
+        # the local cluster's workers go with their driver
+        _wait_for(lambda: not [p for p in psutil.process_iter(["pid"])
+                               if _in_session(p, driver.pid)], None, timeout=30)
+        killed_at = _states(out)
+        assert "interrupted" in killed_at and "complete" in killed_at, killed_at
+    finally:
+        _kill_session(driver.pid)
+    assert sweep_main(["sweep", str(study), "--out", str(out), "--workers", "2"]) == 0
+    m = assert_aggregates_study(out, references)
+    by_run = m.set_index("run")
+    for (a, s), state in zip(((a, s) for a in AGGREGATES for s in SEEDS), killed_at,
+                             strict=True):
+        row = by_run.loc[f"aggregate={a}/seed-{s}"]
+        assert bool(row["resumed"]) == (state == "interrupted")  # resumed, not restarted
+
+
+def _in_session(p: psutil.Process, sid: int) -> bool:
+    try:
+        return os.getsid(p.pid) == sid
+    except (ProcessLookupError, PermissionError):
+        return False
+
+
+def _kill_session(sid: int) -> None:
+    """Kill what is left of a process group this test started (its own session)."""
+    with contextlib.suppress(ProcessLookupError):
+        os.killpg(sid, signal.SIGKILL)
+
+
+def test_workers_killed_mid_run_are_survived(tmp_path, references, scheduler):
+    address, workers = scheduler
+    study = write_study(tmp_path, "aggregates", {"aggregate": list(AGGREGATES)})
+    out = tmp_path / "study"
+    driver = subprocess.Popen(
+        [sys.executable, "-m", "coevo.studies", "sweep", str(study), "--out", str(out),
+         "--scheduler", address], cwd=tmp_path, stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL)
+    try:
+        _wait_for(lambda: "interrupted" in _states(out), driver)
+        # SIGKILL every worker process (their nannies start new ones; dask reschedules)
+        for w in workers:
+            for child in psutil.Process(w.pid).children(recursive=True):
+                child.kill()
+        killed_at = _states(out)
+        assert driver.wait(timeout=120) == 0
+    finally:
+        if driver.poll() is None:
+            driver.kill()
+            driver.wait()
+    m = assert_aggregates_study(out, references)
+    assert "interrupted" in killed_at
+    assert m.set_index("run").loc[
+        [f"aggregate={a}/seed-{s}" for (a, s), st in
+         zip(((a, s) for a in AGGREGATES for s in SEEDS), killed_at, strict=True)
+         if st == "interrupted"], "resumed"].all()
+
+
+# -- the study file -------------------------------------------------------------------------
+
+BAD = [
+    ('study = "s"\nexperiments = ["e.toml"]\nseeds = 2\ncolour = 1\n', "colour: unknown key"),
+    ('study = "s"\nexperiments = ["e.toml"]\n', "seeds: missing"),
+    ('study = "s"\nexperiments = ["e.toml"]\nseeds = 0\n', "seeds: a count must be at least 1"),
+    ('study = "s"\nexperiments = ["e.toml"]\nseeds = [1, "2"]\n', "seeds[1]: expected a"),
+    ('study = "s"\nexperiments = ["e.toml"]\nseeds = [3, 3]\n', "seeds: seed 3 is listed twice"),
+    ('study = "s"\nexperiments = ["nope.toml"]\nseeds = 1\n',
+     "experiments[0]: no such experiment file 'nope.toml'"),
+    ('study = "s"\nexperiments = "e.toml"\nseeds = 1\n[grid]\naggregate = []\n',
+     "grid.aggregate: empty axis"),
+    ('study = "s"\nexperiments = ["e.toml"]\nseeds = 1\n[grid]\naggregate = "min"\n',
+     "grid.aggregate: an axis is a list"),
+    ('study = "s"\nexperiments = ["e.toml"]\nseeds = 1\n[set]\nseed = 4\n',
+     "set.seed: the seed comes from `seeds`"),
+    ('study = "s"\nexperiments = ["e.toml"]\nseeds = 1\n[set]\nepochs = 2\n[grid]\n'
+     'epochs = [1, 2]\n', "grid.epochs: also in [set]"),
+    ('study = "a b"\nexperiments = ["e.toml"]\nseeds = 1\n', "study: expected a name"),
+    ('study = "s"\nexperiments = ["e.toml"]\nseeds = 1\nretries = -1\n', "retries: expected"),
+    ('study = "s"\nexperiments = ["e.toml"]\nseeds = 1\n[grid]\n"a/b" = [1]\n',
+     "grid.a/b: not a configuration key"),
+    ('study = "s"\nexperiments = [\n', "not valid TOML"),
+]
+
+
+@pytest.mark.parametrize(("text", "match"), BAD)
+def test_study_file_errors_are_one_line_naming_file_and_key(tmp_path, monkeypatch, capsys,
+                                                            text, match):
+    monkeypatch.chdir(tmp_path)  # experiment paths are relative to the working folder
+    Path("e.toml").write_text(EXP.read_text())
+    Path("bad.toml").write_text(text)
+    assert sweep_main(["sweep", "bad.toml", "--out", "out"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and err.startswith("coevo: error: bad.toml: "), err
+    assert match in err, err
+    assert not Path("out").exists()
+
+
+def test_nested_and_dotted_keys_and_condition_names(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    Path("e.toml").write_text(EXP.read_text())
+    Path("other.toml").write_text(EXP.read_text())
+    Path("s.toml").write_text(
+        'study = "s"\nexperiments = ["e.toml", "other.toml"]\nseeds = [7]\n'
+        '[set]\ncritters.pool_size = 20\n"layouts.pool_size" = 4\n'
+        '[grid]\naggregate = ["min"]\n"critters.sampling" = ["uniform:0.8,hall_of_fame:0.2"]\n'
+        'virulence = [0.75, 1]\n')
+    study = load_study("s.toml")
+    runs = study.runs()
+    assert [r.run_id for r in runs][:2] == [
+        "experiment=e,aggregate=min,critters.sampling=uniform%3A0.8%2Chall_of_fame%3A0.2,"
+        "virulence=0.75/seed-7",
+        "experiment=e,aggregate=min,critters.sampling=uniform%3A0.8%2Chall_of_fame%3A0.2,"
+        "virulence=1/seed-7"]
+    assert len(runs) == 4 and runs[-1].condition.experiment.stem == "other"
+    assert runs[0].sets == ("critters.pool_size=20", "layouts.pool_size=4", 'aggregate="min"',
+                            'critters.sampling="uniform:0.8,hall_of_fame:0.2"',
+                            "virulence=0.75")
+
+
+@pytest.mark.parametrize("value", ["min", 'q"uo\\te\n', 0.75, 1e-05, 3, True, [1, 2.5],
+                                   [[20.0, 4.0, 0.25]], {"course": "bilateral", "n": [1]}])
+def test_overrides_are_valid_toml(value):
+    assert tomllib.loads(f"v = {toml_value(value)}")["v"] == value
+
+
+def test_a_changed_study_is_refused_on_the_same_folder(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    Path("e.toml").write_text(EXP.read_text())
+    head = 'study = "s"\nexperiments = ["e.toml"]\n'
+    Path("s.toml").write_text(head + 'seeds = 2\n[grid]\naggregate = ["mean", "min"]\n')
+    prepare_folder(load_study("s.toml"), tmp_path / "out")
+    # more seeds and more values keep every earlier run as it was: accepted
+    Path("s.toml").write_text(head + 'seeds = 3\n[grid]\naggregate = ["mean", "min", "max"]\n')
+    prepare_folder(load_study("s.toml"), tmp_path / "out")
+    for text in (head + 'seeds = 3\n[set]\nepochs = 2\n[grid]\naggregate = ["mean"]\n',
+                 head + 'seeds = 1\n[grid]\naggregate = ["mean", "min"]\n'):
+        Path("s.toml").write_text(text)
+        with pytest.raises(ConfigError, match=r"s.toml: differs from the study in .*out: run "
+                                              r"aggregate=\w+/seed-\d"):
+            prepare_folder(load_study("s.toml"), tmp_path / "out")
+    Path("s.toml").write_text(head + 'seeds = 3\n[grid]\naggregate = ["mean", "min", "max"]\n')
+    Path("e.toml").write_text(EXP.read_text().replace("epochs = 100", "epochs = 99"))
+    with pytest.raises(ConfigError, match="experiment file e.toml has changed"):
+        prepare_folder(load_study("s.toml"), tmp_path / "out")
