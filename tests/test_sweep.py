@@ -74,6 +74,11 @@ def references(tmp_path_factory) -> dict[tuple[str, int], Path]:
 
 def assert_same_run(reference: Path, run: Path, config: bool = True) -> None:
     assert run_state(run) == "complete"
+
+    def files(d: Path) -> list[str]:
+        return sorted(str(p.relative_to(d)) for p in d.rglob("*"))
+
+    assert files(run) == files(reference)  # nothing of the sweep's own in a run folder
     for t in TABLES:
         pd.testing.assert_frame_equal(read_table(reference, t), read_table(run, t))
     if config:
@@ -398,3 +403,18 @@ def test_a_changed_study_is_refused_on_the_same_folder(tmp_path, monkeypatch):
     Path("e.toml").write_text(EXP.read_text().replace("epochs = 100", "epochs = 99"))
     with pytest.raises(ConfigError, match="experiment file e.toml has changed"):
         prepare_folder(load_study("s.toml"), tmp_path / "out")
+
+
+def test_one_driver_per_study_folder(tmp_path):
+    import fcntl
+
+    from coevo.studies import run_sweep
+
+    study = load_study(write_study(tmp_path, "aggregates", {"aggregate": ["mean"]}))
+    out = tmp_path / "study"
+    (out / ".locks").mkdir(parents=True)
+    with open(out / ".locks" / "driver.lock", "a") as f:
+        fcntl.flock(f.fileno(), fcntl.LOCK_EX)
+        with pytest.raises(ConfigError, match="another `coevo sweep` is running"):
+            run_sweep(study, out)
+    assert not list(out.glob("aggregate=*"))

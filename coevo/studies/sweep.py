@@ -101,7 +101,7 @@ def prepare_folder(study: Study, folder: Path) -> dict:
                 raise ConfigError(f"{study.path}: differs from the study in {folder}: run "
                                   f"{r['run']} {what}; restore the study file or give "
                                   "another --out")
-    elif folder.exists() and any(p.name != DEFINITION for p in folder.iterdir()):
+    elif folder.exists() and any(p.name not in (DEFINITION, LOCKS) for p in folder.iterdir()):
         raise ConfigError(f"{folder}: exists and is not a study folder; give another --out")
     text = json.dumps(new, indent=1) + "\n"
     atomic_write(old_path, lambda f: f.write(text.encode()))
@@ -280,6 +280,29 @@ def run_sweep(study: Study, out: str | Path | None = None, *, scheduler: str | N
     """
     folder = Path(out if out is not None else default_out(study)).resolve()
     prepare_folder(study, folder)
+    with _driver_lock(folder):
+        return _sweep(study, folder, scheduler, workers, progress)
+
+
+@contextlib.contextmanager
+def _driver_lock(folder: Path) -> Iterator[None]:
+    """One driver per study folder: the manifest has a single writer."""
+    path = folder / LOCKS / "driver.lock"
+    path.parent.mkdir(parents=True, exist_ok=True)
+    with open(path, "a") as f:
+        try:
+            fcntl.flock(f.fileno(), fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            raise ConfigError(f"{folder}: another `coevo sweep` is running on this study "
+                              "folder") from None
+        try:
+            yield
+        finally:
+            fcntl.flock(f.fileno(), fcntl.LOCK_UN)
+
+
+def _sweep(study: Study, folder: Path, scheduler: str | None, workers: int | None,
+           progress: Callable[[dict[str, int]], None] | None) -> pd.DataFrame:
     manifest = Manifest(study, folder)
     manifest.load_previous()
     for rid, row in manifest.rows.items():
