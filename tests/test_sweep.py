@@ -72,17 +72,20 @@ def references(tmp_path_factory) -> dict[tuple[str, int], Path]:
     return refs
 
 
-def assert_same_run(reference: Path, run: Path, config: bool = True) -> None:
+def assert_same_run(reference: Path, run: Path, config: bool = True,
+                    tables: tuple[str, ...] = TABLES) -> None:
     assert run_state(run) == "complete"
 
     def files(d: Path) -> list[str]:
         return sorted(str(p.relative_to(d)) for p in d.rglob("*"))
 
     assert files(run) == files(reference)  # nothing of the sweep's own in a run folder
-    for t in TABLES:
+    for t in tables:
         pd.testing.assert_frame_equal(read_table(reference, t), read_table(run, t))
     if config:
         assert (reference / "config.toml").read_text() == (run / "config.toml").read_text()
+    if not (reference / "champions").is_dir():
+        return
     names = sorted(p.name for p in (reference / "champions").iterdir())
     assert sorted(p.name for p in (run / "champions").iterdir()) == names
     for n in names:
@@ -233,6 +236,31 @@ def test_failing_run_is_recorded_and_retried_the_others_done(tmp_path, reference
     assert (out / m.loc[200.0, "run"] / "run.json").stat().st_mtime_ns == done_mtime
 
 
+def test_experiments_are_an_axis_single_pool_runs(tmp_path, scheduler):
+    """Two base experiments of the single-pool kind: the experiment is the condition."""
+    address, _ = scheduler
+    exps = [ROOT / "experiments" / f"{n}.toml" for n in ("bilat-pool-1", "bilat-repeat-min")]
+    sets = {"pool_size": 20, "individuals": 60, "summary_every": 20}
+    study = tmp_path / "single.toml"
+    study.write_text(f'study = "single"\nexperiments = {toml_value([str(e) for e in exps])}\n'
+                     "seeds = [3]\n[set]\n" + "".join(f"{k} = {v}\n" for k, v in sets.items()))
+    out = tmp_path / "study"
+    assert sweep_main(["sweep", str(study), "--out", str(out), "--scheduler", address]) == 0
+    m = read_manifest(out)
+    assert list(m["condition"]) == ["experiment=bilat-pool-1", "experiment=bilat-repeat-min"]
+    assert list(m["status"]) == ["done", "done"]
+    for exp, rec in zip(exps, m.itertuples(), strict=True):
+        ref = tmp_path / f"ref-{exp.stem}"
+        argv = ["run", str(exp), "--out", str(ref), "--seed", "3"]
+        for k, v in sets.items():
+            argv += ["--set", f"{k}={v}"]
+        assert coevo_main(argv) == 0
+        assert_same_run(ref, out / rec.run, tables=("births", "summary"))
+        assert (out / rec.run / "best.txt").read_text() == (ref / "best.txt").read_text()
+    summary = read_study(out, "summary")
+    assert summary.groupby("condition")["individuals"].max().tolist() == [60, 60]
+
+
 # -- faults ---------------------------------------------------------------------------------
 
 def _wait_for(cond, proc: subprocess.Popen | None, timeout: float = 90) -> None:
@@ -274,6 +302,25 @@ def test_driver_sigkilled_mid_sweep_then_rerun(tmp_path, references):
                              strict=True):
         row = by_run.loc[f"aggregate={a}/seed-{s}"]
         assert bool(row["resumed"]) == (state == "interrupted")  # resumed, not restarted
+
+
+def test_driver_sigkilled_on_an_external_cluster_then_rerun(tmp_path, references, scheduler):
+    """The killed driver's task runs on (dask cannot stop a running task): the rerun's
+    attempt of that run waits for it on the run's lock, then finds the run complete or
+    resumes it, so the folder is never written twice at once."""
+    address, _ = scheduler
+    study = write_study(tmp_path, "aggregates", {"aggregate": list(AGGREGATES)})
+    out = tmp_path / "study"
+    argv = ["sweep", str(study), "--out", str(out), "--scheduler", address]
+    driver = subprocess.Popen([sys.executable, "-m", "coevo.studies", *argv], cwd=tmp_path,
+                              stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    try:
+        _wait_for(lambda: "interrupted" in _states(out), driver)
+        driver.send_signal(signal.SIGKILL)
+    finally:
+        driver.wait()
+    assert sweep_main(argv) == 0  # at once, while the orphaned attempt may still run
+    assert_aggregates_study(out, references)
 
 
 def _in_session(p: psutil.Process, sid: int) -> bool:

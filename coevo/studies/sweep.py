@@ -225,8 +225,8 @@ def run_task(job: Job) -> dict:
 
     numba.set_num_threads(1)  # one core per worker, also on clusters started by hand
     worker = _worker_address()
-    _announce(job, worker)
-    with _locked(job.lock):
+    with _locked(job.lock):  # an earlier attempt still running (a killed driver's) ends first
+        _announce(job, worker)
         state = run_state(job.run_dir)
         result = {"token": job.token, "worker": worker, "resumed": state == "interrupted",
                   "skipped": state == "complete", "error": "", "wall_seconds": 0.0}
@@ -256,7 +256,9 @@ def _client(scheduler: str | None, workers: int | None) -> Iterator:
         finally:
             client.close()
         return
-    n = workers or os.cpu_count() or 1
+    from dask.system import CPU_COUNT  # the cores this process may use (affinity, cgroups)
+
+    n = workers or CPU_COUNT
     with LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
                       env={"NUMBA_NUM_THREADS": "1"}) as cluster, Client(cluster) as client:
         yield client
