@@ -11,6 +11,7 @@ or a task dask rescheduled) never write one folder at the same time.
 
 from __future__ import annotations
 
+import asyncio
 import contextlib
 import fcntl
 import io
@@ -194,6 +195,17 @@ def _locked(path: str) -> Iterator[None]:
             fcntl.flock(f.fileno(), fcntl.LOCK_UN)
 
 
+def _drop_stale_temps(run_dir: str) -> None:
+    """Delete the temporary files of atomic writes a killed attempt left behind (resume
+    only cleans those in table folders, not ``.config.toml.*.tmp`` or the checkpoint's);
+    safe under the run's lock, since no one else writes the folder."""
+    d = Path(run_dir)
+    if d.is_dir():
+        for p in d.rglob(".*.tmp"):
+            if p.is_file():
+                p.unlink()
+
+
 def _worker_address() -> str:
     try:
         from distributed import get_worker
@@ -232,6 +244,7 @@ def run_task(job: Job) -> dict:
                   "skipped": state == "complete", "error": "", "wall_seconds": 0.0}
         if state == "complete":
             return {**result, "status": "done"}
+        _drop_stale_temps(job.run_dir)
         t0 = time.perf_counter()
         error = _execute(_argv(job, state))
         result["wall_seconds"] = round(time.perf_counter() - t0, 3)
@@ -311,7 +324,7 @@ def _sweep(study: Study, folder: Path, scheduler: str | None, workers: int | Non
         if run_state(folder / rid) == "complete":
             if row["status"] != "done":
                 row.update(status="done", error="")
-        elif row["status"] != "failed":
+        else:  # to run (again); a failed run keeps its error text until its next attempt
             row["status"] = "pending"
     todo = _order([s for rid, s in manifest.specs.items()
                    if manifest.rows[rid]["status"] != "done"])
@@ -359,7 +372,7 @@ def _sweep(study: Study, folder: Path, scheduler: str | None, workers: int | Non
                 while not events.empty():
                     msg = events.get()
                     rid = live.get(msg.get("token"))
-                    if rid and manifest.rows[rid]["status"] == "pending":
+                    if rid and manifest.rows[rid]["status"] in ("pending", "running"):
                         manifest.rows[rid].update(status="running", worker=msg["worker"],
                                                   started=msg["started"])
                         changed = True
@@ -394,7 +407,7 @@ def _record(row: dict, fut) -> None:
     """Put one finished attempt into its manifest row."""
     try:
         res = fut.result()
-    except Exception as e:  # the task never returned: KilledWorker, lost scheduler, ...
+    except (Exception, asyncio.CancelledError) as e:  # never returned: KilledWorker, ...
         res = {"status": "failed", "error": f"{type(e).__name__}: {e}", "worker": row["worker"],
                "wall_seconds": float("nan"), "resumed": False, "skipped": False}
     if not res.get("skipped"):
