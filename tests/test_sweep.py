@@ -347,9 +347,10 @@ def test_workers_killed_mid_run_are_survived(tmp_path, references, scheduler):
     try:
         _wait_for(lambda: "interrupted" in _states(out), driver)
         # SIGKILL every worker process (their nannies start new ones; dask reschedules)
-        for w in workers:
-            for child in psutil.Process(w.pid).children(recursive=True):
-                child.kill()
+        children = [c for w in workers for c in psutil.Process(w.pid).children(recursive=True)]
+        for child in children:
+            child.kill()
+        psutil.wait_procs(children, timeout=10)
         killed_at = _states(out)
         assert driver.wait(timeout=120) == 0
     finally:
