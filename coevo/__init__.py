@@ -23,6 +23,7 @@ _LAZY = {
     "LayoutConfig": ("coevo.layouts.genome", "LayoutConfig"),
     "check_layout": ("coevo.layouts.validity", "check_layout"),
     "read_table": ("coevo.runs.tables", "read_table"),
+    "read_study": ("coevo.studies.read", "read_study"),
 }
 
 
@@ -49,6 +50,7 @@ __all__ = [
     "course",
     "load_course",
     "parse",
+    "read_study",
     "read_table",
     "simulate",
     "simulate_batch",

@@ -227,6 +227,10 @@ def build_parser() -> argparse.ArgumentParser:
     am.add_argument("--every", type=int, default=2, help="draw every n-th step")
     am.add_argument("--out", help="output file, .gif or .mp4")
     am.set_defaults(fn=cmd_animate)
+
+    from coevo.studies.command import add_parser as add_sweep
+
+    add_sweep(sub)
     return p
 
 
