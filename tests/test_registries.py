@@ -23,7 +23,8 @@ ROOT = Path(__file__).resolve().parents[1]
 EXP = ROOT / "experiments"
 
 AGGREGATE_MEANING = {"mean": statistics.fmean, "min": min, "max": max,
-                     "median": statistics.median}
+                     "median": statistics.median,
+                     "regret": lambda x: statistics.fmean(x) - min(x)}
 
 
 @pytest.mark.parametrize("name", AGGREGATORS.names())

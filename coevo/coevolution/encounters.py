@@ -28,13 +28,15 @@ def layout_score(critter_score, virulence: float):
 class Encounters:
     """Plays batches of encounters on the run's starts and keeps the encounter count.
 
-    ``starts`` are the poses a layout is run from (one drawn per encounter from ``rng``);
+    ``starts`` are the poses a layout is run from (one drawn per encounter from ``rng``),
+    unless the layout has poses of its own (``random_starts``: then ``n_starts`` of them);
     ``arena`` gives the walls added to every layout.
     """
 
     def __init__(self, starts, arena, step_limit: int, virulence: float,
-                 rng: np.random.Generator):
+                 rng: np.random.Generator, n_starts: int = 0):
         self.starts = np.asarray(starts, dtype=np.float64).reshape(-1, 3)
+        self.n_starts = n_starts or len(self.starts)
         self.arena = tuple(arena)
         self.step_limit, self.virulence, self.rng = step_limit, virulence, rng
         self.count = 0
@@ -46,14 +48,18 @@ class Encounters:
             segs = self._walled[ident] = layout.with_walls(self.arena)
         return segs
 
+    def _starts_of(self, layout: Layout) -> np.ndarray:
+        return self.starts if layout.starts is None else layout.starts
+
     def play(self, members: list[list[tuple[int, object]]], pairs: np.ndarray, epoch: int,
-             initiator: str) -> tuple[np.ndarray, list[dict], int]:
+             initiator: str) -> tuple[np.ndarray, np.ndarray, list[dict], int]:
         """Run every pair; ``members[r]`` lists ``(id, genome)`` of role ``r`` and
         ``pairs[t, r]`` indexes it. Returns ``scores`` ``(n, 2)`` (column ``r``: what role
-        ``r`` scored), one encounters-table row per pair, and the critter-steps done."""
+        ``r`` scored), whether each critter survived, one encounters-table row per pair,
+        and the critter-steps done."""
         programs: list[tuple[int, Program]] = members[0]
         layouts: list[tuple[int, Layout]] = members[1]
-        starts = self.rng.integers(len(self.starts), size=len(pairs))
+        starts = self.rng.integers(self.n_starts, size=len(pairs))
         cases = []
         case_of: dict[tuple[int, int], int] = {}
         task = np.empty((len(pairs), 2), dtype=np.int64)
@@ -62,7 +68,7 @@ class Encounters:
             if key not in case_of:
                 lid, lay = layouts[li]
                 case_of[key] = len(cases)
-                cases.append((self._segments(lid, lay), tuple(self.starts[si])))
+                cases.append((self._segments(lid, lay), tuple(self._starts_of(lay)[si])))
             task[t] = (ci, case_of[key])
         res = simulate_batch([p for _, p in programs], cases, pairs=task,
                              step_limit=self.step_limit)
@@ -70,7 +76,7 @@ class Encounters:
         scores = np.column_stack([critter, layout_score(critter, self.virulence)])
         rows = []
         for t, (ci, li) in enumerate(pairs.tolist()):
-            st = self.starts[starts[t]]
+            st = self._starts_of(layouts[li][1])[starts[t]]
             rows.append({
                 "encounter": self.count, "epoch": epoch, "initiator": initiator,
                 "critter_id": programs[ci][0], "layout_id": layouts[li][0],
@@ -78,7 +84,7 @@ class Encounters:
                 "steps": int(res.steps[t]), "cause": CAUSES[res.cause[t]],
                 "score": float(scores[t, 0]), "layout_score": float(scores[t, 1])})
             self.count += 1
-        return scores, rows, res.critter_steps
+        return scores, res.steps == self.step_limit, rows, res.critter_steps
 
     def forget(self) -> None:
         """Drop the cached walled segments (after a checkpoint is loaded)."""

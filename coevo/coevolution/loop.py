@@ -20,7 +20,7 @@ import numpy as np
 
 from coevo.coevolution.config import CoevolveConfig
 from coevo.coevolution.encounters import ROLES, Encounters
-from coevo.coevolution.sampling import Sampler
+from coevo.coevolution.sampling import Sampler, shared_sample
 from coevo.critters.species import CritterSpecies
 from coevo.layouts.species import LayoutSpecies
 from coevo.pools.aggregators import AGGREGATORS
@@ -132,27 +132,49 @@ class Coevolution:
         seq = np.random.SeedSequence(cfg.seed)
         self.rng = {name: np.random.default_rng(s)
                     for name, s in zip(streams, seq.spawn(len(streams)), strict=True)}
-        self.encounters = Encounters(cfg.layouts.genome.starts, cfg.layouts.genome.arena,
-                                     cfg.step_limit, cfg.virulence, self.rng["starts"])
+        genome = cfg.layouts.genome
+        self.encounters = Encounters(genome.starts, genome.arena, cfg.step_limit,
+                                     cfg.virulence, self.rng["starts"], genome.random_starts)
         self.epochs_done = -1  # -1: not even the initial pools
-        self._agg = AGGREGATORS[cfg.aggregate]
+        self._agg = {side.name: AGGREGATORS[side.cfg.aggregate or cfg.aggregate]
+                     for side in self.sides}
 
-    def _fitness(self, record: list[tuple[int, float]]) -> float:
-        return float(self._agg(np.asarray([s for _, s in record], dtype=np.float64)))
+    def _fitness(self, side: Side, record: list[tuple[int, float]]) -> float:
+        return float(self._agg[side.name](np.asarray([s for _, s in record],
+                                                     dtype=np.float64)))
 
-    def _play(self, log: EpochLog, members, pairs, initiator: str) -> np.ndarray:
-        scores, rows, work = self.encounters.play(members, np.asarray(pairs, dtype=np.int64)
-                                                  .reshape(-1, 2), log.epoch, initiator)
+    def _play(self, log: EpochLog, members, pairs, initiator: str):
+        scores, survived, rows, work = self.encounters.play(
+            members, np.asarray(pairs, dtype=np.int64).reshape(-1, 2), log.epoch, initiator)
         log.encounters.extend(rows)
         log.critter_steps += work
-        return scores
+        return scores, survived
 
     def _credit(self, side: Side, ident: int, opponent: int, score: float) -> None:
         """Record an encounter on an opponent, if it is still in its pool."""
         slot = side.slot_of.get(ident)
         if slot is not None:
             side.records[slot].append((opponent, float(score)))
-            side.pool.set_fitness(slot, self._fitness(side.records[slot]))
+            side.pool.set_fitness(slot, self._fitness(side, side.records[slot]))
+
+    @staticmethod
+    def shared_fitness(side: Side) -> np.ndarray:
+        """Rosin and Belew's competitive fitness sharing over the recorded scores: each
+        score ``v`` against opponent ``o`` counts ``v / D_o``, where ``D_o`` sums every
+        member's scores against ``o``; a member's shared fitness is the mean of its counts
+        (a mean, so that old members with many encounters and newborns are comparable)."""
+        totals: dict[int, float] = {}
+        for rec in side.records:
+            for o, v in rec:
+                totals[o] = totals.get(o, 0.0) + v
+        out = np.zeros(len(side.records))
+        for i, rec in enumerate(side.records):
+            if rec:
+                out[i] = sum(v / totals[o] for o, v in rec if totals[o] > 0) / len(rec)
+        return out
+
+    def _selection_fitness(self, side: Side) -> np.ndarray:
+        return self.shared_fitness(side) if side.cfg.fitness_sharing else side.pool.fitness
 
     # -- epoch 0 ---------------------------------------------------------------------
     def initial(self) -> EpochLog:
@@ -175,7 +197,7 @@ class Coevolution:
                     pair = [0, 0]
                     pair[r], pair[1 - r] = m, int(j)
                     pairs.append(pair)
-        scores = self._play(log, members, pairs, "initial")
+        scores, _ = self._play(log, members, pairs, "initial")
         records: list[list[list]] = [[[] for _ in m] for m in members]
         for t, pair in enumerate(pairs):
             for r in range(2):
@@ -183,7 +205,7 @@ class Coevolution:
                 records[r][pair[r]].append((opponent, float(scores[t, r])))
         for r, side in enumerate(self.sides):
             for (i, g), rec in zip(members[r], records[r], strict=True):
-                fit = self._fitness(rec)
+                fit = self._fitness(side, rec)
                 side.add(g, i, rec, fit)
                 log.births.append(self._birth_row(side, i, 0, i, (-1, -1), g, rec, fit, -1))
             side.next_id = side.births = len(members[r])
@@ -212,9 +234,15 @@ class Coevolution:
     def _opponents(self, r: int, n: int) -> list[list[tuple[int, object]]]:
         """For ``n`` newborns of side ``r``: k opponents ``(id, genome)`` from the other."""
         me, other = self.sides[r], self.sides[1 - r]
+        k = self.cfg.encounters
+        if me.sampler.shared:  # one set for the batch, chosen from the recorded scores
+            beaten_by = [{o for o, v in rec if v < 0.5} for rec in other.records]
+            picks = shared_sample(self.rng["opponents"], beaten_by, set(me.slot_of), k)
+            row = [(other.pool.ids[j], other.pool.genomes[j]) for j in picks]
+            return [row] * n
         fit = other.pool.fitness
         out = []
-        for _ in range(n):
+        for _ in range(1 if me.cfg.batch_opponents else n):
             picks = me.sampler.draw(self.rng["opponents"], fit, len(other.hof),
                                     self.cfg.encounters)
             row = []
@@ -224,13 +252,14 @@ class Coevolution:
                 else:
                     row.append((other.hof[idx]["id"], other.hof_genomes[idx]))
             out.append(row)
-        return out
+        return out * n if me.cfg.batch_opponents else out
 
     def _batch(self, log: EpochLog, r: int, n: int) -> None:
         """Breed ``n`` newborns of side ``r``, play them against their opponents, credit
         both sides, insert the newborns."""
         me, other = self.sides[r], self.sides[1 - r]
-        kids, parents, rej = me.species.breed(self.rng[f"{me.name}_breed"], me.pool, n)
+        kids, parents, rej = me.species.breed(self.rng[f"{me.name}_breed"], me.pool, n,
+                                              self._selection_fitness(me))
         log.rejections[me.name].update(rej)
         ids = list(range(me.next_id, me.next_id + n))
         me.next_id += n
@@ -241,19 +270,37 @@ class Coevolution:
         pairs = np.empty((len(which), 2), dtype=np.int64)
         for t, (i, j) in enumerate(which):
             pairs[t, r], pairs[t, 1 - r] = i, j
-        scores = self._play(log, members, pairs, me.name)
+        scores, survived = self._play(log, members, pairs, me.name)
         k = self.cfg.encounters
+        if me.cfg.fitness_sharing:  # all of the batch's opponents credited first
+            for i in range(n):
+                for (oid, _), v in zip(opps[i], scores[i * k:(i + 1) * k, 1 - r], strict=True):
+                    self._credit(other, oid, ids[i], v)
+            shared = self.shared_fitness(me)
         for i in range(n):
             s = scores[i * k:(i + 1) * k]
-            for (oid, _), v in zip(opps[i], s[:, 1 - r], strict=True):
-                self._credit(other, oid, ids[i], v)
+            if not me.cfg.fitness_sharing:
+                for (oid, _), v in zip(opps[i], s[:, 1 - r], strict=True):
+                    self._credit(other, oid, ids[i], v)
             record = [(oid, float(v)) for (oid, _), v in zip(opps[i], s[:, r], strict=True)]
-            self._insert(log, me, kids[i], ids[i], parents[i], record)
+            if getattr(me.cfg, "minimal_criterion", False):
+                lived = survived[i * k:(i + 1) * k]
+                if lived.all() or not lived.any():
+                    log.rejections[me.name]["minimal_criterion"] += 1
+                    log.births.append(self._birth_row(me, ids[i], log.epoch, me.births,
+                                                      parents[i], kids[i], record,
+                                                      self._fitness(me, record), -1))
+                    me.births += 1
+                    continue
+            self._insert(log, me, kids[i], ids[i], parents[i], record,
+                         shared if me.cfg.fitness_sharing else None)
 
-    def _insert(self, log: EpochLog, side: Side, genome, ident: int, parents, record) -> None:
-        fit = self._fitness(record)
-        slot = REPLACEMENT[side.cfg.replacement](self.rng["replace"], side.pool.fitness,
-                                                 side.cfg.replacement_size)
+    def _insert(self, log: EpochLog, side: Side, genome, ident: int, parents, record,
+                selection: np.ndarray | None = None) -> None:
+        fit = self._fitness(side, record)
+        slot = REPLACEMENT[side.cfg.replacement](
+            self.rng["replace"], side.pool.fitness if selection is None else selection,
+            side.cfg.replacement_size)
         old = side.replace(slot, genome, ident, record, fit)
         log.births.append(self._birth_row(side, ident, log.epoch, side.births, parents, genome,
                                           record, fit, old))

@@ -39,8 +39,15 @@ def sample_hall_of_fame(rng: np.random.Generator, fitness: np.ndarray, hof_size:
     return "hof", int(rng.integers(hof_size))
 
 
+#: Rosin and Belew's shared sampling chooses a batch's whole opponent set from the recorded
+#: scores (:func:`shared_sample`), so it is named here but not a per-draw rule.
+SHARED = "shared"
+
+
 def parse_sampling(spec: str) -> tuple[tuple[str, ...], np.ndarray]:
     """``"uniform:0.8,hall_of_fame:0.2"`` -> (names, normalised weights); ValueError if bad."""
+    if spec.strip() == SHARED:
+        return (SHARED,), np.ones(1)
     names, weights = [], []
     for part in spec.split(","):
         part = part.strip()
@@ -50,7 +57,7 @@ def parse_sampling(spec: str) -> tuple[tuple[str, ...], np.ndarray]:
         name = name.strip()
         if name not in SAMPLING:
             raise ValueError(f"sampling {spec!r}: unknown sampling rule {name!r}; known: "
-                             f"{', '.join(SAMPLING.names())}")
+                             f"{', '.join(SAMPLING.names())}, or {SHARED!r} alone")
         try:
             weight = float(w) if w else 1.0
         except ValueError:
@@ -63,13 +70,40 @@ def parse_sampling(spec: str) -> tuple[tuple[str, ...], np.ndarray]:
     return tuple(names), wts / wts.sum()
 
 
+def shared_sample(rng: np.random.Generator, beaten_by: list[set[int]], alive: set[int],
+                  k: int) -> list[int]:
+    """Rosin and Belew's (1997) shared sampling: ``k`` opponents (indices into
+    ``beaten_by``) chosen greedily, each time the one whose defeats are worth most, a defeat
+    by member ``i`` being worth ``1 / (1 + c_i)`` where ``c_i`` counts the opponents already
+    chosen that ``i`` beat. ``beaten_by[j]`` holds the ids of the members that beat
+    opponent ``j``; only ``alive`` members count. Ties go to a random order drawn once."""
+    order = rng.permutation(len(beaten_by))
+    count: dict[int, int] = {}
+    chosen: list[int] = []
+    left = list(order)
+    for _ in range(min(k, len(left))):
+        best, best_value = -1, -1.0
+        for pos, j in enumerate(left):
+            value = sum(1.0 / (1 + count.get(i, 0)) for i in beaten_by[j] if i in alive)
+            if value > best_value:
+                best, best_value = pos, value
+        j = left.pop(best)
+        chosen.append(int(j))
+        for i in beaten_by[j]:
+            count[i] = count.get(i, 0) + 1
+    while len(chosen) < k:  # fewer opponents than k: repeat from the start
+        chosen.append(chosen[len(chosen) % max(1, len(order))])
+    return chosen
+
+
 class Sampler:
     """Draws ``k`` opponents per newborn by a (mixed) rule; distinct pool members where the
     pool has enough of them."""
 
     def __init__(self, spec: str, size: int):
         self.names, self.weights = parse_sampling(spec)
-        self.rules = [SAMPLING[n] for n in self.names]
+        self.shared = self.names == (SHARED,)
+        self.rules = [] if self.shared else [SAMPLING[n] for n in self.names]
         self.size = size
 
     def draw(self, rng: np.random.Generator, fitness: np.ndarray, hof_size: int,

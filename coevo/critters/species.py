@@ -17,11 +17,12 @@ from coevo.pools.species import SPECIES
 
 def breed_unique(rng: np.random.Generator, pool: Pool[Program], n: int, select, tsize: int,
                  variation: VariationConfig, generator: GeneratorConfig,
-                 max_tries: int) -> tuple[list[Program], np.ndarray]:
+                 max_tries: int, fitness: np.ndarray | None = None
+                 ) -> tuple[list[Program], np.ndarray]:
     """``n`` offspring of tournament-selected parents, each new to the pool and to the
     batch and within the size limit (bred again otherwise); returns them and their parents'
-    ids ``(n, 2)``."""
-    pf = pool.fitness
+    ids ``(n, 2)``. Parents are selected on ``fitness`` (default: the pool's)."""
+    pf = pool.fitness if fitness is None else fitness
     kids: list[Program] = []
     parents = np.empty((n, 2), dtype=np.int64)
     pending: set[str] = set()
@@ -61,11 +62,11 @@ class CritterSpecies:
     def initial(self, rng: np.random.Generator, n: int) -> tuple[list[Program], Counter]:
         return ramped_programs(rng, n, self.cfg.generator), Counter()
 
-    def breed(self, rng: np.random.Generator, pool: Pool[Program], n: int
-              ) -> tuple[list[Program], np.ndarray, Counter]:
+    def breed(self, rng: np.random.Generator, pool: Pool[Program], n: int,
+              fitness: np.ndarray | None = None) -> tuple[list[Program], np.ndarray, Counter]:
         c = self.cfg
         kids, parents = breed_unique(rng, pool, n, self._select, c.tournament_size,
-                                     c.variation, c.generator, c.max_breed_tries)
+                                     c.variation, c.generator, c.max_breed_tries, fitness)
         return kids, parents, Counter()
 
     def describe(self, genome: Program) -> dict:

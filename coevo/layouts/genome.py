@@ -32,7 +32,11 @@ class LayoutConfig:
     ``min_free_area`` is the least area of the critter centre's free region connected to
     each start. With ``escape_circle`` a critter must be able to survive from each start by
     turning at the limit every step, to one side or the other (the "perfect controller can
-    always survive" of the spec, for a critter that cannot turn on the spot). The ``p_*``
+    always survive" of the spec, for a critter that cannot turn on the spot). With
+    ``random_starts`` N > 0 every layout is run from N start poses of its own, drawn at its
+    birth uniformly from its free space (each valid under the same rules as ``starts``:
+    clearance, free area, turning and escape circles), instead of the configured
+    ``starts`` (which then only bound the breeding, as before). The ``p_*``
     are per-offspring probabilities, applied in the order listed
     (crossover first). ``max_tries`` bounds the draws of :func:`random_layout` and
     :func:`breed_layout`.
@@ -48,6 +52,7 @@ class LayoutConfig:
     start_clearance: float = 2.0
     min_free_area: float = 200.0
     escape_circle: bool = True
+    random_starts: int = 0
     p_crossover: float = 0.5
     p_move_endpoint: float = 0.5
     p_move_segment: float = 0.3
@@ -113,7 +118,7 @@ class LayoutConfig:
         if not isinstance(self.escape_circle, bool):
             raise ValueError(f"layouts.escape_circle must be true or false, got "
                              f"{self.escape_circle!r}")
-        for name in ("min_segments", "max_segments", "max_tries"):
+        for name in ("min_segments", "max_segments", "max_tries", "random_starts"):
             object.__setattr__(self, name, integer(name, getattr(self, name)))
         for name in ("min_length", "max_length", "max_material", "start_clearance",
                      "min_free_area", "sigma_move", "sigma_rotate", *_PROBABILITIES):
@@ -141,6 +146,8 @@ class LayoutConfig:
             p = getattr(self, name)
             if not 0.0 <= p <= 1.0:
                 raise ValueError(f"layouts.{name} is a probability, must be in [0, 1], got {p}")
+        if self.random_starts < 0:
+            raise ValueError(f"layouts.random_starts must be >= 0, got {self.random_starts}")
         if self.max_tries < 1:
             raise ValueError(f"layouts.max_tries must be at least 1, got {self.max_tries}")
 
@@ -168,9 +175,14 @@ class Layout:
     """
 
     segments: np.ndarray
+    starts: np.ndarray | None = None  # (m, 3) poses of its own (``random_starts``), or None
     _walls: dict = field(default_factory=dict, init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
+        if self.starts is not None:
+            st = np.array(self.starts, dtype=np.float64, copy=True).reshape(-1, 3)
+            st.setflags(write=False)
+            object.__setattr__(self, "starts", st)
         arr = np.array(self.segments, dtype=np.float64, copy=True)
         if arr.size == 0:
             arr = arr.reshape(0, 4)
@@ -207,7 +219,8 @@ class Layout:
 
     def __reduce__(self):
         # pickle (checkpoints) and deepcopy rebuild through __init__: read-only again
-        return (type(self), (np.array(self.segments),))
+        return (type(self), (np.array(self.segments),
+                             None if self.starts is None else np.array(self.starts)))
 
     def with_walls(self, arena) -> np.ndarray:
         """``(k + 4, 4)``: the four walls of ``arena`` (``box_walls``), then the segments.
@@ -223,17 +236,23 @@ class Layout:
             self._walls[arena] = arr
         return arr
 
+    def run_starts(self, cfg: LayoutConfig) -> np.ndarray:
+        """The poses this layout is run from: its own, else the configured ones."""
+        if self.starts is not None:
+            return self.starts
+        return np.asarray(cfg.starts, dtype=np.float64).reshape(-1, 3)
+
     def to_course(self, cfg: LayoutConfig, name: str) -> Course:
-        """A :class:`Course` of the segments with the walls, run from ``cfg.starts``."""
+        """A :class:`Course` of the segments with the walls, run from its starts."""
         return Course(name=name, segments=self.with_walls(cfg.arena),
-                      starts=np.asarray(cfg.starts, dtype=np.float64), arena=cfg.arena)
+                      starts=self.run_starts(cfg), arena=cfg.arena)
 
     def to_json(self, cfg: LayoutConfig, name: str) -> str:
         """A course JSON (walls included, ``"walls": false``) that ``coevo.course(path)``
         loads back exactly (floats are written by ``repr``)."""
         return json.dumps({"name": name, "arena": list(cfg.arena), "walls": False,
                            "segments": self.with_walls(cfg.arena).tolist(),
-                           "starts": [list(s) for s in cfg.starts]}, indent=1)
+                           "starts": self.run_starts(cfg).tolist()}, indent=1)
 
     @classmethod
     def from_json_text(cls, text: str, cfg: LayoutConfig, where: str = "<layout>") -> Layout:

@@ -16,6 +16,7 @@ offspring that leaves it is rejected as ``outside_arena`` and counted.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections import Counter
 
@@ -68,6 +69,26 @@ def random_layout(rng: np.random.Generator, cfg: LayoutConfig) -> tuple[Layout, 
         rejected[reason] += 1
     raise RuntimeError(f"no valid random layout in {cfg.max_tries} draws "
                        f"(rejections: {dict(rejected)}); relax the [layouts] bounds")
+
+
+def random_starts(rng: np.random.Generator, layout: Layout, cfg: LayoutConfig) -> Layout:
+    """``layout`` with ``cfg.random_starts`` start poses of its own: positions uniform in the
+    arena at least ``start_clearance`` from the walls, headings uniform, each kept only if
+    the layout is valid from it (the rules of :func:`check_layout`). At most ``max_tries``
+    draws, then RuntimeError."""
+    x0, y0, x1, y1 = cfg.arena
+    c = max(cfg.start_clearance, 0.5)
+    poses: list[tuple[float, float, float]] = []
+    for _ in range(cfg.max_tries):
+        pose = (float(rng.uniform(x0 + c, x1 - c)), float(rng.uniform(y0 + c, y1 - c)),
+                float(rng.random()))
+        one = dataclasses.replace(cfg, starts=(pose,), random_starts=0)
+        if check_layout(layout, one) is None:
+            poses.append(pose)
+            if len(poses) == cfg.random_starts:
+                return Layout(layout.segments, starts=np.asarray(poses))
+    raise RuntimeError(f"found only {len(poses)} of {cfg.random_starts} valid start poses "
+                       f"in {cfg.max_tries} draws")
 
 
 def _crossover(rng: np.random.Generator, mother: np.ndarray, father: np.ndarray,

@@ -9,7 +9,7 @@ from collections import Counter
 import numpy as np
 
 from coevo.layouts.genome import Layout, LayoutConfig
-from coevo.layouts.operators import breed_layout, random_layout
+from coevo.layouts.operators import breed_layout, random_layout, random_starts
 from coevo.pools.config import PoolConfig
 from coevo.pools.pool import Pool
 from coevo.pools.selection import SELECTION
@@ -39,12 +39,15 @@ class LayoutSpecies:
             rejections.update(rej)
             if lay.key not in keys:
                 keys.add(lay.key)
-                lays.append(lay)
+                lays.append(self._own_starts(rng, lay))
         return lays, rejections
 
-    def breed(self, rng: np.random.Generator, pool: Pool[Layout], n: int
-              ) -> tuple[list[Layout], np.ndarray, Counter]:
-        pf = pool.fitness
+    def _own_starts(self, rng: np.random.Generator, lay: Layout) -> Layout:
+        return random_starts(rng, lay, self.genome) if self.genome.random_starts else lay
+
+    def breed(self, rng: np.random.Generator, pool: Pool[Layout], n: int,
+              fitness: np.ndarray | None = None) -> tuple[list[Layout], np.ndarray, Counter]:
+        pf = pool.fitness if fitness is None else fitness
         tsize = self.pool_cfg.tournament_size
         kids: list[Layout] = []
         parents = np.empty((n, 2), dtype=np.int64)
@@ -57,7 +60,7 @@ class LayoutSpecies:
                                     forbidden)
             rejections.update(rej)
             forbidden.add(kid.key)
-            kids.append(kid)
+            kids.append(self._own_starts(rng, kid))
             parents[i] = (pool.ids[a], pool.ids[b])
         return kids, parents, rejections
 
@@ -69,10 +72,15 @@ class LayoutSpecies:
         return {"mean_size": float(np.mean([g.count for g in genomes])),
                 "mean_material": float(np.mean([g.material for g in genomes]))}
 
-    def encode(self, genome: Layout) -> list:
-        return genome.segments.tolist()
+    def encode(self, genome: Layout) -> list | dict:
+        if genome.starts is None:
+            return genome.segments.tolist()
+        return {"segments": genome.segments.tolist(), "starts": genome.starts.tolist()}
 
-    def decode(self, data: list) -> Layout:
+    def decode(self, data: list | dict) -> Layout:
+        if isinstance(data, dict):
+            return Layout(np.asarray(data["segments"], dtype=np.float64).reshape(-1, 4),
+                          starts=np.asarray(data["starts"], dtype=np.float64))
         return Layout(np.asarray(data, dtype=np.float64).reshape(-1, 4))
 
     def champion_file(self, genome: Layout, ident: int, epoch: int, run_name: str

@@ -32,5 +32,13 @@ def agg_max(scores: np.ndarray) -> np.ndarray:
     return np.max(scores, axis=-1)
 
 
+@AGGREGATORS.register("regret")
+def agg_regret(scores: np.ndarray) -> np.ndarray:
+    """Mean minus min of the scores. Over a layout's zero-sum scores ``1 - s`` this is the
+    best critter's score against it minus the critters' mean: Dennis et al.'s (PAIRED)
+    regret, which a layout gains by being hard yet solvable."""
+    return np.mean(scores, axis=-1) - np.min(scores, axis=-1)
+
+
 def aggregate(name: str, scores) -> np.ndarray:
     return AGGREGATORS[name](np.asarray(scores, dtype=np.float64))

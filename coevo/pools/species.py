@@ -31,10 +31,11 @@ class Species(Protocol[G]):
     def initial(self, rng: np.random.Generator, n: int) -> tuple[list[G], Counter]:
         """``n`` distinct genomes of a new pool, and the rejections met on the way."""
 
-    def breed(self, rng: np.random.Generator, pool: Pool[G], n: int
-              ) -> tuple[list[G], np.ndarray, Counter]:
+    def breed(self, rng: np.random.Generator, pool: Pool[G], n: int,
+              fitness: np.ndarray | None = None) -> tuple[list[G], np.ndarray, Counter]:
         """``n`` offspring new to the pool and to each other, their parents' ids ``(n, 2)``,
-        and the rejections by reason."""
+        and the rejections by reason; parents are selected on ``fitness`` (default: the
+        pool's own)."""
 
     def describe(self, genome: G) -> dict[str, Any]:
         """The genome's columns of a births row: ``genome`` (text), ``size``, ``material``."""
