@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -9,7 +10,7 @@ import numba as nb
 import numpy as np
 
 from coevo.engine import numba_engine as ne
-from coevo.engine.trial import CAUSES, STEPS, TURN_LIMIT, Trial
+from coevo.engine.trial import CAUSES, CELL, STEPS, TURN_LIMIT, Trial
 from coevo.lang.program import Program, parse
 from coevo.world.course import Course, CourseError, check_pose, check_segments
 
@@ -36,9 +37,51 @@ def _segments_of(course_or_segments, where: str) -> np.ndarray:
     return check_segments(course_or_segments, where)
 
 
-def simulate(prog: Program | str, segments, start=None, steps: int = STEPS) -> Trial:
+def _check_cell(cell) -> float:
+    try:
+        c = float(cell)
+    except (TypeError, ValueError):
+        raise ValueError(f"cell must be a positive number, got {cell!r}") from None
+    if not (math.isfinite(c) and c > 0.0):
+        raise ValueError(f"cell must be a positive finite number, got {cell!r}")
+    return c
+
+
+def _check_origin(origin) -> tuple[float, float] | None:
+    if origin is None:
+        return None
+    try:
+        x0, y0 = (float(v) for v in origin)
+    except (TypeError, ValueError):
+        raise ValueError(f"origin must be (x0, y0), got {origin!r}") from None
+    if not (math.isfinite(x0) and math.isfinite(y0)):
+        raise ValueError(f"origin must be finite, got {origin!r}")
+    return x0, y0
+
+
+def coverage_origin(segments: np.ndarray) -> tuple[float, float]:
+    """The default corner of the coverage grid: the lower-left corner of the bounding box of
+    the course's segments (the walls' corner on a walled course; ``(0, 0)`` with none).
+
+    Taken from the segments rather than a Course's ``arena`` so that a course gives the same
+    cells whether it is passed as a Course or as its segments array.
+    """
+    if len(segments) == 0:
+        return 0.0, 0.0
+    return (float(min(segments[:, 0].min(), segments[:, 2].min())),
+            float(min(segments[:, 1].min(), segments[:, 3].min())))
+
+
+def simulate(prog: Program | str, segments, start=None, steps: int = STEPS, *,
+             cell: float = CELL, origin=None, brute: bool = False) -> Trial:
     """Run one trial of ``prog`` on ``segments`` (an ``(n, 4)`` array or a Course) from
-    ``start`` ``(x, y, heading)``; a Course's first start is the default."""
+    ``start`` ``(x, y, heading)``; a Course's first start is the default.
+
+    ``cells`` counts the coverage cells of side ``cell`` visited by the trail, laid from
+    ``origin`` (default :func:`coverage_origin`). ``brute`` runs the plain brute force (every
+    segment for every ray and collision test, no look reuse): the same results, slower; it
+    is kept for the tests and the benchmark.
+    """
     prog = as_program(prog)
     if start is None:
         if not isinstance(segments, Course) or len(segments.starts) == 0:
@@ -47,15 +90,21 @@ def simulate(prog: Program | str, segments, start=None, steps: int = STEPS) -> T
     segs = _segments_of(segments, "segments")
     x, y, h = check_pose(start)
     steps = _check_steps(steps)
+    cell = _check_cell(cell)
+    ox, oy = _check_origin(origin) or coverage_origin(segs)
     cop, cia, cfa = prog.code
     trail = np.empty((steps + 1, 3), dtype=np.float64)
     stack = np.empty(len(cop) + 1, dtype=np.float64)
-    n, cause, sabs, ssig, left, right = ne.run_trial(
-        cop, cia, cfa, 0, len(cop), segs, 0, len(segs), x, y, h, steps, trail, True, stack)
+    grid = ne.build_broadphase(segs, np.array([0, len(segs)], dtype=np.int64))
+    scratch = ne.new_scratch(len(segs), steps)
+    n, cause, sabs, ssig, left, right, cells = ne.run_trial(
+        cop, cia, cfa, 0, len(cop), segs, 0, len(segs), 0, grid, x, y, h, steps, trail, True,
+        stack, scratch, not brute, not brute, ox, oy, cell)
     trail = trail[: n + 1].copy()
     trail.setflags(write=False)
     return Trial(steps=int(n), cause=CAUSES[cause], trail=trail, sum_abs_turn=float(sabs),
-                 sum_turn=float(ssig), left=int(left), right=int(right), max_steps=steps)
+                 sum_turn=float(ssig), left=int(left), right=int(right), max_steps=steps,
+                 cells=int(cells))
 
 
 @dataclass(frozen=True, eq=False)
@@ -63,6 +112,7 @@ class BatchResult:
     """Per-trial outcomes of :func:`simulate_batch`, arrays of one shape.
 
     ``cause`` holds codes into :data:`coevo.engine.trial.CAUSES`; ``cause_names`` gives text.
+    ``cells`` (int64) is each trial's count of distinct coverage cells (see :class:`Trial`).
     """
 
     steps: np.ndarray
@@ -72,6 +122,7 @@ class BatchResult:
     left: np.ndarray
     right: np.ndarray
     max_steps: int
+    cells: np.ndarray | None = None
 
     @property
     def raw(self) -> np.ndarray:
@@ -147,7 +198,8 @@ def _expand_cases(cases) -> list[tuple[np.ndarray, tuple[float, float, float]]]:
 
 
 def simulate_batch(programs: Sequence[Program | str], cases, *, pairs=None,
-                   steps: int = STEPS, threads: int | None = None) -> BatchResult:
+                   steps: int = STEPS, threads: int | None = None, cell: float = CELL,
+                   origin=None, brute: bool = False) -> BatchResult:
     """Many trials in one compiled call, on ``threads`` cores (default: all).
 
     ``cases`` is a Course (each start is a case) or a sequence of fitness cases, each a
@@ -155,15 +207,23 @@ def simulate_batch(programs: Sequence[Program | str], cases, *, pairs=None,
     every case and arrays have shape ``(len(programs), n_cases)``; with ``pairs``, an
     ``(k, 2)`` array of ``(program index, case index)``, they have shape ``(k,)``.
     Results are identical whatever the thread count.
+
+    ``cells`` counts coverage cells of side ``cell`` from ``origin`` (one corner for every
+    case), by default each case's :func:`coverage_origin`. The broad phase of each distinct
+    segments array is built once here and shared by all its trials; ``brute`` runs the
+    plain brute force instead (same results).
     """
     progs = [as_program(p) for p in programs]
     steps = _check_steps(steps)
+    cell = _check_cell(cell)
+    origin = _check_origin(origin)
     flat = _expand_cases(cases)
     # one packed course per distinct segments array
     seg_ids: dict[int, int] = {}
     seg_list: list[np.ndarray] = []
     case_course = np.empty(len(flat), dtype=np.int64)
     case_pose = np.empty((len(flat), 3), dtype=np.float64)
+    case_origin = np.empty((len(flat), 2), dtype=np.float64)
     for k, (segs, start) in enumerate(flat):
         key = id(segs)
         if key not in seg_ids:
@@ -171,6 +231,7 @@ def simulate_batch(programs: Sequence[Program | str], cases, *, pairs=None,
             seg_list.append(segs)
         case_course[k] = seg_ids[key]
         case_pose[k] = start
+        case_origin[k] = origin or coverage_origin(segs)
     if pairs is None:
         shape = (len(progs), len(flat))
         t_prog = np.repeat(np.arange(len(progs), dtype=np.int64), len(flat))
@@ -186,14 +247,18 @@ def simulate_batch(programs: Sequence[Program | str], cases, *, pairs=None,
     n_tasks = len(t_prog)
     outs = (np.zeros(n_tasks, np.int64), np.zeros(n_tasks, np.int8),
             np.zeros(n_tasks, np.float64), np.zeros(n_tasks, np.float64),
-            np.zeros(n_tasks, np.int64), np.zeros(n_tasks, np.int64))
+            np.zeros(n_tasks, np.int64), np.zeros(n_tasks, np.int64),
+            np.zeros(n_tasks, np.int64))
     if n_tasks:
         cop, cia, cfa, code_off, max_code = pack_programs(progs)
         segs, seg_off = pack_segments(seg_list)
+        grid = ne.build_broadphase(segs, seg_off)
+        max_segs = int(np.diff(seg_off).max())
         t_course = np.ascontiguousarray(case_course[t_case])
         t_pose = np.ascontiguousarray(case_pose[t_case])
-        args = (cop, cia, cfa, code_off, segs, seg_off, t_prog, t_course, t_pose, steps,
-                max_code, *outs)
+        t_origin = np.ascontiguousarray(case_origin[t_case])
+        args = (cop, cia, cfa, code_off, segs, seg_off, grid, t_prog, t_course, t_pose,
+                t_origin, steps, max_code, max_segs, not brute, not brute, cell, outs)
         # a few trials are not worth waking the thread pool for (same results either way)
         workers = (1 if n_tasks < _SERIAL_BELOW else nb.get_num_threads()) if threads is None \
             else int(threads)
@@ -208,4 +273,5 @@ def simulate_batch(programs: Sequence[Program | str], cases, *, pairs=None,
                 ne.run_tasks_parallel(*args, nb.get_num_threads())
             finally:
                 nb.set_num_threads(prev)
-    return BatchResult(*(o.reshape(shape) for o in outs), max_steps=steps)
+    return BatchResult(*(o.reshape(shape) for o in outs[:6]), max_steps=steps,
+                       cells=outs[6].reshape(shape))

@@ -1,5 +1,10 @@
 """The Numba core: ray casting, clearance and a whole trial in one compiled call.
 
+Rays and collision tests go through a broad phase (a grid per course, built once per batch)
+that tests only the segments that can decide the result, with the brute force's per-segment
+arithmetic, so results are bit for bit the brute force's (kept callable: ``broad=False``).
+A trial also counts the coverage cells its trail visits, without storing the trail.
+
 Compiled once (``cache=True``) for all programs: a program is data (its bytecode), never
 compiled code. No ``fastmath`` anywhere: the trajectories decide fitness, and reassociated
 floating point would change them. ``error_model="numpy"`` drops Python's division checks
@@ -40,11 +45,60 @@ _BLOCK = 16  # tasks dealt to a worker at a time
 heading_vector = nb.njit(**_JIT)(geometry.heading_vector)
 
 
+# -- the per-segment arithmetic (one copy, used by the brute force and the broad phase) -------
+
+@nb.njit(inline="always", **_JIT)
+def _ray_one(segs: np.ndarray, i: int, px: float, py: float, dx: float, dy: float) -> float:
+    """Distance along the ray to where it meets ``segs[i]`` by the pinned formula, ``inf`` if
+    it does not (see :func:`ray_distance`)."""
+    ax = segs[i, 0]
+    ay = segs[i, 1]
+    sx = segs[i, 2] - ax
+    sy = segs[i, 3] - ay
+    apx = ax - px
+    apy = ay - py
+    denom = dx * sy - dy * sx
+    tnum = apx * sy - apy * sx
+    unum = apx * dy - apy * dx
+    if denom > 0.0:
+        if tnum >= 0.0 and unum >= 0.0 and unum <= denom:
+            return tnum / denom
+    elif denom < 0.0:
+        if tnum <= 0.0 and unum <= 0.0 and unum >= denom:
+            return tnum / denom
+    elif unum == 0.0:
+        # collinear: parallel and on the ray's line; project both ends onto the ray
+        ta = apx * dx + apy * dy
+        tb = (apx + sx) * dx + (apy + sy) * dy
+        if max(ta, tb) >= 0.0:
+            return max(min(ta, tb), 0.0)
+    return np.inf
+
+
+@nb.njit(inline="always", **_JIT)
+def _near(segs: np.ndarray, i: int, px: float, py: float) -> bool:
+    """Whether the centre ``p`` is nearer than the radius to ``segs[i]`` (see :func:`collides`)."""
+    ax = segs[i, 0]
+    ay = segs[i, 1]
+    sx = segs[i, 2] - ax
+    sy = segs[i, 3] - ay
+    wx = px - ax
+    wy = py - ay
+    l2 = sx * sx + sy * sy
+    t = (wx * sx + wy * sy) / l2
+    t = min(max(t, 0.0), 1.0)
+    if l2 == 0.0:
+        t = 0.0
+    cx = wx - t * sx
+    cy = wy - t * sy
+    return (cx * cx + cy * cy) < _R2
+
+
 @nb.njit(**_JIT)
 def ray_distance(segs: np.ndarray, lo: int, hi: int, px: float, py: float, dx: float,
                  dy: float) -> float:
     """Distance from ``p`` along the unit direction ``(dx, dy)`` to the nearest point where
-    the ray meets one of ``segs[lo:hi]``; ``inf`` if it meets none.
+    the ray meets one of ``segs[lo:hi]``; ``inf`` if it meets none (the brute force).
 
     The distance is pinned to one formula, shared with the reference engine, because the
     trajectories are chaotic (one ulp in a look value can become a different path):
@@ -55,27 +109,7 @@ def ray_distance(segs: np.ndarray, lo: int, hi: int, px: float, py: float, dx: f
     """
     best = np.inf
     for i in range(lo, hi):
-        ax = segs[i, 0]
-        ay = segs[i, 1]
-        sx = segs[i, 2] - ax
-        sy = segs[i, 3] - ay
-        apx = ax - px
-        apy = ay - py
-        denom = dx * sy - dy * sx
-        tnum = apx * sy - apy * sx
-        unum = apx * dy - apy * dx
-        if denom > 0.0:
-            if tnum >= 0.0 and unum >= 0.0 and unum <= denom:
-                best = min(best, tnum / denom)
-        elif denom < 0.0:
-            if tnum <= 0.0 and unum <= 0.0 and unum >= denom:
-                best = min(best, tnum / denom)
-        elif unum == 0.0:
-            # collinear: parallel and on the ray's line; project both ends onto the ray
-            ta = apx * dx + apy * dy
-            tb = (apx + sx) * dx + (apy + sy) * dy
-            if max(ta, tb) >= 0.0:
-                best = min(best, max(min(ta, tb), 0.0))
+        best = min(best, _ray_one(segs, i, px, py, dx, dy))
     return best
 
 
@@ -84,32 +118,354 @@ def collides(segs: np.ndarray, lo: int, hi: int, px: float, py: float) -> bool:
     """Whether the centre ``p`` is nearer than the critter's radius to any of ``segs[lo:hi]``."""
     hit = False
     for i in range(lo, hi):
-        ax = segs[i, 0]
-        ay = segs[i, 1]
-        sx = segs[i, 2] - ax
-        sy = segs[i, 3] - ay
-        wx = px - ax
-        wy = py - ay
-        l2 = sx * sx + sy * sy
-        t = (wx * sx + wy * sy) / l2
-        t = min(max(t, 0.0), 1.0)
-        if l2 == 0.0:
-            t = 0.0
-        cx = wx - t * sx
-        cy = wy - t * sy
-        hit |= (cx * cx + cy * cy) < _R2
+        hit |= _near(segs, i, px, py)
     return hit
 
 
-@nb.njit(**_JIT)
-def run_trial(cop, cia, cfa, c0: int, c1: int, segs, s0: int, s1: int, x: float, y: float,
-              h: float, steps: int, trail, record: bool, stack):
-    """One trial: ``steps`` evaluations of the bytecode ``cop/cia/cfa[c0:c1]`` on
-    ``segs[s0:s1]`` from ``(x, y, h)``.
+# -- the broad phase ---------------------------------------------------------------------------
+#
+# Per course: a uniform grid of square cells (CSR lists of segment indices) and a table of
+# directions (CSR lists per bucket of angle mod pi). Rays walk the grid by DDA; the collision
+# test reads the cells under the critter's disk. Both run the per-segment arithmetic above on
+# a subset of the segments, so they return the brute force's bits whenever that subset holds
+# every segment that could decide the result. Why it does, with eps = 2**-53 and
+# R = 1 + the largest |coordinate| of the grid (the critter is inside it, else brute force):
+#
+# * A segment at least THETA (3e-3 rad) from parallel to the ray has |cross(u, s)| >= THETA|s|
+#   as computed; then the rounding in ``tnum``, ``unum`` and ``denom`` moves the computed
+#   ``d`` by at most about 10 eps |a - p| / THETA, and the point ``p + d u`` lies within
+#   m ~ 1e-11 R of the segment (the perpendicular errors are ~eps R). Registering each
+#   segment in every cell within 2 * margin (margin = 1e-9 R >> m + the DDA's own rounding)
+#   of its bounding box puts it in the cell, as walked, where its computed hit lies.
+# * A segment within THETA of parallel may be "hit" anywhere along the ray's line by
+#   rounding (computed ``tnum`` and ``denom`` both noise); those are always tested: every
+#   segment sits in the direction buckets within one bucket (pi/1024 > THETA) of its own
+#   angle, and the ray tests its bucket's list. Zero-length segments meet a ray only in the
+#   collinear branch, whose distance is a projection (well conditioned): they are left to
+#   the grid. Segments shorter than 1e-100 (subnormal products) go in every bucket.
+# * The walk stops once the best distance so far is <= the exit distance of the cell just
+#   read minus the margin (every unread segment's computed hit is farther), or once that
+#   exit distance minus the margin reaches the fog range (a ray's value is 0 for d >= 15,
+#   whatever the nearest hit beyond), or at the grid's edge (no segment lies near it).
+#   The minimum over the segments read thus equals the minimum over all of them, or both
+#   are >= 15 and the look's value is 0 either way.
+# * A collision needs a point of the segment within 0.5 (+ ~eps R) of the centre, so the
+#   cells under the square of half-side 0.5 + margin around it hold every candidate.
+# Each query marks the segments it has tested (``mark``), so a segment in several cells is
+# tested once; that changes the cost only.
 
-    Returns ``(survived steps, cause, sum |net turn|, sum net turn, left, right)``; with
-    ``record``, ``trail[k]`` is the pose after survived step k (``trail[0]`` the start).
+_ANGLE_BUCKETS = 1024
+_BUCKET = math.pi / _ANGLE_BUCKETS
+_MAX_CELLS_SIDE = 128
+_GRID_DENSITY = 1.0  # cell side = _GRID_DENSITY * sqrt(area per segment)
+_TINY = 1e-100
+
+
+@nb.njit(**_JIT)
+def _seg_angle(sx: float, sy: float) -> float:
+    """The direction of ``(sx, sy)`` modulo pi, in [0, pi)."""
+    a = math.atan2(sy, sx)
+    if a < 0.0:
+        a += math.pi
+    if a >= math.pi:
+        a -= math.pi
+    return a
+
+
+@nb.njit(**_JIT)
+def _cell_range(lo: float, hi: float, g0: float, inv: float, n: int) -> tuple[int, int]:
+    """Cells ``k`` of one axis (clamped to ``[0, n)``) meeting ``[lo, hi]``; empty if none."""
+    flo = (lo - g0) * inv
+    fhi = (hi - g0) * inv
+    if n == 0 or fhi < 0.0 or flo >= n:
+        return 0, -1
+    k0 = int(math.floor(max(flo, 0.0)))
+    k1 = int(math.floor(min(fhi, n - 1.0)))
+    return max(k0, 0), min(k1, n - 1)
+
+
+@nb.njit(**_JIT)
+def build_broadphase(segs: np.ndarray, seg_off: np.ndarray):
+    """The grids and direction tables of every course ``segs[seg_off[c]:seg_off[c + 1]]``.
+
+    Returns ``(g_f, g_i, cell_off, cell_seg, ang_off, ang_seg)``: per course ``g_f[c]`` is
+    ``(x0, y0, cell, 1 / cell, margin)`` and ``g_i[c]`` is ``(nx, ny, first cell, first
+    bucket)`` into the concatenated CSR offsets ``cell_off`` (items ``cell_seg``, absolute
+    segment indices in ascending order) and ``ang_off`` (items ``ang_seg``). Built once per
+    batch, for all the trials on each course.
     """
+    n_c = seg_off.shape[0] - 1
+    g_f = np.zeros((n_c, 5), np.float64)
+    g_i = np.zeros((n_c, 4), np.int64)
+    n_cells = 0
+    for c in range(n_c):
+        s0 = seg_off[c]
+        s1 = seg_off[c + 1]
+        if s1 == s0:
+            g_f[c, 2] = 1.0
+            g_f[c, 3] = 1.0
+            g_i[c, 2] = n_cells
+            continue
+        xmin = min(segs[s0:s1, 0].min(), segs[s0:s1, 2].min())
+        xmax = max(segs[s0:s1, 0].max(), segs[s0:s1, 2].max())
+        ymin = min(segs[s0:s1, 1].min(), segs[s0:s1, 3].min())
+        ymax = max(segs[s0:s1, 1].max(), segs[s0:s1, 3].max())
+        r = 1.0 + max(max(abs(xmin), abs(xmax)), max(abs(ymin), abs(ymax)))
+        margin = 1e-9 * r
+        pad = 4.0 * margin
+        w = xmax - xmin + 2.0 * pad
+        h = ymax - ymin + 2.0 * pad
+        cell = max(_GRID_DENSITY * math.sqrt(w * h / (s1 - s0)),
+                   max(w, h) / _MAX_CELLS_SIDE)
+        nx = max(1, int(math.ceil(w / cell)))
+        ny = max(1, int(math.ceil(h / cell)))
+        g_f[c, 0] = xmin - pad
+        g_f[c, 1] = ymin - pad
+        g_f[c, 2] = cell
+        g_f[c, 3] = 1.0 / cell
+        g_f[c, 4] = margin
+        g_i[c, 0] = nx
+        g_i[c, 1] = ny
+        g_i[c, 2] = n_cells
+        n_cells += nx * ny + 1
+    for c in range(n_c):
+        g_i[c, 3] = c * (_ANGLE_BUCKETS + 1)
+    # pass 1 counts, pass 2 fills (items in ascending segment order)
+    cell_off = np.zeros(n_cells + 1, np.int64)
+    ang_off = np.zeros(n_c * (_ANGLE_BUCKETS + 1) + 1, np.int64)
+    for fill in range(2):
+        if fill == 1:
+            tot = 0
+            for k in range(n_cells):
+                cnt = cell_off[k]
+                cell_off[k] = tot
+                tot += cnt
+            cell_off[n_cells] = tot
+            cell_seg = np.empty(tot, np.int64)
+            tot = 0
+            for k in range(ang_off.shape[0] - 1):
+                cnt = ang_off[k]
+                ang_off[k] = tot
+                tot += cnt
+            ang_off[ang_off.shape[0] - 1] = tot
+            ang_seg = np.empty(tot, np.int64)
+            cpos = cell_off.copy()
+            apos = ang_off.copy()
+        for c in range(n_c):
+            s0 = seg_off[c]
+            s1 = seg_off[c + 1]
+            if s1 == s0:
+                continue
+            x0, y0, _, inv, margin = g_f[c, 0], g_f[c, 1], g_f[c, 2], g_f[c, 3], g_f[c, 4]
+            nx, ny, cb, ab = g_i[c, 0], g_i[c, 1], g_i[c, 2], g_i[c, 3]
+            for i in range(s0, s1):
+                ax, ay, bx, by = segs[i, 0], segs[i, 1], segs[i, 2], segs[i, 3]
+                i0, i1 = _cell_range(min(ax, bx) - 2.0 * margin, max(ax, bx) + 2.0 * margin,
+                                     x0, inv, nx)
+                j0, j1 = _cell_range(min(ay, by) - 2.0 * margin, max(ay, by) + 2.0 * margin,
+                                     y0, inv, ny)
+                for jy in range(j0, j1 + 1):
+                    for ix in range(i0, i1 + 1):
+                        k = cb + jy * nx + ix
+                        if fill == 0:
+                            cell_off[k] += 1
+                        else:
+                            cell_seg[cpos[k]] = i
+                            cpos[k] += 1
+                sx = bx - ax
+                sy = by - ay
+                if sx == 0.0 and sy == 0.0:
+                    continue
+                if max(abs(sx), abs(sy)) < _TINY:
+                    b0, b1 = 0, _ANGLE_BUCKETS - 1
+                else:
+                    b = int(math.floor(_seg_angle(sx, sy) / _BUCKET))
+                    b0, b1 = b - 1, b + 1
+                for bb in range(b0, b1 + 1):
+                    k = ab + bb % _ANGLE_BUCKETS
+                    if fill == 0:
+                        ang_off[k] += 1
+                    else:
+                        ang_seg[apos[k]] = i
+                        apos[k] += 1
+    return g_f, g_i, cell_off, cell_seg, ang_off, ang_seg
+
+
+@nb.njit(**_JIT)
+def ray_distance_grid(segs, s0: int, s1: int, c: int, grid, mark, qid, px: float, py: float,
+                      dx: float, dy: float) -> float:
+    """:func:`ray_distance` on course ``c`` through its broad phase: the same bits where the
+    ray's value ``(1 - d/15)**2`` can differ (the nearest distance when it is below 15; one
+    at or above 15 otherwise). See the comment above :func:`build_broadphase` for why."""
+    g_f, g_i, cell_off, cell_seg, ang_off, ang_seg = grid
+    x0 = g_f[c, 0]
+    y0 = g_f[c, 1]
+    cell = g_f[c, 2]
+    inv = g_f[c, 3]
+    margin = g_f[c, 4]
+    nx = g_i[c, 0]
+    ny = g_i[c, 1]
+    fx = (px - x0) * inv
+    fy = (py - y0) * inv
+    if not (fx >= 0.0 and fx < nx and fy >= 0.0 and fy < ny):
+        return ray_distance(segs, s0, s1, px, py, dx, dy)  # off the grid: all of them
+    qid[0] += 1
+    q = qid[0]
+    best = np.inf
+    # segments near parallel to the ray, wherever they are
+    ab = g_i[c, 3] + int(math.floor(_seg_angle(dx, dy) / _BUCKET)) % _ANGLE_BUCKETS
+    for j in range(ang_off[ab], ang_off[ab + 1]):
+        i = ang_seg[j]
+        if mark[i - s0] != q:
+            mark[i - s0] = q
+            best = min(best, _ray_one(segs, i, px, py, dx, dy))
+    # the cells along the ray, nearest first
+    ix = min(int(math.floor(fx)), nx - 1)
+    iy = min(int(math.floor(fy)), ny - 1)
+    cb = g_i[c, 2]
+    if dx > 0.0:
+        tx = (x0 + (ix + 1) * cell - px) / dx
+    elif dx < 0.0:
+        tx = (x0 + ix * cell - px) / dx
+    else:
+        tx = np.inf
+    if dy > 0.0:
+        ty = (y0 + (iy + 1) * cell - py) / dy
+    elif dy < 0.0:
+        ty = (y0 + iy * cell - py) / dy
+    else:
+        ty = np.inf
+    while True:
+        k = cb + iy * nx + ix
+        for j in range(cell_off[k], cell_off[k + 1]):
+            i = cell_seg[j]
+            if mark[i - s0] != q:
+                mark[i - s0] = q
+                best = min(best, _ray_one(segs, i, px, py, dx, dy))
+        t_exit = min(tx, ty) - margin
+        if best <= t_exit or t_exit >= FOG:
+            break
+        if tx < ty:
+            if dx > 0.0:
+                ix += 1
+                if ix >= nx:
+                    break
+                tx = (x0 + (ix + 1) * cell - px) / dx
+            else:
+                ix -= 1
+                if ix < 0:
+                    break
+                tx = (x0 + ix * cell - px) / dx
+        else:
+            if dy > 0.0:
+                iy += 1
+                if iy >= ny:
+                    break
+                ty = (y0 + (iy + 1) * cell - py) / dy
+            else:
+                iy -= 1
+                if iy < 0:
+                    break
+                ty = (y0 + iy * cell - py) / dy
+    return best
+
+
+@nb.njit(**_JIT)
+def collides_grid(segs, s0: int, c: int, grid, mark, qid, px: float, py: float) -> bool:
+    """:func:`collides` on course ``c``, testing only the segments in the cells under the
+    critter's disk (the same answer: see the comment above :func:`build_broadphase`)."""
+    g_f, g_i, cell_off, cell_seg, ang_off, ang_seg = grid
+    x0 = g_f[c, 0]
+    y0 = g_f[c, 1]
+    inv = g_f[c, 3]
+    reach = RADIUS + g_f[c, 4]
+    nx = g_i[c, 0]
+    ny = g_i[c, 1]
+    cb = g_i[c, 2]
+    i0, i1 = _cell_range(px - reach, px + reach, x0, inv, nx)
+    j0, j1 = _cell_range(py - reach, py + reach, y0, inv, ny)
+    qid[0] += 1
+    q = qid[0]
+    hit = False
+    for jy in range(j0, j1 + 1):
+        for ix in range(i0, i1 + 1):
+            k = cb + jy * nx + ix
+            for j in range(cell_off[k], cell_off[k + 1]):
+                i = cell_seg[j]
+                if mark[i - s0] != q:
+                    mark[i - s0] = q
+                    hit |= _near(segs, i, px, py)
+    return hit
+
+
+# -- coverage ----------------------------------------------------------------------------------
+
+_KEY_LIMIT = 2.0**30
+
+
+@nb.njit(**_JIT)
+def count_cells(kx, ky, k: int, keys) -> int:
+    """Distinct pairs among ``(kx[j], ky[j])``, ``j < k`` (cell indices held as floats, so
+    that a pose far outside the arena cannot overflow an integer); ``keys`` is scratch."""
+    small = True
+    for j in range(k):
+        if not (abs(kx[j]) < _KEY_LIMIT and abs(ky[j]) < _KEY_LIMIT):
+            small = False
+            break
+    if small:
+        for j in range(k):
+            keys[j] = ((int(kx[j]) + (1 << 30)) << 32) | (int(ky[j]) + (1 << 30))
+        part = keys[:k]
+        part.sort()
+        n = 0
+        for j in range(k):
+            if j == 0 or part[j] != part[j - 1]:
+                n += 1
+        return n
+    n = 0
+    for j in range(k):
+        seen = False
+        for i in range(j):
+            if kx[i] == kx[j] and ky[i] == ky[j]:
+                seen = True
+                break
+        if not seen:
+            n += 1
+    return n
+
+
+_LOOK_CACHE = 64  # distinct look directions remembered within one step
+
+
+@nb.njit(**_JIT)
+def new_scratch(max_segs: int, steps: int):
+    """Per-thread work arrays of :func:`run_trial`: ``(mark, qid, look directions, look
+    values, cell x, cell y, cell keys)``."""
+    return (np.zeros(max(max_segs, 1), np.int64), np.zeros(1, np.int64),
+            np.empty(_LOOK_CACHE, np.float64), np.empty(_LOOK_CACHE, np.float64),
+            np.empty(steps + 1, np.float64), np.empty(steps + 1, np.float64),
+            np.empty(steps + 1, np.int64))
+
+
+@nb.njit(**_JIT)
+def run_trial(cop, cia, cfa, c0: int, c1: int, segs, s0: int, s1: int, c: int, grid, x: float,
+              y: float, h: float, steps: int, trail, record: bool, stack, scratch, broad: bool,
+              reuse: bool, ox: float, oy: float, cell: float):
+    """One trial: ``steps`` evaluations of the bytecode ``cop/cia/cfa[c0:c1]`` on
+    ``segs[s0:s1]`` (course ``c`` of ``grid``, from :func:`build_broadphase`) from
+    ``(x, y, h)``.
+
+    With ``broad``, rays and collision tests go through the broad phase; with ``reuse``, a
+    look in a direction (``heading + argument``, the same double) already looked in during
+    the step takes that look's value (the critter has not moved, so it is the same ray).
+    Both leave every result bit for bit as the brute force gives it (``broad=reuse=False``).
+
+    Returns ``(survived steps, cause, sum |net turn|, sum net turn, left, right, cells)``,
+    ``cells`` the number of distinct coverage cells ``(floor((x - ox) / cell),
+    floor((y - oy) / cell))`` among the trail's poses, start included; with ``record``,
+    ``trail[k]`` is the pose after survived step k (``trail[0]`` the start).
+    """
+    mark, qid, lk_t, lk_v, kx, ky, keys = scratch
     n = 0
     cause = SURVIVED
     sabs = 0.0
@@ -120,11 +476,16 @@ def run_trial(cop, cia, cfa, c0: int, c1: int, segs, s0: int, s1: int, x: float,
         trail[0, 0] = x
         trail[0, 1] = y
         trail[0, 2] = h
+    # coverage: the cell of each pose, appended when it differs from the last one
+    kx[0] = math.floor((x - ox) / cell)
+    ky[0] = math.floor((y - oy) / cell)
+    nk = 1
     for _ in range(steps):
         net = 0.0
         sp = 0
         pc = c0
         err = False
+        nl = 0
         while pc < c1:
             o = cop[pc]
             if o == _PUSH:
@@ -135,22 +496,40 @@ def run_trial(cop, cia, cfa, c0: int, c1: int, segs, s0: int, s1: int, x: float,
                 if not math.isfinite(a):
                     err = True
                     break
-                dx, dy = heading_vector(h + a)
-                d = ray_distance(segs, s0, s1, x, y, dx, dy)
+                theta = h + a
+                found = False
                 v = 0.0
-                if d < FOG:
-                    g = 1.0 - d / FOG
-                    v = g * g
+                if reuse:
+                    for j in range(nl):
+                        # equal finite doubles are the same bits but for +-0, and both
+                        # zeros give heading_vector the same bits (r = 0.0 either way)
+                        if lk_t[j] == theta:
+                            v = lk_v[j]
+                            found = True
+                            break
+                if not found:
+                    dx, dy = heading_vector(theta)
+                    if broad:
+                        d = ray_distance_grid(segs, s0, s1, c, grid, mark, qid, x, y, dx, dy)
+                    else:
+                        d = ray_distance(segs, s0, s1, x, y, dx, dy)
+                    if d < FOG:
+                        g = 1.0 - d / FOG
+                        v = g * g
+                    if reuse and nl < _LOOK_CACHE:
+                        lk_t[nl] = theta
+                        lk_v[nl] = v
+                        nl += 1
                 stack[sp - 1] = v
             elif o == _TURN:
                 a = stack[sp - 1]
                 if not math.isfinite(a):
                     err = True
                     break
-                c = min(max(a, -TURN_LIMIT), TURN_LIMIT)
-                h += c
-                net += c
-                stack[sp - 1] = c
+                cl = min(max(a, -TURN_LIMIT), TURN_LIMIT)
+                h += cl
+                net += cl
+                stack[sp - 1] = cl
             elif o == _ADD:
                 k = cia[pc]
                 if k == 0:
@@ -215,7 +594,11 @@ def run_trial(cop, cia, cfa, c0: int, c1: int, segs, s0: int, s1: int, x: float,
         dx, dy = heading_vector(h)
         x += STEP_LENGTH * dx
         y += STEP_LENGTH * dy
-        if collides(segs, s0, s1, x, y):
+        if broad:
+            hit = collides_grid(segs, s0, c, grid, mark, qid, x, y)
+        else:
+            hit = collides(segs, s0, s1, x, y)
+        if hit:
             cause = COLLISION
             break
         n += 1
@@ -229,47 +612,58 @@ def run_trial(cop, cia, cfa, c0: int, c1: int, segs, s0: int, s1: int, x: float,
             trail[n, 0] = x
             trail[n, 1] = y
             trail[n, 2] = h
-    return n, cause, sabs, ssig, left, right
+        fx = math.floor((x - ox) / cell)
+        fy = math.floor((y - oy) / cell)
+        if fx != kx[nk - 1] or fy != ky[nk - 1]:
+            kx[nk] = fx
+            ky[nk] = fy
+            nk += 1
+    cells = count_cells(kx, ky, nk, keys)
+    return n, cause, sabs, ssig, left, right, cells
 
 
 @nb.njit(**_JIT)
-def _run_range(w, stride, cop, cia, cfa, code_off, segs, seg_off, t_prog, t_course, t_pose,
-               steps, max_code, o_steps, o_cause, o_sabs, o_ssig, o_left, o_right):
+def _run_range(w, stride, cop, cia, cfa, code_off, segs, seg_off, grid, t_prog, t_course,
+               t_pose, t_origin, steps, max_code, max_segs, broad, reuse, cell, outs):
     # Padded on both sides: two workers' stacks must not share a cache line (false sharing
     # on every push halved the parallel speed-up when they did).
+    o_steps, o_cause, o_sabs, o_ssig, o_left, o_right, o_cells = outs
     buf = np.empty(max_code + 1 + 2 * _PAD, dtype=np.float64)
     stack = buf[_PAD:]
     trail = np.empty((1, 3), dtype=np.float64)
+    scratch = new_scratch(max_segs + 2 * _PAD, steps)
     n_tasks = t_prog.shape[0]
     for b0 in range(w * _BLOCK, n_tasks, stride * _BLOCK):
         for i in range(b0, min(b0 + _BLOCK, n_tasks)):
             p = t_prog[i]
             c = t_course[i]
-            n, cause, sabs, ssig, left, right = run_trial(
+            n, cause, sabs, ssig, left, right, cells = run_trial(
                 cop, cia, cfa, code_off[p], code_off[p + 1], segs, seg_off[c], seg_off[c + 1],
-                t_pose[i, 0], t_pose[i, 1], t_pose[i, 2], steps, trail, False, stack)
+                c, grid, t_pose[i, 0], t_pose[i, 1], t_pose[i, 2], steps, trail, False, stack,
+                scratch, broad, reuse, t_origin[i, 0], t_origin[i, 1], cell)
             o_steps[i] = n
             o_cause[i] = cause
             o_sabs[i] = sabs
             o_ssig[i] = ssig
             o_left[i] = left
             o_right[i] = right
+            o_cells[i] = cells
 
 
 @nb.njit(**_JIT)
-def run_tasks_serial(cop, cia, cfa, code_off, segs, seg_off, t_prog, t_course, t_pose, steps,
-                     max_code, o_steps, o_cause, o_sabs, o_ssig, o_left, o_right):
+def run_tasks_serial(cop, cia, cfa, code_off, segs, seg_off, grid, t_prog, t_course, t_pose,
+                     t_origin, steps, max_code, max_segs, broad, reuse, cell, outs):
     """Every task on the calling thread."""
-    _run_range(0, 1, cop, cia, cfa, code_off, segs, seg_off, t_prog, t_course, t_pose, steps,
-               max_code, o_steps, o_cause, o_sabs, o_ssig, o_left, o_right)
+    _run_range(0, 1, cop, cia, cfa, code_off, segs, seg_off, grid, t_prog, t_course, t_pose,
+               t_origin, steps, max_code, max_segs, broad, reuse, cell, outs)
 
 
 @nb.njit(parallel=True, **_JIT)
-def run_tasks_parallel(cop, cia, cfa, code_off, segs, seg_off, t_prog, t_course, t_pose, steps,
-                       max_code, o_steps, o_cause, o_sabs, o_ssig, o_left, o_right, workers):
+def run_tasks_parallel(cop, cia, cfa, code_off, segs, seg_off, grid, t_prog, t_course, t_pose,
+                       t_origin, steps, max_code, max_segs, broad, reuse, cell, outs, workers):
     """Tasks dealt round-robin to ``workers`` threads (trials differ in length by 300x; a
     round-robin deal balances them where contiguous chunks would not). Each task writes only
     its own output slots, so results do not depend on the thread count."""
     for w in nb.prange(workers):
-        _run_range(w, workers, cop, cia, cfa, code_off, segs, seg_off, t_prog, t_course,
-                   t_pose, steps, max_code, o_steps, o_cause, o_sabs, o_ssig, o_left, o_right)
+        _run_range(w, workers, cop, cia, cfa, code_off, segs, seg_off, grid, t_prog, t_course,
+                   t_pose, t_origin, steps, max_code, max_segs, broad, reuse, cell, outs)

@@ -36,6 +36,11 @@ How each rule is implemented, and why:
   a centre nearer than 0.5 to any segment is a collision (step not counted); otherwise the
   step is survived and its net turn goes into the sums and the left/right counts.
 
+* **Coverage** (``Trial.cells``): the poses of the finished trail, start included, mapped to
+  ``(floor((x - x0) / cell), floor((y - y0) / cell))`` and counted once each (a set), with
+  ``(x0, y0)`` the lower-left corner of the segments' bounding box unless given (the Numba
+  engine's default too: the walls' corner on a walled course).
+
 Zero-length segments (which :func:`check_segments` accepts) are point obstacles: GEOS ignores a
 degenerate line in an intersection, so they are kept apart as a ``MultiPoint``.
 """
@@ -48,7 +53,16 @@ import numpy as np
 import shapely
 from shapely.geometry import LineString, MultiLineString, MultiPoint, Point
 
-from coevo.engine.trial import FOG, RADIUS, STEP_LENGTH, STEPS, TURN_LIMIT, WHIPLASH, Trial
+from coevo.engine.trial import (
+    CELL,
+    FOG,
+    RADIUS,
+    STEP_LENGTH,
+    STEPS,
+    TURN_LIMIT,
+    WHIPLASH,
+    Trial,
+)
 from coevo.lang import opcodes as oc
 from coevo.lang.program import Program, parse
 from coevo.world.course import check_pose, check_segments
@@ -241,14 +255,25 @@ def _evaluate(tree: _Tree, critter: _Critter) -> float:
     return result
 
 
-def simulate_reference(program: Program | str, segments, start, steps: int = STEPS) -> Trial:
+def trail_cells(trail: np.ndarray, cell: float, origin: tuple[float, float]) -> int:
+    """Distinct cells ``(floor((x - x0) / cell), floor((y - y0) / cell))`` among the poses
+    of ``trail`` (floats, so that a pose far off the arena cannot overflow anything)."""
+    x0, y0 = origin
+    return len({(float(np.floor((x - x0) / cell)), float(np.floor((y - y0) / cell)))
+                for x, y in trail[:, :2].tolist()})
+
+
+def simulate_reference(program: Program | str, segments, start, steps: int = STEPS, *,
+                       cell: float = CELL, origin=None) -> Trial:
     """Run ``program`` for up to ``steps`` steps among ``segments`` from pose ``start``.
 
     ``segments`` is ``(n, 4)`` ``(x1, y1, x2, y2)`` (walls included), ``start`` is
     ``(x, y, heading in revolutions)``; both are checked first (:class:`CourseError`).
     Returns the :class:`Trial`: steps survived, cause (``survived``, ``collision``,
     ``whiplash`` or ``error``), the trail (the start pose, then the pose after each survived
-    step), the sums of the survived steps' net turns and their left/right counts.
+    step), the sums of the survived steps' net turns and their left/right counts, and the
+    coverage cells of side ``cell`` from ``origin`` (default: the lower-left corner of the
+    segments' bounding box, ``(0, 0)`` without segments) that the trail visits.
     """
     if isinstance(program, str):
         program = parse(program)
@@ -285,7 +310,11 @@ def simulate_reference(program: Program | str, segments, start, steps: int = STE
         sum_signed += net
         left += net > 0.0
         right += net < 0.0
-    return Trial(steps=len(trail) - 1, cause=cause,
-                 trail=np.array(trail, dtype=np.float64).reshape(-1, 3),
+    if origin is None:
+        origin = ((min(min(s[0], s[2]) for s in world.ends), min(min(s[1], s[3]) for s in
+                                                                world.ends))
+                  if world.ends else (0.0, 0.0))
+    trail_arr = np.array(trail, dtype=np.float64).reshape(-1, 3)
+    return Trial(steps=len(trail) - 1, cause=cause, trail=trail_arr,
                  sum_abs_turn=sum_abs, sum_turn=sum_signed, left=int(left), right=int(right),
-                 max_steps=steps)
+                 max_steps=steps, cells=trail_cells(trail_arr, float(cell), tuple(origin)))

@@ -13,6 +13,8 @@ RADIUS = 0.5
 TURN_LIMIT = 0.05
 WHIPLASH = 0.075
 FOG = 15.0
+#: Default side of the coverage cells (coevolution.md, "Exploratory coverage"), body lengths.
+CELL = 1.0
 
 #: Cause codes, as the engines return them.
 SURVIVED, COLLISION, WHIPLASH_DEATH, ERROR = 0, 1, 2, 3
@@ -45,6 +47,8 @@ class Trial:
 
     ``trail`` is ``(steps + 1, 3)``: the start pose, then the pose after each survived step.
     ``sum_abs_turn`` and ``sum_turn`` are over the survived steps' net turns (revolutions).
+    ``cells`` is the number of distinct coverage cells among the trail's poses, start
+    included (coevolution.md, "Exploratory coverage"; the engines say where the grid lies).
     """
 
     steps: int
@@ -55,6 +59,7 @@ class Trial:
     left: int
     right: int
     max_steps: int = STEPS
+    cells: int = 0
 
     @property
     def raw(self) -> float:
