@@ -59,6 +59,10 @@ def _check_origin(origin) -> tuple[float, float] | None:
     return x0, y0
 
 
+def _grid_from(brute: bool, grid_from: int) -> int:
+    return np.iinfo(np.int64).max if brute else int(grid_from)
+
+
 def coverage_origin(segments: np.ndarray) -> tuple[float, float]:
     """The default corner of the coverage grid: the lower-left corner of the bounding box of
     the course's segments (the walls' corner on a walled course; ``(0, 0)`` with none).
@@ -73,14 +77,16 @@ def coverage_origin(segments: np.ndarray) -> tuple[float, float]:
 
 
 def simulate(prog: Program | str, segments, start=None, steps: int = STEPS, *,
-             cell: float = CELL, origin=None, brute: bool = False) -> Trial:
+             cell: float = CELL, origin=None, brute: bool = False,
+             grid_from: int = ne.GRID_FROM) -> Trial:
     """Run one trial of ``prog`` on ``segments`` (an ``(n, 4)`` array or a Course) from
     ``start`` ``(x, y, heading)``; a Course's first start is the default.
 
     ``cells`` counts the coverage cells of side ``cell`` visited by the trail, laid from
     ``origin`` (default :func:`coverage_origin`). ``brute`` runs the plain brute force (every
     segment for every ray and collision test, no look reuse): the same results, slower; it
-    is kept for the tests and the benchmark.
+    is kept for the tests and the benchmark. Courses of fewer than ``grid_from`` segments
+    skip the broad phase's grid, which costs more than it saves there (0 forces it).
     """
     prog = as_program(prog)
     if start is None:
@@ -99,7 +105,7 @@ def simulate(prog: Program | str, segments, start=None, steps: int = STEPS, *,
     scratch = ne.new_scratch(len(segs), steps)
     n, cause, sabs, ssig, left, right, cells = ne.run_trial(
         cop, cia, cfa, 0, len(cop), segs, 0, len(segs), 0, grid, x, y, h, steps, trail, True,
-        stack, scratch, not brute, not brute, ox, oy, cell)
+        stack, scratch, _grid_from(brute, grid_from), not brute, ox, oy, cell)
     trail = trail[: n + 1].copy()
     trail.setflags(write=False)
     return Trial(steps=int(n), cause=CAUSES[cause], trail=trail, sum_abs_turn=float(sabs),
@@ -199,7 +205,8 @@ def _expand_cases(cases) -> list[tuple[np.ndarray, tuple[float, float, float]]]:
 
 def simulate_batch(programs: Sequence[Program | str], cases, *, pairs=None,
                    steps: int = STEPS, threads: int | None = None, cell: float = CELL,
-                   origin=None, brute: bool = False) -> BatchResult:
+                   origin=None, brute: bool = False, grid_from: int = ne.GRID_FROM
+                   ) -> BatchResult:
     """Many trials in one compiled call, on ``threads`` cores (default: all).
 
     ``cases`` is a Course (each start is a case) or a sequence of fitness cases, each a
@@ -211,7 +218,7 @@ def simulate_batch(programs: Sequence[Program | str], cases, *, pairs=None,
     ``cells`` counts coverage cells of side ``cell`` from ``origin`` (one corner for every
     case), by default each case's :func:`coverage_origin`. The broad phase of each distinct
     segments array is built once here and shared by all its trials; ``brute`` runs the
-    plain brute force instead (same results).
+    plain brute force instead (same results); ``grid_from`` as in :func:`simulate`.
     """
     progs = [as_program(p) for p in programs]
     steps = _check_steps(steps)
@@ -258,7 +265,8 @@ def simulate_batch(programs: Sequence[Program | str], cases, *, pairs=None,
         t_pose = np.ascontiguousarray(case_pose[t_case])
         t_origin = np.ascontiguousarray(case_origin[t_case])
         args = (cop, cia, cfa, code_off, segs, seg_off, grid, t_prog, t_course, t_pose,
-                t_origin, steps, max_code, max_segs, not brute, not brute, cell, outs)
+                t_origin, steps, max_code, max_segs, _grid_from(brute, grid_from), not brute, cell,
+                outs)
         # a few trials are not worth waking the thread pool for (same results either way)
         workers = (1 if n_tasks < _SERIAL_BELOW else nb.get_num_threads()) if threads is None \
             else int(threads)

@@ -2,7 +2,8 @@
 
 Rays and collision tests go through a broad phase (a grid per course, built once per batch)
 that tests only the segments that can decide the result, with the brute force's per-segment
-arithmetic, so results are bit for bit the brute force's (kept callable: ``broad=False``).
+arithmetic, so results are bit for bit the brute force's (kept callable, ``grid_from`` above
+the course's size and ``reuse=False``). Looks repeated within a step reuse their value.
 A trial also counts the coverage cells its trail visits, without storing the trail.
 
 Compiled once (``cache=True``) for all programs: a program is data (its bytecode), never
@@ -131,7 +132,7 @@ def collides(segs: np.ndarray, lo: int, hi: int, px: float, py: float) -> bool:
 # every segment that could decide the result. Why it does, with eps = 2**-53 and
 # R = 1 + the largest |coordinate| of the grid (the critter is inside it, else brute force):
 #
-# * A segment at least THETA (3e-3 rad) from parallel to the ray has |cross(u, s)| >= THETA|s|
+# * A segment at least THETA (1.9e-3 rad) from parallel to the ray has |cross(u, s)| >= THETA|s|
 #   as computed; then the rounding in ``tnum``, ``unum`` and ``denom`` moves the computed
 #   ``d`` by at most about 10 eps |a - p| / THETA, and the point ``p + d u`` lies within
 #   m ~ 1e-11 R of the segment (the perpendicular errors are ~eps R). Registering each
@@ -139,10 +140,11 @@ def collides(segs: np.ndarray, lo: int, hi: int, px: float, py: float) -> bool:
 #   of its bounding box puts it in the cell, as walked, where its computed hit lies.
 # * A segment within THETA of parallel may be "hit" anywhere along the ray's line by
 #   rounding (computed ``tnum`` and ``denom`` both noise); those are always tested: every
-#   segment sits in the direction buckets within one bucket (pi/1024 > THETA) of its own
-#   angle, and the ray tests its bucket's list. Zero-length segments meet a ray only in the
-#   collinear branch, whose distance is a projection (well conditioned): they are left to
-#   the grid. Segments shorter than 1e-100 (subnormal products) go in every bucket.
+#   segment sits in the direction buckets within one bucket of its own (a pseudo-angle of
+#   2/1024, an angle of at least 1.95e-3 rad > THETA) and the ray tests its bucket's list.
+#   Zero-length segments meet a ray only in the collinear branch, whose distance is a
+#   projection (well conditioned): they are left to the grid. Segments shorter than 1e-100
+#   (subnormal products) go in every bucket.
 # * The walk stops once the best distance so far is <= the exit distance of the cell just
 #   read minus the margin (every unread segment's computed hit is farther), or once that
 #   exit distance minus the margin reaches the fog range (a ray's value is 0 for d >= 15,
@@ -151,25 +153,30 @@ def collides(segs: np.ndarray, lo: int, hi: int, px: float, py: float) -> bool:
 #   are >= 15 and the look's value is 0 either way.
 # * A collision needs a point of the segment within 0.5 (+ ~eps R) of the centre, so the
 #   cells under the square of half-side 0.5 + margin around it hold every candidate.
+# The grid is used only on courses of at least GRID_FROM segments: below that, walking it
+# costs more than testing them all (measured: 12-segment Bilateral, 20-segment clutter).
 # Each query marks the segments it has tested (``mark``), so a segment in several cells is
 # tested once; that changes the cost only.
 
 _ANGLE_BUCKETS = 1024
-_BUCKET = math.pi / _ANGLE_BUCKETS
+_BUCKET = 2.0 / _ANGLE_BUCKETS  # of pseudo-angle (_seg_angle): an angle of >= 1.95e-3 rad
 _MAX_CELLS_SIDE = 128
 _GRID_DENSITY = 1.0  # cell side = _GRID_DENSITY * sqrt(area per segment)
 _TINY = 1e-100
+GRID_FROM = 32  # segments
 
 
 @nb.njit(**_JIT)
 def _seg_angle(sx: float, sy: float) -> float:
-    """The direction of ``(sx, sy)`` modulo pi, in [0, pi)."""
-    a = math.atan2(sy, sx)
-    if a < 0.0:
-        a += math.pi
-    if a >= math.pi:
-        a -= math.pi
-    return a
+    """A pseudo-angle of the direction of ``(sx, sy)`` modulo pi, in [0, 2]: ``1 - x / (|x| +
+    y)`` with the vector turned to ``y >= 0``. Cheaper than atan2 and monotone in the angle;
+    its derivative in the angle lies in [1/2, 1], so angles less than ``w`` apart have
+    pseudo-angles less than ``w`` apart (circularly: 2 is 0).
+    """
+    if sy < 0.0 or (sy == 0.0 and sx < 0.0):
+        sx = -sx
+        sy = -sy
+    return 1.0 - sx / (abs(sx) + sy)
 
 
 @nb.njit(**_JIT)
@@ -291,7 +298,7 @@ def build_broadphase(segs: np.ndarray, seg_off: np.ndarray):
     return g_f, g_i, cell_off, cell_seg, ang_off, ang_seg
 
 
-@nb.njit(**_JIT)
+@nb.njit(inline="always", **_JIT)
 def ray_distance_grid(segs, s0: int, s1: int, c: int, grid, mark, qid, px: float, py: float,
                       dx: float, dy: float) -> float:
     """:func:`ray_distance` on course ``c`` through its broad phase: the same bits where the
@@ -370,7 +377,7 @@ def ray_distance_grid(segs, s0: int, s1: int, c: int, grid, mark, qid, px: float
     return best
 
 
-@nb.njit(**_JIT)
+@nb.njit(inline="always", **_JIT)
 def collides_grid(segs, s0: int, c: int, grid, mark, qid, px: float, py: float) -> bool:
     """:func:`collides` on course ``c``, testing only the segments in the cells under the
     critter's disk (the same answer: see the comment above :func:`build_broadphase`)."""
@@ -449,16 +456,17 @@ def new_scratch(max_segs: int, steps: int):
 
 @nb.njit(**_JIT)
 def run_trial(cop, cia, cfa, c0: int, c1: int, segs, s0: int, s1: int, c: int, grid, x: float,
-              y: float, h: float, steps: int, trail, record: bool, stack, scratch, broad: bool,
-              reuse: bool, ox: float, oy: float, cell: float):
+              y: float, h: float, steps: int, trail, record: bool, stack, scratch,
+              grid_from: int, reuse: bool, ox: float, oy: float, cell: float):
     """One trial: ``steps`` evaluations of the bytecode ``cop/cia/cfa[c0:c1]`` on
     ``segs[s0:s1]`` (course ``c`` of ``grid``, from :func:`build_broadphase`) from
     ``(x, y, h)``.
 
-    With ``broad``, rays and collision tests go through the broad phase; with ``reuse``, a
-    look in a direction (``heading + argument``, the same double) already looked in during
-    the step takes that look's value (the critter has not moved, so it is the same ray).
-    Both leave every result bit for bit as the brute force gives it (``broad=reuse=False``).
+    On a course of at least ``grid_from`` segments rays and collision tests go through the
+    broad phase; with ``reuse``, a look in a direction (``heading + argument``, the same
+    double) already looked in during the step takes that look's value (the critter has not
+    moved, so it is the same ray). Both leave every result bit for bit as the brute force
+    gives it (``grid_from`` above the course's size, ``reuse=False``).
 
     Returns ``(survived steps, cause, sum |net turn|, sum net turn, left, right, cells)``,
     ``cells`` the number of distinct coverage cells ``(floor((x - ox) / cell),
@@ -466,6 +474,7 @@ def run_trial(cop, cia, cfa, c0: int, c1: int, segs, s0: int, s1: int, c: int, g
     ``trail[k]`` is the pose after survived step k (``trail[0]`` the start).
     """
     mark, qid, lk_t, lk_v, kx, ky, keys = scratch
+    use_grid = s1 - s0 >= grid_from
     n = 0
     cause = SURVIVED
     sabs = 0.0
@@ -509,7 +518,7 @@ def run_trial(cop, cia, cfa, c0: int, c1: int, segs, s0: int, s1: int, c: int, g
                             break
                 if not found:
                     dx, dy = heading_vector(theta)
-                    if broad:
+                    if use_grid:
                         d = ray_distance_grid(segs, s0, s1, c, grid, mark, qid, x, y, dx, dy)
                     else:
                         d = ray_distance(segs, s0, s1, x, y, dx, dy)
@@ -594,7 +603,7 @@ def run_trial(cop, cia, cfa, c0: int, c1: int, segs, s0: int, s1: int, c: int, g
         dx, dy = heading_vector(h)
         x += STEP_LENGTH * dx
         y += STEP_LENGTH * dy
-        if broad:
+        if use_grid:
             hit = collides_grid(segs, s0, c, grid, mark, qid, x, y)
         else:
             hit = collides(segs, s0, s1, x, y)
@@ -624,7 +633,7 @@ def run_trial(cop, cia, cfa, c0: int, c1: int, segs, s0: int, s1: int, c: int, g
 
 @nb.njit(**_JIT)
 def _run_range(w, stride, cop, cia, cfa, code_off, segs, seg_off, grid, t_prog, t_course,
-               t_pose, t_origin, steps, max_code, max_segs, broad, reuse, cell, outs):
+               t_pose, t_origin, steps, max_code, max_segs, grid_from, reuse, cell, outs):
     # Padded on both sides: two workers' stacks must not share a cache line (false sharing
     # on every push halved the parallel speed-up when they did).
     o_steps, o_cause, o_sabs, o_ssig, o_left, o_right, o_cells = outs
@@ -640,7 +649,7 @@ def _run_range(w, stride, cop, cia, cfa, code_off, segs, seg_off, grid, t_prog, 
             n, cause, sabs, ssig, left, right, cells = run_trial(
                 cop, cia, cfa, code_off[p], code_off[p + 1], segs, seg_off[c], seg_off[c + 1],
                 c, grid, t_pose[i, 0], t_pose[i, 1], t_pose[i, 2], steps, trail, False, stack,
-                scratch, broad, reuse, t_origin[i, 0], t_origin[i, 1], cell)
+                scratch, grid_from, reuse, t_origin[i, 0], t_origin[i, 1], cell)
             o_steps[i] = n
             o_cause[i] = cause
             o_sabs[i] = sabs
@@ -652,18 +661,18 @@ def _run_range(w, stride, cop, cia, cfa, code_off, segs, seg_off, grid, t_prog, 
 
 @nb.njit(**_JIT)
 def run_tasks_serial(cop, cia, cfa, code_off, segs, seg_off, grid, t_prog, t_course, t_pose,
-                     t_origin, steps, max_code, max_segs, broad, reuse, cell, outs):
+                     t_origin, steps, max_code, max_segs, grid_from, reuse, cell, outs):
     """Every task on the calling thread."""
     _run_range(0, 1, cop, cia, cfa, code_off, segs, seg_off, grid, t_prog, t_course, t_pose,
-               t_origin, steps, max_code, max_segs, broad, reuse, cell, outs)
+               t_origin, steps, max_code, max_segs, grid_from, reuse, cell, outs)
 
 
 @nb.njit(parallel=True, **_JIT)
 def run_tasks_parallel(cop, cia, cfa, code_off, segs, seg_off, grid, t_prog, t_course, t_pose,
-                       t_origin, steps, max_code, max_segs, broad, reuse, cell, outs, workers):
+                       t_origin, steps, max_code, max_segs, grid_from, reuse, cell, outs, workers):
     """Tasks dealt round-robin to ``workers`` threads (trials differ in length by 300x; a
     round-robin deal balances them where contiguous chunks would not). Each task writes only
     its own output slots, so results do not depend on the thread count."""
     for w in nb.prange(workers):
         _run_range(w, workers, cop, cia, cfa, code_off, segs, seg_off, grid, t_prog, t_course,
-                   t_pose, t_origin, steps, max_code, max_segs, broad, reuse, cell, outs)
+                   t_pose, t_origin, steps, max_code, max_segs, grid_from, reuse, cell, outs)
