@@ -486,8 +486,8 @@ def run_trial(cop, cia, cfa, c0: int, c1: int, segs, s0: int, s1: int, c: int, g
         trail[0, 1] = y
         trail[0, 2] = h
     # coverage: the cell of each pose, appended when it differs from the last one
-    kx[0] = math.floor((x - ox) / cell)
-    ky[0] = math.floor((y - oy) / cell)
+    kx[0] = np.floor((x - ox) / cell)
+    ky[0] = np.floor((y - oy) / cell)
     nk = 1
     for _ in range(steps):
         net = 0.0
@@ -621,8 +621,8 @@ def run_trial(cop, cia, cfa, c0: int, c1: int, segs, s0: int, s1: int, c: int, g
             trail[n, 0] = x
             trail[n, 1] = y
             trail[n, 2] = h
-        fx = math.floor((x - ox) / cell)
-        fy = math.floor((y - oy) / cell)
+        fx = np.floor((x - ox) / cell)
+        fy = np.floor((y - oy) / cell)
         if fx != kx[nk - 1] or fy != ky[nk - 1]:
             kx[nk] = fx
             ky[nk] = fy
