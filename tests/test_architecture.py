@@ -8,6 +8,9 @@ from pathlib import Path
 
 PKG = Path(__file__).resolve().parents[1] / "coevo"
 
+#: Modules at the package's root that every layer may use (no coevo imports of their own).
+BASE = {"registry"}
+
 #: Each layer may import only the layers listed (and itself).
 LAYERS = {
     "lang": set(),
@@ -63,9 +66,16 @@ def test_imports_run_downward():
                     continue
                 parts = mod.split(".")
                 if parts[0] == "coevo" and len(parts) > 1 and parts[1] != layer \
-                        and parts[1] not in allowed:
+                        and parts[1] not in allowed | BASE:
                     bad.append(f"{path.relative_to(PKG)} imports {mod}")
     assert not bad, "\n".join(bad)
+
+
+def test_base_modules_import_nothing_of_the_project():
+    for name in BASE:
+        tree = ast.parse((PKG / f"{name}.py").read_text())
+        mods = [n.module for n in ast.walk(tree) if isinstance(n, ast.ImportFrom)]
+        assert not [m for m in mods if m and m.startswith("coevo")]
 
 
 def test_every_package_folder_is_a_package_and_has_tests():

@@ -6,7 +6,8 @@ from dataclasses import dataclass, field
 
 from coevo.coevolution.sampling import parse_sampling
 from coevo.critters.config import CritterConfig
-from coevo.engine.trial import STEP_LIMIT
+from coevo.engine.scores import check_score
+from coevo.engine.trial import CELL, STEP_LIMIT
 from coevo.layouts.genome import LayoutConfig
 from coevo.pools.aggregators import AGGREGATORS
 from coevo.pools.config import PoolConfig
@@ -106,6 +107,8 @@ class CoevolveConfig:
     aggregate: str = "mean"
     virulence: float = 1.0  # Cartlidge and Bullock's lambda; 1 is zero-sum
     step_limit: int = STEP_LIMIT
+    score: str = "paper"  # what a trial is worth to the critter (coevo.engine.scores)
+    cell: float = CELL  # side of the coverage grid's cells
     critters: CritterPoolConfig = field(default_factory=CritterPoolConfig)
     layouts: LayoutPoolConfig = field(default_factory=LayoutPoolConfig)
 
@@ -119,3 +122,4 @@ class CoevolveConfig:
                              f"{', '.join(AGGREGATORS.names())}")
         if not 0.5 <= self.virulence <= 1.0:
             raise ValueError(f"virulence must be in [0.5, 1], got {self.virulence}")
+        check_score(self.score, self.cell)

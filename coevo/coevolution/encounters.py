@@ -6,6 +6,7 @@ from __future__ import annotations
 import numpy as np
 
 from coevo.engine.batch import simulate_batch
+from coevo.engine.scores import score_of
 from coevo.engine.trial import CAUSES
 from coevo.lang.program import Program
 from coevo.layouts.genome import Layout
@@ -34,7 +35,9 @@ class Encounters:
     """
 
     def __init__(self, starts, arena, step_limit: int, virulence: float,
-                 rng: np.random.Generator, n_starts: int = 0):
+                 rng: np.random.Generator, n_starts: int = 0, score: str = "paper",
+                 cell: float = 1.0):
+        self.score, self.cell = score, cell
         self.starts = np.asarray(starts, dtype=np.float64).reshape(-1, 3)
         self.n_starts = n_starts or len(self.starts)
         self.arena = tuple(arena)
@@ -71,8 +74,8 @@ class Encounters:
                 cases.append((self._segments(lid, lay), tuple(self._starts_of(lay)[si])))
             task[t] = (ci, case_of[key])
         res = simulate_batch([p for _, p in programs], cases, pairs=task,
-                             step_limit=self.step_limit)
-        critter = res.score
+                             step_limit=self.step_limit, cell=self.cell)
+        critter = score_of(self.score, res, self.cell)
         scores = np.column_stack([critter, layout_score(critter, self.virulence)])
         rows = []
         for t, (ci, li) in enumerate(pairs.tolist()):
@@ -82,6 +85,7 @@ class Encounters:
                 "critter_id": programs[ci][0], "layout_id": layouts[li][0],
                 "start_x": float(st[0]), "start_y": float(st[1]), "start_heading": float(st[2]),
                 "steps": int(res.steps[t]), "cause": CAUSES[res.cause[t]],
+                "cells": int(res.cells[t]),
                 "score": float(scores[t, 0]), "layout_score": float(scores[t, 1])})
             self.count += 1
         return scores, res.steps == self.step_limit, rows, res.critter_steps

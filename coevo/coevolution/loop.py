@@ -134,7 +134,8 @@ class Coevolution:
                     for name, s in zip(streams, seq.spawn(len(streams)), strict=True)}
         genome = cfg.layouts.genome
         self.encounters = Encounters(genome.starts, genome.arena, cfg.step_limit,
-                                     cfg.virulence, self.rng["starts"], genome.random_starts)
+                                     cfg.virulence, self.rng["starts"], genome.random_starts,
+                                     cfg.score, cfg.cell)
         self.epochs_done = -1  # -1: not even the initial pools
         self._agg = {side.name: AGGREGATORS[side.cfg.aggregate or cfg.aggregate]
                      for side in self.sides}

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from coevo.pools.registry import Registry
+from coevo.registry import Registry
 
 SAMPLING: Registry = Registry("sampling rule")
 

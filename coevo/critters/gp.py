@@ -15,7 +15,8 @@ import numpy as np
 from coevo.critters.config import CritterConfig
 from coevo.critters.species import CritterSpecies
 from coevo.engine.batch import simulate_batch
-from coevo.engine.trial import STEP_LIMIT
+from coevo.engine.scores import check_score, score_of
+from coevo.engine.trial import CELL, STEP_LIMIT
 from coevo.lang.program import Program, parse
 from coevo.pools.aggregators import AGGREGATORS
 from coevo.pools.pool import Pool
@@ -28,13 +29,17 @@ class GPConfig(CritterConfig):
 
     ``individuals`` counts every individual evaluated, the initial pool included;
     ``insertion`` ``"if_better"`` inserts a newborn only where it beats the one it would
-    replace; ``aggregate`` names how case scores make a fitness.
+    replace; ``aggregate`` names how case scores make a fitness; ``score`` names what one
+    trial is worth (:data:`~coevo.engine.scores.SCORES`: ``paper``, ``coverage``,
+    ``paper_x_coverage``), ``cell`` the side of the coverage grid's cells.
     """
 
     individuals: int = 40000
     insertion: str = "always"
     aggregate: str = "mean"
     step_limit: int = STEP_LIMIT
+    score: str = "paper"
+    cell: float = CELL
 
     def __post_init__(self) -> None:
         super().__post_init__()
@@ -48,6 +53,7 @@ class GPConfig(CritterConfig):
             raise ValueError(f"insertion must be 'always' or 'if_better', not {self.insertion!r}")
         if self.step_limit < 1:
             raise ValueError("step_limit must be at least 1")
+        check_score(self.score, self.cell)
 
 
 @dataclass
@@ -60,6 +66,7 @@ class Births:
     case_score: np.ndarray  # (n, n_cases)
     case_steps: np.ndarray
     case_cause: np.ndarray
+    case_cells: np.ndarray
     fitness: np.ndarray
     inserted: np.ndarray
     replaced: np.ndarray  # id of the individual replaced, -1 if none
@@ -92,8 +99,9 @@ class SteadyStateGP:
         return self.born >= self.cfg.individuals
 
     def _evaluate(self, programs: list[Program]):
-        res = simulate_batch(programs, self.cases, step_limit=self.cfg.step_limit)
-        score = res.score
+        res = simulate_batch(programs, self.cases, step_limit=self.cfg.step_limit,
+                             cell=self.cfg.cell)
+        score = score_of(self.cfg.score, res, self.cfg.cell)
         return res, score, self._aggregate(score)
 
     def step(self, limit: int | None = None) -> Births:
@@ -122,8 +130,8 @@ class SteadyStateGP:
             pf[slot] = fit[k]
             inserted[k] = True
         self.born += n
-        return Births(ids, parents, kids, case_score, res.steps, res.cause, fit, inserted,
-                      replaced, res.critter_steps)
+        return Births(ids, parents, kids, case_score, res.steps, res.cause, res.cells, fit,
+                      inserted, replaced, res.critter_steps)
 
     def _initial(self) -> Births:
         progs, _ = self.species.initial(self.rng_init, self.cfg.pool_size)
@@ -134,7 +142,8 @@ class SteadyStateGP:
         n = len(progs)
         self.born = n
         return Births(np.arange(n), np.full((n, 2), -1), progs, case_score, res.steps,
-                      res.cause, fit, np.ones(n, dtype=bool), np.full(n, -1), res.critter_steps)
+                      res.cause, res.cells, fit, np.ones(n, dtype=bool), np.full(n, -1),
+                      res.critter_steps)
 
     # -- state, for checkpoints ------------------------------------------------------
     def state(self) -> dict:

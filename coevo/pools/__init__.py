@@ -4,9 +4,9 @@ every pool shares, and the registries of selection, replacement and aggregation 
 from coevo.pools.aggregators import AGGREGATORS, aggregate
 from coevo.pools.config import PoolConfig
 from coevo.pools.pool import Pool
-from coevo.pools.registry import Registry
 from coevo.pools.selection import REPLACEMENT, SELECTION
 from coevo.pools.species import SPECIES, Species
+from coevo.registry import Registry
 
 __all__ = ["AGGREGATORS", "REPLACEMENT", "SELECTION", "SPECIES", "Pool", "PoolConfig",
            "Registry", "Species", "aggregate"]

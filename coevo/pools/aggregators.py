@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from coevo.pools.registry import Registry
+from coevo.registry import Registry
 
 #: name -> function of an array ``(..., n_cases)`` giving ``(...)``.
 AGGREGATORS: Registry = Registry("aggregator")

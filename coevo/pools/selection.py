@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from coevo.pools.registry import Registry
+from coevo.registry import Registry
 
 SELECTION: Registry = Registry("selection rule")
 REPLACEMENT: Registry = Registry("replacement rule")

@@ -14,7 +14,7 @@ from typing import Any, Protocol, TypeVar, runtime_checkable
 import numpy as np
 
 from coevo.pools.pool import Pool
-from coevo.pools.registry import Registry
+from coevo.registry import Registry
 
 G = TypeVar("G")
 

@@ -19,7 +19,7 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any, Protocol
 
-from coevo.pools.registry import Registry
+from coevo.registry import Registry
 from coevo.runs.config import ConfigError, apply_overrides, read_toml
 from coevo.runs.folder import RunFolder
 

@@ -111,6 +111,7 @@ TABLES: dict[tuple[str, str], Table] = {(t.kind, t.name): t for t in (
         ("case{k}_steps", "int64", "steps survived on fitness case k"),
         ("case{k}_cause", "str", "how the trial on case k ended: survived, collision, "
          "whiplash, error"),
+        ("case{k}_cells", "int64", "coverage grid cells the trail on case k visited"),
         ("fitness", "float64", "the configured aggregate of the case scores"),
         ("inserted", "bool", "whether it entered the pool"),
         ("replaced", "int64", "id of the individual it replaced (-1: none)"))),
@@ -149,6 +150,7 @@ TABLES: dict[tuple[str, str], Table] = {(t.kind, t.name): t for t in (
         ("start_heading", "float64", "start heading, revolutions"),
         ("steps", "int64", "steps survived"),
         ("cause", "str", "survived, collision, whiplash or error"),
+        ("cells", "int64", "coverage grid cells the critter's trail visited"),
         ("score", "float64", "the critter's score"),
         ("layout_score", "float64", "the layout's score (1 - score, or reduced virulence)"))),
     Table("coevolve", "epochs", "one pool at the end of one epoch", _cols(

@@ -141,9 +141,9 @@ class EvolveRun:
         ids = cat(lambda b: b.ids).astype(np.int64)
         parents = cat(lambda b: b.parents).astype(np.int64)
         programs = [p for b in batches for p in b.programs]
-        case_score, case_steps, case_cause = (cat(lambda b: b.case_score),
-                                              cat(lambda b: b.case_steps),
-                                              cat(lambda b: b.case_cause))
+        case_score, case_steps, case_cause, case_cells = (
+            cat(lambda b: b.case_score), cat(lambda b: b.case_steps),
+            cat(lambda b: b.case_cause), cat(lambda b: b.case_cells))
         cols: dict = {"id": ids, "parent_a": parents[:, 0], "parent_b": parents[:, 1],
                       "birth": ids.copy(),
                       "size": np.array([len(p) for p in programs], dtype=np.int64),
@@ -152,6 +152,7 @@ class EvolveRun:
             cols[f"case{k}_score"] = case_score[:, k]
             cols[f"case{k}_steps"] = case_steps[:, k].astype(np.int64)
             cols[f"case{k}_cause"] = np.asarray(CAUSES, dtype=object)[case_cause[:, k]]
+            cols[f"case{k}_cells"] = case_cells[:, k].astype(np.int64)
         cols["fitness"] = cat(lambda b: b.fitness)
         cols["inserted"] = cat(lambda b: b.inserted)
         cols["replaced"] = cat(lambda b: b.replaced).astype(np.int64)
