@@ -38,7 +38,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--plain-rng", action="store_true")
     args = ap.parse_args(argv)
     c = coevo.course(args.course)
-    cfg, _ = load_evolve_config(read_toml(ROOT / "experiments" / "bilat-pool-1.toml"), "pool")
+    cfg, _ = load_evolve_config(
+        read_toml(ROOT / "coevo" / "experiments" / "bilat-pool-1.toml"), "pool")
 
     print(f"course {c.name}: steps survived (cause) from each start")
     print(" " * 26 + "".join(f"{str(tuple(s.tolist())):>22}" for s in c.starts))

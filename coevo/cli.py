@@ -1,17 +1,37 @@
-"""The command line: ``coevo run | resume | plot | replay``. Only this module prints.
+"""The command line: ``coevo run | resume | plot | replay | experiments``. Only this module
+prints.
 
 Every command goes through the run-kind registry (:mod:`coevo.runs.kinds`): nothing here
-knows which kinds exist or what files a run folder holds.
+knows which kinds exist or what files a run folder holds. Every failure a user or the
+machine can cause ends in one line ``coevo: error: ...`` and exit status 2; anything else
+is a bug and keeps its traceback.
 """
 
 from __future__ import annotations
 
 import argparse
+import errno
 import logging
 import sys
 from pathlib import Path
 
 log = logging.getLogger("coevo")
+
+DESCRIPTION = """\
+Evolve obstacle avoidance as in Reynolds (1994): critters steered by small Lisp programs
+that look for obstacles and turn, bred by steady-state genetic programming; and, beyond
+the paper, obstacle layouts that coevolve against them."""
+
+EPILOG = """\
+examples:
+  coevo experiments                        list the shipped experiments
+  coevo run bilat-pool-1                   the paper's first run, into results/bilat-pool-1-seed1/
+  coevo run hosts-parasites-mean --set critters.pool_size=60 --set layouts.pool_size=20 \\
+      --set epochs=3                       a quick coevolution run
+  coevo plot results/bilat-pool-1-seed1    draw its figures
+  coevo resume results/bilat-pool-1-seed1  continue a run that was stopped
+
+Errors are one line, `coevo: error: ...`, with exit status 2."""
 
 
 def _progress_bar(total: int, initial: int, desc: str, unit: str):
@@ -31,13 +51,19 @@ def _progress_bar(total: int, initial: int, desc: str, unit: str):
 
 
 def _drive(run) -> None:
-    bar, update = _progress_bar(run.total, run.position, run.cfg.experiment, run.unit)
+    from coevo.runs.kinds import close_run
+
     try:
-        run.run(progress=update)
+        bar, update = _progress_bar(run.total, run.position, run.cfg.experiment, run.unit)
+        try:
+            run.run(progress=update)
+        finally:
+            bar.close()
     finally:
-        bar.close()
+        close_run(run)
     print(run.report())
     print(f"run folder: {run.folder}")
+    print(f"plot it: coevo plot {run.folder}")
 
 
 def cmd_run(args) -> int:
@@ -45,21 +71,23 @@ def cmd_run(args) -> int:
     from coevo.runs.kinds import load_experiment, new_run
 
     kind, cfg = load_experiment(args.config, args.seed, args.set or [])
-    out = RunFolder(args.out or Path("results") / f"{cfg.experiment}-seed{cfg.seed}")
-    run = new_run(kind, cfg, out, force=args.force)
-    log.info("run %s (seed %d) -> %s", cfg.experiment, cfg.seed, out)
+    args.folder = RunFolder(args.out or Path("results") / f"{cfg.experiment}-seed{cfg.seed}")
+    run = new_run(kind, cfg, args.folder, force=args.force)
+    log.info("run %s (seed %d) -> %s", cfg.experiment, cfg.seed, args.folder)
     _drive(run)
     return 0
 
 
 def cmd_resume(args) -> int:
     from coevo.runs.folder import RunFolder
-    from coevo.runs.kinds import resume_run
+    from coevo.runs.kinds import close_run, resume_run
 
-    folder = RunFolder(args.run_dir)
+    args.folder = folder = RunFolder(args.run_dir)
     run = resume_run(folder)
     if run.done:
+        close_run(run)
         log.info("%s is already complete", folder)
+        print(f"plot it: coevo plot {folder}")
         return 0
     log.info("resuming %s at %d of %d", folder, run.position, run.total)
     _drive(run)
@@ -90,37 +118,135 @@ def cmd_plot(args) -> int:
     return 0
 
 
-def build_parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(
-        prog="coevo", description="Evolve obstacle avoidance (Reynolds 1994), and obstacles "
-        "that coevolve with it.")
-    p.add_argument("-v", "--verbose", action="store_true", help="debug logging")
-    sub = p.add_subparsers(dest="command", required=True)
+def cmd_experiments(args) -> int:
+    from coevo.runs.experiments import shipped_experiments
 
-    r = sub.add_parser("run", help="run an experiment from its TOML configuration")
-    r.add_argument("config", help="experiment TOML, e.g. experiments/bilat-pool-1.toml")
-    r.add_argument("--out", help="run folder (default results/<experiment>-seed<N>/)")
-    r.add_argument("--seed", type=int, help="seed (overrides the configuration's)")
+    rows = shipped_experiments()
+    width = max(len(name) for name, _ in rows)
+    for name, description in rows:
+        print(f"{name:<{width}}  {description}")
+    return 0
+
+
+def _version() -> str:
+    from importlib.metadata import PackageNotFoundError, version
+
+    try:
+        return version("coevo")
+    except PackageNotFoundError:  # not installed (run from a source tree)
+        import coevo
+
+        return coevo.__version__
+
+
+class _Parser(argparse.ArgumentParser):
+    """Usage errors in the one-line form of every other error (exit status 2)."""
+
+    def error(self, message: str):
+        self.exit(2, f"coevo: error: {message}; see `{self.prog} --help`\n")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    fmt = argparse.RawDescriptionHelpFormatter
+    p = _Parser(prog="coevo", description=DESCRIPTION, epilog=EPILOG,
+                                formatter_class=fmt)
+    p.add_argument("--version", action="version", version=f"coevo {_version()}")
+    p.add_argument("-v", "--verbose", action="store_true", help="print debug messages")
+    sub = p.add_subparsers(dest="command", required=True, metavar="COMMAND")
+
+    r = sub.add_parser(
+        "run", help="run an experiment", formatter_class=fmt,
+        description="Run an experiment into a run folder, with a progress bar. CONFIG is a "
+        "TOML file, or the name\nof a shipped experiment (`coevo experiments` lists them); a "
+        "file of that name wins.\nA run that is stopped (Ctrl-C, a kill, a full disk) "
+        "continues with `coevo resume DIR`.")
+    r.add_argument("config", metavar="CONFIG",
+                   help="experiment TOML file, or a shipped experiment's name (bilat-pool-1)")
+    r.add_argument("--out", metavar="DIR",
+                   help="run folder (default: results/EXPERIMENT-seedN/)")
+    r.add_argument("--seed", type=int, metavar="N",
+                   help="random seed, 0 or more (default: the configuration's)")
     r.add_argument("--set", action="append", metavar="KEY=VALUE",
-                   help="override a configuration key (dotted for tables), repeatable")
-    r.add_argument("--force", action="store_true", help="overwrite an existing run folder")
+                   help="change one configuration key, e.g. --set pool_size=100 or --set "
+                   "critters.pool_size=60 (dotted keys reach tables); repeatable")
+    r.add_argument("--force", action="store_true",
+                   help="replace the run already in DIR (its tables and outputs are "
+                   "deleted)")
     r.set_defaults(fn=cmd_run)
 
-    s = sub.add_parser("resume", help="continue a killed run from its last checkpoint")
-    s.add_argument("run_dir")
+    s = sub.add_parser(
+        "resume", help="continue a stopped run", formatter_class=fmt,
+        description="Continue a stopped run from its last checkpoint, to exactly the tables "
+        "an uninterrupted\nrun writes. A complete run is left as it is.")
+    s.add_argument("run_dir", metavar="DIR", help="the run folder")
     s.set_defaults(fn=cmd_resume)
 
-    pl = sub.add_parser("plot", help="draw a run folder's figures (PDF and PNG)")
-    pl.add_argument("run_dir")
+    pl = sub.add_parser(
+        "plot", help="draw a run's figures", formatter_class=fmt,
+        description="Draw a run folder's figures into DIR/figures/, as PDF and PNG, and "
+        "print their paths.")
+    pl.add_argument("run_dir", metavar="DIR", help="the run folder")
     pl.set_defaults(fn=cmd_plot)
 
-    rp = sub.add_parser("replay", help="print the trial of each fitness case")
-    rp.add_argument("target", help="a run folder (its best program or champions) or a "
-                    "program file")
-    rp.add_argument("--program", help="with a run folder: replay this program file instead")
-    rp.add_argument("--config", help="with a program file: the experiment whose cases to run")
+    rp = sub.add_parser(
+        "replay", help="print the trials behind a fitness", formatter_class=fmt,
+        description="Run a program again on each fitness case and print each trial: steps, "
+        "cause of death,\nscore and penalties. TARGET is a run folder (its best program, or "
+        "its last champions)\nor a program file (Lisp text; `;` starts a comment).")
+    rp.add_argument("target", metavar="TARGET", help="a run folder or a program file")
+    rp.add_argument("--program", metavar="FILE",
+                    help="with a run folder: replay this program file instead of its best")
+    rp.add_argument("--config", metavar="CONFIG",
+                    help="with a program file: the experiment (file or shipped name) whose "
+                    "fitness cases to run")
     rp.set_defaults(fn=cmd_replay)
+
+    ex = sub.add_parser(
+        "experiments", help="list the shipped experiments", formatter_class=fmt,
+        description="List the experiments that ship with coevo, with their descriptions; "
+        "run one with\n`coevo run NAME`.")
+    ex.set_defaults(fn=cmd_experiments)
     return p
+
+
+#: errno -> what it means for the user
+_OS_REASONS = {
+    errno.ENOSPC: "disk full",
+    errno.EDQUOT: "disk quota exceeded",
+    errno.EROFS: "read-only file system",
+    errno.EACCES: "permission denied",
+    errno.EPERM: "operation not permitted",
+    errno.ENOENT: "no such file or folder",
+    errno.EEXIST: "already exists",
+    errno.ENOTDIR: "a file stands where a folder is needed",
+    errno.EISDIR: "is a folder, not a file",
+    errno.ENAMETOOLONG: "name too long",
+}
+
+
+def _os_error_line(e: OSError, args) -> str:
+    """One line for an OSError: the path, what went wrong, and what to do."""
+    folder = getattr(args, "folder", None)
+    try:
+        resumable = folder is not None and folder.is_run()
+    except OSError:
+        resumable = False
+    where = e.filename if e.filename is not None else (folder if folder else None)
+    reason = _OS_REASONS.get(e.errno, e.strerror or str(e))
+    if e.filename is None and e.errno is None:
+        return str(e)
+    if e.errno in (errno.ENOSPC, errno.EDQUOT):
+        todo = (f"free some space, then `coevo resume {folder}` continues from the last "
+                "checkpoint" if resumable else "free some space and try again")
+    elif e.errno in (errno.EROFS, errno.EACCES, errno.EPERM):
+        todo = ("choose a writable place with --out" if args.command == "run"
+                else "make it readable and writable, or copy it somewhere that is")
+    elif e.errno in (errno.ENOENT, errno.ENOTDIR, errno.EEXIST, errno.EISDIR):
+        todo = "check the path" + (" given to --out" if args.command == "run" else "")
+    else:
+        todo = "check the path and the disk"
+    head = f"{where}: " if where is not None else ""
+    return f"{head}{reason}; {todo}"
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -139,10 +265,26 @@ def main(argv: list[str] | None = None) -> int:
     except BrokenPipeError:  # `coevo ... | head`
         sys.stderr.close()
         return 0
+    except OSError as e:
+        log.debug("the error in full", exc_info=True)
+        print(f"coevo: error: {_os_error_line(e, args)}", file=sys.stderr)
+        return 2
+    except MemoryError:
+        where = getattr(args, "folder", None)
+        print(f"coevo: error: out of memory{f' running {where}' if where else ''}; lower the "
+              "pool sizes or the number of individuals", file=sys.stderr)
+        return 2
     except KeyboardInterrupt:
-        where = getattr(args, "out", None) or getattr(args, "run_dir", None) or "RUN_DIR"
-        print(f"coevo: interrupted; `coevo resume {where}` continues from the last checkpoint",
-              file=sys.stderr)
+        folder = getattr(args, "folder", None)
+        try:
+            resumable = folder is not None and folder.is_run()
+        except OSError:
+            resumable = False
+        if resumable:
+            print(f"coevo: interrupted; `coevo resume {folder}` continues from the last "
+                  "checkpoint", file=sys.stderr)
+        else:
+            print("coevo: interrupted before anything was saved", file=sys.stderr)
         return 130
 
 

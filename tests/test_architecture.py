@@ -63,9 +63,17 @@ def test_imports_run_downward():
                     continue
                 parts = mod.split(".")
                 if parts[0] == "coevo" and len(parts) > 1 and parts[1] != layer \
-                        and parts[1] not in allowed:
+                        and parts[1] not in allowed | {"limits"}:
                     bad.append(f"{path.relative_to(PKG)} imports {mod}")
     assert not bad, "\n".join(bad)
+
+
+def test_limits_is_a_leaf():
+    """Every layer reads the table of maxima, so it may import nothing of the package."""
+    for node in ast.walk(ast.parse((PKG / "limits.py").read_text())):
+        if isinstance(node, ast.ImportFrom | ast.Import):
+            mod = node.module if isinstance(node, ast.ImportFrom) else node.names[0].name
+            assert not (mod or "").startswith("coevo"), f"limits.py imports {mod}"
 
 
 def test_every_package_folder_is_a_package_and_has_tests():

@@ -20,7 +20,7 @@ from coevo.runs.kinds import RUN_KINDS, run_kind
 from coevo.runs.tables import read_table
 
 ROOT = Path(__file__).resolve().parents[1]
-EXP = ROOT / "experiments"
+EXP = ROOT / "coevo" / "experiments"
 
 AGGREGATE_MEANING = {"mean": statistics.fmean, "min": min, "max": max,
                      "median": statistics.median}

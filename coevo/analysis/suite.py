@@ -183,11 +183,8 @@ def generate_clutter(seed: np.random.SeedSequence | None = None, *, count: int =
 # --------------------------------------------------------------------------- critters
 
 def read_program_file(path: str | Path) -> Program:
-    """Parse a ``.lisp`` file, dropping ``;`` comment lines (``coevo.parse`` does not take
-    comments yet; once it does, this is ``parse(path.read_text())``)."""
-    text = Path(path).read_text()
-    body = "\n".join(line for line in text.splitlines() if not line.lstrip().startswith(";"))
-    return parse(body)
+    """Parse a ``.lisp`` file (``;`` comments and all: ``coevo.parse`` skips them)."""
+    return parse(Path(path).read_text(encoding="utf-8"))
 
 
 def reference_critters() -> dict[str, Program]:

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+from coevo import limits
 from coevo.coevolution.sampling import parse_sampling
 from coevo.critters.config import CritterConfig
 from coevo.engine.trial import STEP_LIMIT
@@ -18,6 +19,8 @@ def _check_meeting(cfg) -> None:
     if cfg.sampling_size < 1:
         raise ValueError("sampling_size must be at least 1")
     parse_sampling(cfg.sampling)
+    limits.check_max("births_per_epoch", cfg.births_per_epoch, limits.MAX_POOL_SIZE)
+    limits.check_max("sampling_size", cfg.sampling_size, limits.MAX_TOURNAMENT)
 
 
 @dataclass(frozen=True)
@@ -88,3 +91,7 @@ class CoevolveConfig:
                              f"{', '.join(AGGREGATORS.names())}")
         if not 0.5 <= self.virulence <= 1.0:
             raise ValueError(f"virulence must be in [0.5, 1], got {self.virulence}")
+        limits.check_max("seed", self.seed, limits.MAX_SEED, low=0)
+        limits.check_max("epochs", self.epochs, limits.MAX_EPOCHS)
+        limits.check_max("encounters", self.encounters, limits.MAX_ENCOUNTERS)
+        limits.check_max("step_limit", self.step_limit, limits.MAX_STEP_LIMIT)

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+from coevo import limits
 from coevo.lang.generate import GeneratorConfig
 from coevo.lang.variation import VariationConfig
 from coevo.pools.config import PoolConfig
@@ -23,3 +24,4 @@ class CritterConfig(PoolConfig):
         super().__post_init__()
         if self.max_breed_tries < 1:
             raise ValueError("max_breed_tries must be at least 1")
+        limits.check_max("max_breed_tries", self.max_breed_tries, limits.MAX_TRIES)

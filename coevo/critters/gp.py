@@ -12,6 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from coevo import limits
 from coevo.critters.config import CritterConfig
 from coevo.critters.species import CritterSpecies
 from coevo.engine.batch import simulate_batch
@@ -48,6 +49,8 @@ class GPConfig(CritterConfig):
             raise ValueError(f"insertion must be 'always' or 'if_better', not {self.insertion!r}")
         if self.step_limit < 1:
             raise ValueError("step_limit must be at least 1")
+        limits.check_max("individuals", self.individuals, limits.MAX_INDIVIDUALS)
+        limits.check_max("step_limit", self.step_limit, limits.MAX_STEP_LIMIT)
 
 
 @dataclass

@@ -11,6 +11,7 @@ import numpy as np
 from coevo.engine import numba_engine as ne
 from coevo.engine.trial import CAUSES, STEP_LIMIT, Trial, penalties, trial_score
 from coevo.lang.program import Program, parse
+from coevo.limits import MAX_STEP_LIMIT
 from coevo.world.course import Course, CourseError, check_pose, check_segments
 
 _SERIAL_BELOW = 32  # tasks
@@ -28,7 +29,25 @@ def _check_step_limit(step_limit: int) -> int:
     if isinstance(step_limit, bool) or not isinstance(step_limit, int | np.integer) \
             or step_limit < 0:
         raise ValueError(f"step_limit must be a non-negative integer, got {step_limit!r}")
+    if step_limit > MAX_STEP_LIMIT:
+        raise ValueError(f"step_limit {step_limit} is above the maximum {MAX_STEP_LIMIT:_} "
+                         "(coevo.limits.MAX_STEP_LIMIT)")
     return int(step_limit)
+
+
+def _check_pairs(pairs) -> np.ndarray:
+    try:
+        arr = np.asarray(pairs)
+    except (TypeError, ValueError):
+        arr = None
+    if arr is not None and arr.size == 0:
+        return np.zeros((0, 2), dtype=np.int64)
+    if arr is None or arr.ndim != 2 or arr.shape[1] != 2 \
+            or not np.issubdtype(arr.dtype, np.integer):
+        shape = "ragged" if arr is None else f"shape {arr.shape}, dtype {arr.dtype}"
+        raise ValueError("pairs must be a (k, 2) array of integer (program index, case index) "
+                         f"rows, got {shape}")
+    return arr.astype(np.int64)
 
 
 def _segments_of(course_or_segments, where: str) -> np.ndarray:
@@ -152,6 +171,8 @@ def simulate_batch(programs: Sequence[Program | str], cases, *, pairs=None,
     ``(k, 2)`` array of ``(program index, case index)``, they have shape ``(k,)``.
     Results are identical whatever the thread count.
     """
+    if pairs is not None:
+        pairs = _check_pairs(pairs)
     progs = [as_program(p) for p in programs]
     steps = _check_step_limit(step_limit)
     flat = _expand_cases(cases)

@@ -9,6 +9,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from coevo import limits
 from coevo.lang import opcodes as oc
 from coevo.lang.program import Program
 
@@ -40,6 +41,18 @@ class GeneratorConfig:
             raise ValueError("max_size must be at least 1")
         if self.variadic_arity < 1:
             raise ValueError("variadic_arity must be at least 1")
+        limits.check_max("max_size", self.max_size, limits.MAX_PROGRAM_SIZE)
+        # a full tree of max_depth levels must stay countable: sum of a**k, k < max_depth
+        a = max(self.arity_of(oc.BY_NAME[f]) for f in self.functions) if self.functions else 0
+        limits.check_max("max_depth", self.max_depth, limits.MAX_TREE_NODES)
+        nodes, level = 0, 1
+        for _ in range(self.max_depth if a else 1):
+            nodes += level
+            level *= a
+            if nodes > limits.MAX_TREE_NODES:
+                raise ValueError(f"max_depth {self.max_depth} with arity {a} allows full trees "
+                                 f"of more than {limits.MAX_TREE_NODES:_} nodes; lower "
+                                 "max_depth (or variadic_arity)")
 
     def arity_of(self, op: int) -> int:
         return oc.FIXED_ARITY.get(op, self.variadic_arity)

@@ -42,7 +42,8 @@ class ProgramSyntaxError(ProgramError):
 
 
 _LITERAL = re.compile(r"[+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?\Z")
-_TOKEN = re.compile(r"\(|\)|[^\s()]+")
+#: a comment (``;`` to the end of the line), a parenthesis, or an atom
+_TOKEN = re.compile(r";[^\n]*|\(|\)|[^\s();]+")
 
 
 def format_number(v: float) -> str:
@@ -208,6 +209,8 @@ class Program:
 def parse(text: str) -> Program:
     """Parse the Lisp form of a program.
 
+    ``;`` starts a comment that runs to the end of the line (champion files open with
+    ``;;`` lines); positions in error messages count in the text as given, comments included.
     Raises :class:`ProgramSyntaxError` (a ``ValueError``) naming the token and its position
     for malformed text, unknown functions, wrong arity and empty input.
     """
@@ -223,6 +226,8 @@ def parse(text: str) -> Program:
     paren_pos = 0
     for m in _TOKEN.finditer(text):
         tok, pos = m.group(), m.start()
+        if tok[0] == ";":  # a comment, to the end of the line
+            continue
         if done:
             raise ProgramSyntaxError("unexpected token after the end of the program", tok, pos,
                                      text)

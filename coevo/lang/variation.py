@@ -11,6 +11,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from coevo import limits
 from coevo.lang import opcodes as oc
 from coevo.lang.generate import GeneratorConfig, random_tree
 from coevo.lang.program import Program
@@ -130,6 +131,7 @@ class VariationConfig:
             raise ValueError(f"unknown mutation(s) {unknown}; known: {sorted(MUTATIONS)}")
         if self.max_size < 1:
             raise ValueError("max_size must be at least 1")
+        limits.check_max("max_size", self.max_size, limits.MAX_PROGRAM_SIZE)
 
 
 def breed(rng: np.random.Generator, mother: Program, father: Program, var: VariationConfig,

@@ -14,6 +14,7 @@ from pathlib import Path
 
 import numpy as np
 
+from coevo import limits
 from coevo.world.course import Course, CourseError, box_walls, check_segments
 
 #: The critter's body radius (critter-model.md); a start must be at least this far from the walls.
@@ -143,6 +144,9 @@ class LayoutConfig:
                 raise ValueError(f"layouts.{name} is a probability, must be in [0, 1], got {p}")
         if self.max_tries < 1:
             raise ValueError(f"layouts.max_tries must be at least 1, got {self.max_tries}")
+        limits.check_max("layouts.max_tries", self.max_tries, limits.MAX_TRIES)
+        limits.check_max("layouts.max_segments", self.max_segments, limits.MAX_SEGMENTS - 4)
+        limits.check_max("layouts.starts", len(self.starts), limits.MAX_STARTS)
 
     @property
     def start_xy(self) -> np.ndarray:

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from coevo import limits
 from coevo.pools.selection import REPLACEMENT, SELECTION
 
 
@@ -34,3 +35,7 @@ class PoolConfig:
                                  f"{', '.join(reg.names())}")
         if self.tournament_size < 1 or self.replacement_size < 1:
             raise ValueError("tournament sizes must be at least 1")
+        limits.check_max("pool_size", self.pool_size, limits.MAX_POOL_SIZE)
+        limits.check_max("batch_size", self.batch_size, limits.MAX_BATCH_SIZE)
+        limits.check_max("tournament_size", self.tournament_size, limits.MAX_TOURNAMENT)
+        limits.check_max("replacement_size", self.replacement_size, limits.MAX_TOURNAMENT)

@@ -12,6 +12,7 @@ from coevo.runs.config import ConfigError, dump_toml, from_dict, to_dict
 from coevo.runs.folder import RunFolder
 from coevo.runs.io import read_json, write_json, write_text
 from coevo.runs.kinds import RUN_KINDS
+from coevo.runs.memory import BASELINE
 from coevo.runs.replay import format_replay, read_program, replay
 from coevo.runs.schema import table
 from coevo.runs.tables import drop_parts_after, read_table, write_part
@@ -135,6 +136,22 @@ class CoevolveKind:
     @staticmethod
     def load(data: dict, where: str) -> CoevolveConfig:
         return load_coevolve_config(data, where)
+
+    @staticmethod
+    def memory(cfg: CoevolveConfig) -> tuple[int, str]:
+        """Rough peak bytes: one epoch's table rows as Python dicts (about 1.2 KB per
+        encounter, 1 KB plus the genome per birth), the encounters recorded on living
+        members (about 10 epochs' worth, two sides), twice while the checkpoint is written,
+        and the pools."""
+        c, lay = cfg.critters, cfg.layouts
+        births = c.epoch_births + lay.epoch_births
+        played = births * cfg.encounters
+        epoch = played * 1200 + births * (1000 + 6 * c.variation.max_size)
+        records = 3 * 2 * played * min(cfg.epochs + 1, 10) * 110
+        pools = (c.pool_size * (40 * c.variation.max_size + 600)
+                 + lay.pool_size * (200 * lay.genome.max_segments + 2000))
+        return (BASELINE + epoch + records + pools,
+                "lower critters.pool_size, layouts.pool_size, births_per_epoch or encounters")
 
     @staticmethod
     def new(cfg: CoevolveConfig, folder: RunFolder) -> CoevolveRun:

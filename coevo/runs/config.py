@@ -124,9 +124,11 @@ def parse_override(text: str) -> tuple[list[str], Any]:
     if not key or any(not part for part in key.split(".")):
         raise ConfigError(f"--set {text!r}: empty key")
     try:
-        value = tomllib.loads(f"v = {raw}")["v"]
-    except tomllib.TOMLDecodeError:
-        value = raw.strip()
+        doc = tomllib.loads(f"v = {raw}")
+    except (tomllib.TOMLDecodeError, RecursionError):
+        doc = None
+    # not exactly one TOML value (``1\nx = 2`` is two): take the text as a string
+    value = raw.strip() if doc is None or set(doc) != {"v"} else doc["v"]
     return key.split("."), value
 
 
@@ -147,17 +149,27 @@ def apply_overrides(data: dict, overrides: list[str]) -> dict:
     return out
 
 
+def parse_toml(data: bytes, where: str) -> dict:
+    """TOML bytes as a dict; errors name ``where``."""
+    try:
+        return tomllib.loads(data.decode("utf-8"))
+    except UnicodeDecodeError as e:
+        raise ConfigError(f"{where}: not UTF-8 text (byte {e.start}); save the configuration "
+                          "as UTF-8") from None
+    except tomllib.TOMLDecodeError as e:
+        raise ConfigError(f"{where}: not valid TOML ({e})") from None
+    except RecursionError:
+        raise ConfigError(f"{where}: not valid TOML (nested too deeply)") from None
+
+
 def read_toml(path: str | Path) -> dict:
     path = Path(path)
     try:
-        with path.open("rb") as f:
-            return tomllib.load(f)
+        return parse_toml(path.read_bytes(), str(path))
     except FileNotFoundError:
         raise ConfigError(f"{path}: no such configuration file") from None
     except IsADirectoryError:
         raise ConfigError(f"{path}: is a directory, not a configuration file") from None
-    except tomllib.TOMLDecodeError as e:
-        raise ConfigError(f"{path}: not valid TOML ({e})") from None
 
 
 def dump_toml(data: dict) -> str:

@@ -7,6 +7,8 @@
     <run>/best.txt               single-pool runs: the best program
     <run>/champions/             coevolution runs: each epoch's champions
     <run>/figures/, analysis/    what ``coevo plot`` and ``coevo analyze`` draw
+    <run>/.lock, .lock.pid       the OS lock of the process running it, and that process's id
+    <run>/**/.<name>.*.tmp       a file being written (atomically); stale after a kill
 """
 
 from __future__ import annotations
@@ -20,6 +22,10 @@ from coevo.runs.io import read_json
 #: What a run writes (removed by :meth:`RunFolder.clear`, for ``--force``).
 OUTPUTS: tuple[str, ...] = ("run.json", "best.txt", "checkpoint", "champions", "figures",
                             "analysis")
+
+
+class RunFolderError(ConfigError):
+    """A run folder that cannot be used as asked (it holds a run, or none, or is in use)."""
 
 
 class RunFolder:
@@ -62,6 +68,21 @@ class RunFolder:
     def analysis(self) -> Path:
         return self.path / "analysis"
 
+    @property
+    def lock(self) -> Path:
+        return self.path / ".lock"
+
+    @property
+    def lock_owner(self) -> Path:
+        return self.path / ".lock.pid"
+
+    def temporary_files(self) -> list[Path]:
+        """Files an atomic write left behind when its process was killed (see
+        :mod:`coevo.runs.io`); stale whenever no process holds the folder's lock."""
+        if not self.path.is_dir():
+            return []
+        return sorted(p for p in self.path.rglob(".*.tmp") if p.is_file())
+
     def table(self, name: str) -> Path:
         return self.path / f"{name}.parquet"
 
@@ -75,8 +96,11 @@ class RunFolder:
 
     def read_config(self) -> dict:
         """The resolved configuration as a dict; ConfigError if this is not a run folder."""
+        if not self.path.exists():
+            raise RunFolderError(f"{self.path}: no such run folder")
         if not self.is_run():
-            raise ConfigError(f"{self.path}: not a run folder (no config.toml)")
+            raise RunFolderError(f"{self.path}: not a run folder (no config.toml); start a run "
+                                 "in it with `coevo run CONFIG --out DIR`")
         return read_toml(self.config)
 
     def kind(self) -> str:

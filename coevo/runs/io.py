@@ -1,6 +1,9 @@
 """Atomic files: write to a temporary name in the same folder, then rename over the target.
 
 A reader (or a resumed run) sees either the old file or the new one, never a torn one.
+A file written here has the mode any new file gets (``0o666`` less the umask), not the
+``0o600`` of the temporary file. A temporary file left by a killed process is removed when
+the next run starts or resumes in that folder (:func:`coevo.runs.kinds.new_run`).
 """
 
 from __future__ import annotations
@@ -13,11 +16,19 @@ from pathlib import Path
 import pandas as pd
 
 
+def _file_mode() -> int:
+    """The mode ``open()`` would give a new file: ``0o666`` less the umask."""
+    mask = os.umask(0)
+    os.umask(mask)
+    return 0o666 & ~mask
+
+
 def _atomic(path: Path, write) -> None:
     path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
     try:
         with os.fdopen(fd, "wb") as f:
+            os.fchmod(f.fileno(), _file_mode())
             write(f)
             f.flush()
             os.fsync(f.fileno())

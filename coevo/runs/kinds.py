@@ -8,20 +8,29 @@ the sweep driver hold no branch on the kind:
 * ``load(data, where) -> config`` (a frozen dataclass; errors name ``where`` and the key),
 * ``new(config, folder) -> Run`` and ``resume(config, folder) -> Run``,
 * ``replay(folder, program=None) -> str`` and ``replay_program(config, program) -> str``,
+* ``memory(config) -> (bytes, hint)``: a rough estimate of a run's peak memory, and the
+  settings that drive it,
 * ``tables``: the names of the tables its runs write.
 
 A ``Run`` has ``start()``, ``run(progress=None, stop_after=None)``, ``done``,
 ``position``/``total`` (in its ``unit``), ``elapsed``, ``critter_steps`` and ``report()``.
+:func:`new_run` and :func:`resume_run` also give it ``lock``, the folder's lock (see
+:mod:`coevo.runs.lock`), held until :func:`close_run`, or until the process ends.
 """
 
 from __future__ import annotations
 
+import json
+import re
 from pathlib import Path
 from typing import Any, Protocol
 
 from coevo.pools.registry import Registry
-from coevo.runs.config import ConfigError, apply_overrides, read_toml
-from coevo.runs.folder import RunFolder
+from coevo.runs.config import ConfigError, apply_overrides
+from coevo.runs.experiments import read_experiment
+from coevo.runs.folder import RunFolder, RunFolderError
+from coevo.runs.lock import RunLock
+from coevo.runs.memory import check_memory
 
 
 class Run(Protocol):
@@ -61,6 +70,8 @@ class RunKind(Protocol):
 
     def replay_program(self, cfg: Any, program: str | Path) -> str: ...
 
+    def memory(self, cfg: Any) -> tuple[int, str]: ...
+
 
 RUN_KINDS: Registry = Registry("experiment kind")
 
@@ -83,44 +94,110 @@ def run_kind(name: str, where: str = "") -> RunKind:
     return kinds[name]()
 
 
+#: What an experiment name may be: it names the default run folder.
+_EXPERIMENT_NAME = re.compile(r"[A-Za-z0-9][A-Za-z0-9._+-]{0,99}\Z")
+
+
 def load_experiment(path: str | Path, seed: int | None = None,
                     sets: list[str] | None = None) -> tuple[RunKind, Any]:
-    """The kind and configuration of an experiment file, with ``--set`` overrides and the
-    seed applied."""
-    where = str(path)
-    data = apply_overrides(read_toml(path), sets or [])
+    """The kind and configuration of an experiment file (or of a shipped experiment, by
+    name), with ``--set`` overrides and the seed applied; a file that names no experiment
+    is refused."""
+    raw, where = read_experiment(path)
+    data = apply_overrides(raw, sets or [])
     if seed is not None:
         data["seed"] = seed
-    kind = run_kind(data.get("kind", DEFAULT_KIND), where)
-    return kind, kind.load(data, where)
+    kind_name = data.get("kind", DEFAULT_KIND)
+    if not isinstance(kind_name, str):
+        raise ConfigError(f"{where}: kind: expected a string, got {kind_name!r}")
+    kind = run_kind(kind_name, where)
+    cfg = kind.load(data, where)
+    if "experiment" not in data:
+        raise ConfigError(f"{where}: names no experiment; add a line such as "
+                          'experiment = "my-run" (an empty file is not an experiment)')
+    if not _EXPERIMENT_NAME.match(cfg.experiment):
+        raise ConfigError(f"{where}: experiment: {cfg.experiment!r} cannot name a run folder; "
+                          "use letters, digits and . _ + - (at most 100, not starting with "
+                          "a dot)")
+    return kind, cfg
 
 
 def folder_run(folder: RunFolder) -> tuple[RunKind, Any]:
     """The kind and configuration of an existing run folder."""
     data = folder.read_config()
-    kind = run_kind(data.get("kind", DEFAULT_KIND), str(folder.config))
+    kind_name = data.get("kind", DEFAULT_KIND)
+    kind = run_kind(kind_name if isinstance(kind_name, str) else repr(kind_name),
+                    str(folder.config))
     return kind, kind.load(data, str(folder.config))
 
 
-class RunFolderError(ConfigError):
-    """A run folder that cannot be used as asked (it holds a run, or none)."""
+def _check_memory(kind: RunKind, cfg: Any, where: str) -> None:
+    estimate, hint = kind.memory(cfg)
+    check_memory(estimate, hint, where)
+
+
+def _hold(folder: RunFolder) -> RunLock:
+    """Lock ``folder`` (refused if another process holds it), then remove what a killed
+    writer left half-written."""
+    lock = RunLock(folder).acquire()
+    try:
+        for tmp in folder.temporary_files():
+            tmp.unlink(missing_ok=True)
+    except BaseException:
+        lock.release()
+        raise
+    return lock
 
 
 def new_run(kind: RunKind, cfg: Any, folder: RunFolder, force: bool = False) -> Run:
-    """A new run in ``folder``, its configuration written; a folder that already holds a
-    run is refused unless ``force``, which removes that run's outputs first."""
-    if folder.is_run():
-        if not force:
-            raise RunFolderError(f"{folder} already holds a run; use `coevo resume {folder}`, "
-                                 "another --out, or --force")
-        kinds = _registered()
-        folder.clear(tuple(sorted({t for n in kinds.names() for t in kinds[n].tables})))
-    run = kind.new(cfg, folder)
-    run.start()
+    """A new run in ``folder``, its configuration written and the folder locked; a folder
+    that already holds a run is refused unless ``force``, which removes that run's outputs
+    first; a folder another process is writing is refused, ``force`` or not. A run too
+    large for the machine's memory is refused before the folder is made."""
+    _check_memory(kind, cfg, cfg.experiment)
+    if folder.path.exists() and not folder.path.is_dir():
+        raise RunFolderError(f"{folder}: is a file, not a folder; give --out a folder path")
+    folder.path.mkdir(parents=True, exist_ok=True)
+    lock = _hold(folder)
+    try:
+        if folder.is_run():
+            if not force:
+                raise RunFolderError(f"{folder} already holds a run; use `coevo resume "
+                                     f"{folder}`, another --out, or --force")
+            kinds = _registered()
+            folder.clear(tuple(sorted({t for n in kinds.names() for t in kinds[n].tables})))
+        run = kind.new(cfg, folder)
+        run.start()
+    except BaseException:
+        lock.release()
+        raise
+    run.lock = lock
     return run
 
 
 def resume_run(folder: RunFolder) -> Run:
-    """The run of ``folder``, continued from its last checkpoint."""
-    kind, cfg = folder_run(folder)
-    return kind.resume(cfg, folder)
+    """The run of ``folder``, locked and continued from its last checkpoint."""
+    if not folder.is_run():
+        folder.read_config()  # raises: no such folder, or not a run folder
+    lock = _hold(folder)
+    try:
+        kind, cfg = folder_run(folder)
+        _check_memory(kind, cfg, str(folder))
+        try:
+            run = kind.resume(cfg, folder)
+        except json.JSONDecodeError as e:
+            raise RunFolderError(f"{folder.checkpoint}: damaged ({e}); the run cannot "
+                                 f"continue: start it again with `coevo run CONFIG --out "
+                                 f"{folder} --force`") from None
+    except BaseException:
+        lock.release()
+        raise
+    run.lock = lock
+    return run
+
+
+def close_run(run: Run) -> None:
+    """Release the run folder's lock (the end of the process releases it too)."""
+    lock = getattr(run, "lock", None)
+    if lock is not None:
+        lock.release()

@@ -12,13 +12,17 @@ from coevo.runs.config import ConfigError
 
 
 def read_program(path: str | Path) -> Program:
-    """A program file (champion files open with ``;;`` comment lines); errors name it."""
+    """A program file (``;`` comments allowed, as in champion files); errors name it."""
     path = Path(path)
     try:
-        text = path.read_text()
+        text = path.read_text(encoding="utf-8")
     except FileNotFoundError:
         raise ConfigError(f"{path}: no such program file") from None
-    text = "\n".join(line for line in text.splitlines() if not line.lstrip().startswith(";"))
+    except IsADirectoryError:
+        raise ConfigError(f"{path}: is a folder, not a program file") from None
+    except UnicodeDecodeError as e:
+        raise ConfigError(f"{path}: not UTF-8 text (byte {e.start}); a program file is Lisp "
+                          "text") from None
     try:
         return parse(text)
     except ProgramSyntaxError as e:

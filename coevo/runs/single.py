@@ -10,12 +10,14 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from coevo import limits
 from coevo.critters.gp import Births, GPConfig, SteadyStateGP
 from coevo.engine.trial import CAUSES
 from coevo.runs.config import ConfigError, dump_toml, from_dict, to_dict
 from coevo.runs.folder import RunFolder
 from coevo.runs.io import read_json, write_json, write_parquet, write_text
 from coevo.runs.kinds import RUN_KINDS
+from coevo.runs.memory import BASELINE
 from coevo.runs.replay import format_replay, read_program, replay
 from coevo.runs.schema import table
 from coevo.world.course import Course, CourseError, check_pose, course
@@ -51,6 +53,8 @@ class EvolveConfig(GPConfig):
             raise ValueError("summary_every must be at least 1")
         if not self.cases:
             raise ValueError("cases: at least one fitness case is needed")
+        limits.check_max("seed", self.seed, limits.MAX_SEED, low=0)
+        limits.check_max("cases", len(self.cases), limits.MAX_CASES)
 
 
 def load_evolve_config(data: dict, where: str) -> tuple[EvolveConfig, list]:
@@ -231,6 +235,17 @@ class EvolveKind:
     @staticmethod
     def load(data: dict, where: str) -> EvolveConfig:
         return load_evolve_config(data, where)[0]
+
+    @staticmethod
+    def memory(cfg: EvolveConfig) -> tuple[int, str]:
+        """Rough peak bytes: the births table (every individual's row, a program's text at
+        half the size limit), held three times while a flush concatenates and writes it,
+        plus the pool and one batch's trials."""
+        row = 150 + 60 * len(cfg.cases) + 3 * cfg.variation.max_size + 60
+        births = 3 * cfg.individuals * row
+        pool = cfg.pool_size * (40 * cfg.variation.max_size + 600)
+        batch = cfg.batch_size * len(cfg.cases) * 64 + 24 * (cfg.step_limit + 1)
+        return BASELINE + births + pool + batch, "lower individuals or pool_size"
 
     @staticmethod
     def new(cfg: EvolveConfig, folder: RunFolder) -> EvolveRun:

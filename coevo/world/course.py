@@ -9,6 +9,8 @@ from pathlib import Path
 
 import numpy as np
 
+from coevo import limits
+
 _COURSES = Path(__file__).parent / "courses"
 
 
@@ -20,11 +22,14 @@ def check_segments(segments, where: str = "segments") -> np.ndarray:
     """Return ``segments`` as a C-contiguous ``(n, 4)`` float64 array, or raise CourseError."""
     try:
         arr = np.asarray(segments, dtype=np.float64)
-    except (TypeError, ValueError) as e:
+    except (TypeError, ValueError, OverflowError) as e:
         raise CourseError(f"{where}: not an array of numbers ({e})") from None
     if arr.ndim != 2 or arr.shape[1] != 4:
         raise CourseError(f"{where}: segments must have shape (n, 4) as (x1, y1, x2, y2), "
                           f"got shape {arr.shape}")
+    if len(arr) > limits.MAX_SEGMENTS:
+        raise CourseError(f"{where}: {len(arr)} segments, above the maximum "
+                          f"{limits.MAX_SEGMENTS:_}")
     bad = ~np.isfinite(arr).all(axis=1)
     if bad.any():
         i = int(np.flatnonzero(bad)[0])
@@ -36,13 +41,24 @@ def check_pose(start, where: str = "start") -> tuple[float, float, float]:
     """Return ``start`` as a finite ``(x, y, heading)`` tuple, or raise CourseError."""
     try:
         vals = [float(v) for v in start]
-    except (TypeError, ValueError):
+    except (TypeError, ValueError, OverflowError):
         raise CourseError(f"{where}: a pose is (x, y, heading) numbers, got {start!r}") from None
     if len(vals) != 3:
         raise CourseError(f"{where}: a pose is (x, y, heading), got {len(vals)} numbers")
     if not all(math.isfinite(v) for v in vals):
         raise CourseError(f"{where}: pose is not finite: {vals}")
     return vals[0], vals[1], vals[2]
+
+
+def _finite_number(v) -> bool:
+    """A JSON value that is a finite number (not a bool; an int too large for a double is
+    not)."""
+    if isinstance(v, bool) or not isinstance(v, int | float):
+        return False
+    try:
+        return math.isfinite(float(v))
+    except OverflowError:
+        return False
 
 
 def box_walls(x0: float, y0: float, x1: float, y1: float) -> np.ndarray:
@@ -98,8 +114,13 @@ def load_course(path: str | Path) -> Course:
         data = json.loads(path.read_text())
     except FileNotFoundError:
         raise CourseError(f"{path}: no such course file") from None
+    except UnicodeDecodeError as e:
+        raise CourseError(f"{path}: not UTF-8 text (byte {e.start}); a course file is JSON "
+                          "text") from None
     except json.JSONDecodeError as e:
         raise CourseError(f"{path}: not valid JSON ({e})") from None
+    except RecursionError:
+        raise CourseError(f"{path}: JSON nested too deeply") from None
     if not isinstance(data, dict) or "segments" not in data:
         raise CourseError(f"{path}: a course file is an object with a 'segments' list")
     raw = data["segments"]
@@ -110,10 +131,15 @@ def load_course(path: str | Path) -> Course:
             raise CourseError(f"{path}: segment {i} must be 4 numbers [x1, y1, x2, y2], got {s!r}")
         if not all(isinstance(v, int | float) and not isinstance(v, bool) for v in s):
             raise CourseError(f"{path}: segment {i} has a value that is not a number: {s!r}")
+        if not all(_finite_number(v) for v in s):
+            raise CourseError(f"{path}: segment {i} is not finite: {s!r}")
     segs = check_segments(np.asarray(raw, dtype=np.float64).reshape(-1, 4), f"{path}")
-    arena = tuple(float(v) for v in data.get("arena", (0.0, 0.0, 40.0, 40.0)))
-    if len(arena) != 4 or not all(math.isfinite(v) for v in arena):
-        raise CourseError(f"{path}: 'arena' must be 4 finite numbers [x0, y0, x1, y1]")
+    raw_arena = data.get("arena", [0.0, 0.0, 40.0, 40.0])
+    if not (isinstance(raw_arena, list) and len(raw_arena) == 4
+            and all(_finite_number(v) for v in raw_arena)):
+        raise CourseError(f"{path}: 'arena' must be 4 finite numbers [x0, y0, x1, y1], "
+                          f"got {raw_arena!r}")
+    arena = tuple(float(v) for v in raw_arena)
     x0, y0, x1, y1 = arena
     outside = ((np.minimum(segs[:, 0], segs[:, 2]) < x0) | (np.maximum(segs[:, 0], segs[:, 2]) > x1)
                | (np.minimum(segs[:, 1], segs[:, 3]) < y0)
@@ -129,11 +155,24 @@ def load_course(path: str | Path) -> Course:
         if missing:
             segs = np.vstack([np.asarray(missing), segs])
     starts = data.get("starts", [])
+    if not isinstance(starts, list):
+        raise CourseError(f"{path}: 'starts' must be a list of [x, y, heading]")
+    if len(starts) > limits.MAX_STARTS:
+        raise CourseError(f"{path}: {len(starts)} starts, above the maximum "
+                          f"{limits.MAX_STARTS:_}")
     for i, s in enumerate(starts):
+        if not isinstance(s, list) or not all(_finite_number(v) for v in s):
+            raise CourseError(f"{path}: start {i} must be 3 numbers [x, y, heading], got {s!r}")
         check_pose(s, f"{path}: start {i}")
-    return Course(name=str(data.get("name", path.stem)), segments=segs,
+    meta = data.get("meta", {})
+    if not isinstance(meta, dict):
+        raise CourseError(f"{path}: 'meta' must be an object")
+    name = data.get("name", path.stem)
+    if not isinstance(name, str):
+        raise CourseError(f"{path}: 'name' must be a string")
+    return Course(name=name, segments=segs,
                   starts=np.asarray(starts, dtype=np.float64).reshape(-1, 3), arena=arena,
-                  meta=dict(data.get("meta", {})))
+                  meta=dict(meta))
 
 
 def course(name_or_path: str | Path) -> Course:

@@ -32,7 +32,7 @@ FIGURES = ("fitness.pdf", "fitness.png", "champions.pdf", "champions.png")
 @pytest.fixture(scope="module")
 def run_dir(tmp_path_factory) -> Path:
     out = tmp_path_factory.mktemp("coplots") / "run"
-    rc = main(["run", str(REPO / "experiments" / "hosts-parasites-mean.toml"),
+    rc = main(["run", str(REPO / "coevo" / "experiments" / "hosts-parasites-mean.toml"),
                "--set", "critters.pool_size=30", "--set", "layouts.pool_size=10",
                "--set", "epochs=2", "--out", str(out)])
     assert rc == 0

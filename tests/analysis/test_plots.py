@@ -33,7 +33,7 @@ FIGURES = ("trails.pdf", "trails.png", "fitness.pdf", "fitness.png")
 @pytest.fixture(scope="module")
 def run_dir(tmp_path_factory) -> Path:
     out = tmp_path_factory.mktemp("plots") / "run"
-    rc = main(["run", str(REPO / "experiments" / "bilat-repeat-1.toml"), "--set",
+    rc = main(["run", str(REPO / "coevo" / "experiments" / "bilat-repeat-1.toml"), "--set",
                "pool_size=30", "--set", "individuals=60", "--set", "summary_every=30",
                "--out", str(out)])
     assert rc == 0

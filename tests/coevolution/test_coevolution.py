@@ -22,7 +22,7 @@ from coevo.runs.config import read_toml
 from coevo.runs.tables import read_table
 
 ROOT = Path(__file__).resolve().parents[2]
-EXP = ROOT / "experiments" / "hosts-parasites-mean.toml"
+EXP = ROOT / "coevo" / "experiments" / "hosts-parasites-mean.toml"
 TINY = ["--set", "critters.pool_size=30", "--set", "layouts.pool_size=10", "--set", "epochs=3",
         "--set", "critters.batch_size=8", "--set", "layouts.batch_size=3"]
 TABLES = ("births", "encounters", "epochs", "rejections")
@@ -57,7 +57,8 @@ def frames(logs, table):
 
 def test_shipped_configs_load():
     for name, agg in (("hosts-parasites-mean", "mean"), ("hosts-parasites-min", "min")):
-        cfg = load_coevolve_config(read_toml(ROOT / "experiments" / f"{name}.toml"), name)
+        cfg = load_coevolve_config(
+            read_toml(ROOT / "coevo" / "experiments" / f"{name}.toml"), name)
         assert cfg.aggregate == agg and cfg.critters.pool_size == 1000
         assert cfg.layouts.pool_size == 100 and cfg.encounters == 5
 

@@ -15,7 +15,7 @@ from coevo.runs.replay import read_program, replay
 from coevo.runs.single import EvolveConfig, load_evolve_config, load_run
 
 ROOT = Path(__file__).resolve().parents[2]
-EXP = ROOT / "experiments"
+EXP = ROOT / "coevo" / "experiments"
 QUICK = ["--set", "pool_size=30", "--set", "individuals=150", "--set", "summary_every=50",
          "--set", "batch_size=4"]
 

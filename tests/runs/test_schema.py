@@ -13,7 +13,7 @@ from coevo.runs.schema import TABLES, SchemaError, markdown, table, tables_of
 from coevo.runs.tables import read_table
 
 ROOT = Path(__file__).resolve().parents[2]
-EXP = ROOT / "experiments"
+EXP = ROOT / "coevo" / "experiments"
 
 
 @pytest.fixture(scope="module")

@@ -24,7 +24,7 @@ from coevo.runs.config import read_toml
 from coevo.runs.single import load_evolve_config
 from coevo.world.course import Course, box_walls
 
-EXP = Path(__file__).resolve().parents[2] / "experiments"
+EXP = Path(__file__).resolve().parents[2] / "coevo" / "experiments"
 BILATERAL = coevo.course("bilateral")
 OPEN40 = coevo.course("open-40")
 COURSES = {"bilateral": BILATERAL, "open-40": OPEN40}
