@@ -172,6 +172,16 @@ def test_evaluate_matches_simulate_and_takes_other_aggregates():
         assert (tr.steps, tr.cause) == (row.steps, row.cause)
         assert tr.score == pytest.approx(row.score)
     assert {"median", "max"} <= set(ev.summary.columns)
+    # the aggregates are what the words mean, per course and over the suite
+    import statistics
+
+    groups = {name: g.score.tolist() for name, g in ev.trials.groupby("course")}
+    groups["(suite)"] = ev.trials.score.tolist()
+    summ = ev.summary.set_index("course")
+    for name, scores in groups.items():
+        assert len(set(scores)) > 1  # so median, max and min differ
+        assert summ.loc[name, "median"] == pytest.approx(statistics.median(scores), abs=1e-15)
+        assert summ.loc[name, "max"] == max(scores)
     with pytest.raises(KeyError):
         suite.evaluate([prog], courses, aggregates=("nope",))
 

@@ -3,6 +3,7 @@ and resume after a real SIGKILL."""
 
 from __future__ import annotations
 
+import json
 from pathlib import Path
 
 import numpy as np
@@ -139,6 +140,57 @@ def test_reduced_virulence():
         CoevolveConfig(virulence=0.3)
 
 
+def test_epoch_champion_and_hall_of_fame_are_the_best():
+    eng = Coevolution(tiny_config(epochs=2))
+    while not eng.done:
+        log = eng.step()
+        stats = {r["pool"]: r for r in log.stats}
+        for side in eng.sides:
+            f, ids = side.pool.fitness, np.asarray(side.pool.ids)
+            best = f.max()
+            earliest = int(ids[f == best].min())
+            assert len(set(f.tolist())) > 1  # so the best is not any member
+            assert stats[side.name]["best"] == best > np.median(f)
+            assert stats[side.name]["champion_id"] == earliest
+            assert side.hof[-1] == {"epoch": log.epoch, "id": earliest, "fitness": best}
+            ident, genome = log.champions[side.name]
+            assert ident == earliest
+            assert side.species.key(genome) == side.pool.keys[side.slot_of[earliest]]
+
+
+def _logs_equal(a, b) -> None:
+    for t in ("births", "encounters", "stats"):
+        pd.testing.assert_frame_equal(frames(a, t), frames(b, t))
+
+
+def test_state_round_trip_continues_exactly():
+    cfg = tiny_config(epochs=4)
+    _, whole = run_engine(cfg)
+    first = Coevolution(cfg)
+    logs = [first.step(), first.step()]
+    state = json.loads(json.dumps(first.state()))  # through JSON, as a checkpoint is
+    again = Coevolution(cfg)
+    again.load_state(state)
+    while not again.done:
+        logs.append(again.step())
+    _logs_equal(whole, logs)
+
+
+def test_state_round_trip_needs_the_rng_restored():
+    cfg = tiny_config(epochs=3)
+    _, whole = run_engine(cfg)
+    first = Coevolution(cfg)
+    logs = [first.step(), first.step()]
+    state = json.loads(json.dumps(first.state()))
+    state["rng"] = Coevolution(cfg).state()["rng"]  # as if the RNG were not restored
+    again = Coevolution(cfg)
+    again.load_state(state)
+    while not again.done:
+        logs.append(again.step())
+    with pytest.raises(AssertionError):
+        _logs_equal(whole, logs)
+
+
 def test_fitness_entropy():
     assert fitness_entropy(np.zeros(10)) == 0.0
     assert fitness_entropy(np.linspace(0, 0.999, 100)) == pytest.approx(np.log2(100))
@@ -164,7 +216,13 @@ def test_run_folder_contents(tmp_path, capsys):
     births = read_table(out, "births")
     assert set(births["pool"]) == {"critter", "layout"}
     crit = births[births["pool"] == "critter"]
-    assert all(coevo.parse(g) for g in crit["genome"].head(20))
+    # every genome is a program in its printed form, of the size recorded
+    for g, size in zip(crit["genome"], crit["size"], strict=True):
+        p = coevo.parse(g)
+        assert str(p) == g and len(p) == size
+    lay = births[births["pool"] == "layout"]
+    for g, size in zip(lay["genome"], lay["size"], strict=True):
+        assert len(json.loads(g)) == size
     ep = read_table(out, "epochs")
     assert sorted(ep["epoch"].unique()) == [0, 1, 2, 3]
     lay = ep[ep["pool"] == "layout"]
@@ -173,7 +231,10 @@ def test_run_folder_contents(tmp_path, capsys):
         c = coevo.course(out / "champions" / f"layout-epoch{e:04d}.json")
         assert c.segments.shape[1] == 4 and len(c.starts) == 1
         text = (out / "champions" / f"critter-epoch{e:04d}.lisp").read_text()
-        coevo.parse("\n".join(x for x in text.splitlines() if not x.startswith(";")))
+        # the champion file holds the champion named by the epochs table
+        champ = int(ep[(ep["pool"] == "critter") & (ep["epoch"] == e)]["champion_id"].iloc[0])
+        genome = crit[crit["id"] == champ]["genome"].iloc[0]
+        assert str(coevo.parse(text)) == genome
     assert (out / "checkpoint" / "state.json").exists()
     capsys.readouterr()
     assert main(["replay", str(out)]) == 0

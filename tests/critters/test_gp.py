@@ -9,6 +9,7 @@ from hypothesis import strategies as st
 
 import coevo
 from coevo.critters.gp import GPConfig, SteadyStateGP
+from coevo.engine.reference import simulate_reference
 from coevo.lang.generate import GeneratorConfig, random_program
 from coevo.lang.program import parse
 from coevo.lang.variation import MUTATIONS, VariationConfig, crossover, pick_point
@@ -69,7 +70,15 @@ def test_mutations_give_well_formed_programs(seed, name):
     prog = random_program(rng)
     child = MUTATIONS[name](rng, prog, GeneratorConfig())
     assert parse(str(child)) == child
-    coevo.simulate(child, BILATERAL.segments, start=BILATERAL.starts[0], step_limit=5)
+    t = coevo.simulate(child, BILATERAL.segments, start=BILATERAL.starts[0], step_limit=5)
+    # a well-formed program runs: a real trial, not the interpreter's error
+    assert t.cause in ("survived", "collision", "whiplash")
+    assert 0 <= t.steps <= 5 and t.trail.shape == (t.steps + 1, 3)
+    assert (t.cause == "survived") == (t.steps == 5)
+    assert 0.0 <= t.score <= 1.0
+    ref = simulate_reference(child, BILATERAL.segments,
+                             BILATERAL.starts[0], step_limit=5)
+    assert (ref.steps, ref.cause) == (t.steps, t.cause)
 
 
 def test_aggregates():
@@ -116,10 +125,32 @@ def test_offspring_are_never_duplicates_of_the_pool():
 
 
 def test_batch_aggregate_is_the_configured_one():
-    for name in ("mean", "min"):
+    meaning = {"mean": lambda row: sum(row) / len(row), "min": min, "max": max}
+    for name in meaning:
         gp = small_gp(aggregate=name, individuals=80)
         for b in run_to_end(gp):
-            assert np.allclose(b.fitness, AGGREGATORS[name](b.case_score))
+            want = [meaning[name](row.tolist()) for row in b.case_score]
+            assert b.fitness.tolist() == pytest.approx(want, rel=0, abs=1e-15)
+    # the cases' scores differ within rows, so the three aggregates are told apart
+    rows = [row for b in run_to_end(small_gp(individuals=80)) for row in b.case_score]
+    assert sum(row.min() < row.max() for row in rows) > 10
+
+
+def test_insertion_if_better_refuses_ties():
+    """Where every trial dies at once (the start is boxed in), every fitness ties at 0:
+    under if_better no newborn may enter, under always every one does."""
+    from coevo.world.course import box_walls
+
+    cell = np.vstack([box_walls(0, 0, 40, 40), box_walls(19.7, 19.7, 20.3, 20.3)])
+    cases = [(cell, (20.0, 20.0, 0.0))]
+    for insertion, inserted in (("if_better", False), ("always", True)):
+        cfg = GPConfig(pool_size=20, individuals=60, batch_size=5, insertion=insertion)
+        gp = SteadyStateGP(cfg, cases, seed=3)
+        gp.step()
+        assert (gp.pool.fitness == 0).all()
+        later = run_to_end(gp)
+        assert all((b.inserted == inserted).all() for b in later)
+        assert all((b.replaced >= 0).all() == inserted for b in later)
 
 
 def test_insertion_if_better_never_lowers_the_pool():

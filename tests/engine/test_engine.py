@@ -40,6 +40,68 @@ def test_simulate_api_fields():
         trial.raw * trial.excess_penalty * trial.unbalance_penalty)
 
 
+BOX = box_walls(0, 0, 40, 40)
+
+
+@pytest.mark.parametrize(("prog", "steps", "cause", "raw", "excess", "unbalance", "score",
+                          "left", "right"), [
+    # straight along +x from x = 20: the 40th step would reach x = 40 - 0.5 minus nothing
+    ("0", 39, "collision", 39 / 300, 1.0, 1.0, 0.13, 0, 0),
+    # circling at the turn limit: survives, both penalties at their floor of 0.5
+    ("(turn 0.05)", 300, "survived", 1.0, 0.5, 0.5, 0.25, 300, 0),
+    ("(turn -0.05)", 300, "survived", 1.0, 0.5, 0.5, 0.25, 0, 300),
+    # half the limit every step: 1 - 0.5 * 0.5 on both
+    ("(+ (turn 0.05) (turn -0.025))", 300, "survived", 1.0, 0.75, 0.75, 0.5625, 300, 0),
+    # a net turn past whiplash on the first step: nothing survived, score 0
+    ("(+ (turn 0.05) (turn 0.05))", 0, "whiplash", 0.0, 1.0, 1.0, 0.0, 0, 0),
+])
+def test_simulate_fields_have_the_values_worked_by_hand(prog, steps, cause, raw, excess,
+                                                        unbalance, score, left, right):
+    t = coevo.simulate(prog, BOX, start=(20.0, 20.0, 0.0))
+    assert (t.steps, t.cause, t.left, t.right) == (steps, cause, left, right)
+    assert t.raw == pytest.approx(raw, abs=1e-12)
+    assert t.excess_penalty == pytest.approx(excess, abs=1e-12)
+    assert t.unbalance_penalty == pytest.approx(unbalance, abs=1e-12)
+    assert t.score == pytest.approx(score, abs=1e-12)
+    b = coevo.simulate_batch([prog], [(BOX, (20.0, 20.0, 0.0))])
+    assert b.score[0, 0] == pytest.approx(score, abs=1e-12)
+    assert b.steps[0, 0] == steps and b.cause_names[0, 0] == cause
+
+
+def test_step_limit_zero_scores_zero_without_warnings():
+    import warnings
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        t = coevo.simulate("(turn 0.05)", OPEN40, step_limit=0)
+        assert (t.steps, t.score, t.raw, t.excess_penalty) == (0, 0.0, 0.0, 1.0)
+        assert t.trail.shape == (1, 3)
+        b = coevo.simulate_batch(["(turn 0.05)", "0"], OPEN40, step_limit=0)
+        assert b.score.tolist() == [[0.0] * 4] * 2 and not np.isnan(b.raw).any()
+
+
+def test_step_limits_past_the_maximum_are_refused_before_any_allocation():
+    from coevo.limits import MAX_STEP_LIMIT
+
+    for bad in (MAX_STEP_LIMIT + 1, 10**9):
+        with pytest.raises(ValueError, match="above the maximum 100_000"):
+            coevo.simulate("0", OPEN40, step_limit=bad)
+        with pytest.raises(ValueError, match="above the maximum 100_000"):
+            coevo.simulate_batch(["0"], OPEN40, step_limit=bad)
+    assert coevo.simulate("0", BOX, start=(20, 20, 0), step_limit=MAX_STEP_LIMIT).steps == 39
+
+
+@pytest.mark.parametrize("pairs", [[[0]], [0, 1], [[0, 1, 2]], [[0.5, 1]], "ab",
+                                   [[0, 1], [2]]])
+def test_bad_pairs_are_refused_by_name(pairs):
+    with pytest.raises(ValueError, match=r"pairs must be a \(k, 2\) array"):
+        coevo.simulate_batch(["0"], OPEN40, pairs=pairs)
+
+
+def test_empty_pairs_give_empty_results():
+    assert coevo.simulate_batch(["0"], OPEN40, pairs=[]).score.shape == (0,)
+
+
 def test_straight_ahead_runs_up_the_axis_into_the_centre_segment():
     # (20, 4) facing +y: the 12th step reaches y = 10, the end of segment (20,10)-(20,22).
     trial = coevo.simulate("0", OPEN40.segments, start=START)

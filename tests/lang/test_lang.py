@@ -174,3 +174,38 @@ def test_public_api_exports():
         assert getattr(coevo, name) is not None, name
     with pytest.raises(AttributeError, match="no attribute 'nonesuch'"):
         coevo.nonesuch  # noqa: B018
+
+
+def test_comments_run_to_the_end_of_the_line():
+    text = ";; critter 372, epoch 0\n(turn ; the only function\n  (look-for-obstacle 0.1)) ; done\n;"
+    assert str(parse(text)) == "(turn (look-for-obstacle 0.1))"
+    assert str(parse("(turn;glued\n0.1)")) == "(turn 0.1)"
+    assert str(parse("0.5 ; a constant program")) == "0.5"
+    with pytest.raises(ProgramSyntaxError, match="empty program"):
+        parse(";; nothing but a comment\n")
+
+
+def test_positions_in_errors_count_in_the_original_text():
+    text = ";; header\n(turn ; c\n  (foo 1))"
+    with pytest.raises(ProgramSyntaxError) as e:
+        parse(text)
+    assert e.value.position == text.index("foo") and e.value.token == "foo"
+    assert "line 3, column 4" in str(e.value)
+    # a ';' inside what would be an atom starts a comment there
+    with pytest.raises(ProgramSyntaxError, match="missing closing parenthesis for 'turn'"):
+        parse("(turn;0.1)")
+
+
+def test_every_committed_champion_file_reads_back():
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parents[2]
+    files = sorted(root.glob("results/reference/*/champions/critter-epoch*.lisp"))
+    files += sorted((root / "coevo" / "analysis" / "critters").glob("*.lisp"))
+    assert len(files) >= 20
+    for f in files:
+        text = f.read_text()
+        body = "\n".join(x for x in text.splitlines() if not x.lstrip().startswith(";"))
+        assert parse(text) == parse(body), f  # what stripping the comment lines gave
+        if text.startswith(";;"):
+            assert str(parse(text)) == body.strip(), f  # a champion file: one printed line

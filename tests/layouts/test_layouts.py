@@ -552,3 +552,23 @@ def test_a_valid_layout_always_lets_a_critter_survive(seed):
             results = [coevo.simulate(p, lay.with_walls(CFG.arena), start=start)
                        for p in ("(turn 1)", "(turn -1)")]
             assert any(t.cause == "survived" and t.steps == 300 for t in results)
+
+
+def test_free_area_between_half_the_bound_and_the_bound_is_refused():
+    """Regions of 132 and 168 (the bound is 200): a halved bound would admit both."""
+    cfg = LayoutConfig()
+    # the start (20, 4) walled into a 12 x 13 box against the bottom wall: 11 x 12 for the
+    # critter's centre, every other rule met
+    box = Layout(np.array([[14, 0, 14, 6.5], [14, 6.5, 14, 13], [26, 0, 26, 6.5],
+                           [26, 6.5, 26, 13], [14, 13, 26, 13]], dtype=float))
+    area = free_region(box, cfg, cfg.starts[0]).area
+    assert 100 < area < 200
+    assert check_layout(box, cfg) == "free_area"
+    assert check_layout(box, dataclasses.replace(cfg, min_free_area=area - 1)) is None
+    # a 14 x 14 arena: the whole free space (connected) is about 13 x 13
+    small = LayoutConfig(arena=(0, 0, 14, 14), starts=((7, 4, 0.25),))
+    corner = Layout(np.array([[0.5, 13, 1.5, 13]], dtype=float))
+    area = free_region(corner, small, small.starts[0]).area
+    assert 100 < area < 200
+    assert check_layout(corner, small) == "free_area"
+    assert check_layout(corner, dataclasses.replace(small, min_free_area=area - 1)) is None

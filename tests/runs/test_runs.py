@@ -126,7 +126,18 @@ def test_same_seed_same_births_other_seed_differs(tmp_path):
 def test_existing_run_folder_is_not_overwritten(tmp_path, capsys):
     run_cli(tmp_path, "a")
     out = tmp_path / "a"
-    assert main(["run", str(EXP / "bilat-repeat-1.toml"), "--out", str(out), *QUICK]) == 2
+    before = {p.relative_to(out): (p.read_bytes(), p.stat().st_mtime_ns)
+              for p in out.rglob("*") if p.is_file()}
+    capsys.readouterr()
+    # another seed and other settings: a run that would write different tables
+    assert main(["run", str(EXP / "bilat-repeat-1.toml"), "--out", str(out), *QUICK,
+                 "--seed", "2", "--set", "individuals=120"]) == 2
+    err = capsys.readouterr().err
+    assert err == (f"coevo: error: {out} already holds a run; use `coevo resume {out}`, "
+                   "another --out, or --force\n")
+    after = {p.relative_to(out): (p.read_bytes(), p.stat().st_mtime_ns)
+             for p in out.rglob("*") if p.is_file() and not p.name.startswith(".lock")}
+    assert after == {k: v for k, v in before.items() if not k.name.startswith(".lock")}
 
 
 def test_resume_after_interruption_gives_the_same_tables(tmp_path):
