@@ -565,9 +565,9 @@ def test_free_area_between_half_the_bound_and_the_bound_is_refused():
     assert 100 < area < 200
     assert check_layout(box, cfg) == "free_area"
     assert check_layout(box, dataclasses.replace(cfg, min_free_area=area - 1)) is None
-    # a 14 x 14 arena: the whole free space (connected) is about 13 x 13
+    # a 14 x 14 arena: the whole free space (connected, one hole) is about 13 x 13
     small = LayoutConfig(arena=(0, 0, 14, 14), starts=((7, 4, 0.25),))
-    corner = Layout(np.array([[0.5, 13, 1.5, 13]], dtype=float))
+    corner = Layout(np.array([[3, 10, 4, 10]], dtype=float))  # clear of the walls
     area = free_region(corner, small, small.starts[0]).area
     assert 100 < area < 200
     assert check_layout(corner, small) == "free_area"
