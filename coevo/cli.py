@@ -251,6 +251,7 @@ def _os_error_line(e: OSError, args) -> str:
 
 def main(argv: list[str] | None = None) -> int:
     from coevo.lang.program import ProgramError
+    from coevo.limits import TriesExhaustedError
     from coevo.runs.config import ConfigError
     from coevo.world.course import CourseError
 
@@ -261,6 +262,11 @@ def main(argv: list[str] | None = None) -> int:
         return args.fn(args)
     except (ConfigError, CourseError, ProgramError) as e:
         print(f"coevo: error: {e}", file=sys.stderr)
+        return 2
+    except TriesExhaustedError as e:
+        where = getattr(args, "folder", None)
+        todo = "; change the configuration and run again with --force" if where else ""
+        print(f"coevo: error: {f'{where}: ' if where else ''}{e}{todo}", file=sys.stderr)
         return 2
     except BrokenPipeError:  # `coevo ... | head`
         sys.stderr.close()

@@ -61,3 +61,9 @@ def markdown() -> str:
     rows = ["| bound | maximum | what it bounds |", "|---|---|---|"]
     rows += [f"| `{k}` | {v:_} | {what} |" for k, (v, what) in LIMITS.items()]
     return "\n".join(rows)
+
+
+class TriesExhaustedError(RuntimeError):
+    """A bounded search (generating or breeding a valid, unique genome) ran out of tries:
+    the configuration leaves too few valid or unique genomes for the pool it asks for. The
+    command line reports it in one line; the message says which bound to change."""

@@ -10,6 +10,7 @@ from coevo.critters.config import CritterConfig
 from coevo.lang.generate import GeneratorConfig, ramped_programs
 from coevo.lang.program import Program, parse
 from coevo.lang.variation import VariationConfig, breed
+from coevo.limits import TriesExhaustedError
 from coevo.pools.pool import Pool
 from coevo.pools.selection import SELECTION
 from coevo.pools.species import SPECIES
@@ -40,7 +41,7 @@ def breed_unique(rng: np.random.Generator, pool: Pool[Program], n: int, select, 
             parents[k] = (pool.ids[a], pool.ids[b])
             break
         else:
-            raise RuntimeError(f"no new unique offspring within {max_tries} tries: the pool "
+            raise TriesExhaustedError(f"no new unique offspring within {max_tries} tries: the pool "
                                "has converged")
     return kids, parents
 

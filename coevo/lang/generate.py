@@ -12,6 +12,7 @@ import numpy as np
 from coevo import limits
 from coevo.lang import opcodes as oc
 from coevo.lang.program import Program
+from coevo.limits import TriesExhaustedError
 
 
 @dataclass(frozen=True)
@@ -98,7 +99,7 @@ def random_program(rng: np.random.Generator, cfg: GeneratorConfig = GeneratorCon
         p = random_tree(rng, d, f, cfg)
         if len(p) <= cfg.max_size:
             return p
-    raise RuntimeError(f"no program of size <= {cfg.max_size} in {max_tries} draws; "
+    raise TriesExhaustedError(f"no program of size <= {cfg.max_size} in {max_tries} draws; "
                        "lower max_depth or raise max_size")
 
 
@@ -121,7 +122,7 @@ def ramped_programs(rng: np.random.Generator, n: int, cfg: GeneratorConfig = Gen
         p = random_program(rng, cfg, depth=d, full=bool(tries % 2 == 0))
         tries += 1
         if tries > max_tries:
-            raise RuntimeError(f"could not draw {n} unique programs in {max_tries} tries")
+            raise TriesExhaustedError(f"could not draw {n} unique programs in {max_tries} tries")
         if unique and p.text in seen:
             continue
         seen.add(p.text)

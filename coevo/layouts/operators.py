@@ -23,6 +23,7 @@ import numpy as np
 
 from coevo.layouts.genome import Layout, LayoutConfig
 from coevo.layouts.validity import check_layout
+from coevo.limits import TriesExhaustedError
 
 _SEGMENT_TRIES = 1000
 
@@ -46,7 +47,7 @@ def random_segment(rng: np.random.Generator, cfg: LayoutConfig) -> np.ndarray:
         seg[0::2] = np.clip(seg[0::2], x0, x1)
         seg[1::2] = np.clip(seg[1::2], y0, y1)
         return seg
-    raise RuntimeError(f"no segment of length in [{cfg.min_length}, {cfg.max_length}] fits "
+    raise TriesExhaustedError(f"no segment of length in [{cfg.min_length}, {cfg.max_length}] fits "
                        f"the arena {cfg.arena} in {_SEGMENT_TRIES} draws")
 
 
@@ -66,7 +67,7 @@ def random_layout(rng: np.random.Generator, cfg: LayoutConfig) -> tuple[Layout, 
         if reason is None:
             return layout, rejected
         rejected[reason] += 1
-    raise RuntimeError(f"no valid random layout in {cfg.max_tries} draws "
+    raise TriesExhaustedError(f"no valid random layout in {cfg.max_tries} draws "
                        f"(rejections: {dict(rejected)}); relax the [layouts] bounds")
 
 
@@ -137,5 +138,5 @@ def breed_layout(rng: np.random.Generator, mother: Layout, father: Layout, cfg: 
         if reason is None:
             return child, rejected
         rejected[reason] += 1
-    raise RuntimeError(f"no valid new offspring of these parents in {cfg.max_tries} tries "
+    raise TriesExhaustedError(f"no valid new offspring of these parents in {cfg.max_tries} tries "
                        f"(rejections: {dict(rejected)})")

@@ -177,7 +177,8 @@ def test_public_api_exports():
 
 
 def test_comments_run_to_the_end_of_the_line():
-    text = ";; critter 372, epoch 0\n(turn ; the only function\n  (look-for-obstacle 0.1)) ; done\n;"
+    text = (";; critter 372, epoch 0\n(turn ; the only function\n"
+            "  (look-for-obstacle 0.1)) ; done\n;")
     assert str(parse(text)) == "(turn (look-for-obstacle 0.1))"
     assert str(parse("(turn;glued\n0.1)")) == "(turn 0.1)"
     assert str(parse("0.5 ; a constant program")) == "0.5"
