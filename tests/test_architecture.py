@@ -9,7 +9,7 @@ from pathlib import Path
 PKG = Path(__file__).resolve().parents[1] / "coevo"
 
 #: Modules at the package's root that every layer may use (no coevo imports of their own).
-BASE = {"registry"}
+BASE = {"registry", "limits"}
 
 #: Each layer may import only the layers listed (and itself).
 LAYERS = {
@@ -74,8 +74,10 @@ def test_imports_run_downward():
 def test_base_modules_import_nothing_of_the_project():
     for name in BASE:
         tree = ast.parse((PKG / f"{name}.py").read_text())
-        mods = [n.module for n in ast.walk(tree) if isinstance(n, ast.ImportFrom)]
-        assert not [m for m in mods if m and m.startswith("coevo")]
+        for node in ast.walk(tree):
+            if isinstance(node, ast.ImportFrom | ast.Import):
+                mod = node.module if isinstance(node, ast.ImportFrom) else node.names[0].name
+                assert not (mod or "").startswith("coevo"), f"{name}.py imports {mod}"
 
 
 def test_every_package_folder_is_a_package_and_has_tests():

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+from coevo import limits
 from coevo.coevolution.sampling import parse_sampling
 from coevo.critters.config import CritterConfig
 from coevo.engine.scores import check_score
@@ -23,6 +24,8 @@ def _check_meeting(cfg) -> None:
         raise ValueError(f"aggregate: unknown aggregate {cfg.aggregate!r}; known: "
                          f"{', '.join(AGGREGATORS.names())}")
 
+    limits.check_max("births_per_epoch", cfg.births_per_epoch, limits.MAX_POOL_SIZE)
+    limits.check_max("sampling_size", cfg.sampling_size, limits.MAX_TOURNAMENT)
 
 
 @dataclass(frozen=True)
@@ -123,3 +126,7 @@ class CoevolveConfig:
         if not 0.5 <= self.virulence <= 1.0:
             raise ValueError(f"virulence must be in [0.5, 1], got {self.virulence}")
         check_score(self.score, self.cell)
+        limits.check_max("seed", self.seed, limits.MAX_SEED, low=0)
+        limits.check_max("epochs", self.epochs, limits.MAX_EPOCHS)
+        limits.check_max("encounters", self.encounters, limits.MAX_ENCOUNTERS)
+        limits.check_max("step_limit", self.step_limit, limits.MAX_STEP_LIMIT)

@@ -12,6 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from coevo import limits
 from coevo.critters.config import CritterConfig
 from coevo.critters.species import CritterSpecies
 from coevo.engine.batch import simulate_batch
@@ -54,6 +55,8 @@ class GPConfig(CritterConfig):
         if self.step_limit < 1:
             raise ValueError("step_limit must be at least 1")
         check_score(self.score, self.cell)
+        limits.check_max("individuals", self.individuals, limits.MAX_INDIVIDUALS)
+        limits.check_max("step_limit", self.step_limit, limits.MAX_STEP_LIMIT)
 
 
 @dataclass

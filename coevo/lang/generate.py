@@ -9,8 +9,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from coevo import limits
 from coevo.lang import opcodes as oc
 from coevo.lang.program import Program
+from coevo.limits import TriesExhaustedError
 
 
 @dataclass(frozen=True)
@@ -40,6 +42,18 @@ class GeneratorConfig:
             raise ValueError("max_size must be at least 1")
         if self.variadic_arity < 1:
             raise ValueError("variadic_arity must be at least 1")
+        limits.check_max("max_size", self.max_size, limits.MAX_PROGRAM_SIZE)
+        # a full tree of max_depth levels must stay countable: sum of a**k, k < max_depth
+        a = max(self.arity_of(oc.BY_NAME[f]) for f in self.functions) if self.functions else 0
+        limits.check_max("max_depth", self.max_depth, limits.MAX_TREE_NODES)
+        nodes, level = 0, 1
+        for _ in range(self.max_depth if a else 1):
+            nodes += level
+            level *= a
+            if nodes > limits.MAX_TREE_NODES:
+                raise ValueError(f"max_depth {self.max_depth} with arity {a} allows full trees "
+                                 f"of more than {limits.MAX_TREE_NODES:_} nodes; lower "
+                                 "max_depth (or variadic_arity)")
 
     def arity_of(self, op: int) -> int:
         return oc.FIXED_ARITY.get(op, self.variadic_arity)
@@ -85,7 +99,7 @@ def random_program(rng: np.random.Generator, cfg: GeneratorConfig = GeneratorCon
         p = random_tree(rng, d, f, cfg)
         if len(p) <= cfg.max_size:
             return p
-    raise RuntimeError(f"no program of size <= {cfg.max_size} in {max_tries} draws; "
+    raise TriesExhaustedError(f"no program of size <= {cfg.max_size} in {max_tries} draws; "
                        "lower max_depth or raise max_size")
 
 
@@ -108,7 +122,7 @@ def ramped_programs(rng: np.random.Generator, n: int, cfg: GeneratorConfig = Gen
         p = random_program(rng, cfg, depth=d, full=bool(tries % 2 == 0))
         tries += 1
         if tries > max_tries:
-            raise RuntimeError(f"could not draw {n} unique programs in {max_tries} tries")
+            raise TriesExhaustedError(f"could not draw {n} unique programs in {max_tries} tries")
         if unique and p.text in seen:
             continue
         seen.add(p.text)

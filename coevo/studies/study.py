@@ -186,12 +186,20 @@ def _keyed(table: Any, name: str, where: str) -> list[tuple[str, Any]]:
 def _experiment(path: Any, i: int, where: str) -> Experiment:
     key = f"{where}: experiments[{i}]"
     if not isinstance(path, str) or not path:
-        raise ConfigError(f"{key}: expected a path to an experiment TOML, got {path!r}")
+        raise ConfigError(f"{key}: expected a path to an experiment TOML or a shipped "
+                          f"experiment's name, got {path!r}")
     p = Path(path)
     try:
         data = p.read_bytes()
     except FileNotFoundError:
-        raise ConfigError(f"{key}: no such experiment file {path!r}") from None
+        from coevo.runs.experiments import shipped
+
+        files = shipped()
+        if "/" in path or path.removesuffix(".toml") not in files:
+            raise ConfigError(f"{key}: no such experiment file {path!r}, nor a shipped "
+                              f"experiment (shipped: {', '.join(files)})") from None
+        data = files[path.removesuffix(".toml")].read_bytes()
+        p = Path(f"{path.removesuffix('.toml')}.toml")
     except IsADirectoryError:
         raise ConfigError(f"{key}: {path!r} is a directory, not an experiment file") from None
     try:
@@ -201,6 +209,16 @@ def _experiment(path: Any, i: int, where: str) -> Experiment:
     if not _NAME.match(p.stem):
         raise ConfigError(f"{key}: file name {p.name!r} cannot name a condition")
     return Experiment(path, p.stem, hashlib.sha256(data).hexdigest())
+
+
+def experiment_bytes(e: Experiment) -> bytes:
+    """The base experiment's file content: the file at its path, else the shipped one."""
+    p = Path(e.path)
+    if p.is_file():
+        return p.read_bytes()
+    from coevo.runs.experiments import shipped
+
+    return shipped()[e.stem].read_bytes()
 
 
 def _seeds(value: Any, where: str) -> tuple[int, ...]:

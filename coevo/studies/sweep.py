@@ -30,7 +30,7 @@ import pandas as pd
 
 from coevo.runs.config import ConfigError
 from coevo.studies.manifest import Manifest, atomic_write
-from coevo.studies.study import RunSpec, Study
+from coevo.studies.study import RunSpec, Study, experiment_bytes
 
 log = logging.getLogger("coevo.studies")
 
@@ -107,7 +107,7 @@ def prepare_folder(study: Study, folder: Path) -> dict:
     atomic_write(old_path, lambda f: f.write(text.encode()))
     for e in study.experiments:
         copy = folder / DEFINITION / "experiments" / f"{e.stem}.toml"
-        data = Path(e.path).read_bytes()
+        data = experiment_bytes(e)
         if not copy.exists() or copy.read_bytes() != data:
             atomic_write(copy, lambda f, d=data: f.write(d))
     src = Path(study.path).read_bytes()
@@ -137,7 +137,7 @@ def _execute(job: Job, state: str) -> str | None:
     ``coevo run`` / ``coevo resume`` do; the error text, or None on success."""
     from coevo.lang.program import ProgramError
     from coevo.runs.folder import RunFolder
-    from coevo.runs.kinds import load_experiment, new_run, resume_run
+    from coevo.runs.kinds import close_run, load_experiment, new_run, resume_run
     from coevo.world.course import CourseError
 
     folder = RunFolder(job.run_dir)
@@ -147,7 +147,10 @@ def _execute(job: Job, state: str) -> str | None:
         else:
             kind, cfg = load_experiment(job.experiment, job.seed, list(job.sets))
             run = new_run(kind, cfg, folder)
-        run.run()
+        try:
+            run.run()
+        finally:
+            close_run(run)
     except (ConfigError, CourseError, ProgramError) as e:
         return str(e)
     except Exception as e:  # a run that fails is data for the manifest, not a crash

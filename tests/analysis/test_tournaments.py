@@ -25,7 +25,7 @@ from coevo.cli import main
 from coevo.runs.tables import read_table
 
 ROOT = Path(__file__).resolve().parents[2]
-EXP = ROOT / "experiments"
+EXP = ROOT / "coevo" / "experiments"
 
 
 def test_ciao_masks_later_opponents_and_master_averages_all():

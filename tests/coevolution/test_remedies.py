@@ -21,7 +21,7 @@ from coevo.runs.config import read_toml
 from coevo.runs.tables import read_table
 
 ROOT = Path(__file__).resolve().parents[2]
-EXP = ROOT / "experiments"
+EXP = ROOT / "coevo" / "experiments"
 
 
 def config(**kw) -> CoevolveConfig:

@@ -49,7 +49,7 @@ def test_each_score_drives_both_run_kinds(tmp_path, name):
     from coevo.cli import main
     from coevo.runs.tables import read_table
 
-    exp = Path(__file__).resolve().parents[2] / "experiments"
+    exp = Path(__file__).resolve().parents[2] / "coevo" / "experiments"
     a = tmp_path / "a"
     assert main(["run", str(exp / "bilat-pool-1.toml"), "--out", str(a), "--set",
                  "pool_size=20", "--set", "individuals=40", "--set", "summary_every=20",

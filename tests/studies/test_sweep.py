@@ -28,7 +28,7 @@ from coevo.studies.command import main as sweep_main
 from coevo.studies.sweep import prepare_folder, run_state
 
 ROOT = Path(__file__).resolve().parents[2]
-EXP = ROOT / "experiments" / "hosts-parasites-mean.toml"
+EXP = ROOT / "coevo" / "experiments" / "hosts-parasites-mean.toml"
 TABLES = ("births", "encounters", "epochs", "rejections")
 TINY = {"critters.pool_size": 20, "layouts.pool_size": 4, "epochs": 1,
         "critters.batch_size": 5, "layouts.batch_size": 2}
@@ -225,7 +225,7 @@ def test_failing_run_is_recorded_and_retried_the_others_done(tmp_path, reference
     assert_same_run(references["mean", 1], out / m.loc[200.0, "run"], config=False)
     bad = m.loc[1e9]
     assert bad["status"] == "failed" and bad["attempts"] == 2  # the first try and 1 retry
-    assert bad["error"].startswith("RuntimeError: no valid random layout in 200 draws"), bad
+    assert bad["error"].startswith("TriesExhaustedError: no valid random layout in 200 draws"), bad
     assert bad["run"] == "layouts.genome.min_free_area=1000000000.0/seed-1"
     assert "failed layouts.genome.min_free_area=1000000000.0/seed-1 after 2" in printed
     # a rerun retries the failed run (and only it)
@@ -239,7 +239,8 @@ def test_failing_run_is_recorded_and_retried_the_others_done(tmp_path, reference
 def test_experiments_are_an_axis_single_pool_runs(tmp_path, scheduler):
     """Two base experiments of the single-pool kind: the experiment is the condition."""
     address, _ = scheduler
-    exps = [ROOT / "experiments" / f"{n}.toml" for n in ("bilat-pool-1", "bilat-repeat-min")]
+    exps = [ROOT / "coevo" / "experiments" / f"{n}.toml"
+            for n in ("bilat-pool-1", "bilat-repeat-min")]
     sets = {"pool_size": 20, "individuals": 60, "summary_every": 20}
     study = tmp_path / "single.toml"
     study.write_text(f'study = "single"\nexperiments = {toml_value([str(e) for e in exps])}\n'
