@@ -14,12 +14,17 @@ import numpy as np
 
 from coevo.critters.config import CritterConfig
 from coevo.critters.species import CritterSpecies
-from coevo.engine.batch import simulate_batch
+from coevo.engine.prepared import PreparedCases
 from coevo.engine.trial import STEP_LIMIT
 from coevo.lang.program import Program, parse
+from coevo.pools import kernels
 from coevo.pools.aggregators import AGGREGATORS
 from coevo.pools.pool import Pool
 from coevo.pools.selection import REPLACEMENT
+
+
+#: the registered replacement rules that have a compiled twin
+_REPLACE_CODE = {REPLACEMENT[name]: code for name, code in kernels.REPLACE_CODES.items()}
 
 
 @dataclass(frozen=True)
@@ -66,6 +71,15 @@ class Births:
     critter_steps: int
 
 
+@dataclass
+class _Evaluated:
+    """What the GP keeps of one engine call (the fields of ``BatchResult`` it uses)."""
+
+    steps: np.ndarray
+    cause: np.ndarray
+    critter_steps: int
+
+
 class SteadyStateGP:
     """One steady-state GP run over fixed fitness cases; ``step()`` does one batch."""
 
@@ -86,15 +100,19 @@ class SteadyStateGP:
         self.born = 0
         self._aggregate = AGGREGATORS[cfg.aggregate]
         self._replace = REPLACEMENT[cfg.replacement]
+        self._replace_code = _REPLACE_CODE.get(self._replace)  # None: no compiled twin
+        self._prepared = PreparedCases(self.cases, cfg.step_limit)
 
     @property
     def done(self) -> bool:
         return self.born >= self.cfg.individuals
 
     def _evaluate(self, programs: list[Program]):
-        res = simulate_batch(programs, self.cases, step_limit=self.cfg.step_limit)
-        score = res.score
-        return res, score, self._aggregate(score)
+        """Every program on every case (the cases packed once: one offspring at a time is
+        the paper's algorithm, and packing per call cost more than small trials)."""
+        steps, cause, _, _, _, _, score = self._prepared.run(programs)
+        work = int(steps.sum() + np.count_nonzero(cause))
+        return _Evaluated(steps, cause, work), score, self._aggregate(score)
 
     def step(self, limit: int | None = None) -> Births:
         """Evaluate the initial pool (first call) or breed, evaluate and insert one batch of
@@ -111,15 +129,19 @@ class SteadyStateGP:
         ids = np.arange(self.born, self.born + n)
         inserted = np.zeros(n, dtype=bool)
         replaced = np.full(n, -1, dtype=np.int64)
-        pf = self.pool.fitness
+        pf = self.pool.fitness  # a live view: it follows the replacements below
+        if_better = self.cfg.insertion == "if_better"
+        size, code = self.cfg.replacement_size, self._replace_code
         for k in range(n):
-            slot = self._replace(self.rng_replace, pf, self.cfg.replacement_size)
-            if self.cfg.insertion == "if_better" and not fit[k] > pf[slot]:
+            if code is None:
+                slot = self._replace(self.rng_replace, pf, size)
+            else:  # the same draws, compiled
+                slot = kernels.replace_slot(self.rng_replace, pf, size, code)
+            if if_better and not fit[k] > pf[slot]:
                 continue
             replaced[k] = self.pool.ids[slot]
             self.pool.replace(slot, kids[k], int(ids[k]), float(fit[k]))
             self.case_score[slot] = case_score[k]
-            pf[slot] = fit[k]
             inserted[k] = True
         self.born += n
         return Births(ids, parents, kids, case_score, res.steps, res.cause, fit, inserted,

@@ -9,7 +9,8 @@ import numpy as np
 from coevo.critters.config import CritterConfig
 from coevo.lang.generate import GeneratorConfig, ramped_programs
 from coevo.lang.program import Program, parse
-from coevo.lang.variation import VariationConfig, breed
+from coevo.lang.variation import VariationConfig, breed_fast
+from coevo.pools import kernels
 from coevo.pools.pool import Pool
 from coevo.pools.selection import SELECTION
 from coevo.pools.species import SPECIES
@@ -23,15 +24,22 @@ def breed_unique(rng: np.random.Generator, pool: Pool[Program], n: int, select, 
     batch and within the size limit (bred again otherwise); returns them and their parents'
     ids ``(n, 2)``. Parents are selected on ``fitness`` (default: the pool's)."""
     pf = pool.fitness if fitness is None else fitness
+    pf = np.ascontiguousarray(pf, dtype=np.float64)
+    code = _SELECT_CODE.get(select)
+    genomes = pool.genomes
+    max_size = variation.max_size
     kids: list[Program] = []
     parents = np.empty((n, 2), dtype=np.int64)
     pending: set[str] = set()
     for k in range(n):
         for _ in range(max_tries):
-            a = select(rng, pf, tsize)
-            b = select(rng, pf, tsize)
-            child = breed(rng, pool.genomes[a], pool.genomes[b], variation, generator)
-            if len(child) > variation.max_size:
+            if code is None:
+                a = select(rng, pf, tsize)
+                b = select(rng, pf, tsize)
+            else:  # the same draws, one compiled call
+                a, b = kernels.select_pair(rng, pf, tsize, code)
+            child = breed_fast(rng, genomes[a], genomes[b], variation, generator)
+            if child.op.shape[0] > max_size:
                 continue
             key = child.text
             if key in pool or key in pending:
@@ -44,6 +52,10 @@ def breed_unique(rng: np.random.Generator, pool: Pool[Program], n: int, select, 
             raise RuntimeError(f"no new unique offspring within {max_tries} tries: the pool "
                                "has converged")
     return kids, parents
+
+
+#: the registered selection rules that have a compiled twin
+_SELECT_CODE = {SELECTION[name]: code for name, code in kernels.SELECT_CODES.items()}
 
 
 @SPECIES.register("critter")

@@ -121,3 +121,127 @@ def compile_code(op, arity, value, size):
             m += 1
         top -= 1
     return cop[:m].copy(), cia[:m].copy(), cfa[:m].copy()
+
+
+# -- printing ------------------------------------------------------------------------------
+_OPEN, _CLOSE, _SPACE = 40, 41, 32
+
+
+@nb.njit(**_JIT)
+def print_program(op, arity, bits, name_buf, name_off, const_index, const_buf, const_off, out):
+    """The Lisp text of a prefix program as ASCII into ``out``; returns its length, or
+    ``-1 - i`` when the constant at node ``i`` (by its bits) is not in ``const_index``.
+
+    The same tokens as the Python printer: one per node, ``(name`` for a function (``(name)``
+    without arguments), the constant's text for a literal, the closing parentheses glued to
+    the token that completes them, joined by single spaces.
+    """
+    n = op.shape[0]
+    pending = np.empty(n, dtype=np.int64)
+    sp = 0
+    m = 0
+    for i in range(n):
+        if i:
+            out[m] = _SPACE
+            m += 1
+        o = op[i]
+        k = arity[i]
+        if o == oc.CONST:
+            b = bits[i]
+            if b not in const_index:
+                return -1 - i
+            j = const_index[b]
+            for c in range(const_off[j], const_off[j + 1]):
+                out[m] = const_buf[c]
+                m += 1
+        else:
+            out[m] = _OPEN
+            m += 1
+            for c in range(name_off[o], name_off[o + 1]):
+                out[m] = name_buf[c]
+                m += 1
+            if k == 0:
+                out[m] = _CLOSE
+                m += 1
+        if k:
+            pending[sp] = k
+            sp += 1
+        else:
+            while sp:
+                pending[sp - 1] -= 1
+                if pending[sp - 1]:
+                    break
+                sp -= 1
+                out[m] = _CLOSE
+                m += 1
+    return m
+
+
+# -- crossover -----------------------------------------------------------------------------
+@nb.njit(**_JIT)
+def pick_point(rng, arity, p_internal):
+    """``coevo.lang.variation.pick_point`` over the arity array, drawing the same numbers:
+    ``random()`` only when there are function nodes, then one bounded integer."""
+    n = arity.shape[0]
+    n_int = 0
+    for i in range(n):
+        if arity[i] > 0:
+            n_int += 1
+    internal = n_int > 0 and rng.random() < p_internal
+    want = rng.integers(0, n_int) if internal else rng.integers(0, n - n_int)
+    seen = 0
+    for i in range(n):
+        if (arity[i] > 0) == internal:
+            if seen == want:
+                return i
+            seen += 1
+    return -1  # unreachable for a well-formed program
+
+
+@nb.njit(**_JIT)
+def subtree_end(arity, i):
+    """One past the last node of the subtree rooted at ``i``."""
+    need = 1
+    while need:
+        need += arity[i] - 1
+        i += 1
+    return i
+
+
+@nb.njit(**_JIT)
+def crossover_arrays(rng, crossover_rate, p_internal, m_op, m_ar, m_val, f_op, f_ar, f_val):
+    """``coevo.lang.variation.breed`` up to the mutation: with probability
+    ``crossover_rate`` the mother with a subtree replaced by one of the father's (Koza's
+    crossover points), else the mother unchanged (``crossed`` False, arrays empty).
+
+    Returns ``(crossed, op, arity, value)``; the draws are those of the Python functions.
+    """
+    if not rng.random() < crossover_rate:
+        return False, m_op[:0].copy(), m_ar[:0].copy(), m_val[:0].copy()
+    i = pick_point(rng, m_ar, p_internal)
+    j = pick_point(rng, f_ar, p_internal)
+    ie = subtree_end(m_ar, i)
+    je = subtree_end(f_ar, j)
+    n = i + (je - j) + (m_op.shape[0] - ie)
+    op = np.empty(n, dtype=m_op.dtype)
+    ar = np.empty(n, dtype=m_ar.dtype)
+    val = np.empty(n, dtype=m_val.dtype)
+    op[:i] = m_op[:i]
+    ar[:i] = m_ar[:i]
+    val[:i] = m_val[:i]
+    d = je - j
+    op[i:i + d] = f_op[j:je]
+    ar[i:i + d] = f_ar[j:je]
+    val[i:i + d] = f_val[j:je]
+    op[i + d:] = m_op[ie:]
+    ar[i + d:] = m_ar[ie:]
+    val[i + d:] = m_val[ie:]
+    return True, op, ar, val
+
+
+@nb.njit(**_JIT)
+def bytecode(op, arity, value):
+    """``(size, cop, cia, cfa)``: subtree sizes and the bytecode, in one call."""
+    size = subtree_sizes(arity)
+    cop, cia, cfa = compile_code(op, arity, value, size)
+    return size, cop, cia, cfa

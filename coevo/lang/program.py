@@ -13,6 +13,7 @@ import math
 import re
 from functools import cached_property
 
+import numba
 import numpy as np
 
 from coevo.lang import kernels
@@ -54,10 +55,6 @@ def format_number(v: float) -> str:
     return repr(float(v))
 
 
-#: printed form of each literal seen, by its bits (so 0.0 and -0.0 stay apart)
-_NUMBERS: dict[int, str] = {}
-
-
 class Program:
     """An immutable critter program: prefix arrays plus cached text and bytecode.
 
@@ -78,6 +75,21 @@ class Program:
             a.setflags(write=False)
         self.op, self.arity, self.value = op, arity, value
         self._validate()
+
+    @classmethod
+    def trusted(cls, op: np.ndarray, arity: np.ndarray, value: np.ndarray,
+                size: np.ndarray | None = None) -> Program:
+        """A program of arrays already known to be well formed and of the right dtypes
+        (``int8``, ``int32``, ``float64``, contiguous: what the compiled variation returns),
+        without the checks of ``__init__``; the arrays are taken, not copied."""
+        self = cls.__new__(cls)
+        for a in (op, arity, value):
+            a.setflags(write=False)
+        self.op, self.arity, self.value = op, arity, value
+        if size is not None:
+            size.setflags(write=False)
+            self.__dict__["size"] = size
+        return self
 
     # -- construction -----------------------------------------------------------------
     def _validate(self) -> None:
@@ -130,30 +142,9 @@ class Program:
     @cached_property
     def text(self) -> str:
         """The Lisp form, e.g. ``(turn (look-for-obstacle 0.1))``: one token per node, the
-        closing parentheses glued to the token that completes them, joined by spaces."""
-        ops, ar = self.op.tolist(), self.arity.tolist()
-        bits = self.value.view(np.int64).tolist()
-        tokens: list[str] = []
-        pending: list[int] = []  # arguments still missing, per open list
-        for i, o in enumerate(ops):
-            n = ar[i]
-            if o == oc.CONST:
-                tok = _NUMBERS.get(bits[i])
-                if tok is None:
-                    tok = _NUMBERS[bits[i]] = format_number(float(self.value[i]))
-            else:
-                tok = "(" + oc.NAMES[o] + (")" if n == 0 else "")
-            if n:
-                pending.append(n)
-            else:
-                while pending:
-                    pending[-1] -= 1
-                    if pending[-1]:
-                        break
-                    pending.pop()
-                    tok += ")"
-            tokens.append(tok)
-        return " ".join(tokens)
+        closing parentheses glued to the token that completes them, joined by spaces.
+        Printed by a compiled printer (every offspring is printed: its text is its key)."""
+        return print_text(self.op, self.arity, self.value)
 
     def __str__(self) -> str:
         return self.text
@@ -203,6 +194,87 @@ class Program:
         return Program(np.concatenate([self.op[:i], donor.op, self.op[j:]]),
                        np.concatenate([self.arity[:i], donor.arity, self.arity[j:]]),
                        np.concatenate([self.value[:i], donor.value, self.value[j:]]))
+
+
+def print_python(op: np.ndarray, arity: np.ndarray, value: np.ndarray) -> str:
+    """The Lisp text by the plain Python printer: the definition :func:`print_text` (the
+    compiled one) is tested against."""
+    ops, ar = op.tolist(), arity.tolist()
+    tokens: list[str] = []
+    pending: list[int] = []  # arguments still missing, per open list
+    for i, o in enumerate(ops):
+        n = ar[i]
+        if o == oc.CONST:
+            tok = format_number(float(value[i]))
+        else:
+            tok = "(" + oc.NAMES[o] + (")" if n == 0 else "")
+        if n:
+            pending.append(n)
+        else:
+            while pending:
+                pending[-1] -= 1
+                if pending[-1]:
+                    break
+                pending.pop()
+                tok += ")"
+        tokens.append(tok)
+    return " ".join(tokens)
+
+
+class _Printer:
+    """The compiled printer's tables: function names by opcode, and the text of every
+    literal met so far by its bits (appended to as new constants appear)."""
+
+    def __init__(self) -> None:
+        names = [oc.NAMES.get(o, "").encode() for o in range(max(oc.NAMES) + 1)]
+        self.name_off = np.zeros(len(names) + 1, dtype=np.int64)
+        np.cumsum([len(b) for b in names], out=self.name_off[1:])
+        self.name_buf = np.frombuffer(b"".join(names), dtype=np.uint8).copy()
+        self.index = numba.typed.Dict.empty(numba.types.int64, numba.types.int64)
+        self.const_buf = np.zeros(1024, dtype=np.uint8)
+        self.const_off = np.zeros(65, dtype=np.int64)
+        self.count = 0
+        self.out = np.zeros(4096, dtype=np.uint8)
+
+    def add(self, bits: int, v: float) -> None:
+        tok = format_number(v).encode()
+        end = int(self.const_off[self.count]) + len(tok)
+        if end > self.const_buf.size:
+            self.const_buf = np.concatenate([self.const_buf, np.zeros(max(end, self.const_buf
+                                                                          .size), np.uint8)])
+        if self.count + 2 > self.const_off.size:
+            self.const_off = np.concatenate([self.const_off, np.zeros(self.const_off.size,
+                                                                      np.int64)])
+        start = int(self.const_off[self.count])
+        self.const_buf[start:end] = np.frombuffer(tok, dtype=np.uint8)
+        self.const_off[self.count + 1] = end
+        self.index[bits] = self.count
+        self.count += 1
+
+    def text(self, op: np.ndarray, arity: np.ndarray, value: np.ndarray) -> str:
+        need = 27 * op.size + 8  # a token is at most 24 characters, a space and its ")"s
+        if need > self.out.size:
+            self.out = np.zeros(2 * need, dtype=np.uint8)
+        bits = value.view(np.int64)
+        while True:
+            m = kernels.print_program(op, arity, bits, self.name_buf, self.name_off,
+                                      self.index, self.const_buf, self.const_off, self.out)
+            if m >= 0:
+                return self.out[:m].tobytes().decode("ascii")
+            i = -1 - m
+            self.add(int(bits[i]), float(value[i]))
+
+
+_PRINTER: _Printer | None = None
+
+
+def print_text(op: np.ndarray, arity: np.ndarray, value: np.ndarray) -> str:
+    """The Lisp text of well-formed prefix arrays (the compiled printer; equal to
+    :func:`print_python`, tested)."""
+    global _PRINTER
+    if _PRINTER is None:
+        _PRINTER = _Printer()
+    return _PRINTER.text(op, arity, value)
 
 
 def parse(text: str) -> Program:

@@ -11,6 +11,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from coevo.lang import kernels
 from coevo.lang import opcodes as oc
 from coevo.lang.generate import GeneratorConfig, random_tree
 from coevo.lang.program import Program
@@ -140,6 +141,20 @@ def breed(rng: np.random.Generator, mother: Program, father: Program, var: Varia
         child = crossover(rng, mother, father, var.p_internal)
     else:
         child = mother
+    if var.mutation_rate > 0.0 and rng.random() < var.mutation_rate:
+        name = var.mutations[int(rng.integers(len(var.mutations)))]
+        child = MUTATIONS[name](rng, child, gen)
+    return child
+
+
+def breed_fast(rng: np.random.Generator, mother: Program, father: Program,
+               var: VariationConfig, gen: GeneratorConfig) -> Program:
+    """:func:`breed` with the crossover compiled: the same draws in the same order, the same
+    offspring (tested); mutations, rare in the project's runs, stay in Python."""
+    crossed, op, ar, val = kernels.crossover_arrays(
+        rng, var.crossover_rate, var.p_internal, mother.op, mother.arity, mother.value,
+        father.op, father.arity, father.value)
+    child = Program.trusted(op, ar, val) if crossed else mother
     if var.mutation_rate > 0.0 and rng.random() < var.mutation_rate:
         name = var.mutations[int(rng.integers(len(var.mutations)))]
         child = MUTATIONS[name](rng, child, gen)

@@ -21,7 +21,8 @@ class Pool(Generic[G]):
         self.genomes: list[G] = []
         self.keys: list[str] = []
         self.ids: list[int] = []
-        self._fitness: list[float] = []
+        # fitness lives in one growing array, so that selection reads it without a copy
+        self._fitness = np.empty(16, dtype=np.float64)
         self._index: set[str] = set()
 
     def __len__(self) -> int:
@@ -32,16 +33,23 @@ class Pool(Generic[G]):
 
     @property
     def fitness(self) -> np.ndarray:
-        return np.asarray(self._fitness, dtype=np.float64)
+        """The members' fitness by slot: a read-only *view* that follows later changes
+        (copy it to keep a snapshot)."""
+        view = self._fitness[: len(self.genomes)]
+        view.flags.writeable = False
+        return view
 
     def add(self, genome: G, ident: int, fitness: float, key: str | None = None) -> None:
         k = self.key(genome) if key is None else key
         if k in self._index:
             raise ValueError(f"duplicate individual {k!r}")
+        n = len(self.genomes)
+        if n == self._fitness.shape[0]:
+            self._fitness = np.concatenate([self._fitness, np.empty(n, dtype=np.float64)])
+        self._fitness[n] = float(fitness)
         self.genomes.append(genome)
         self.keys.append(k)
         self.ids.append(ident)
-        self._fitness.append(float(fitness))
         self._index.add(k)
 
     def replace(self, slot: int, genome: G, ident: int, fitness: float,

@@ -1,0 +1,109 @@
+"""Same seed, same tables: run the bit-identity workload on two code trees and compare.
+
+    python benchmarks/same_tables.py --base /tmp/loop-base            # base tree vs this one
+    python benchmarks/same_tables.py --base-out DIR                   # vs tables kept in DIR
+
+Each run goes through ``python -m coevo run`` in a subprocess whose ``PYTHONPATH`` is the
+code tree, so the two sides import different ``coevo`` packages. Every table of every run
+is compared with ``pandas.testing.assert_frame_equal`` (exact: ``check_exact=True``), and
+the text files a run writes (``best.txt``, champions) byte for byte. Exit status 1 on any
+difference. The random streams decide every result, so a change that draws one number
+more, or in another order, shows here.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pandas as pd
+from pandas.testing import assert_frame_equal
+
+HERE = Path(__file__).resolve().parent.parent
+
+RUNS: dict[str, list[str]] = {
+    "pool1": ["experiments/bilat-pool-1.toml", "--set", "individuals=6000"],
+    "repeat1": ["experiments/bilat-repeat-1.toml", "--set", "individuals=4000",
+                "--set", "batch_size=7"],
+    "hp-mean": ["experiments/hosts-parasites-mean.toml", "--set", "epochs=5"],
+    "hp-min": ["experiments/hosts-parasites-min.toml", "--set", "epochs=3",
+               "--set", "virulence=0.75",
+               "--set", 'critters.sampling="uniform:0.5,hall_of_fame:0.5"'],
+}
+
+
+def run_all(tree: Path, out: Path, only: list[str]) -> dict[str, float]:
+    """Run each workload with the ``coevo`` of ``tree`` into ``out/<name>``; wall seconds."""
+    env = dict(os.environ, PYTHONPATH=str(tree))
+    times = {}
+    for name in only:
+        dest = out / name
+        t0 = time.perf_counter()
+        subprocess.run([sys.executable, "-m", "coevo", "run", *RUNS[name], "--out", str(dest),
+                        "--force"], cwd=HERE, env=env, check=True,
+                       stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        times[name] = time.perf_counter() - t0
+    return times
+
+
+def tables(run_dir: Path) -> list[str]:
+    return sorted(p.name[: -len(".parquet")] for p in run_dir.glob("*.parquet"))
+
+
+def compare(a: Path, b: Path) -> list[str]:
+    """Differences between two run folders (empty: identical)."""
+    sys.path.insert(0, str(HERE))
+    from coevo.runs.tables import read_table
+
+    problems = []
+    if tables(a) != tables(b):
+        problems.append(f"tables differ: {tables(a)} vs {tables(b)}")
+    for name in tables(a):
+        try:
+            assert_frame_equal(read_table(a, name), read_table(b, name), check_exact=True)
+        except AssertionError as e:
+            problems.append(f"{a.name}/{name}: {str(e).splitlines()[0:6]}")
+    texts = sorted(p.relative_to(a) for p in a.rglob("*") if p.suffix in (".txt", ".lisp",
+                                                                           ".json")
+                   and p.name not in ("run.json", "checkpoint.json")
+                   and "checkpoint" not in p.parts)
+    for rel in texts:
+        if not (b / rel).exists() or (a / rel).read_bytes() != (b / rel).read_bytes():
+            problems.append(f"{a.name}/{rel} differs")
+    ra, rb = a / "run.json", b / "run.json"
+    if ra.exists() and rb.exists():
+        ja, jb = json.loads(ra.read_text()), json.loads(rb.read_text())
+        for j in (ja, jb):
+            j.pop("compute_seconds", None)
+        if ja != jb:
+            problems.append(f"{a.name}/run.json differs: {ja} vs {jb}")
+    return problems
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--base", type=Path, help="code tree to compare against (runs it)")
+    ap.add_argument("--base-out", type=Path, help="folder of the base runs (kept or reused)")
+    ap.add_argument("--out", type=Path, default=Path("/tmp/same-tables"))
+    ap.add_argument("--only", nargs="*", default=list(RUNS))
+    args = ap.parse_args(argv)
+    base_out = args.base_out or args.out / "base"
+    if args.base is not None:
+        print("base:", run_all(args.base, base_out, args.only))
+    print("this:", run_all(HERE, args.out / "this", args.only))
+    problems = []
+    for name in args.only:
+        problems += compare(base_out / name, args.out / "this" / name)
+    for p in problems:
+        print("DIFFERENT:", p)
+    print("identical" if not problems else f"{len(problems)} difference(s)")
+    return 1 if problems else 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

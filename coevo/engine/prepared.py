@@ -1,0 +1,104 @@
+"""Fitness cases packed once for many engine calls: the single-pool GP's fast path.
+
+:func:`coevo.engine.batch.simulate_batch` checks and packs its cases on every call, which
+costs more than the trial itself when a steady-state run evaluates one offspring at a time
+(40000 calls in bilat-pool-1). :class:`PreparedCases` does that work once and then calls
+the same compiled task runners with the same arguments, so the results are those of
+``simulate_batch`` bit for bit (tested); :func:`trial_scores` is
+:func:`coevo.engine.trial.trial_score` compiled (tested on random trials).
+
+Coupling: this module calls ``numba_engine.run_tasks_serial`` / ``run_tasks_parallel``
+with ``simulate_batch``'s argument list; a change there must be made here too (the
+equivalence test fails otherwise).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numba as nb
+import numpy as np
+
+from coevo.engine import numba_engine as ne
+from coevo.engine.batch import _SERIAL_BELOW, _expand_cases, pack_programs, pack_segments
+from coevo.engine.trial import TURN_LIMIT
+from coevo.lang.program import Program
+
+_JIT = {"cache": True, "nogil": True, "error_model": "numpy"}
+
+
+@nb.njit(**_JIT)
+def trial_scores(steps, step_limit, sum_abs_turn, sum_turn, out):
+    """``trial_score`` elementwise into ``out``, with its operations in its order:
+    ``raw * excess * unbalance``, each penalty ``1 - 0.5 * min(1, x / (steps * limit))``
+    and 1 where no step survived."""
+    for i in range(steps.shape[0]):
+        n = steps[i]
+        full = n * TURN_LIMIT
+        if n == 0:
+            excess = 1.0
+            unbalance = 1.0
+        else:
+            excess = 1.0 - 0.5 * min(1.0, sum_abs_turn[i] / full)
+            unbalance = 1.0 - 0.5 * min(1.0, abs(sum_turn[i]) / full)
+        raw = n / step_limit if step_limit else 0.0
+        out[i] = raw * excess * unbalance
+    return out
+
+
+class PreparedCases:
+    """``cases`` (as :func:`simulate_batch` takes them) checked and packed once; then
+    :meth:`run` evaluates programs on every case."""
+
+    def __init__(self, cases, step_limit: int):
+        flat = _expand_cases(cases)
+        seg_ids: dict[int, int] = {}
+        seg_list: list[np.ndarray] = []
+        self.n_cases = len(flat)
+        course = np.empty(self.n_cases, dtype=np.int64)
+        pose = np.empty((self.n_cases, 3), dtype=np.float64)
+        for k, (segs, start) in enumerate(flat):
+            if id(segs) not in seg_ids:
+                seg_ids[id(segs)] = len(seg_list)
+                seg_list.append(segs)
+            course[k] = seg_ids[id(segs)]
+            pose[k] = start
+        self.segs, self.seg_off = pack_segments(seg_list)
+        self.course, self.pose = course, pose
+        self.step_limit = int(step_limit)
+        self._tasks: dict[int, tuple[np.ndarray, ...]] = {}
+
+    def _task_arrays(self, n_programs: int) -> tuple[np.ndarray, ...]:
+        t = self._tasks.get(n_programs)
+        if t is None:
+            t_prog = np.repeat(np.arange(n_programs, dtype=np.int64), self.n_cases)
+            t_case = np.tile(np.arange(self.n_cases, dtype=np.int64), n_programs)
+            t = self._tasks[n_programs] = (t_prog, np.ascontiguousarray(self.course[t_case]),
+                                           np.ascontiguousarray(self.pose[t_case]))
+        return t
+
+    def run(self, programs: Sequence[Program]) -> tuple[np.ndarray, ...]:
+        """``(steps, cause, sum_abs_turn, sum_turn, left, right, score)``, each
+        ``(len(programs), n_cases)``: what ``simulate_batch(programs, cases)`` gives."""
+        n = len(programs)
+        if n == 1:
+            cop, cia, cfa = programs[0].code
+            code_off = np.array([0, cop.shape[0]], dtype=np.int64)
+            max_code = int(cop.shape[0])
+        else:
+            cop, cia, cfa, code_off, max_code = pack_programs(programs)
+        t_prog, t_course, t_pose = self._task_arrays(n)
+        n_tasks = t_prog.shape[0]
+        outs = (np.zeros(n_tasks, np.int64), np.zeros(n_tasks, np.int8),
+                np.zeros(n_tasks, np.float64), np.zeros(n_tasks, np.float64),
+                np.zeros(n_tasks, np.int64), np.zeros(n_tasks, np.int64))
+        args = (cop, cia, cfa, code_off, self.segs, self.seg_off, t_prog, t_course, t_pose,
+                self.step_limit, max_code, *outs)
+        if n_tasks < _SERIAL_BELOW or nb.get_num_threads() == 1:
+            ne.run_tasks_serial(*args)
+        else:
+            ne.run_tasks_parallel(*args, nb.get_num_threads())
+        score = trial_scores(outs[0], self.step_limit, outs[2], outs[3],
+                             np.empty(n_tasks, np.float64))
+        shape = (n, self.n_cases)
+        return (*(o.reshape(shape) for o in outs), score.reshape(shape))

@@ -1,0 +1,74 @@
+"""Compiled selection and replacement, drawing exactly the numbers of the Python rules.
+
+Numba's ``Generator`` methods advance the same bit generator as NumPy's and, for the calls
+used here (``integers(0, n)``, ``integers(0, n, size)``, ``random()``), produce the same
+numbers (tested against :mod:`coevo.pools.selection` on random pools). The Python rules
+stay the definition; these are what the loops call for the built-in rules, one compiled call
+instead of a handful of NumPy calls on tiny arrays.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numba as nb
+
+_JIT = {"cache": True, "nogil": True}
+
+#: rule codes of the compiled rules, by the registered names
+SELECT_CODES = {"tournament": 0, "random": 1}
+REPLACE_CODES = {"inverse_tournament": 0, "worst": 1, "random": 2}
+
+
+@nb.njit(**_JIT)
+def _arg_best(fitness, draws, sign):
+    """``draws[argmax(sign * fitness[draws])]`` as NumPy picks it: the first of the best,
+    or the first NaN (NumPy's argmax and argmin both stop at a NaN)."""
+    best = draws[0]
+    bv = fitness[best]
+    if math.isnan(bv):
+        return best
+    for k in range(1, draws.shape[0]):
+        d = draws[k]
+        v = fitness[d]
+        if math.isnan(v):
+            return d
+        if (v > bv) if sign > 0 else (v < bv):
+            best, bv = d, v
+    return best
+
+
+@nb.njit(**_JIT)
+def select(rng, fitness, size, code):
+    """One parent by ``SELECT_CODES[code]``: ``selection.tournament`` or ``select_random``."""
+    n = fitness.shape[0]
+    if code == 0:
+        return _arg_best(fitness, rng.integers(0, n, size), 1)
+    return rng.integers(0, n)
+
+
+@nb.njit(**_JIT)
+def select_pair(rng, fitness, size, code):
+    """Two parents, mother first (two calls of :func:`select`)."""
+    a = select(rng, fitness, size, code)
+    b = select(rng, fitness, size, code)
+    return a, b
+
+
+@nb.njit(**_JIT)
+def replace_slot(rng, fitness, size, code):
+    """The slot to replace by ``REPLACE_CODES[code]``: ``inverse_tournament``, ``worst``
+    (no draw) or ``random``."""
+    n = fitness.shape[0]
+    if code == 0:
+        return _arg_best(fitness, rng.integers(0, n, size), -1)
+    if code == 1:
+        best = 0
+        for i in range(1, n):
+            v = fitness[i]
+            if math.isnan(fitness[best]):
+                break
+            if math.isnan(v) or v < fitness[best]:
+                best = i
+        return best
+    return rng.integers(0, n)
