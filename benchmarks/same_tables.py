@@ -21,7 +21,6 @@ import sys
 import time
 from pathlib import Path
 
-import pandas as pd
 from pandas.testing import assert_frame_equal
 
 HERE = Path(__file__).resolve().parent.parent

@@ -22,7 +22,6 @@ from coevo.pools.aggregators import AGGREGATORS
 from coevo.pools.pool import Pool
 from coevo.pools.selection import REPLACEMENT
 
-
 #: the registered replacement rules that have a compiled twin
 _REPLACE_CODE = {REPLACEMENT[name]: code for name, code in kernels.REPLACE_CODES.items()}
 
