@@ -23,7 +23,7 @@ from coevo.coevolution.encounters import ROLES, Encounters
 from coevo.coevolution.sampling import Sampler, shared_sample
 from coevo.critters.species import CritterSpecies
 from coevo.layouts.species import LayoutSpecies
-from coevo.pools.aggregators import AGGREGATORS
+from coevo.pools.aggregators import AGGREGATORS, agg_min, aggregate_1d
 from coevo.pools.pool import Pool
 from coevo.pools.selection import REPLACEMENT
 from coevo.pools.species import Species
@@ -63,6 +63,7 @@ class Side:
     pool: Pool
     sampler: Sampler
     records: list[list[tuple[int, float]]] = field(default_factory=list)
+    values: list[list[float]] = field(default_factory=list)  # the records' scores alone
     slot_of: dict[int, int] = field(default_factory=dict)
     hof: list[dict] = field(default_factory=list)  # epoch, id, fitness
     hof_genomes: list = field(default_factory=list)
@@ -74,11 +75,12 @@ class Side:
         return self.species.name
 
     def scores(self, slot: int) -> np.ndarray:
-        return np.asarray([s for _, s in self.records[slot]], dtype=np.float64)
+        return np.asarray(self.values[slot], dtype=np.float64)
 
     def add(self, genome, ident: int, record: list[tuple[int, float]], fitness: float) -> None:
         self.pool.add(genome, ident, fitness)
         self.records.append(list(record))
+        self.values.append([v for _, v in record])
         self.slot_of[ident] = len(self.pool) - 1
 
     def replace(self, slot: int, genome, ident: int, record: list[tuple[int, float]],
@@ -87,6 +89,7 @@ class Side:
         del self.slot_of[old]
         self.pool.replace(slot, genome, ident, fitness)
         self.records[slot] = list(record)
+        self.values[slot] = [v for _, v in record]
         self.slot_of[ident] = slot
         return old
 
@@ -140,8 +143,8 @@ class Coevolution:
                      for side in self.sides}
 
     def _fitness(self, side: Side, record: list[tuple[int, float]]) -> float:
-        return float(self._agg[side.name](np.asarray([s for _, s in record],
-                                                     dtype=np.float64)))
+        return aggregate_1d(self._agg[side.name],
+                            np.asarray([s for _, s in record], dtype=np.float64))
 
     def _play(self, log: EpochLog, members, pairs, initiator: str):
         scores, survived, rows, work = self.encounters.play(
@@ -154,8 +157,16 @@ class Coevolution:
         """Record an encounter on an opponent, if it is still in its pool."""
         slot = side.slot_of.get(ident)
         if slot is not None:
-            side.records[slot].append((opponent, float(score)))
-            side.pool.set_fitness(slot, self._fitness(side, side.records[slot]))
+            v = float(score)
+            side.records[slot].append((opponent, v))
+            values = side.values[slot]
+            values.append(v)
+            agg = self._agg[side.name]
+            if agg is agg_min:  # a running min is the min, exactly
+                fit = min(float(side.pool.fitness[slot]), v)
+            else:
+                fit = aggregate_1d(agg, np.asarray(values, dtype=np.float64))
+            side.pool.set_fitness(slot, fit)
 
     @staticmethod
     def shared_fitness(side: Side) -> np.ndarray:
@@ -354,7 +365,7 @@ class Coevolution:
             enc = side.species.encode
             return {"genomes": [enc(g) for g in side.pool.genomes], "ids": list(side.pool.ids),
                     "fitness": side.pool.fitness.tolist(),
-                    "records": [[[o, s] for o, s in rec] for rec in side.records],
+                    "records": [list(rec) for rec in side.records],  # tuples: arrays
                     "hof": side.hof, "hof_genomes": [enc(g) for g in side.hof_genomes],
                     "next_id": side.next_id, "births": side.births}
         return {"epochs_done": self.epochs_done, "encounter_count": self.encounters.count,
@@ -366,11 +377,12 @@ class Coevolution:
             st = state["sides"][side.name]
             dec = side.species.decode
             side.pool = Pool(key=side.pool.key)
-            side.records, side.slot_of = [], {}
+            side.records, side.values, side.slot_of = [], [], {}
             for g, i, f, rec in zip(st["genomes"], st["ids"], st["fitness"], st["records"],
                                     strict=True):
                 side.pool.add(dec(g), int(i), float(f))
                 side.records.append([(int(o), float(s)) for o, s in rec])
+                side.values.append([float(s) for _, s in rec])
                 side.slot_of[int(i)] = len(side.pool) - 1
             side.hof = [dict(h) for h in st["hof"]]
             side.hof_genomes = [dec(g) for g in st["hof_genomes"]]

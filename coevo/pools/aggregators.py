@@ -40,5 +40,20 @@ def agg_regret(scores: np.ndarray) -> np.ndarray:
     return np.mean(scores, axis=-1) - np.min(scores, axis=-1)
 
 
+def aggregate_1d(agg, scores: np.ndarray) -> float:
+    """``float(agg(scores))`` for one 1-d float64 record, bit for bit, with NumPy's
+    per-call overhead cut where the definition allows: ``np.mean`` of a 1-d float64 array
+    *is* ``np.add.reduce`` (the same pairwise sum) divided by its length, and ``np.min`` /
+    ``np.max`` are ``np.minimum.reduce`` / ``np.maximum.reduce`` (tested against the
+    registry on random records)."""
+    if agg is agg_mean and scores.shape[0]:
+        return float(np.add.reduce(scores)) / scores.shape[0]
+    if agg is agg_min and scores.shape[0]:
+        return float(np.minimum.reduce(scores))
+    if agg is agg_max and scores.shape[0]:
+        return float(np.maximum.reduce(scores))
+    return float(agg(scores))
+
+
 def aggregate(name: str, scores) -> np.ndarray:
     return AGGREGATORS[name](np.asarray(scores, dtype=np.float64))

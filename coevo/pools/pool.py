@@ -23,6 +23,7 @@ class Pool(Generic[G]):
         self.ids: list[int] = []
         # fitness lives in one growing array, so that selection reads it without a copy
         self._fitness = np.empty(16, dtype=np.float64)
+        self._view: np.ndarray | None = None
         self._index: set[str] = set()
 
     def __len__(self) -> int:
@@ -35,8 +36,11 @@ class Pool(Generic[G]):
     def fitness(self) -> np.ndarray:
         """The members' fitness by slot: a read-only *view* that follows later changes
         (copy it to keep a snapshot)."""
-        view = self._fitness[: len(self.genomes)]
-        view.flags.writeable = False
+        n = len(self.genomes)
+        view = self._view
+        if view is None or view.shape[0] != n or view.base is not self._fitness:
+            view = self._view = self._fitness[:n]
+            view.flags.writeable = False
         return view
 
     def add(self, genome: G, ident: int, fitness: float, key: str | None = None) -> None:

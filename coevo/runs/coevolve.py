@@ -9,7 +9,7 @@ from pathlib import Path
 from coevo.coevolution.config import CoevolveConfig
 from coevo.coevolution.loop import Coevolution, EpochLog
 from coevo.runs.config import ConfigError, dump_toml, from_dict, to_dict
-from coevo.runs.folder import RunFolder
+from coevo.runs.folder import RunFolder, write_checkpoint
 from coevo.runs.io import read_json, write_json, write_text
 from coevo.runs.kinds import RUN_KINDS
 from coevo.runs.replay import format_replay, read_program, replay
@@ -86,7 +86,7 @@ class CoevolveRun:
             ident, genome = log.champions[side.name]
             suffix, text = side.species.champion_file(genome, ident, e, self.cfg.experiment)
             write_text(self.folder.champions / f"{side.name}-epoch{e:04d}.{suffix}", text)
-        write_json(self.folder.checkpoint, {
+        write_checkpoint(self.folder.checkpoint, {
             "loop": self.loop.state(), "critter_steps": self.critter_steps,
             "elapsed": self.elapsed})
 

@@ -11,11 +11,12 @@
 
 from __future__ import annotations
 
+import json
 import shutil
 from pathlib import Path
 
 from coevo.runs.config import ConfigError, read_toml
-from coevo.runs.io import read_json
+from coevo.runs.io import read_json, write_text
 
 #: What a run writes (removed by :meth:`RunFolder.clear`, for ``--force``).
 OUTPUTS: tuple[str, ...] = ("run.json", "best.txt", "checkpoint", "champions", "figures",
@@ -92,3 +93,11 @@ class RunFolder:
                 shutil.rmtree(p)
             elif p.exists():
                 p.unlink()
+
+
+def write_checkpoint(path: str | Path, state: dict) -> None:
+    """Write a checkpoint atomically as compact JSON: the same content as ``write_json``
+    (``read_json`` reads either), but through the C encoder, which ``indent`` turns off;
+    a coevolution's checkpoint holds every recorded encounter and cost seconds per epoch
+    indented."""
+    write_text(path, json.dumps(state, separators=(",", ":")) + "\n")

@@ -13,7 +13,7 @@ import pandas as pd
 from coevo.critters.gp import Births, GPConfig, SteadyStateGP
 from coevo.engine.trial import CAUSES
 from coevo.runs.config import ConfigError, dump_toml, from_dict, to_dict
-from coevo.runs.folder import RunFolder
+from coevo.runs.folder import RunFolder, write_checkpoint
 from coevo.runs.io import read_json, write_json, write_parquet, write_text
 from coevo.runs.kinds import RUN_KINDS
 from coevo.runs.replay import format_replay, read_program, replay
@@ -179,7 +179,7 @@ class EvolveRun:
                       SUMMARY.frame(self.summary, len(self.cases)))
         pool = self.gp.pool
         write_text(self.folder.best, pool.keys[pool.best()] + "\n")
-        write_json(self.folder.checkpoint, {
+        write_checkpoint(self.folder.checkpoint, {
             "gp": self.gp.state(), "summary": self.summary,
             "critter_steps": self.critter_steps, "elapsed": self.elapsed,
             "next_summary": self._next_summary})
