@@ -18,7 +18,7 @@ from coevo.engine.prepared import PreparedCases
 from coevo.engine.trial import STEP_LIMIT
 from coevo.lang.program import Program, parse
 from coevo.pools import kernels
-from coevo.pools.aggregators import AGGREGATORS
+from coevo.pools.aggregators import AGGREGATORS, aggregate_rows
 from coevo.pools.pool import Pool
 from coevo.pools.selection import REPLACEMENT
 
@@ -111,7 +111,7 @@ class SteadyStateGP:
         the paper's algorithm, and packing per call cost more than small trials)."""
         steps, cause, _, _, _, _, score = self._prepared.run(programs)
         work = int(steps.sum() + np.count_nonzero(cause))
-        return _Evaluated(steps, cause, work), score, self._aggregate(score)
+        return _Evaluated(steps, cause, work), score, aggregate_rows(self._aggregate, score)
 
     def step(self, limit: int | None = None) -> Births:
         """Evaluate the initial pool (first call) or breed, evaluate and insert one batch of

@@ -55,5 +55,15 @@ def aggregate_1d(agg, scores: np.ndarray) -> float:
     return float(agg(scores))
 
 
+def aggregate_rows(agg, scores: np.ndarray) -> np.ndarray:
+    """``agg(scores)`` over the last axis of a ``(n, n_cases)`` float64 array; with one
+    case the built-in aggregates are that case's score (a mean, min, max or median of one
+    number is the number: the same bits, tested), without a reduction per call."""
+    if scores.ndim == 2 and scores.shape[1] == 1 and agg in (agg_mean, agg_min, agg_max,
+                                                               agg_median):
+        return scores[:, 0].copy()
+    return agg(scores)
+
+
 def aggregate(name: str, scores) -> np.ndarray:
     return AGGREGATORS[name](np.asarray(scores, dtype=np.float64))
