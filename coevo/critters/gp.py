@@ -15,13 +15,17 @@ import numpy as np
 from coevo import limits
 from coevo.critters.config import CritterConfig
 from coevo.critters.species import CritterSpecies
-from coevo.engine.batch import simulate_batch
+from coevo.engine.prepared import PreparedCases
 from coevo.engine.scores import check_score, score_of
 from coevo.engine.trial import CELL, STEP_LIMIT
 from coevo.lang.program import Program, parse
-from coevo.pools.aggregators import AGGREGATORS
+from coevo.pools import kernels
+from coevo.pools.aggregators import AGGREGATORS, aggregate_rows
 from coevo.pools.pool import Pool
 from coevo.pools.selection import REPLACEMENT
+
+#: the registered replacement rules that have a compiled twin
+_REPLACE_CODE = {REPLACEMENT[name]: code for name, code in kernels.REPLACE_CODES.items()}
 
 
 @dataclass(frozen=True)
@@ -96,16 +100,20 @@ class SteadyStateGP:
         self.born = 0
         self._aggregate = AGGREGATORS[cfg.aggregate]
         self._replace = REPLACEMENT[cfg.replacement]
+        self._replace_code = _REPLACE_CODE.get(self._replace)  # None: no compiled twin
+        self._prepared = PreparedCases(self.cases, cfg.step_limit, cfg.cell)
 
     @property
     def done(self) -> bool:
         return self.born >= self.cfg.individuals
 
     def _evaluate(self, programs: list[Program]):
-        res = simulate_batch(programs, self.cases, step_limit=self.cfg.step_limit,
-                             cell=self.cfg.cell)
-        score = score_of(self.cfg.score, res, self.cfg.cell)
-        return res, score, self._aggregate(score)
+        """Every program on every case (the cases packed once: one offspring at a time is
+        the paper's algorithm, and packing per call cost more than small trials)."""
+        res, paper = self._prepared.run(programs)
+        score = paper if self.cfg.score == "paper" else score_of(self.cfg.score, res,
+                                                                 self.cfg.cell)
+        return res, score, aggregate_rows(self._aggregate, score)
 
     def step(self, limit: int | None = None) -> Births:
         """Evaluate the initial pool (first call) or breed, evaluate and insert one batch of
@@ -122,15 +130,19 @@ class SteadyStateGP:
         ids = np.arange(self.born, self.born + n)
         inserted = np.zeros(n, dtype=bool)
         replaced = np.full(n, -1, dtype=np.int64)
-        pf = self.pool.fitness
+        pf = self.pool.fitness  # a live view: it follows the replacements below
+        if_better = self.cfg.insertion == "if_better"
+        size, code = self.cfg.replacement_size, self._replace_code
         for k in range(n):
-            slot = self._replace(self.rng_replace, pf, self.cfg.replacement_size)
-            if self.cfg.insertion == "if_better" and not fit[k] > pf[slot]:
+            if code is None:
+                slot = self._replace(self.rng_replace, pf, size)
+            else:  # the same draws, compiled
+                slot = kernels.replace_slot(self.rng_replace, pf, size, code)
+            if if_better and not fit[k] > pf[slot]:
                 continue
             replaced[k] = self.pool.ids[slot]
             self.pool.replace(slot, kids[k], int(ids[k]), float(fit[k]))
             self.case_score[slot] = case_score[k]
-            pf[slot] = fit[k]
             inserted[k] = True
         self.born += n
         return Births(ids, parents, kids, case_score, res.steps, res.cause, res.cells, fit,

@@ -40,5 +40,30 @@ def agg_regret(scores: np.ndarray) -> np.ndarray:
     return np.mean(scores, axis=-1) - np.min(scores, axis=-1)
 
 
+def aggregate_1d(agg, scores: np.ndarray) -> float:
+    """``float(agg(scores))`` for one 1-d float64 record, bit for bit, with NumPy's
+    per-call overhead cut where the definition allows: ``np.mean`` of a 1-d float64 array
+    *is* ``np.add.reduce`` (the same pairwise sum) divided by its length, and ``np.min`` /
+    ``np.max`` are ``np.minimum.reduce`` / ``np.maximum.reduce`` (tested against the
+    registry on random records)."""
+    if agg is agg_mean and scores.shape[0]:
+        return float(np.add.reduce(scores)) / scores.shape[0]
+    if agg is agg_min and scores.shape[0]:
+        return float(np.minimum.reduce(scores))
+    if agg is agg_max and scores.shape[0]:
+        return float(np.maximum.reduce(scores))
+    return float(agg(scores))
+
+
+def aggregate_rows(agg, scores: np.ndarray) -> np.ndarray:
+    """``agg(scores)`` over the last axis of a ``(n, n_cases)`` float64 array; with one
+    case the built-in aggregates are that case's score (a mean, min, max or median of one
+    number is the number: the same bits, tested), without a reduction per call."""
+    if scores.ndim == 2 and scores.shape[1] == 1 and agg in (agg_mean, agg_min, agg_max,
+                                                               agg_median):
+        return scores[:, 0].copy()
+    return agg(scores)
+
+
 def aggregate(name: str, scores) -> np.ndarray:
     return AGGREGATORS[name](np.asarray(scores, dtype=np.float64))

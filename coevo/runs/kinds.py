@@ -177,9 +177,9 @@ def new_run(kind: RunKind, cfg: Any, folder: RunFolder, force: bool = False) -> 
 
 def resume_run(folder: RunFolder) -> Run:
     """The run of ``folder``, locked and continued from its last checkpoint."""
-    if not folder.is_run():
-        folder.read_config()  # raises: no such folder, or not a run folder
-    lock = _hold(folder)
+    if not folder.path.is_dir():
+        folder.read_config()  # raises: no such folder
+    lock = _hold(folder)  # first: a run just starting in it has no config.toml yet
     try:
         kind, cfg = folder_run(folder)
         _check_memory(kind, cfg, str(folder))

@@ -81,6 +81,9 @@ def test_a_lock_left_by_a_killed_process_does_not_block(tmp_path, capsys):
     first = coevo("run", "bilat-pool-1", "--out", str(out), *LONG)
     try:
         wait_for_lock(folder, first)
+        deadline = time.time() + 120  # killed once there is a run to resume
+        while not folder.config.exists() and time.time() < deadline:
+            time.sleep(0.01)
         time.sleep(0.3)
     finally:
         os.kill(first.pid, signal.SIGKILL)
