@@ -177,9 +177,9 @@ def new_run(kind: RunKind, cfg: Any, folder: RunFolder, force: bool = False) -> 
 
 def resume_run(folder: RunFolder) -> Run:
     """The run of ``folder``, locked and continued from its last checkpoint."""
-    if not folder.path.is_dir():
-        folder.read_config()  # raises: no such folder
-    lock = _hold(folder)  # first: a run just starting in it has no config.toml yet
+    if not folder.is_run() and not folder.lock.exists():
+        folder.read_config()  # raises: no such folder, or not a run folder (left untouched)
+    lock = _hold(folder)  # before the config: a run just starting has none yet, but the lock
     try:
         kind, cfg = folder_run(folder)
         _check_memory(kind, cfg, str(folder))
