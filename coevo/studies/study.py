@@ -20,7 +20,8 @@ from typing import Any
 from coevo.runs.config import ConfigError
 
 #: The keys a study file may hold.
-STUDY_KEYS = ("study", "description", "experiments", "seeds", "retries", "set", "grid")
+STUDY_KEYS = ("study", "description", "experiments", "seeds", "retries", "set", "grid",
+              "conditions")
 #: Keys the study sets itself (``seed`` comes from ``seeds``), refused in ``[set]``/``[grid]``.
 RESERVED_KEYS = ("seed",)
 #: Longest condition name accepted: it is a folder name, with room for the study path.
@@ -75,21 +76,27 @@ class Study:
     set: tuple[tuple[str, Any], ...]
     grid: tuple[tuple[str, tuple[Any, ...]], ...]
     retries: int = 1
+    named: tuple[tuple[str, tuple[tuple[str, Any], ...]], ...] = ()
 
     @property
     def grid_keys(self) -> tuple[str, ...]:
         return tuple(k for k, _ in self.grid)
 
     def conditions(self) -> list[Condition]:
-        """The product of the experiments and the grid axes, in file order."""
+        """The product of the experiments, the named conditions (``[conditions.NAME]``, if
+        any) and the grid axes, in file order."""
         keys = self.grid_keys
+        named = self.named or (("", ()),)
         out = []
         for exp in self.experiments:
-            for point in itertools.product(*(values for _, values in self.grid)):
-                overrides = tuple(zip(keys, point, strict=True))
-                parts = [f"experiment={exp.stem}"] if len(self.experiments) > 1 else []
-                parts += [f"{k}={_name_value(v)}" for k, v in overrides]
-                out.append(Condition(",".join(parts) or "base", exp, overrides))
+            for cname, fixed in named:
+                for point in itertools.product(*(values for _, values in self.grid)):
+                    overrides = tuple(fixed) + tuple(zip(keys, point, strict=True))
+                    parts = [f"experiment={exp.stem}"] if len(self.experiments) > 1 else []
+                    parts += [cname] if cname else []
+                    parts += [f"{k}={_name_value(v)}" for k, v in zip(keys, point,
+                                                                       strict=True)]
+                    out.append(Condition(",".join(parts) or "base", exp, overrides))
         return out
 
     def runs(self) -> list[RunSpec]:
@@ -306,8 +313,26 @@ def load_study(path: str | Path) -> Study:
                 raise ConfigError(f"{k}[{i}]: value {v!r} is listed twice")
         grid.append((key, tuple(values)))
 
+    named = []
+    table = data.get("conditions", {})
+    if not isinstance(table, dict):
+        raise ConfigError(f"{where}: conditions: expected tables [conditions.NAME] of "
+                          f"overrides, got {table!r}")
+    grid_keys = {k for k, _ in grid}
+    for cname, body in table.items():
+        k = f"{where}: conditions.{cname}"
+        if not _NAME.match(cname) or "=" in cname:
+            raise ConfigError(f"{k}: a condition's name is letters, digits, . _ and -")
+        if not isinstance(body, dict):
+            raise ConfigError(f"{k}: expected a table of overrides, got {body!r}")
+        overrides = _keyed(body, f"conditions.{cname}", where)
+        for key, value in overrides:
+            _check_value(value, f"{k}.{key}")
+            if key in set_keys or key in grid_keys:
+                raise ConfigError(f"{k}.{key}: also in [set] or [grid]; give a key in one")
+        named.append((cname, tuple(overrides)))
     study = Study(where, name, description, experiments, _seeds(data["seeds"], where),
-                  tuple(sets), tuple(grid), retries)
+                  tuple(sets), tuple(grid), retries, tuple(named))
     names = [c.name for c in study.conditions()]
     for n in names:
         if len(n) > MAX_CONDITION_NAME:

@@ -66,6 +66,7 @@ def _definition(study: Study, folder: Path) -> dict:
                         for e in study.experiments],
         "seeds": list(study.seeds), "set": [list(kv) for kv in study.set],
         "grid": [[k, list(v)] for k, v in study.grid], "retries": study.retries,
+        "conditions": [[n, [list(kv) for kv in ov]] for n, ov in study.named],
         "runs": [{"run": s.run_id, "condition": s.condition.name,
                   "experiment": s.condition.experiment.path,
                   "experiment_sha256": s.condition.experiment.sha256, "seed": s.seed,
@@ -212,6 +213,10 @@ def run_task(job: Job) -> dict:
     failing run: the error comes back as data, so the driver records and retries it."""
     import numba
 
+    # numba re-reads its environment when it compiles; keep it saying what the worker's
+    # thread pool was started with, or a compile in mid-run fails ("cannot set
+    # NUMBA_NUM_THREADS to a different value once the threads have been launched")
+    os.environ["NUMBA_NUM_THREADS"] = str(numba.config.NUMBA_NUM_THREADS)
     numba.set_num_threads(1)  # one core per worker, also on clusters started by hand
     worker = _worker_address()
     with _locked(job.lock):  # an earlier attempt still running (a killed driver's) ends first

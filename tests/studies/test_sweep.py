@@ -467,3 +467,26 @@ def test_one_driver_per_study_folder(tmp_path):
         with pytest.raises(ConfigError, match="another `coevo sweep` is running"):
             run_sweep(study, out)
     assert not list(out.glob("aggregate=*"))
+
+
+def test_named_conditions_are_conditions_of_their_own(tmp_path):
+    from coevo.studies.study import load_study
+
+    study = tmp_path / "named.toml"
+    study.write_text('study = "named"\nexperiments = ["hosts-parasites-mean"]\nseeds = 2\n'
+                     '[set]\n"critters.pool_size" = 20\n'
+                     '[conditions.baseline]\n'
+                     '[conditions.combo]\nvirulence = 0.75\n"layouts.minimal_criterion" = true\n'
+                     '[grid]\naggregate = ["mean", "min"]\n')
+    s = load_study(study)
+    names = [c.name for c in s.conditions()]
+    assert names == ["baseline,aggregate=mean", "baseline,aggregate=min",
+                     "combo,aggregate=mean", "combo,aggregate=min"]
+    runs = {r.run_id: r.sets for r in s.runs()}
+    assert runs["combo,aggregate=min/seed-2"] == (
+        "critters.pool_size=20", "virulence=0.75", "layouts.minimal_criterion=true",
+        'aggregate="min"')
+    study.write_text('study = "bad"\nexperiments = ["hosts-parasites-mean"]\nseeds = 1\n'
+                     '[set]\nvirulence = 0.5\n[conditions.x]\nvirulence = 0.75\n')
+    with pytest.raises(ConfigError, match=r"conditions\.x\.virulence: also in \[set\]"):
+        load_study(study)
