@@ -49,9 +49,9 @@ def load(study: Path) -> tuple[pd.DataFrame, pd.DataFrame]:
     return s, bests
 
 
-def checkpoint_table(s: pd.DataFrame) -> pd.DataFrame:
+def checkpoint_table(s: pd.DataFrame, checkpoints=CHECKPOINTS) -> pd.DataFrame:
     rows = []
-    for k, (exp, at) in enumerate((e, c) for e in EXPERIMENTS for c in CHECKPOINTS):
+    for k, (exp, at) in enumerate((e, c) for e in EXPERIMENTS for c in checkpoints):
         x = s[(s["experiment"] == exp) & (s["individuals"] == at)].copy()
         x["condition"] = exp
         d = describe(x, "best_fitness", seed=np.random.SeedSequence([12, k]))
@@ -107,14 +107,17 @@ def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("study", type=Path)
     ap.add_argument("--out", type=Path, default=Path("results/studies/paper-replication"))
+    ap.add_argument("--checkpoints", default=",".join(map(str, CHECKPOINTS)),
+                    help="individuals at which the table reports the best fitness")
     args = ap.parse_args(argv)
+    checkpoints = tuple(int(c) for c in args.checkpoints.split(","))
     out = args.out
     s, bests = load(args.study)
     write_parquet(out / "summary.parquet", s)
     write_text(out / "bests.csv", bests.to_csv(index=False))
-    paths = write_tables(checkpoint_table(s), out / "best_fitness")
+    paths = write_tables(checkpoint_table(s, checkpoints), out / "best_fitness")
 
-    final = s[s["individuals"] == 40000].copy()
+    final = s[s["individuals"] == checkpoints[-1]].copy()
     final["condition"] = final["experiment"]
     paths += write_tables(compare(final, "best_fitness"), out / "tests_40000")
     a = final.loc[final["experiment"] == "bilat-pool-1", "best_fitness"].to_numpy()

@@ -1,0 +1,2 @@
+;; critter 98414, epoch 99
+(* (turn (iflte (turn (- (- 0 (- (look-for-obstacle 2) (abs 0.01))) (look-for-obstacle (% 0.01 0.1)))) (abs (+ (- 0 2) (* 0 0))) (* (abs 0.01) (- 0.01 0.5)) (- 0 (* (* (* 2 0.01) (- 0 (look-for-obstacle (look-for-obstacle 0)))) (+ (iflte 0.01 0 0.5 (- 0 (iflte (turn (- 0 (look-for-obstacle (- (% 0.01 0.01) (abs 0.01))))) 0.01 (- 0.01 0.5) (turn 0.01)))) (look-for-obstacle 0)))))) (abs (% (+ (look-for-obstacle (* (abs 0.01) (+ (- 0 2) (* 0 0)))) 0.1) 0.5)))

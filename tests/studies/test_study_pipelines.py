@@ -1,0 +1,78 @@
+"""Every committed study's pipeline on tiny settings: its file loads, each of its
+conditions runs, and the analysis scripts read a tiny study folder into their tables."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+from pathlib import Path
+
+import pandas as pd
+import pytest
+
+from coevo.runs.folder import RunFolder
+from coevo.runs.kinds import close_run, load_experiment, new_run
+from coevo.studies.study import load_study
+
+ROOT = Path(__file__).resolve().parents[2]
+STUDIES = sorted((ROOT / "experiments" / "studies").glob("*.toml"))
+#: Overrides that make any run of either kind tiny.
+TINY = {"evolve": ["pool_size=12", "individuals=24", "summary_every=12"],
+        "coevolve": ["critters.pool_size=12", "layouts.pool_size=4", "epochs=1",
+                     "critters.batch_size=4", "layouts.batch_size=2"]}
+
+
+@pytest.mark.parametrize("path", STUDIES, ids=lambda p: p.stem)
+def test_each_condition_of_each_study_runs_tiny(path, tmp_path):
+    study = load_study(path)
+    assert study.runs()
+    for cond in study.conditions():
+        spec = next(r for r in study.runs() if r.condition == cond)
+        sets = [s for s in spec.sets if not s.startswith(("epochs=", "individuals="))]
+        kind, _ = load_experiment(cond.experiment.path, spec.seed, sets)
+        kind, cfg = load_experiment(cond.experiment.path, spec.seed, sets + TINY[kind.name])
+        run = new_run(kind, cfg, RunFolder(tmp_path / cond.name.replace(",", "_")))
+        try:
+            run.run()
+        finally:
+            close_run(run)
+        assert run.done, cond.name
+
+
+def _sweep(study: Path, out: Path) -> None:
+    r = subprocess.run([sys.executable, "-m", "coevo", "sweep", str(study), "--out", str(out),
+                        "--workers", "1"], cwd=ROOT, capture_output=True, text=True,
+                       timeout=600)
+    assert r.returncode == 0, r.stderr[-2000:]
+
+
+def test_analysis_scripts_on_tiny_studies(tmp_path):
+    rep = tmp_path / "rep.toml"
+    rep.write_text('study = "rep"\nexperiments = ["bilat-pool-1", "bilat-repeat-1", '
+                   '"bilat-repeat-min"]\nseeds = 2\n[set]\npool_size = 12\nindividuals = 48\n'
+                   'summary_every = 12\n')
+    _sweep(rep, tmp_path / "rep")
+    out = tmp_path / "rep-out"
+    r = subprocess.run([sys.executable, "analysis/paper_replication.py", str(tmp_path / "rep"),
+                        "--out", str(out), "--checkpoints", "24,36,48"], cwd=ROOT,
+                       capture_output=True, text=True, timeout=600)
+    assert r.returncode == 0, r.stderr[-2000:]
+    table = pd.read_csv(out / "best_fitness.csv")
+    assert len(table) == 9 and set(table["n"]) == {2}
+    assert (out / "figure2-trail-bilat-pool-1.png").is_file()
+    assert not list(out.rglob("births*"))  # studies commit no births tables
+
+    eng = tmp_path / "eng.toml"
+    eng.write_text('study = "eng"\nexperiments = ["hosts-parasites-mean"]\nseeds = 2\n[set]\n'
+                   '"critters.pool_size" = 12\n"layouts.pool_size" = 4\nepochs = 2\n'
+                   '[conditions.zero-sum]\n[conditions.virulence]\nvirulence = 0.75\n')
+    _sweep(eng, tmp_path / "eng")
+    out = tmp_path / "eng-out"
+    r = subprocess.run([sys.executable, "analysis/engagement.py", str(tmp_path / "eng"),
+                        "--out", str(out), "--baseline", "zero-sum"], cwd=ROOT,
+                       capture_output=True, text=True, timeout=600)
+    assert r.returncode == 0, r.stderr[-2000:]
+    runs = pd.read_csv(out / "runs.csv")
+    assert len(runs) == 4 and runs["median_steps_last_fifth"].between(0, 300).all()
+    tests = pd.read_csv(out / "tests.csv")
+    assert set(tests["a"]) == {"virulence"} and set(tests["b"]) == {"zero-sum"}
