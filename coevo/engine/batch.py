@@ -13,7 +13,8 @@ from coevo.engine import numba_engine as ne
 from coevo.engine.trial import CAUSES, CELL, STEP_LIMIT, Trial, penalties, trial_score
 from coevo.lang.program import Program, parse
 from coevo.limits import MAX_STEP_LIMIT
-from coevo.world.course import Course, CourseError, check_pose, check_segments
+from coevo.world.course import Course, CourseError, check_motion, check_pose, check_segments
+from coevo.world.draws import M64
 
 _SERIAL_BELOW = 32  # tasks
 
@@ -79,6 +80,45 @@ def _check_origin(origin) -> tuple[float, float] | None:
     return x0, y0
 
 
+def check_noise(sensor_noise, motor_noise) -> tuple[float, float]:
+    """The two noise levels (standard deviations) as floats, finite and >= 0."""
+    out = []
+    for name, v in (("sensor_noise", sensor_noise), ("motor_noise", motor_noise)):
+        try:
+            f = float(v)
+        except (TypeError, ValueError):
+            raise ValueError(f"{name} must be a number, got {v!r}") from None
+        if not (math.isfinite(f) and f >= 0.0):
+            raise ValueError(f"{name} must be a finite standard deviation >= 0, got {v!r}")
+        out.append(f)
+    return out[0], out[1]
+
+
+def _check_seed(seed) -> np.uint64:
+    if isinstance(seed, bool) or not isinstance(seed, int | np.integer) or seed < 0:
+        raise ValueError(f"seed must be a non-negative integer, got {seed!r}")
+    return np.uint64(int(seed) & M64)
+
+
+def _key_words(key, n: int, where: str) -> np.ndarray:
+    """``key`` as ``(rows, n)`` uint64 identity words (negative integers wrap)."""
+    try:
+        arr = np.asarray(key)
+    except (TypeError, ValueError):
+        arr = None
+    if arr is None or not np.issubdtype(arr.dtype, np.integer):
+        raise ValueError(f"{where} must be integers, got {key!r}")
+    return np.ascontiguousarray(arr.astype(np.int64).astype(np.uint64).reshape(-1, n))
+
+
+def _motion_of(course_or_segments, motion, n: int) -> np.ndarray | None:
+    if motion is not None:
+        return check_motion(motion, n)
+    if isinstance(course_or_segments, Course):
+        return course_or_segments.motion
+    return None
+
+
 def _grid_from(brute: bool, grid_from: int) -> int:
     return np.iinfo(np.int64).max if brute else int(grid_from)
 
@@ -98,7 +138,8 @@ def coverage_origin(segments: np.ndarray) -> tuple[float, float]:
 
 def simulate(prog: Program | str, segments, start=None, step_limit: int = STEP_LIMIT, *,
              cell: float = CELL, origin=None, brute: bool = False,
-             grid_from: int = ne.GRID_FROM) -> Trial:
+             grid_from: int = ne.GRID_FROM, motion=None, sensor_noise: float = 0.0,
+             motor_noise: float = 0.0, seed: int = 0, key=(0, 0, 0)) -> Trial:
     """Run one trial of ``prog`` on ``segments`` (an ``(n, 4)`` array or a Course) from
     ``start`` ``(x, y, heading)``; a Course's first start is the default.
 
@@ -107,6 +148,12 @@ def simulate(prog: Program | str, segments, start=None, step_limit: int = STEP_L
     segment for every ray and collision test, no look reuse): the same results, slower; it
     is kept for the tests and the benchmark. Courses of fewer than ``grid_from`` segments
     skip the broad phase's grid, which costs more than it saves there (0 forces it).
+
+    Moving and blinking segments (dynamics.md): ``motion`` ``(n, 8)`` (columns
+    :data:`coevo.world.course.MOTION_COLUMNS`), by default a Course's own. Noise:
+    ``sensor_noise`` and ``motor_noise`` are standard deviations (look value, revolutions);
+    the draws are keyed by ``seed`` and the trial's identity ``key`` = ``(individual,
+    opponent or case, start)`` (:mod:`coevo.world.draws`).
     """
     prog = as_program(prog)
     if start is None:
@@ -114,6 +161,10 @@ def simulate(prog: Program | str, segments, start=None, step_limit: int = STEP_L
             raise CourseError("simulate needs a start pose (x, y, heading)")
         start = segments.starts[0]
     segs = _segments_of(segments, "segments")
+    mot = _motion_of(segments, motion, len(segs))
+    sig_s, sig_m = check_noise(sensor_noise, motor_noise)
+    seed_w = _check_seed(seed)
+    k1, k2, k3 = (np.uint64(w) for w in _key_words(key, 3, "key")[0])
     x, y, h = check_pose(start)
     steps = _check_step_limit(step_limit)
     cell = _check_cell(cell)
@@ -125,7 +176,9 @@ def simulate(prog: Program | str, segments, start=None, step_limit: int = STEP_L
     scratch = ne.new_scratch(len(segs), steps)
     n, cause, sabs, ssig, left, right, cells = ne.run_trial(
         cop, cia, cfa, 0, len(cop), segs, 0, len(segs), 0, grid, x, y, h, steps, trail, True,
-        stack, scratch, _grid_from(brute, grid_from), not brute, ox, oy, cell)
+        stack, scratch, _grid_from(brute, grid_from), not brute, ox, oy, cell,
+        np.zeros((1, 8)) if mot is None else mot, mot is not None, sig_s, sig_m, seed_w,
+        k1, k2, k3)
     trail = trail[: n + 1].copy()
     trail.setflags(write=False)
     return Trial(steps=int(n), cause=CAUSES[cause], trail=trail, sum_abs_turn=float(sabs),
@@ -202,26 +255,46 @@ def pack_segments(seg_list: Sequence[np.ndarray]) -> tuple[np.ndarray, np.ndarra
     return segs, off
 
 
-def _expand_cases(cases) -> list[tuple[np.ndarray, tuple[float, float, float]]]:
+def pack_dyn(seg_list: Sequence[np.ndarray], motions: Sequence[np.ndarray | None],
+             t_key: np.ndarray | None, sig_s: float, sig_m: float, seed: np.uint64):
+    """The task runners' ``dyn`` argument: the motion rows of the packed courses (one
+    ``(1, 8)`` dummy when none moves), which courses move, the tasks' identity words (a
+    dummy without noise) and the noise."""
+    moving = np.array([m is not None for m in motions] or [False], dtype=np.bool_)
+    if moving.any():
+        motion = np.ascontiguousarray(np.vstack(
+            [np.zeros((len(s), 8)) if m is None else m
+             for s, m in zip(seg_list, motions, strict=True)]))
+    else:
+        motion = np.zeros((1, 8), np.float64)
+    if t_key is None or not (sig_s > 0.0 or sig_m > 0.0):
+        t_key = np.zeros((1, 3), np.uint64)
+    return motion, moving, np.ascontiguousarray(t_key), float(sig_s), float(sig_m), seed
+
+
+def _expand_cases(cases) -> list[tuple[np.ndarray, tuple[float, float, float], object]]:
+    """``(segments, start, motion or None)`` per fitness case."""
     if isinstance(cases, Course):
         cases = [cases]
     out = []
     for k, case in enumerate(cases):
         if isinstance(case, Course):
-            out.extend((case.segments, tuple(map(float, s))) for s in case.starts)
+            out.extend((case.segments, tuple(map(float, s)), case.motion) for s in case.starts)
             continue
         try:
             segs, start = case
         except (TypeError, ValueError):
             raise CourseError(f"case {k}: a fitness case is (course or segments, start)") from None
-        out.append((_segments_of(segs, f"case {k} segments"), check_pose(start, f"case {k} start")))
+        out.append((_segments_of(segs, f"case {k} segments"), check_pose(start, f"case {k} start"),
+                    segs.motion if isinstance(segs, Course) else None))
     return out
 
 
 def simulate_batch(programs: Sequence[Program | str], cases, *, pairs=None,
                    step_limit: int = STEP_LIMIT, threads: int | None = None, cell: float = CELL,
-                   origin=None, brute: bool = False, grid_from: int = ne.GRID_FROM
-                   ) -> BatchResult:
+                   origin=None, brute: bool = False, grid_from: int = ne.GRID_FROM,
+                   sensor_noise: float = 0.0, motor_noise: float = 0.0, seed: int = 0,
+                   program_keys=None, case_keys=None) -> BatchResult:
     """Many trials in one compiled call, on ``threads`` cores (default: all).
 
     ``cases`` is a Course (each start is a case) or a sequence of fitness cases, each a
@@ -234,25 +307,35 @@ def simulate_batch(programs: Sequence[Program | str], cases, *, pairs=None,
     case), by default each case's :func:`coverage_origin`. The broad phase of each distinct
     segments array is built once here and shared by all its trials; ``brute`` runs the
     plain brute force instead (same results); ``grid_from`` as in :func:`simulate`.
+
+    A case on a Course with ``motion`` has moving or blinking segments. With noise (as in
+    :func:`simulate`) the trial of program ``p`` on case ``c`` is keyed by ``(seed,
+    program_keys[p], *case_keys[c])``: by default ``p`` and ``(c, 0)``; a coevolution passes
+    the critter ids and ``(layout id, start index)``, so that a trial's draws do not depend
+    on the batch it is played in.
     """
     if pairs is not None:
         pairs = _check_pairs(pairs)
+    sig_s, sig_m = check_noise(sensor_noise, motor_noise)
+    seed_w = _check_seed(seed)
     progs = [as_program(p) for p in programs]
     steps = _check_step_limit(step_limit)
     cell = _check_cell(cell)
     origin = _check_origin(origin)
     flat = _expand_cases(cases)
     # one packed course per distinct segments array
-    seg_ids: dict[int, int] = {}
+    seg_ids: dict[tuple[int, int], int] = {}
     seg_list: list[np.ndarray] = []
+    mot_list: list[np.ndarray | None] = []
     case_course = np.empty(len(flat), dtype=np.int64)
     case_pose = np.empty((len(flat), 3), dtype=np.float64)
     case_origin = np.empty((len(flat), 2), dtype=np.float64)
-    for k, (segs, start) in enumerate(flat):
-        key = id(segs)
+    for k, (segs, start, mot) in enumerate(flat):
+        key = (id(segs), id(mot))
         if key not in seg_ids:
             seg_ids[key] = len(seg_list)
             seg_list.append(segs)
+            mot_list.append(mot)
         case_course[k] = seg_ids[key]
         case_pose[k] = start
         case_origin[k] = origin or coverage_origin(segs)
@@ -281,9 +364,20 @@ def simulate_batch(programs: Sequence[Program | str], cases, *, pairs=None,
         t_course = np.ascontiguousarray(case_course[t_case])
         t_pose = np.ascontiguousarray(case_pose[t_case])
         t_origin = np.ascontiguousarray(case_origin[t_case])
+        t_key = None
+        if sig_s > 0.0 or sig_m > 0.0:
+            pk = (np.arange(len(progs)) if program_keys is None
+                  else _key_words(program_keys, 1, "program_keys")[:, 0])
+            ck = (np.c_[np.arange(len(flat)), np.zeros(len(flat), np.int64)]
+                  if case_keys is None else _key_words(case_keys, 2, "case_keys"))
+            if len(pk) != len(progs) or len(ck) != len(flat):
+                raise ValueError("program_keys and case_keys need one entry per program and "
+                                 "per case")
+            t_key = np.c_[np.asarray(pk, np.uint64)[t_prog], np.asarray(ck, np.uint64)[t_case]]
+        dyn = pack_dyn(seg_list, mot_list, t_key, sig_s, sig_m, seed_w)
         args = (cop, cia, cfa, code_off, segs, seg_off, grid, t_prog, t_course, t_pose,
                 t_origin, steps, max_code, max_segs, _grid_from(brute, grid_from), not brute, cell,
-                outs)
+                outs, dyn)
         # a few trials are not worth waking the thread pool for (same results either way)
         workers = (1 if n_tasks < _SERIAL_BELOW else nb.get_num_threads()) if threads is None \
             else int(threads)

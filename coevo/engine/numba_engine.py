@@ -31,7 +31,7 @@ from coevo.engine.trial import (
     WHIPLASH_DEATH,
 )
 from coevo.lang import opcodes as oc
-from coevo.world import geometry
+from coevo.world import draws, geometry
 
 _JIT = {"cache": True, "nogil": True, "error_model": "numpy"}
 
@@ -44,6 +44,9 @@ _BLOCK = 16  # tasks dealt to a worker at a time
 
 #: The shared heading vector (coevo.world.geometry), compiled from the same source.
 heading_vector = nb.njit(**_JIT)(geometry.heading_vector)
+#: The shared counter-based normal draw (coevo.world.draws), compiled from the same source.
+gauss = nb.njit(**_JIT)(draws.gauss)
+_MOTOR = np.uint64(draws.MOTOR)
 
 
 # -- the per-segment arithmetic (one copy, used by the brute force and the broad phase) -------
@@ -120,6 +123,66 @@ def collides(segs: np.ndarray, lo: int, hi: int, px: float, py: float) -> bool:
     hit = False
     for i in range(lo, hi):
         hit |= _near(segs, i, px, py)
+    return hit
+
+
+# -- moving and blinking segments (dynamics.md) -------------------------------------------------
+#
+# A course with any moving or blinking segment skips the broad phase: each time its segments
+# are set to their positions at that time (``world_at``: a scratch copy of the course and an
+# on/off mask) and every ray and collision test runs the brute force over the segments that
+# are on, with the same per-segment arithmetic. A static course never enters this code.
+
+
+@nb.njit(**_JIT)
+def world_at(segs, motion, s0: int, s1: int, t: float, cur, on) -> None:
+    """The segments ``segs[s0:s1]`` at time ``t`` into ``cur[0:s1 - s0]`` and whether each
+    exists then into ``on``: both endpoints displaced by ``A * sin(2 pi (t / P + phi)) *
+    (dx, dy)`` (the sine is the y of the shared heading vector of ``t / P + phi``
+    revolutions), present where ``frac(t / Q + psi) < D``; ``P`` or ``Q`` 0: not moving,
+    not blinking. The reference engine's ``_positions`` is this formula, term for term."""
+    for i in range(s0, s1):
+        k = i - s0
+        p = motion[i, 3]
+        if p > 0.0:
+            sv = heading_vector(t / p + motion[i, 4])[1]
+            off = motion[i, 2] * sv
+            ox = off * motion[i, 0]
+            oy = off * motion[i, 1]
+            cur[k, 0] = segs[i, 0] + ox
+            cur[k, 1] = segs[i, 1] + oy
+            cur[k, 2] = segs[i, 2] + ox
+            cur[k, 3] = segs[i, 3] + oy
+        else:
+            cur[k, 0] = segs[i, 0]
+            cur[k, 1] = segs[i, 1]
+            cur[k, 2] = segs[i, 2]
+            cur[k, 3] = segs[i, 3]
+        q = motion[i, 5]
+        if q > 0.0:
+            b = t / q + motion[i, 7]
+            on[k] = (b - math.floor(b)) < motion[i, 6]
+        else:
+            on[k] = True
+
+
+@nb.njit(**_JIT)
+def ray_distance_on(cur, on, n: int, px: float, py: float, dx: float, dy: float) -> float:
+    """:func:`ray_distance` over the segments ``cur[:n]`` that are ``on``."""
+    best = np.inf
+    for i in range(n):
+        if on[i]:
+            best = min(best, _ray_one(cur, i, px, py, dx, dy))
+    return best
+
+
+@nb.njit(**_JIT)
+def collides_on(cur, on, n: int, px: float, py: float) -> bool:
+    """:func:`collides` over the segments ``cur[:n]`` that are ``on``."""
+    hit = False
+    for i in range(n):
+        if on[i]:
+            hit |= _near(cur, i, px, py)
     return hit
 
 
@@ -447,17 +510,19 @@ _LOOK_CACHE = 64  # distinct look directions remembered within one step
 @nb.njit(**_JIT)
 def new_scratch(max_segs: int, steps: int):
     """Per-thread work arrays of :func:`run_trial`: ``(mark, qid, look directions, look
-    values, cell x, cell y, cell keys)``."""
+    values, cell x, cell y, cell keys, segments now, segments on)``."""
     return (np.zeros(max(max_segs, 1), np.int64), np.zeros(1, np.int64),
             np.empty(_LOOK_CACHE, np.float64), np.empty(_LOOK_CACHE, np.float64),
             np.empty(steps + 1, np.float64), np.empty(steps + 1, np.float64),
-            np.empty(steps + 1, np.int64))
+            np.empty(steps + 1, np.int64), np.empty((max(max_segs, 1), 4), np.float64),
+            np.ones(max(max_segs, 1), np.bool_))
 
 
 @nb.njit(**_JIT)
 def run_trial(cop, cia, cfa, c0: int, c1: int, segs, s0: int, s1: int, c: int, grid, x: float,
               y: float, h: float, steps: int, trail, record: bool, stack, scratch,
-              grid_from: int, reuse: bool, ox: float, oy: float, cell: float):
+              grid_from: int, reuse: bool, ox: float, oy: float, cell: float, motion,
+              moving: bool, sig_s: float, sig_m: float, seed, k1, k2, k3):
     """One trial: ``steps`` evaluations of the bytecode ``cop/cia/cfa[c0:c1]`` on
     ``segs[s0:s1]`` (course ``c`` of ``grid``, from :func:`build_broadphase`) from
     ``(x, y, h)``.
@@ -472,9 +537,21 @@ def run_trial(cop, cia, cfa, c0: int, c1: int, segs, s0: int, s1: int, c: int, g
     ``cells`` the number of distinct coverage cells ``(floor((x - ox) / cell),
     floor((y - oy) / cell))`` among the trail's poses, start included; with ``record``,
     ``trail[k]`` is the pose after survived step k (``trail[0]`` the start).
+
+    With ``moving`` (the course has moving or blinking segments, ``motion[s0:s1]``) the looks
+    of step ``t`` see the world at time ``t`` and the collision test after the move the world
+    at ``t + 1`` (:func:`world_at`), by brute force. ``sig_s > 0`` adds ``sig_s`` times the
+    draw ``gauss(seed, k1, k2, k3, t, j)`` to the ``j``-th look of step ``t`` (after the
+    look reuse, which keeps noiseless values), clipped to [0, 1]; ``sig_m > 0`` adds ``sig_m
+    * gauss(seed, k1, k2, k3, t, MOTOR)`` revolutions to the step's net turn (the sum of its
+    clamped turns) and to the heading, before the whiplash test; the noisy net turn is the
+    one counted. With both 0 and a static course no operation differs from the model's.
     """
-    mark, qid, lk_t, lk_v, kx, ky, keys = scratch
+    mark, qid, lk_t, lk_v, kx, ky, keys, cur, on = scratch
     use_grid = s1 - s0 >= grid_from
+    n_s = s1 - s0
+    if moving:
+        world_at(segs, motion, s0, s1, 0.0, cur, on)
     n = 0
     cause = SURVIVED
     sabs = 0.0
@@ -489,12 +566,13 @@ def run_trial(cop, cia, cfa, c0: int, c1: int, segs, s0: int, s1: int, c: int, g
     kx[0] = np.floor((x - ox) / cell)
     ky[0] = np.floor((y - oy) / cell)
     nk = 1
-    for _ in range(steps):
+    for t in range(steps):
         net = 0.0
         sp = 0
         pc = c0
         err = False
         nl = 0
+        nlook = 0
         while pc < c1:
             o = cop[pc]
             if o == _PUSH:
@@ -518,7 +596,9 @@ def run_trial(cop, cia, cfa, c0: int, c1: int, segs, s0: int, s1: int, c: int, g
                             break
                 if not found:
                     dx, dy = heading_vector(theta)
-                    if use_grid:
+                    if moving:
+                        d = ray_distance_on(cur, on, n_s, x, y, dx, dy)
+                    elif use_grid:
                         d = ray_distance_grid(segs, s0, s1, c, grid, mark, qid, x, y, dx, dy)
                     else:
                         d = ray_distance(segs, s0, s1, x, y, dx, dy)
@@ -529,6 +609,10 @@ def run_trial(cop, cia, cfa, c0: int, c1: int, segs, s0: int, s1: int, c: int, g
                         lk_t[nl] = theta
                         lk_v[nl] = v
                         nl += 1
+                if sig_s > 0.0:
+                    v = v + sig_s * gauss(seed, k1, k2, k3, np.uint64(t), np.uint64(nlook))
+                    v = min(max(v, 0.0), 1.0)
+                    nlook += 1
                 stack[sp - 1] = v
             elif o == _TURN:
                 a = stack[sp - 1]
@@ -597,13 +681,20 @@ def run_trial(cop, cia, cfa, c0: int, c1: int, segs, s0: int, s1: int, c: int, g
         if err:
             cause = ERROR
             break
+        if sig_m > 0.0:
+            eps = sig_m * gauss(seed, k1, k2, k3, np.uint64(t), _MOTOR)
+            net += eps
+            h += eps
         if abs(net) > WHIPLASH:
             cause = WHIPLASH_DEATH
             break
         dx, dy = heading_vector(h)
         x += STEP_LENGTH * dx
         y += STEP_LENGTH * dy
-        if use_grid:
+        if moving:
+            world_at(segs, motion, s0, s1, t + 1.0, cur, on)
+            hit = collides_on(cur, on, n_s, x, y)
+        elif use_grid:
             hit = collides_grid(segs, s0, c, grid, mark, qid, x, y)
         else:
             hit = collides(segs, s0, s1, x, y)
@@ -633,10 +724,14 @@ def run_trial(cop, cia, cfa, c0: int, c1: int, segs, s0: int, s1: int, c: int, g
 
 @nb.njit(**_JIT)
 def _run_range(w, stride, cop, cia, cfa, code_off, segs, seg_off, grid, t_prog, t_course,
-               t_pose, t_origin, steps, max_code, max_segs, grid_from, reuse, cell, outs):
+               t_pose, t_origin, steps, max_code, max_segs, grid_from, reuse, cell, outs,
+               dyn):
     # Padded on both sides: two workers' stacks must not share a cache line (false sharing
     # on every push halved the parallel speed-up when they did).
     o_steps, o_cause, o_sabs, o_ssig, o_left, o_right, o_cells = outs
+    motion, c_moving, t_key, sig_s, sig_m, seed = dyn
+    noisy = sig_s > 0.0 or sig_m > 0.0
+    k1 = k2 = k3 = np.uint64(0)
     buf = np.empty(max_code + 1 + 2 * _PAD, dtype=np.float64)
     stack = buf[_PAD:]
     trail = np.empty((1, 3), dtype=np.float64)
@@ -646,10 +741,15 @@ def _run_range(w, stride, cop, cia, cfa, code_off, segs, seg_off, grid, t_prog, 
         for i in range(b0, min(b0 + _BLOCK, n_tasks)):
             p = t_prog[i]
             c = t_course[i]
+            if noisy:
+                k1 = t_key[i, 0]
+                k2 = t_key[i, 1]
+                k3 = t_key[i, 2]
             n, cause, sabs, ssig, left, right, cells = run_trial(
                 cop, cia, cfa, code_off[p], code_off[p + 1], segs, seg_off[c], seg_off[c + 1],
                 c, grid, t_pose[i, 0], t_pose[i, 1], t_pose[i, 2], steps, trail, False, stack,
-                scratch, grid_from, reuse, t_origin[i, 0], t_origin[i, 1], cell)
+                scratch, grid_from, reuse, t_origin[i, 0], t_origin[i, 1], cell, motion,
+                c_moving[c], sig_s, sig_m, seed, k1, k2, k3)
             o_steps[i] = n
             o_cause[i] = cause
             o_sabs[i] = sabs
@@ -661,18 +761,27 @@ def _run_range(w, stride, cop, cia, cfa, code_off, segs, seg_off, grid, t_prog, 
 
 @nb.njit(**_JIT)
 def run_tasks_serial(cop, cia, cfa, code_off, segs, seg_off, grid, t_prog, t_course, t_pose,
-                     t_origin, steps, max_code, max_segs, grid_from, reuse, cell, outs):
-    """Every task on the calling thread."""
+                     t_origin, steps, max_code, max_segs, grid_from, reuse, cell, outs, dyn):
+    """Every task on the calling thread. ``dyn`` is ``(motion, course moving, task keys,
+    sensor sigma, motor sigma, seed)`` (see :func:`run_trial`, :func:`static_dyn`)."""
     _run_range(0, 1, cop, cia, cfa, code_off, segs, seg_off, grid, t_prog, t_course, t_pose,
-               t_origin, steps, max_code, max_segs, grid_from, reuse, cell, outs)
+               t_origin, steps, max_code, max_segs, grid_from, reuse, cell, outs, dyn)
 
 
 @nb.njit(parallel=True, **_JIT)
 def run_tasks_parallel(cop, cia, cfa, code_off, segs, seg_off, grid, t_prog, t_course, t_pose,
-                       t_origin, steps, max_code, max_segs, grid_from, reuse, cell, outs, workers):
+                       t_origin, steps, max_code, max_segs, grid_from, reuse, cell, outs, dyn,
+                       workers):
     """Tasks dealt round-robin to ``workers`` threads (trials differ in length by 300x; a
     round-robin deal balances them where contiguous chunks would not). Each task writes only
     its own output slots, so results do not depend on the thread count."""
     for w in nb.prange(workers):
         _run_range(w, workers, cop, cia, cfa, code_off, segs, seg_off, grid, t_prog, t_course,
-                   t_pose, t_origin, steps, max_code, max_segs, grid_from, reuse, cell, outs)
+                   t_pose, t_origin, steps, max_code, max_segs, grid_from, reuse, cell, outs,
+                   dyn)
+
+
+def static_dyn(n_courses: int):
+    """The ``dyn`` argument of the task runners for static courses without noise."""
+    return (np.zeros((1, 8), np.float64), np.zeros(max(n_courses, 1), np.bool_),
+            np.zeros((1, 3), np.uint64), 0.0, 0.0, np.uint64(0))

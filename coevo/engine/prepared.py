@@ -23,8 +23,11 @@ from coevo.engine import numba_engine as ne
 from coevo.engine.batch import (
     _SERIAL_BELOW,
     BatchResult,
+    _check_seed,
     _expand_cases,
+    check_noise,
     coverage_origin,
+    pack_dyn,
     pack_programs,
     pack_segments,
 )
@@ -57,25 +60,33 @@ class PreparedCases:
     """``cases`` (as :func:`simulate_batch` takes them) checked and packed once; then
     :meth:`run` evaluates programs on every case."""
 
-    def __init__(self, cases, step_limit: int, cell: float = CELL):
+    def __init__(self, cases, step_limit: int, cell: float = CELL, *,
+                 sensor_noise: float = 0.0, motor_noise: float = 0.0, seed: int = 0):
         flat = _expand_cases(cases)
-        seg_ids: dict[int, int] = {}
+        seg_ids: dict[tuple[int, int], int] = {}
         seg_list: list[np.ndarray] = []
+        mot_list: list[np.ndarray | None] = []
+        self.noise = check_noise(sensor_noise, motor_noise)
+        self.seed = _check_seed(seed)
         self.n_cases = len(flat)
         course = np.empty(self.n_cases, dtype=np.int64)
         pose = np.empty((self.n_cases, 3), dtype=np.float64)
         origin = np.empty((self.n_cases, 2), dtype=np.float64)
-        for k, (segs, start) in enumerate(flat):
-            if id(segs) not in seg_ids:
-                seg_ids[id(segs)] = len(seg_list)
+        for k, (segs, start, mot) in enumerate(flat):
+            if (id(segs), id(mot)) not in seg_ids:
+                seg_ids[id(segs), id(mot)] = len(seg_list)
                 seg_list.append(segs)
-            course[k] = seg_ids[id(segs)]
+                mot_list.append(mot)
+            course[k] = seg_ids[id(segs), id(mot)]
             pose[k] = start
             origin[k] = coverage_origin(segs)
         self.segs, self.seg_off = pack_segments(seg_list)
         self.grid = ne.build_broadphase(self.segs, self.seg_off)
         self.max_segs = int(np.diff(self.seg_off).max()) if len(seg_list) else 0
         self.course, self.pose, self.origin = course, pose, origin
+        self.noisy = self.noise[0] > 0.0 or self.noise[1] > 0.0
+        self._seg_list, self._mot_list = seg_list, mot_list
+        self._dyn = pack_dyn(seg_list, mot_list, None, *self.noise, self.seed)
         self.step_limit, self.cell = int(step_limit), float(cell)
         self._tasks: dict[int, tuple[np.ndarray, ...]] = {}
 
@@ -89,9 +100,11 @@ class PreparedCases:
                                            np.ascontiguousarray(self.origin[t_case]))
         return t
 
-    def run(self, programs: Sequence[Program]) -> tuple[BatchResult, np.ndarray]:
+    def run(self, programs: Sequence[Program], ids=None) -> tuple[BatchResult, np.ndarray]:
         """The :class:`BatchResult` that ``simulate_batch(programs, cases, step_limit=...,
-        cell=...)`` gives, shape ``(len(programs), n_cases)``, and its paper scores."""
+        cell=..., program_keys=ids)`` gives, shape ``(len(programs), n_cases)``, and its
+        paper scores. With noise, ``ids`` (default ``0 .. n - 1``) are the individuals'
+        identities: the trial of ``ids[p]`` on case ``c`` is keyed ``(ids[p], c, 0)``."""
         n = len(programs)
         if n == 1:
             cop, cia, cfa = programs[0].code
@@ -105,9 +118,16 @@ class PreparedCases:
                 np.zeros(n_tasks, np.float64), np.zeros(n_tasks, np.float64),
                 np.zeros(n_tasks, np.int64), np.zeros(n_tasks, np.int64),
                 np.zeros(n_tasks, np.int64))
+        dyn = self._dyn
+        if self.noisy:
+            pid = np.arange(n) if ids is None else np.asarray(ids, dtype=np.int64)
+            t_key = np.zeros((n_tasks, 3), np.uint64)
+            t_key[:, 0] = pid.astype(np.uint64)[t_prog]
+            t_key[:, 1] = np.tile(np.arange(self.n_cases, dtype=np.uint64), n)
+            dyn = (*dyn[:2], t_key, *dyn[3:])
         args = (cop, cia, cfa, code_off, self.segs, self.seg_off, self.grid, t_prog, t_course,
                 t_pose, t_origin, self.step_limit, max_code, self.max_segs, ne.GRID_FROM, True,
-                self.cell, outs)
+                self.cell, outs, dyn)
         if n_tasks < _SERIAL_BELOW or nb.get_num_threads() == 1:
             ne.run_tasks_serial(*args)
         else:

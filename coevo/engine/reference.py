@@ -43,6 +43,18 @@ How each rule is implemented, and why:
 
 Zero-length segments (which :func:`check_segments` accepts) are point obstacles: GEOS ignores a
 degenerate line in an intersection, so they are kept apart as a ``MultiPoint``.
+
+* **Moving and blinking segments** (dynamics.md): the world is rebuilt for each time it is
+  seen: the looks of step ``t`` see the segments at time ``t``, the collision test after the
+  move the segments at ``t + 1``; at time ``t`` a segment is displaced by ``A * sin(2 pi (t /
+  P + phi)) * (dx, dy)``, the sine being the y of ``heading_vector(t / P + phi)``, and exists
+  only where ``frac(t / Q + psi) < D`` (``_positions``; the same operations as the Numba
+  engine's ``world_at``).
+* **Noise**: the ``j``-th look of step ``t`` adds ``sigma_s * gauss(seed, k1, k2, k3, t, j)``
+  to its value, clipped to [0, 1]; after the program, the step's net turn (the sum of its
+  clamped turns) and the heading both get ``sigma_m * gauss(seed, k1, k2, k3, t, MOTOR)``,
+  before the whiplash test; the draws are :func:`coevo.world.draws.gauss`, shared with the
+  Numba engine.
 """
 
 from __future__ import annotations
@@ -65,7 +77,8 @@ from coevo.engine.trial import (
 )
 from coevo.lang import opcodes as oc
 from coevo.lang.program import Program, parse
-from coevo.world.course import check_pose, check_segments
+from coevo.world.course import check_motion, check_pose, check_segments
+from coevo.world.draws import MOTOR, gauss, trial_key
 from coevo.world.geometry import heading_vector
 
 __all__ = ["simulate_reference"]
@@ -123,13 +136,33 @@ class _World:
         return best
 
 
+def _positions(segments: np.ndarray, motion: np.ndarray, t: float) -> np.ndarray:
+    """The segments that exist at time ``t``, at their positions then (dynamics.md)."""
+    out = []
+    for (x1, y1, x2, y2), (dx, dy, amp, per, ph, q, duty, bph) in zip(
+            segments.tolist(), motion.tolist(), strict=True):
+        if q > 0.0:
+            b = t / q + bph
+            if not (b - math.floor(b)) < duty:
+                continue
+        if per > 0.0:
+            off = amp * heading_vector(t / per + ph)[1]
+            ox, oy = off * dx, off * dy
+            x1, y1, x2, y2 = x1 + ox, y1 + oy, x2 + ox, y2 + oy
+        out.append((x1, y1, x2, y2))
+    return np.asarray(out, dtype=np.float64).reshape(-1, 4)
+
+
 class _Critter:
     """The critter's pose and the net turn of the current step; ``turn`` and ``look``."""
 
-    def __init__(self, world: _World, x: float, y: float, heading: float):
+    def __init__(self, world: _World, x: float, y: float, heading: float,
+                 sigma_s: float = 0.0, draw=None):
         self.world = world
         self.x, self.y, self.heading = x, y, heading
         self.net = 0.0
+        self.sigma_s, self.draw = sigma_s, draw  # draw(j): the j-th look draw of this step
+        self.looks = 0
 
     def turn(self, a: float) -> float:
         if not math.isfinite(a):
@@ -144,10 +177,14 @@ class _Critter:
             raise _CritterError(f"look-for-obstacle in a non-finite direction {a!r}")
         dx, dy = heading_vector(self.heading + a)
         d = self.world.sight(self.x, self.y, dx, dy)
+        v = 0.0
         if d < FOG:
             t = 1.0 - d / FOG
-            return t * t
-        return 0.0
+            v = t * t
+        if self.sigma_s > 0.0:
+            v = min(max(v + self.sigma_s * self.draw(self.looks), 0.0), 1.0)
+            self.looks += 1
+        return v
 
     def move(self) -> None:
         dx, dy = heading_vector(self.heading)
@@ -265,7 +302,8 @@ def trail_cells(trail: np.ndarray, cell: float, origin: tuple[float, float]) -> 
 
 def simulate_reference(program: Program | str, segments, start,
                        step_limit: int = STEP_LIMIT, *, cell: float = CELL,
-                       origin=None) -> Trial:
+                       origin=None, motion=None, sensor_noise: float = 0.0,
+                       motor_noise: float = 0.0, seed: int = 0, key=(0, 0, 0)) -> Trial:
     """Run ``program`` for up to ``step_limit`` steps among ``segments`` from pose ``start``.
 
     ``segments`` is ``(n, 4)`` ``(x1, y1, x2, y2)`` (walls included), ``start`` is
@@ -275,35 +313,53 @@ def simulate_reference(program: Program | str, segments, start,
     step), the sums of the survived steps' net turns and their left/right counts, and the
     coverage cells of side ``cell`` from ``origin`` (default: the lower-left corner of the
     segments' bounding box, ``(0, 0)`` without segments) that the trail visits.
+
+    ``motion`` ``(n, 8)`` makes segments move and blink; ``sensor_noise`` and ``motor_noise``
+    are the standard deviations of the noise, drawn for ``seed`` and the trial's ``key``
+    ``(individual, opponent or case, start)`` (see the module's note).
     """
     if isinstance(program, str):
         program = parse(program)
     segs = check_segments(segments)
+    motion = check_motion(motion, len(segs))
+    sigma_s, sigma_m = float(sensor_noise), float(motor_noise)
+    k1, k2, k3 = trial_key(*key)
+    seed = int(seed)
     x, y, heading = check_pose(start)
     if isinstance(step_limit, bool) or not isinstance(step_limit, int | np.integer) \
             or step_limit < 1:
         raise ValueError(f"step_limit must be a positive integer, got {step_limit!r}")
     step_limit = int(step_limit)
 
-    world = _World(segs)
+    world = _World(segs if motion is None else _positions(segs, motion, 0.0))
     tree = _Tree(program)
-    critter = _Critter(world, x, y, heading)
+    step = [0]
+    critter = _Critter(world, x, y, heading, sigma_s,
+                       lambda j: gauss(seed, k1, k2, k3, step[0], j))
     trail = [(x, y, heading)]
     sum_abs = sum_signed = 0.0
     left = right = 0
     cause = "survived"
-    for _ in range(step_limit):
+    for t in range(step_limit):
+        step[0] = t
         critter.net = 0.0
+        critter.looks = 0
         try:
             _evaluate(tree, critter)
         except _CritterError:
             cause = "error"
             break
+        if sigma_m > 0.0:
+            eps = sigma_m * gauss(seed, k1, k2, k3, t, MOTOR)
+            critter.net += eps
+            critter.heading += eps
         net = critter.net
         if math.fabs(net) > WHIPLASH:
             cause = "whiplash"
             break
         critter.move()
+        if motion is not None:
+            world = critter.world = _World(_positions(segs, motion, t + 1.0))
         if world.clearance(critter.x, critter.y) < RADIUS:
             cause = "collision"
             break
@@ -313,9 +369,9 @@ def simulate_reference(program: Program | str, segments, start,
         left += net > 0.0
         right += net < 0.0
     if origin is None:
-        origin = ((min(min(s[0], s[2]) for s in world.ends), min(min(s[1], s[3]) for s in
-                                                                world.ends))
-                  if world.ends else (0.0, 0.0))
+        ends = segs.tolist()  # the segments as given (their positions at no particular time)
+        origin = ((min(min(s[0], s[2]) for s in ends), min(min(s[1], s[3]) for s in ends))
+                  if ends else (0.0, 0.0))
     trail_arr = np.array(trail, dtype=np.float64).reshape(-1, 3)
     return Trial(steps=len(trail) - 1, cause=cause, trail=trail_arr,
                  sum_abs_turn=sum_abs, sum_turn=sum_signed, left=int(left), right=int(right),

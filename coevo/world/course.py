@@ -61,6 +61,131 @@ def _finite_number(v) -> bool:
         return False
 
 
+#: Columns of a motion array, one row per segment (dynamics.md): an oscillation of unit
+#: direction ``(dx, dy)``, amplitude ``A`` and period ``P`` steps, phase ``phi`` in [0, 1);
+#: a blink of period ``Q`` steps, duty ``D`` in (0, 1], phase ``psi`` in [0, 1). ``P = 0``:
+#: no oscillation (then ``dx, dy, A, phi`` are 0); ``Q = 0``: no blink (``D, psi`` 0).
+MOTION_COLUMNS = ("dx", "dy", "amplitude", "period", "phase", "blink_period", "duty",
+                  "blink_phase")
+
+
+def check_motion(motion, n: int, where: str = "motion") -> np.ndarray | None:
+    """``motion`` as a C-contiguous read-only ``(n, 8)`` float64 array (columns
+    :data:`MOTION_COLUMNS`), or None when no segment moves or blinks; CourseError naming
+    ``where`` and the segment otherwise."""
+    if motion is None:
+        return None
+    try:
+        arr = np.array(motion, dtype=np.float64, copy=True)
+    except (TypeError, ValueError, OverflowError) as e:
+        raise CourseError(f"{where}: not an array of numbers ({e})") from None
+    if arr.ndim != 2 or arr.shape != (n, 8):
+        raise CourseError(f"{where}: motion must have shape ({n}, 8), one row of "
+                          f"{', '.join(MOTION_COLUMNS)} per segment, got shape {arr.shape}")
+    for i, row in enumerate(arr.tolist()):
+        dx, dy, amp, per, ph, bq, duty, bph = row
+        bad = None
+        if not all(math.isfinite(v) for v in row):
+            bad = "is not finite"
+        elif per < 0 or bq < 0:
+            bad = "has a negative period"
+        elif per > 0 and not (amp >= 0 and 0 <= ph < 1 and abs(math.hypot(dx, dy) - 1) < 1e-9):
+            bad = ("oscillation needs a unit direction, amplitude >= 0 and phase in [0, 1), "
+                   f"got direction ({dx}, {dy}), amplitude {amp}, phase {ph}")
+        elif per == 0 and (dx, dy, amp, ph) != (0.0, 0.0, 0.0, 0.0):
+            bad = "has oscillation values but period 0 (no oscillation)"
+        elif bq > 0 and not (0 < duty <= 1 and 0 <= bph < 1):
+            bad = f"blink needs duty in (0, 1] and phase in [0, 1), got duty {duty}, phase {bph}"
+        elif bq == 0 and (duty, bph) != (0.0, 0.0):
+            bad = "has blink values but blink period 0 (no blink)"
+        if bad:
+            raise CourseError(f"{where}: segment {i} motion {bad}")
+    if not (arr[:, 3] > 0).any() and not (arr[:, 5] > 0).any():
+        return None
+    arr = np.ascontiguousarray(arr + 0.0)
+    arr.setflags(write=False)
+    return arr
+
+
+def motion_row(entry, where: str) -> list[float]:
+    """One segment's motion row from its JSON object (None: static). The object has an
+    optional ``"oscillate": {"direction": [dx, dy], "amplitude": A, "period": P, "phase":
+    phi}`` and an optional ``"blink": {"period": Q, "duty": D, "phase": psi}`` (phases
+    default to 0, the duty to 0.5); the direction is normalised."""
+    row = [0.0] * 8
+    if entry is None:
+        return row
+    if not isinstance(entry, dict) or not set(entry) <= {"oscillate", "blink"}:
+        raise CourseError(f"{where}: a motion entry is null or an object with 'oscillate' "
+                          f"and/or 'blink', got {entry!r}")
+    osc = entry.get("oscillate")
+    if osc is not None:
+        if not isinstance(osc, dict) or not set(osc) <= {"direction", "amplitude", "period",
+                                                         "phase"} \
+                or not {"direction", "amplitude", "period"} <= set(osc):
+            raise CourseError(f"{where}: 'oscillate' is {{\"direction\": [dx, dy], "
+                              f"\"amplitude\": A, \"period\": P[, \"phase\": phi]}}, "
+                              f"got {osc!r}")
+        d = osc["direction"]
+        if not (isinstance(d, list) and len(d) == 2 and all(_finite_number(v) for v in d)):
+            raise CourseError(f"{where}: oscillate direction must be 2 finite numbers, got {d!r}")
+        norm = math.hypot(float(d[0]), float(d[1]))
+        vals = [osc["amplitude"], osc["period"], osc.get("phase", 0.0)]
+        if not all(_finite_number(v) for v in vals):
+            raise CourseError(f"{where}: oscillate amplitude, period and phase must be finite "
+                              f"numbers, got {vals!r}")
+        amp, per, ph = (float(v) for v in vals)
+        if norm == 0 or amp < 0 or per <= 0 or not 0 <= ph < 1:
+            raise CourseError(f"{where}: oscillate needs a non-zero direction, amplitude >= 0, "
+                              f"period > 0 and phase in [0, 1), got {osc!r}")
+        row[0:5] = [float(d[0]) / norm, float(d[1]) / norm, amp, per, ph]
+    blink = entry.get("blink")
+    if blink is not None:
+        if not isinstance(blink, dict) or not set(blink) <= {"period", "duty", "phase"} \
+                or "period" not in blink:
+            raise CourseError(f"{where}: 'blink' is {{\"period\": Q[, \"duty\": D, "
+                              f"\"phase\": psi]}}, got {blink!r}")
+        vals = [blink["period"], blink.get("duty", 0.5), blink.get("phase", 0.0)]
+        if not all(_finite_number(v) for v in vals):
+            raise CourseError(f"{where}: blink period, duty and phase must be finite numbers, "
+                              f"got {vals!r}")
+        q, duty, ph = (float(v) for v in vals)
+        if q <= 0 or not 0 < duty <= 1 or not 0 <= ph < 1:
+            raise CourseError(f"{where}: blink needs period > 0, duty in (0, 1] and phase in "
+                              f"[0, 1), got {blink!r}")
+        row[5:8] = [q, duty, ph]
+    return row
+
+
+def motion_entries(motion: np.ndarray | None, n: int) -> list:
+    """The JSON ``"motion"`` list of a motion array (None per static segment)."""
+    out: list = []
+    for i in range(n):
+        if motion is None or (motion[i, 3] == 0 and motion[i, 5] == 0):
+            out.append(None)
+            continue
+        dx, dy, amp, per, ph, q, duty, bph = motion[i].tolist()
+        e: dict = {}
+        if per > 0:
+            e["oscillate"] = {"direction": [dx, dy], "amplitude": amp, "period": per,
+                              "phase": ph}
+        if q > 0:
+            e["blink"] = {"period": q, "duty": duty, "phase": bph}
+        out.append(e)
+    return out
+
+
+def swept_box(segments: np.ndarray, motion: np.ndarray | None) -> np.ndarray:
+    """``(n, 4)`` ``(xmin, ymin, xmax, ymax)`` of every position of each segment."""
+    s = np.asarray(segments, dtype=np.float64).reshape(-1, 4)
+    lo = np.minimum(s[:, 0:2], s[:, 2:4])
+    hi = np.maximum(s[:, 0:2], s[:, 2:4])
+    if motion is not None:
+        reach = np.abs(motion[:, 0:2]) * motion[:, 2:3]
+        lo, hi = lo - reach, hi + reach
+    return np.hstack([lo, hi])
+
+
 def box_walls(x0: float, y0: float, x1: float, y1: float) -> np.ndarray:
     """The four wall segments of the rectangle ``[x0, x1] x [y0, y1]``."""
     return np.array([[x0, y0, x1, y0], [x1, y0, x1, y1], [x1, y1, x0, y1], [x0, y1, x0, y0]],
@@ -73,6 +198,8 @@ class Course:
 
     ``segments`` is ``(n, 4)`` float64 ``(x1, y1, x2, y2)``; ``starts`` is ``(m, 3)``
     ``(x, y, heading in revolutions)``; ``arena`` is the walled box ``(x0, y0, x1, y1)``.
+    ``motion`` is None (a static course) or ``(n, 8)``, one row per segment (columns
+    :data:`MOTION_COLUMNS`, dynamics.md); a motion with no moving or blinking row is None.
     """
 
     name: str
@@ -80,9 +207,12 @@ class Course:
     starts: np.ndarray
     arena: tuple[float, float, float, float] = (0.0, 0.0, 40.0, 40.0)
     meta: dict = field(default_factory=dict)
+    motion: np.ndarray | None = None
 
     def __post_init__(self) -> None:
         segs = check_segments(self.segments, f"course {self.name!r}")
+        object.__setattr__(self, "motion", check_motion(self.motion, len(segs),
+                                                        f"course {self.name!r}"))
         starts = np.asarray(self.starts, dtype=np.float64).reshape(-1, 3)
         for i, s in enumerate(starts):
             check_pose(s, f"course {self.name!r} start {i}")
@@ -97,9 +227,16 @@ class Course:
         """The fitness cases of this course: one ``(course, start)`` per start pose."""
         return [(self, tuple(map(float, s))) for s in self.starts]
 
+    @property
+    def moving(self) -> bool:
+        """Whether any segment moves or blinks."""
+        return self.motion is not None
+
     def to_json(self) -> str:
-        return json.dumps({"name": self.name, "arena": list(self.arena),
+        return json.dumps({"name": self.name, "arena": list(self.arena), "walls": False,
                            "segments": self.segments.tolist(), "starts": self.starts.tolist(),
+                           **({"motion": motion_entries(self.motion, len(self.segments))}
+                              if self.motion is not None else {}),
                            **({"meta": self.meta} if self.meta else {})}, indent=1)
 
 
@@ -108,6 +245,9 @@ def load_course(path: str | Path) -> Course:
 
     ``arena`` (x0, y0, x1, y1) is optional; with ``"walls": false`` the segments are taken as
     given, otherwise the arena's four walls are added when the file lists only the interior.
+    ``motion`` is optional: a list as long as ``segments``, each entry null (static) or an
+    object (see :func:`motion_row`); walls added here never move, and every position of a
+    moving segment must lie in the arena.
     """
     path = Path(path)
     try:
@@ -148,12 +288,28 @@ def load_course(path: str | Path) -> Course:
         i = int(np.flatnonzero(outside)[0])
         raise CourseError(f"{path}: segment {i} {segs[i].tolist()} lies outside the arena "
                           f"{list(arena)}")
+    motion = None
+    if data.get("motion") is not None:
+        raw_m = data["motion"]
+        if not isinstance(raw_m, list) or len(raw_m) != len(segs):
+            raise CourseError(f"{path}: 'motion' must be a list of {len(segs)} entries, one per "
+                              "segment (null for a static one)")
+        motion = np.asarray([motion_row(e, f"{path}: segment {i} motion")
+                             for i, e in enumerate(raw_m)], dtype=np.float64).reshape(-1, 8)
+        box = swept_box(segs, motion)
+        out = ((box[:, 0] < x0) | (box[:, 1] < y0) | (box[:, 2] > x1) | (box[:, 3] > y1))
+        if out.any():
+            i = int(np.flatnonzero(out)[0])
+            raise CourseError(f"{path}: segment {i} motion: the segment leaves the arena "
+                              f"{list(arena)} (its positions reach {box[i].tolist()})")
     if data.get("walls", "auto") is not False:
         walls = box_walls(*arena)
         have = {tuple(s) for s in segs.tolist()}
         missing = [w for w in walls if tuple(w.tolist()) not in have]
         if missing:
             segs = np.vstack([np.asarray(missing), segs])
+            if motion is not None:
+                motion = np.vstack([np.zeros((len(missing), 8)), motion])
     starts = data.get("starts", [])
     if not isinstance(starts, list):
         raise CourseError(f"{path}: 'starts' must be a list of [x, y, heading]")
@@ -172,7 +328,7 @@ def load_course(path: str | Path) -> Course:
         raise CourseError(f"{path}: 'name' must be a string")
     return Course(name=name, segments=segs,
                   starts=np.asarray(starts, dtype=np.float64).reshape(-1, 3), arena=arena,
-                  meta=dict(meta))
+                  meta=dict(meta), motion=motion)
 
 
 def course(name_or_path: str | Path) -> Course:
