@@ -7,6 +7,7 @@ from dataclasses import dataclass, field
 from coevo import limits
 from coevo.coevolution.sampling import parse_sampling
 from coevo.critters.config import CritterConfig
+from coevo.engine.noise import NoiseConfig
 from coevo.engine.scores import check_score
 from coevo.engine.trial import CELL, STEP_LIMIT
 from coevo.layouts.genome import LayoutConfig
@@ -112,6 +113,7 @@ class CoevolveConfig:
     step_limit: int = STEP_LIMIT
     score: str = "paper"  # what a trial is worth to the critter (coevo.engine.scores)
     cell: float = CELL  # side of the coverage grid's cells
+    noise: NoiseConfig = field(default_factory=NoiseConfig)  # sensor and motor noise
     critters: CritterPoolConfig = field(default_factory=CritterPoolConfig)
     layouts: LayoutPoolConfig = field(default_factory=LayoutPoolConfig)
 

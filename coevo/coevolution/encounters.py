@@ -36,8 +36,9 @@ class Encounters:
 
     def __init__(self, starts, arena, step_limit: int, virulence: float,
                  rng: np.random.Generator, n_starts: int = 0, score: str = "paper",
-                 cell: float = 1.0):
+                 cell: float = 1.0, noise=None, seed: int = 0):
         self.score, self.cell = score, cell
+        self.noise, self.seed = noise, seed
         self.starts = np.asarray(starts, dtype=np.float64).reshape(-1, 3)
         self.n_starts = n_starts or len(self.starts)
         self.arena = tuple(arena)
@@ -45,10 +46,11 @@ class Encounters:
         self.count = 0
         self._walled: dict[int, np.ndarray] = {}
 
-    def _segments(self, ident: int, layout: Layout) -> np.ndarray:
+    def _segments(self, ident: int, layout: Layout):
+        """The layout's walled segments, or a Course of them when some segment moves."""
         segs = self._walled.get(ident)
         if segs is None:
-            segs = self._walled[ident] = layout.with_walls(self.arena)
+            segs = self._walled[ident] = layout.walled_world(self.arena)
         return segs
 
     def _starts_of(self, layout: Layout) -> np.ndarray:
@@ -66,15 +68,23 @@ class Encounters:
         cases = []
         case_of: dict[tuple[int, int], int] = {}
         task = np.empty((len(pairs), 2), dtype=np.int64)
+        case_keys = []
         for t, ((ci, li), si) in enumerate(zip(pairs.tolist(), starts, strict=True)):
             key = (li, int(si))
             if key not in case_of:
                 lid, lay = layouts[li]
                 case_of[key] = len(cases)
                 cases.append((self._segments(lid, lay), tuple(self._starts_of(lay)[si])))
+                case_keys.append((lid, int(si)))
             task[t] = (ci, case_of[key])
+        noise = {}
+        if self.noise is not None and self.noise.on:
+            # a trial's draws: (seed, critter id, layout id, start index), whatever the batch
+            noise = {"sensor_noise": self.noise.sensor, "motor_noise": self.noise.motor,
+                     "seed": self.seed, "program_keys": [i for i, _ in programs],
+                     "case_keys": case_keys}
         res = simulate_batch([p for _, p in programs], cases, pairs=task,
-                             step_limit=self.step_limit, cell=self.cell)
+                             step_limit=self.step_limit, cell=self.cell, **noise)
         critter = score_of(self.score, res, self.cell)
         scores = np.column_stack([critter, layout_score(critter, self.virulence)])
         rows = []

@@ -138,7 +138,7 @@ class Coevolution:
         genome = cfg.layouts.genome
         self.encounters = Encounters(genome.starts, genome.arena, cfg.step_limit,
                                      cfg.virulence, self.rng["starts"], genome.random_starts,
-                                     cfg.score, cfg.cell)
+                                     cfg.score, cfg.cell, noise=cfg.noise, seed=cfg.seed)
         self.epochs_done = -1  # -1: not even the initial pools
         self._agg = {side.name: AGGREGATORS[side.cfg.aggregate or cfg.aggregate]
                      for side in self.sides}

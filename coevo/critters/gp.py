@@ -8,13 +8,14 @@ draw comes from streams spawned off the run's ``SeedSequence``.
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
 from coevo import limits
 from coevo.critters.config import CritterConfig
 from coevo.critters.species import CritterSpecies
+from coevo.engine.noise import NoiseConfig
 from coevo.engine.prepared import PreparedCases
 from coevo.engine.scores import check_score, score_of
 from coevo.engine.trial import CELL, STEP_LIMIT
@@ -36,7 +37,9 @@ class GPConfig(CritterConfig):
     ``insertion`` ``"if_better"`` inserts a newborn only where it beats the one it would
     replace; ``aggregate`` names how case scores make a fitness; ``score`` names what one
     trial is worth (:data:`~coevo.engine.scores.SCORES`: ``paper``, ``coverage``,
-    ``paper_x_coverage``), ``cell`` the side of the coverage grid's cells.
+    ``paper_x_coverage``), ``cell`` the side of the coverage grid's cells; ``noise`` the
+    sensor and motor noise of every trial (off by default), keyed by the individual's id
+    and the case index.
     """
 
     individuals: int = 40000
@@ -45,6 +48,7 @@ class GPConfig(CritterConfig):
     step_limit: int = STEP_LIMIT
     score: str = "paper"
     cell: float = CELL
+    noise: NoiseConfig = field(default_factory=NoiseConfig)
 
     def __post_init__(self) -> None:
         super().__post_init__()
@@ -101,16 +105,23 @@ class SteadyStateGP:
         self._aggregate = AGGREGATORS[cfg.aggregate]
         self._replace = REPLACEMENT[cfg.replacement]
         self._replace_code = _REPLACE_CODE.get(self._replace)  # None: no compiled twin
-        self._prepared = PreparedCases(self.cases, cfg.step_limit, cfg.cell)
+        # the noise is keyed by the run's seed (an int; a SeedSequence's entropy otherwise)
+        noise_seed = seed if not isinstance(seed, np.random.SeedSequence) else int(
+            np.asarray(seed.entropy).ravel()[0]) if seed.entropy is not None else 0
+        self._prepared = PreparedCases(self.cases, cfg.step_limit, cfg.cell,
+                                       sensor_noise=cfg.noise.sensor,
+                                       motor_noise=cfg.noise.motor, seed=int(noise_seed))
 
     @property
     def done(self) -> bool:
         return self.born >= self.cfg.individuals
 
-    def _evaluate(self, programs: list[Program]):
+    def _evaluate(self, programs: list[Program], first_id: int):
         """Every program on every case (the cases packed once: one offspring at a time is
-        the paper's algorithm, and packing per call cost more than small trials)."""
-        res, paper = self._prepared.run(programs)
+        the paper's algorithm, and packing per call cost more than small trials); the
+        programs are the individuals ``first_id, first_id + 1, ...`` (the noise's key)."""
+        ids = np.arange(first_id, first_id + len(programs)) if self.cfg.noise.on else None
+        res, paper = self._prepared.run(programs, ids)
         score = paper if self.cfg.score == "paper" else score_of(self.cfg.score, res,
                                                                  self.cfg.cell)
         return res, score, aggregate_rows(self._aggregate, score)
@@ -126,7 +137,7 @@ class SteadyStateGP:
         if limit is not None:
             n = max(1, min(n, limit))
         kids, parents, _ = self.species.breed(self.rng_breed, self.pool, n)
-        res, case_score, fit = self._evaluate(kids)
+        res, case_score, fit = self._evaluate(kids, self.born)
         ids = np.arange(self.born, self.born + n)
         inserted = np.zeros(n, dtype=bool)
         replaced = np.full(n, -1, dtype=np.int64)
@@ -150,7 +161,7 @@ class SteadyStateGP:
 
     def _initial(self) -> Births:
         progs, _ = self.species.initial(self.rng_init, self.cfg.pool_size)
-        res, case_score, fit = self._evaluate(progs)
+        res, case_score, fit = self._evaluate(progs, 0)
         for k, p in enumerate(progs):
             self.pool.add(p, k, float(fit[k]))
             self.case_score.append(case_score[k])

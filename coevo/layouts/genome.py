@@ -15,13 +15,21 @@ from pathlib import Path
 import numpy as np
 
 from coevo import limits
-from coevo.world.course import Course, CourseError, box_walls, check_segments
+from coevo.world.course import (
+    Course,
+    CourseError,
+    box_walls,
+    check_motion,
+    check_segments,
+    motion_entries,
+    motion_row,
+)
 
 #: The critter's body radius (critter-model.md); a start must be at least this far from the walls.
 BODY_RADIUS = 0.5
 
 _PROBABILITIES = ("p_crossover", "p_move_endpoint", "p_move_segment", "p_rotate_segment",
-                  "p_add", "p_delete")
+                  "p_add", "p_delete", "p_oscillate", "p_blink", "p_mutate_motion")
 
 
 @dataclass(frozen=True)
@@ -41,6 +49,14 @@ class LayoutConfig:
     are per-offspring probabilities, applied in the order listed
     (crossover first). ``max_tries`` bounds the draws of :func:`random_layout` and
     :func:`breed_layout`.
+
+    Moving layouts (dynamics.md; all off by default, and then no draw differs from a static
+    run's): a new segment (initial or added) oscillates with probability ``p_oscillate``
+    (direction uniform, amplitude uniform in ``(0, max_amplitude]``, period uniform in
+    ``[min_period, max_period]`` steps, phase uniform) and blinks with probability
+    ``p_blink`` (period as above, duty uniform in ``[min_duty, 1]``, phase uniform);
+    ``p_mutate_motion`` redraws one segment's motion by the same rule. Validity then holds
+    at every time: see :mod:`coevo.layouts.validity`.
     """
 
     arena: tuple[float, float, float, float] = (0.0, 0.0, 40.0, 40.0)
@@ -63,6 +79,13 @@ class LayoutConfig:
     sigma_move: float = 1.0
     sigma_rotate: float = 0.05
     max_tries: int = 10_000
+    p_oscillate: float = 0.0
+    p_blink: float = 0.0
+    p_mutate_motion: float = 0.0
+    max_amplitude: float = 2.0
+    min_period: float = 20.0
+    max_period: float = 100.0
+    min_duty: float = 0.5
 
     def __post_init__(self) -> None:
         def number(name: str, value) -> float:
@@ -122,7 +145,8 @@ class LayoutConfig:
         for name in ("min_segments", "max_segments", "max_tries", "random_starts"):
             object.__setattr__(self, name, integer(name, getattr(self, name)))
         for name in ("min_length", "max_length", "max_material", "start_clearance",
-                     "min_free_area", "sigma_move", "sigma_rotate", *_PROBABILITIES):
+                     "min_free_area", "sigma_move", "sigma_rotate", *_PROBABILITIES,
+                     "max_amplitude", "min_period", "max_period", "min_duty"):
             object.__setattr__(self, name, number(name, getattr(self, name)))
 
         if not 0 <= self.min_segments <= self.max_segments:
@@ -147,6 +171,13 @@ class LayoutConfig:
             p = getattr(self, name)
             if not 0.0 <= p <= 1.0:
                 raise ValueError(f"layouts.{name} is a probability, must be in [0, 1], got {p}")
+        if self.max_amplitude < 0:
+            raise ValueError(f"layouts.max_amplitude must be >= 0, got {self.max_amplitude}")
+        if not 0 < self.min_period <= self.max_period:
+            raise ValueError(f"layouts: need 0 < min_period <= max_period, got "
+                             f"{self.min_period} and {self.max_period}")
+        if not 0 < self.min_duty <= 1:
+            raise ValueError(f"layouts.min_duty must be in (0, 1], got {self.min_duty}")
         if self.random_starts < 0:
             raise ValueError(f"layouts.random_starts must be >= 0, got {self.random_starts}")
         if self.max_tries < 1:
@@ -154,6 +185,11 @@ class LayoutConfig:
         limits.check_max("layouts.max_tries", self.max_tries, limits.MAX_TRIES)
         limits.check_max("layouts.max_segments", self.max_segments, limits.MAX_SEGMENTS - 4)
         limits.check_max("layouts.starts", len(self.starts), limits.MAX_STARTS)
+
+    @property
+    def moving(self) -> bool:
+        """Whether layouts may move or blink (some motion probability is above 0)."""
+        return self.p_oscillate > 0 or self.p_blink > 0 or self.p_mutate_motion > 0
 
     @property
     def start_xy(self) -> np.ndarray:
@@ -180,6 +216,7 @@ class Layout:
 
     segments: np.ndarray
     starts: np.ndarray | None = None  # (m, 3) poses of its own (``random_starts``), or None
+    motion: np.ndarray | None = None  # (k, 8) per segment (MOTION_COLUMNS), or None: static
     _walls: dict = field(default_factory=dict, init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
@@ -194,6 +231,11 @@ class Layout:
         segs = np.array(segs, dtype=np.float64, order="C", copy=True)
         segs.setflags(write=False)
         object.__setattr__(self, "segments", segs)
+        if self.motion is not None:
+            mot = np.asarray(self.motion, dtype=np.float64)
+            if mot.size == 0:
+                mot = mot.reshape(0, 8)
+            object.__setattr__(self, "motion", check_motion(mot, len(segs), "layout"))
 
     @property
     def count(self) -> int:
@@ -214,9 +256,19 @@ class Layout:
         """Canonical text: endpoints ordered, segments sorted, floats by ``repr``."""
         k = self.__dict__.get("_key")
         if k is None:
-            k = ";".join(",".join(repr(v) for v in s) for s in _canonical(self.segments))
+            if self.motion is None:
+                k = ";".join(",".join(repr(v) for v in s) for s in _canonical(self.segments))
+            else:  # each segment's motion travels with it (the same for either endpoint order)
+                rows = sorted(
+                    (*_canonical(self.segments[i:i + 1])[0], *(self.motion[i] + 0.0).tolist())
+                    for i in range(self.count))
+                k = ";".join(",".join(repr(v) for v in r) for r in rows)
             object.__setattr__(self, "_key", k)
         return k
+
+    @property
+    def moving(self) -> bool:
+        return self.motion is not None
 
     def __repr__(self) -> str:
         return f"Layout({self.count} segments, material {self.material:.3g})"
@@ -224,7 +276,8 @@ class Layout:
     def __reduce__(self):
         # pickle (checkpoints) and deepcopy rebuild through __init__: read-only again
         return (type(self), (np.array(self.segments),
-                             None if self.starts is None else np.array(self.starts)))
+                             None if self.starts is None else np.array(self.starts),
+                             None if self.motion is None else np.array(self.motion)))
 
     def with_walls(self, arena) -> np.ndarray:
         """``(k + 4, 4)``: the four walls of ``arena`` (``box_walls``), then the segments.
@@ -240,6 +293,25 @@ class Layout:
             self._walls[arena] = arr
         return arr
 
+    def walled_motion(self) -> np.ndarray | None:
+        """``(k + 4, 8)``: the motion rows of :meth:`with_walls` (walls never move), or None."""
+        if self.motion is None:
+            return None
+        return np.vstack([np.zeros((4, 8)), self.motion])
+
+    def walled_world(self, arena):
+        """What a trial runs on: :meth:`with_walls`, or for a moving layout a Course of it
+        with its motion (cached per arena, so that a batch packs it once)."""
+        if self.motion is None:
+            return self.with_walls(arena)
+        arena = tuple(float(v) for v in arena)
+        c = self._walls.get(("course", arena))
+        if c is None:
+            c = self._walls[("course", arena)] = Course(
+                name="layout", segments=self.with_walls(arena), starts=np.zeros((0, 3)),
+                arena=arena, motion=self.walled_motion())
+        return c
+
     def run_starts(self, cfg: LayoutConfig) -> np.ndarray:
         """The poses this layout is run from: its own, else the configured ones."""
         if self.starts is not None:
@@ -249,23 +321,28 @@ class Layout:
     def to_course(self, cfg: LayoutConfig, name: str) -> Course:
         """A :class:`Course` of the segments with the walls, run from its starts."""
         return Course(name=name, segments=self.with_walls(cfg.arena),
-                      starts=self.run_starts(cfg), arena=cfg.arena)
+                      starts=self.run_starts(cfg), arena=cfg.arena, motion=self.walled_motion())
 
     def to_json(self, cfg: LayoutConfig, name: str) -> str:
         """A course JSON (walls included, ``"walls": false``) that ``coevo.course(path)``
         loads back exactly (floats are written by ``repr``)."""
-        return json.dumps({"name": name, "arena": list(cfg.arena), "walls": False,
-                           "segments": self.with_walls(cfg.arena).tolist(),
-                           "starts": self.run_starts(cfg).tolist()}, indent=1)
+        data = {"name": name, "arena": list(cfg.arena), "walls": False,
+                "segments": self.with_walls(cfg.arena).tolist(),
+                "starts": self.run_starts(cfg).tolist()}
+        if self.motion is not None:
+            data["motion"] = motion_entries(self.walled_motion(), self.count + 4)
+        return json.dumps(data, indent=1)
 
     @classmethod
     def from_json_text(cls, text: str, cfg: LayoutConfig, where: str = "<layout>") -> Layout:
         """Read a layout from course JSON text (or a bare list of segments).
 
         Walls of ``cfg.arena`` are dropped; ``starts`` in the text are ignored (the
-        configuration's are used). Raises CourseError naming ``where`` and, for a bad
-        segment, its index in the file's list.
+        configuration's are used); an optional ``motion`` list (one entry per segment, as
+        in a course file) is kept for the segments that are not walls. Raises CourseError
+        naming ``where`` and, for a bad segment, its index in the file's list.
         """
+        raw_motion = None
         try:
             data = json.loads(text)
         except json.JSONDecodeError as e:
@@ -275,6 +352,11 @@ class Layout:
                 raise CourseError(f"{where}: a layout file is a course object with a "
                                   "'segments' list")
             raw = data["segments"]
+            raw_motion = data.get("motion")
+            if raw_motion is not None and (not isinstance(raw_motion, list)
+                                           or len(raw_motion) != len(raw)):
+                raise CourseError(f"{where}: 'motion' must be a list with one entry per "
+                                  "segment (null for a static one)")
             if "arena" in data:
                 arena = data["arena"]
                 ok = (isinstance(arena, list) and len(arena) == 4
@@ -291,6 +373,7 @@ class Layout:
         walls = {tuple(w) for w in box_walls(*cfg.arena).tolist()}
         walls |= {(w[2], w[3], w[0], w[1]) for w in walls}
         keep = []
+        keep_motion = []
         for i, s in enumerate(raw):
             if not isinstance(s, list):
                 raise CourseError(f"{where}: segment {i} must be a list of 4 numbers "
@@ -308,9 +391,16 @@ class Layout:
                     and y0 <= min(v[1], v[3]) and max(v[1], v[3]) <= y1):
                 raise CourseError(f"{where}: segment {i} {v} lies outside the arena "
                                   f"{list(cfg.arena)}")
+            row = (motion_row(raw_motion[i], f"{where}: segment {i} motion")
+                   if raw_motion is not None else [0.0] * 8)
             if tuple(v) not in walls:
                 keep.append(v)
-        return cls(np.asarray(keep, dtype=np.float64).reshape(-1, 4))
+                keep_motion.append(row)
+            elif any(row):
+                raise CourseError(f"{where}: segment {i} motion: walls never move")
+        motion = np.asarray(keep_motion, dtype=np.float64).reshape(-1, 8) \
+            if raw_motion is not None else None
+        return cls(np.asarray(keep, dtype=np.float64).reshape(-1, 4), motion=motion)
 
 
 def load_layout(path: str | Path, cfg: LayoutConfig) -> Layout:
