@@ -52,6 +52,30 @@ def random_segment(rng: np.random.Generator, cfg: LayoutConfig) -> np.ndarray:
                        f"the arena {cfg.arena} in {_SEGMENT_TRIES} draws")
 
 
+def random_motion(rng: np.random.Generator, cfg: LayoutConfig) -> np.ndarray:
+    """One segment's motion row (``MOTION_COLUMNS``): it oscillates with probability
+    ``p_oscillate`` (direction uniform, amplitude uniform in ``(0, max_amplitude]``, period
+    uniform in ``[min_period, max_period]``, phase uniform in [0, 1)) and blinks with
+    probability ``p_blink`` (period as above, duty uniform in ``[min_duty, 1]``, phase
+    uniform). No draw is made for a probability of 0."""
+    row = np.zeros(8)
+    if cfg.p_oscillate > 0 and rng.random() < cfg.p_oscillate:
+        a = rng.uniform(0.0, 2.0 * math.pi)
+        amp = cfg.max_amplitude - rng.uniform(0.0, cfg.max_amplitude)  # (0, max]
+        row[0:5] = (math.cos(a), math.sin(a), amp,
+                    rng.uniform(cfg.min_period, cfg.max_period), rng.random())
+    if cfg.p_blink > 0 and rng.random() < cfg.p_blink:
+        row[5:8] = (rng.uniform(cfg.min_period, cfg.max_period),
+                    1.0 - rng.uniform(0.0, 1.0 - cfg.min_duty), rng.random())
+    return row
+
+
+def _with_motion(segs: np.ndarray, motion: np.ndarray | None) -> Layout:
+    if motion is None or not ((motion[:, 3] > 0).any() or (motion[:, 5] > 0).any()):
+        return Layout(segs)
+    return Layout(segs, motion=motion)
+
+
 def random_layout(rng: np.random.Generator, cfg: LayoutConfig) -> tuple[Layout, Counter]:
     """A random valid layout and the rejections (by reason) it took to find it.
 
@@ -62,8 +86,13 @@ def random_layout(rng: np.random.Generator, cfg: LayoutConfig) -> tuple[Layout, 
     rejected: Counter = Counter()
     for _ in range(cfg.max_tries):
         k = int(rng.integers(cfg.min_segments, cfg.max_segments + 1))
-        segs = np.array([random_segment(rng, cfg) for _ in range(k)]).reshape(-1, 4)
-        layout = Layout(segs)
+        if cfg.moving:
+            rows = [(random_segment(rng, cfg), random_motion(rng, cfg)) for _ in range(k)]
+            segs = np.array([r[0] for r in rows]).reshape(-1, 4)
+            layout = _with_motion(segs, np.array([r[1] for r in rows]).reshape(-1, 8))
+        else:
+            segs = np.array([random_segment(rng, cfg) for _ in range(k)]).reshape(-1, 4)
+            layout = Layout(segs)
         reason = check_layout(layout, cfg)
         if reason is None:
             return layout, rejected
@@ -87,7 +116,7 @@ def random_starts(rng: np.random.Generator, layout: Layout, cfg: LayoutConfig) -
         if check_layout(layout, one) is None:
             poses.append(pose)
             if len(poses) == cfg.random_starts:
-                return Layout(layout.segments, starts=np.asarray(poses))
+                return Layout(layout.segments, starts=np.asarray(poses), motion=layout.motion)
     raise RuntimeError(f"found only {len(poses)} of {cfg.random_starts} valid start poses "
                        f"in {cfg.max_tries} draws")
 
@@ -114,7 +143,13 @@ def vary(rng: np.random.Generator, mother: Layout, father: Layout,
     an endpoint, move a segment, rotate a segment, add a segment, delete a segment. The
     offspring may be invalid (the caller checks it) but its coordinates are finite; it may
     also equal a parent when no operator changed anything.
+
+    With moving layouts (``cfg.moving``) each segment's motion travels with it (crossover,
+    moves, rotations and deletions), an added segment draws its own (:func:`random_motion`),
+    and last, with probability ``p_mutate_motion``, one segment's motion is redrawn.
     """
+    if cfg.moving or mother.motion is not None or father.motion is not None:
+        return _vary_moving(rng, mother, father, cfg)
     segs = np.array(mother.segments, dtype=np.float64)
     if rng.random() < cfg.p_crossover:
         segs = _crossover(rng, segs, np.asarray(father.segments, dtype=np.float64), cfg)
@@ -138,6 +173,50 @@ def vary(rng: np.random.Generator, mother: Layout, father: Layout,
     if rng.random() < cfg.p_delete and len(segs):
         segs = np.delete(segs, int(rng.integers(len(segs))), axis=0)
     return Layout(segs)
+
+
+def _motion_or_zeros(lay: Layout) -> np.ndarray:
+    return np.zeros((lay.count, 8)) if lay.motion is None else np.array(lay.motion)
+
+
+def _vary_moving(rng: np.random.Generator, mother: Layout, father: Layout,
+                 cfg: LayoutConfig) -> Layout:
+    """:func:`vary` for layouts whose segments carry motion rows (columns 4..11 here)."""
+    rows = np.hstack([np.array(mother.segments, dtype=np.float64), _motion_or_zeros(mother)])
+    if rng.random() < cfg.p_crossover:
+        other = np.hstack([np.array(father.segments, dtype=np.float64),
+                           _motion_or_zeros(father)])
+        x0, y0, x1, y1 = cfg.arena
+        theta = rng.uniform(0.0, 2.0 * math.pi)
+        n = np.array([math.cos(theta), math.sin(theta)])
+        c = np.array([rng.uniform(x0, x1), rng.uniform(y0, y1)]) @ n
+
+        def side(s: np.ndarray) -> np.ndarray:
+            return (0.5 * (s[:, 0:2] + s[:, 2:4])) @ n <= c
+
+        rows = np.vstack([rows[side(rows)], other[~side(other)]]).reshape(-1, 12)
+    if rng.random() < cfg.p_move_endpoint and len(rows):
+        i = int(rng.integers(len(rows)))
+        j = 2 * int(rng.integers(2))
+        rows[i, j:j + 2] += rng.normal(0.0, cfg.sigma_move, 2)
+    if rng.random() < cfg.p_move_segment and len(rows):
+        i = int(rng.integers(len(rows)))
+        rows[i, 0:4] += np.tile(rng.normal(0.0, cfg.sigma_move, 2), 2)
+    if rng.random() < cfg.p_rotate_segment and len(rows):
+        i = int(rng.integers(len(rows)))
+        a = 2.0 * math.pi * rng.normal(0.0, cfg.sigma_rotate)
+        ca, sa = math.cos(a), math.sin(a)
+        mid = 0.5 * (rows[i, 0:2] + rows[i, 2:4])
+        for j in (0, 2):
+            dx, dy = rows[i, j:j + 2] - mid
+            rows[i, j:j + 2] = mid + (ca * dx - sa * dy, sa * dx + ca * dy)
+    if rng.random() < cfg.p_add:
+        rows = np.vstack([rows, np.r_[random_segment(rng, cfg), random_motion(rng, cfg)]])
+    if rng.random() < cfg.p_delete and len(rows):
+        rows = np.delete(rows, int(rng.integers(len(rows))), axis=0)
+    if cfg.p_mutate_motion > 0 and rng.random() < cfg.p_mutate_motion and len(rows):
+        rows[int(rng.integers(len(rows))), 4:12] = random_motion(rng, cfg)
+    return _with_motion(rows[:, 0:4].copy(), rows[:, 4:12].copy())
 
 
 def breed_layout(rng: np.random.Generator, mother: Layout, father: Layout, cfg: LayoutConfig,

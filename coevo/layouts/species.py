@@ -65,22 +65,33 @@ class LayoutSpecies:
         return kids, parents, rejections
 
     def describe(self, genome: Layout) -> dict:
-        return {"genome": json.dumps(genome.segments.tolist()), "size": genome.count,
-                "material": genome.material}
+        # a moving layout's genome is {"segments": ..., "motion": ...} (a static one's: the list)
+        text = json.dumps(genome.segments.tolist() if genome.motion is None else
+                          {"segments": genome.segments.tolist(),
+                           "motion": genome.motion.tolist()})
+        return {"genome": text, "size": genome.count, "material": genome.material}
 
     def stats(self, genomes: list[Layout]) -> dict[str, float]:
         return {"mean_size": float(np.mean([g.count for g in genomes])),
                 "mean_material": float(np.mean([g.material for g in genomes]))}
 
     def encode(self, genome: Layout) -> list | dict:
-        if genome.starts is None:
+        if genome.starts is None and genome.motion is None:
             return genome.segments.tolist()
-        return {"segments": genome.segments.tolist(), "starts": genome.starts.tolist()}
+        out: dict = {"segments": genome.segments.tolist()}
+        if genome.starts is not None:
+            out["starts"] = genome.starts.tolist()
+        if genome.motion is not None:
+            out["motion"] = genome.motion.tolist()
+        return out
 
     def decode(self, data: list | dict) -> Layout:
         if isinstance(data, dict):
+            st, mot = data.get("starts"), data.get("motion")
             return Layout(np.asarray(data["segments"], dtype=np.float64).reshape(-1, 4),
-                          starts=np.asarray(data["starts"], dtype=np.float64))
+                          starts=None if st is None else np.asarray(st, dtype=np.float64),
+                          motion=None if mot is None else
+                          np.asarray(mot, dtype=np.float64).reshape(-1, 8))
         return Layout(np.asarray(data, dtype=np.float64).reshape(-1, 4))
 
     def champion_file(self, genome: Layout, ident: int, epoch: int, run_name: str

@@ -27,6 +27,20 @@ accepts truly has the area and a truly clear circle connected to the start; it m
 a layout whose margin is within about ``0.5 * (1 / cos(pi / 32) - 1) = 0.0024`` (free space)
 or ``0.01`` (circle centre clearance) of the bound.
 
+Moving layouts (dynamics.md: a segment may oscillate and blink; ``Layout.motion``): the rules
+must hold at every time of a trial. They are checked once, on each segment's **swept
+region**, the parallelogram of all its positions (the segment at displacements ``s * A *
+(dx, dy)``, ``-1 <= s <= 1``; the sine takes every value in between, so this is exactly the
+set it may occupy), with blinking segments taken as always there. That suffices: the
+arena rule holds for every position if it holds for the parallelogram's corners (convex);
+a start or circle centre at distance >= c from the parallelogram is at distance >= c from
+every position; and the free space of the union of the swept regions is contained in the
+free space at every time (a segment at one position, or absent, blocks less), so the region
+it connects to a start lies inside the region connected to that start at every time, with
+at least its area and its clear circle. It is conservative: it rejects some layouts that
+would be valid at each actual time (a segment that sweeps over a turning circle only at
+times when the critter is elsewhere). The checks are exact Shapely geometry (no fast path).
+
 Speed (``benchmarks/layouts.py``): when the buffered segments form hole-free polygons clear
 of the shrunk arena's boundary, the free space is connected, its area is the box's less
 theirs, and no difference or component is computed; a circle centre is first looked for
@@ -258,9 +272,82 @@ def circle_centre(layout: Layout, cfg: LayoutConfig, start) -> tuple[float, floa
     return _circle_centre(layout, g, parts[which[0]]) if which[0] >= 0 else None
 
 
+def swept_regions(layout: Layout) -> np.ndarray:
+    """Per segment, the Shapely geometry of every position it takes: the segment itself
+    (static), or the parallelogram it sweeps (oscillating; blinking changes nothing)."""
+    out = []
+    mot = layout.motion
+    for i, (x1, y1, x2, y2) in enumerate(layout.segments.tolist()):
+        if mot is None or mot[i, 3] == 0 or mot[i, 2] == 0:
+            out.append(shapely.LineString([(x1, y1), (x2, y2)]))
+            continue
+        ox, oy = mot[i, 2] * mot[i, 0], mot[i, 2] * mot[i, 1]
+        out.append(shapely.convex_hull(shapely.MultiPoint(
+            [(x1 - ox, y1 - oy), (x2 - ox, y2 - oy), (x2 + ox, y2 + oy), (x1 + ox, y1 + oy)])))
+    return np.array(out, dtype=object)
+
+
+def _check_moving(layout: Layout, cfg: LayoutConfig, g: _Geometry) -> str | None:
+    """:func:`check_layout` at every time of a trial, on the swept regions (module note)."""
+    from coevo.world.course import swept_box
+
+    s = layout.segments
+    box = swept_box(s, layout.motion)
+    if not ((box[:, 0:2] >= g.lo).all() and (box[:, 2:4] <= g.hi).all()):
+        return "outside_arena"
+    if not cfg.min_segments <= len(s) <= cfg.max_segments:
+        return "segment_count"
+    lengths = np.hypot(s[:, 2] - s[:, 0], s[:, 3] - s[:, 1])
+    if len(s) and (lengths.min() < cfg.min_length or lengths.max() > cfg.max_length):
+        return "segment_length"
+    if lengths.sum() > cfg.max_material:
+        return "material"
+    geoms = swept_regions(layout)
+    if len(s) == 0:
+        return check_layout(Layout(s), cfg)
+
+    def clearance(points: np.ndarray) -> np.ndarray:
+        pts = shapely.points(points)
+        return shapely.distance(pts[:, None], geoms[None, :]).min(axis=1)
+
+    if clearance(g.starts).min() < cfg.start_clearance:
+        return "start_clearance"
+    if cfg.escape_circle:
+        need = RADIUS + g.radius
+        flat = escape_centres(cfg).reshape(-1, 2)
+        clear = (np.minimum(flat - g.lo, g.hi - flat).min(axis=1) >= need) \
+            & (clearance(flat) >= need)
+        if not clear.reshape(-1, 2).any(axis=1).all():
+            return "start_circle"
+    union = shapely.union_all(geoms)
+    blocked = shapely.buffer(union, g.r_free, quad_segs=QUAD_SEGS)
+    parts = shapely.get_parts(shapely.difference(g.free_box, blocked))
+    parts = parts[~shapely.is_empty(parts)]
+    which = np.full(len(g.starts), -1, dtype=np.int64)
+    for i, (x, y) in enumerate(g.starts):
+        hit = np.flatnonzero(shapely.intersects_xy(parts, x, y)) if len(parts) else []
+        if len(hit):
+            which[i] = hit[0]
+    if (which < 0).any():
+        return "free_area"
+    if (shapely.area(parts)[which] < cfg.min_free_area).any():
+        return "free_area"
+    if g.centre_box.is_empty:
+        return "turning_circle"
+    centres = shapely.difference(g.centre_box,
+                                 shapely.buffer(union, g.r_centre, quad_segs=QUAD_SEGS))
+    for w in np.unique(which):
+        if not shapely.intersects(parts[w], centres):
+            return "turning_circle"
+    return None
+
+
 def check_layout(layout: Layout, cfg: LayoutConfig) -> str | None:
-    """None if ``layout`` is valid under ``cfg``, else the first failing reason of REASONS."""
+    """None if ``layout`` is valid under ``cfg``, else the first failing reason of REASONS
+    (for a moving layout, at every time of a trial: see the module's note)."""
     g = _geometry(cfg)
+    if layout.motion is not None:
+        return _check_moving(layout, cfg, g)
     s = layout.segments
     ends = s.reshape(-1, 2)
     if not (np.isfinite(ends).all() and (ends >= g.lo).all() and (ends <= g.hi).all()):
