@@ -9,16 +9,19 @@ from pathlib import Path
 import matplotlib as mpl
 import numpy as np
 from matplotlib.animation import FFMpegWriter, FuncAnimation, PillowWriter
-from matplotlib.collections import PolyCollection
+from matplotlib.collections import LineCollection, PolyCollection
 
 from coevo.analysis.plots import CASE_COLORS, COLUMN_WIDTH, STYLE, critter_triangles, draw_course
 from coevo.analysis.plots import new_figure as _new_figure
 from coevo.runs.config import ConfigError
+from coevo.world.course import segments_at
 
 
 def trial_animation(trial, course, title: str = "", every: int = 1, fps: int = 20):
     """``(Figure, FuncAnimation)`` of ``trial`` on ``course``: the trail so far as a line,
-    the critter as a triangle, the step count in the title."""
+    the critter as a triangle, the step count in the title. On a moving course (``motion``)
+    frame ``k`` shows the segments where they are at time ``k`` (the pose after step ``k``
+    is tested against them), a blinking segment only while it exists."""
     fig, axes = _new_figure(COLUMN_WIDTH, COLUMN_WIDTH)
     ax = axes[0, 0]
     trail = np.asarray(trial.trail)
@@ -26,13 +29,24 @@ def trial_animation(trial, course, title: str = "", every: int = 1, fps: int = 2
     if frames[-1] != len(trail) - 1:
         frames.append(len(trail) - 1)
     with mpl.rc_context(STYLE):
-        draw_course(ax, course.segments, course.arena)
+        motion = getattr(course, "motion", None)
+        if motion is None:
+            draw_course(ax, course.segments, course.arena)
+            moving = None
+        else:
+            draw_course(ax, np.zeros((0, 4)), course.arena)
+            moving = LineCollection([], colors="black", linewidths=1.0, capstyle="round",
+                                    zorder=1)
+            ax.add_collection(moving)
         (line,) = ax.plot([], [], color=CASE_COLORS[0], linewidth=0.8)
         body = PolyCollection([], facecolors=CASE_COLORS[0], edgecolors="none", zorder=3)
         ax.add_collection(body)
         head = ax.set_title("", fontsize=STYLE["axes.labelsize"])
 
     def draw(k: int):
+        if moving is not None:
+            segs, on = segments_at(course.segments, motion, float(k))
+            moving.set_segments(segs[on].reshape(-1, 2, 2))
         line.set_data(trail[: k + 1, 0], trail[: k + 1, 1])
         body.set_verts(critter_triangles(trail[k: k + 1]))
         end = f", {trial.cause}" if k == len(trail) - 1 and trial.cause != "survived" else ""

@@ -155,7 +155,7 @@ def champion_panels(run_dir: str | Path, step_limit: int = 300,
         critter_path, layout_path = files[e]
         program = read_program(critter_path)
         course = coevo.course(layout_path)
-        trials = [coevo.simulate(program, course.segments,
+        trials = [coevo.simulate(program, course,
                                  start=tuple(float(v) for v in s),
                                  step_limit=step_limit)
                   for s in course.starts]
@@ -186,7 +186,8 @@ def champions_figure(panels: list[tuple[int, object, list]], title: str | None =
     fig, axes = new_figure(width, height, nrows, ncols)
     with mpl.rc_context(STYLE):
         for ax, (epoch, course, trials) in zip(axes.flat, panels, strict=False):
-            draw_course(ax, course.segments, course.arena)
+            draw_course(ax, course.segments, course.arena,
+                        motion=getattr(course, "motion", None))
             for k, t in enumerate(trials):
                 draw_trail(ax, t.trail, every=every, color=CASE_COLORS[k % len(CASE_COLORS)],
                            died=t.cause != "survived",

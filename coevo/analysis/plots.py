@@ -86,17 +86,38 @@ def _style(ax):
     return ax
 
 
+MOVING_FILL = "0.85"  # the band swept by an oscillating segment
+
+
 def draw_course(ax, segments, arena: Sequence[float] | None = None, color: str = "black",
-                linewidth: float = 1.0):
+                linewidth: float = 1.0, motion=None):
     """The course's segments (walls included) as black lines, to scale, without ticks.
 
     ``segments`` is ``(n, 4)``: ``x1, y1, x2, y2``. The view is the ``arena``
     ``(x0, y0, x1, y1)`` where given, else the segments' bounding box, with a small margin
-    so the walls are not clipped. Adds one ``LineCollection``.
+    so the walls are not clipped. Adds one ``LineCollection``. With ``motion`` (``(n, 8)``,
+    dynamics.md), an oscillating segment is drawn as the light band it sweeps (a
+    ``PolyCollection`` under the lines) around its middle position, and a blinking one
+    dashed, over the whole trial (the static figure of a moving course).
     """
     segs = np.asarray(segments, dtype=np.float64).reshape(-1, 4)
-    ax.add_collection(LineCollection(segs.reshape(-1, 2, 2), colors=color,
-                                     linewidths=linewidth, capstyle="round", zorder=1))
+    if motion is None:
+        ax.add_collection(LineCollection(segs.reshape(-1, 2, 2), colors=color,
+                                         linewidths=linewidth, capstyle="round", zorder=1))
+    else:
+        mot = np.asarray(motion, dtype=np.float64).reshape(-1, 8)
+        osc = mot[:, 3] > 0
+        o = mot[:, 0:2] * mot[:, 2:3]
+        bands = [[s[0:2] - d, s[2:4] - d, s[2:4] + d, s[0:2] + d]
+                 for s, d in zip(segs[osc], o[osc], strict=True)]
+        if bands:
+            ax.add_collection(PolyCollection(bands, facecolors=MOVING_FILL, edgecolors="none",
+                                             zorder=0))
+        blink = mot[:, 5] > 0
+        styles = ["--" if b else "-" for b in blink]
+        ax.add_collection(LineCollection(segs.reshape(-1, 2, 2), colors=color,
+                                         linewidths=linewidth, linestyles=styles,
+                                         capstyle="round", zorder=1))
     if arena is not None:
         x0, y0, x1, y1 = (float(v) for v in arena)
     elif len(segs):
@@ -220,7 +241,8 @@ def trails_figure(cases: list, trials: list, title: str, every: int = 2) -> Figu
     with mpl.rc_context(STYLE):
         for ax, ks in zip(axes.flat, groups.values(), strict=False):
             course = cases[ks[0]][0]
-            draw_course(ax, course.segments, course.arena)
+            draw_course(ax, course.segments, course.arena,
+                        motion=getattr(course, "motion", None))
             for k in ks:
                 t = trials[k]
                 died = t.cause != "survived"

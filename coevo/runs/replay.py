@@ -34,7 +34,8 @@ def read_program(path: str | Path) -> Program:
 def replay(program: Program, cases: list, step_limit: int = STEP_LIMIT,
            aggregate: str = "mean") -> tuple[list[Trial], float]:
     """Every case's trial and the aggregate fitness over their scores."""
-    trials = [simulate(program, c.segments, start=s, step_limit=step_limit) for c, s in cases]
+    # the Course itself, so that a moving course moves (replays are noiseless)
+    trials = [simulate(program, c, start=s, step_limit=step_limit) for c, s in cases]
     return trials, float(AGGREGATORS[aggregate]([t.score for t in trials]))
 
 

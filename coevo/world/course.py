@@ -186,6 +186,26 @@ def swept_box(segments: np.ndarray, motion: np.ndarray | None) -> np.ndarray:
     return np.hstack([lo, hi])
 
 
+def segments_at(segments: np.ndarray, motion: np.ndarray | None, t: float
+                ) -> tuple[np.ndarray, np.ndarray]:
+    """``(positions (n, 4), on (n,) bool)`` of the segments at time ``t`` (dynamics.md), by
+    the engines' formula (for figures; the engines each hold their own copy)."""
+    from coevo.world.geometry import heading_vector
+
+    segs = np.array(segments, dtype=np.float64).reshape(-1, 4)
+    on = np.ones(len(segs), dtype=bool)
+    if motion is None:
+        return segs, on
+    for i, (dx, dy, amp, per, ph, q, duty, bph) in enumerate(motion.tolist()):
+        if per > 0.0:
+            off = amp * heading_vector(t / per + ph)[1]
+            segs[i] += (off * dx, off * dy, off * dx, off * dy)
+        if q > 0.0:
+            b = t / q + bph
+            on[i] = (b - math.floor(b)) < duty
+    return segs, on
+
+
 def box_walls(x0: float, y0: float, x1: float, y1: float) -> np.ndarray:
     """The four wall segments of the rectangle ``[x0, x1] x [y0, y1]``."""
     return np.array([[x0, y0, x1, y0], [x1, y0, x1, y1], [x1, y1, x0, y1], [x0, y1, x0, y0]],
