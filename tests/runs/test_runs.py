@@ -187,3 +187,22 @@ def test_sigkill_then_resume_gives_the_same_tables(tmp_path):
             pd.testing.assert_frame_equal(pd.read_parquet(reference / table),
                                           pd.read_parquet(out / table))
         assert (reference / "best.txt").read_text() == (out / "best.txt").read_text()
+
+
+def test_noise_keys_load_and_are_checked(tmp_path, capsys):
+    cfg, _ = load_evolve_config(read_toml(EXP / "bilat-noise-high.toml"), "x")
+    assert (cfg.noise.sensor, cfg.noise.motor) == (0.1, 0.01)
+    assert load_evolve_config(read_toml(EXP / "bilat-pool-1.toml"), "x")[0].noise.on is False
+    with pytest.raises(ConfigError, match=r"noise: noise.sensor must be a finite"):
+        load_evolve_config(apply_overrides(read_toml(EXP / "bilat-pool-1.toml"),
+                                           ["noise.sensor=-1"]), "x.toml")
+
+
+def test_noisy_run_is_reproducible_and_differs_from_noiseless(tmp_path):
+    noisy = ["--set", "noise.sensor=0.1", "--set", "noise.motor=0.01"]
+    a = pd.read_parquet(run_cli(tmp_path, "a", *noisy) / "births.parquet")
+    b = pd.read_parquet(run_cli(tmp_path, "b", *noisy) / "births.parquet")
+    c = pd.read_parquet(run_cli(tmp_path, "c") / "births.parquet")
+    pd.testing.assert_frame_equal(a, b)
+    assert list(a["program"][:30]) == list(c["program"][:30])  # the same initial pool
+    assert not a["fitness"].equals(c["fitness"])
