@@ -285,7 +285,8 @@ def test_shipped_experiments_are_package_data():
     from importlib import resources
 
     names = {"bilat-pool-1", "bilat-repeat-1", "bilat-repeat-min", "hosts-parasites-mean",
-             "hosts-parasites-min"}
+             "hosts-parasites-min", "bilat-noise-low", "bilat-noise-high",
+             "bilat-repeat-noise-low", "bilat-repeat-noise-high", "hosts-parasites-moving"}
     assert set(shipped()) == names
     folder = resources.files("coevo") / "experiments"
     assert {p.name for p in folder.iterdir() if p.name.endswith(".toml")} == \

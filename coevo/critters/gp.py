@@ -105,9 +105,10 @@ class SteadyStateGP:
         self._aggregate = AGGREGATORS[cfg.aggregate]
         self._replace = REPLACEMENT[cfg.replacement]
         self._replace_code = _REPLACE_CODE.get(self._replace)  # None: no compiled twin
-        # the noise is keyed by the run's seed (an int; a SeedSequence's entropy otherwise)
-        noise_seed = seed if not isinstance(seed, np.random.SeedSequence) else int(
-            np.asarray(seed.entropy).ravel()[0]) if seed.entropy is not None else 0
+        # the noise is keyed by the run's seed (a SeedSequence's entropy, if given one)
+        noise_seed = seed.entropy if isinstance(seed, np.random.SeedSequence) else seed
+        if not isinstance(noise_seed, int | np.integer):
+            noise_seed = 0
         self._prepared = PreparedCases(self.cases, cfg.step_limit, cfg.cell,
                                        sensor_noise=cfg.noise.sensor,
                                        motor_noise=cfg.noise.motor, seed=int(noise_seed))

@@ -5,12 +5,11 @@ from __future__ import annotations
 
 import numba as nb
 import pandas as pd
-from coevolution.test_remedies import config, run
+from coevolution.test_remedies import EXP, config, run
 
 import coevo
 from coevo.runs.coevolve import load_coevolve_config
 from coevo.runs.config import read_toml
-from coevolution.test_remedies import EXP
 
 
 def test_moving_parasites_with_noise_are_reproducible_and_move():
