@@ -173,3 +173,25 @@ def test_runs_benchmark_quick_prints_its_last_line():
     assert list(last) == ["pool1_s", "pool1_trials_s", "coevo_s", "coevo_trials_s",
                           "late_speedup", "ratio_vs_deap", "segs132_vs_segs20"]
     assert all(float(v) > 0 for v in last.values())
+
+
+def test_prepared_cases_with_noise_and_motion_give_simulate_batch_results():
+    from coevo.world.course import Course
+
+    course = coevo.course("bilateral")
+    mot = np.zeros((len(course.segments), 8))
+    mot[6] = (0.0, 1.0, 1.0, 30.0, 0.0, 11.0, 0.7, 0.1)
+    moving = Course("m", course.segments, course.starts, arena=course.arena, motion=mot)
+    cases = [(course, (12.0, 2.0, 0.25)), (moving, (11.75, 2.0, 0.25))]
+    progs = programs(4, 40, GeneratorConfig())
+    kw = {"sensor_noise": 0.05, "motor_noise": 0.004, "seed": 17}
+    prep = PreparedCases(cases, 300, **kw)
+    ids = np.arange(1000, 1000 + len(progs))
+    got, paper = prep.run(progs, ids)
+    res = coevo.simulate_batch(progs, cases, program_keys=ids, **kw)
+    for f in ("steps", "cause", "sum_abs_turn", "sum_turn", "left", "right", "cells"):
+        assert np.array_equal(getattr(got, f), getattr(res, f))
+    assert np.array_equal(paper, res.score)
+    # one individual alone: the same trial (keyed by its id, not its place in the batch)
+    alone, _ = prep.run(progs[5:6], ids[5:6])
+    assert np.array_equal(alone.steps[0], res.steps[5])
