@@ -13,7 +13,7 @@ from coevo.runs.folder import RunFolder, write_checkpoint
 from coevo.runs.io import read_json, write_json, write_text
 from coevo.runs.kinds import RUN_KINDS
 from coevo.runs.memory import BASELINE
-from coevo.runs.replay import format_replay, read_program, replay
+from coevo.runs.replay import format_replay, noise_note, read_program, replay
 from coevo.runs.schema import table
 from coevo.runs.tables import drop_parts_after, read_table, write_part
 
@@ -179,7 +179,7 @@ class CoevolveKind:
         trials, value = replay(prog, lay.cases, step_limit=cfg.step_limit,
                                aggregate=cfg.aggregate)
         return f"champion layout: {layouts[-1]}\n" + format_replay(
-            prog, lay.cases, trials, cfg.aggregate, value)
+            prog, lay.cases, trials, cfg.aggregate, value) + noise_note(cfg.noise)
 
     @staticmethod
     def replay_program(cfg: CoevolveConfig, program: str | Path) -> str:

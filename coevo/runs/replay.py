@@ -39,6 +39,14 @@ def replay(program: Program, cases: list, step_limit: int = STEP_LIMIT,
     return trials, float(AGGREGATORS[aggregate]([t.score for t in trials]))
 
 
+def noise_note(noise) -> str:
+    """The line a replay of a noisy run ends with (replays run the noiseless model)."""
+    if noise is None or not noise.on:
+        return ""
+    return (f"\nnoiseless replay: the run's trials had noise (sensor {noise.sensor:g}, motor "
+            f"{noise.motor:g}), keyed by each trial's identity")
+
+
 def format_replay(program: Program, cases: list, trials: list[Trial], agg_name: str,
                   agg: float) -> str:
     lines = [f"program: {program}", f"size: {len(program)}", ""]

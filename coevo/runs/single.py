@@ -18,7 +18,7 @@ from coevo.runs.folder import RunFolder, write_checkpoint
 from coevo.runs.io import read_json, write_json, write_parquet, write_text
 from coevo.runs.kinds import RUN_KINDS
 from coevo.runs.memory import BASELINE
-from coevo.runs.replay import format_replay, read_program, replay
+from coevo.runs.replay import format_replay, noise_note, read_program, replay
 from coevo.runs.schema import table
 from coevo.world.course import Course, CourseError, check_pose, course
 
@@ -265,7 +265,7 @@ class EvolveKind:
         prog = read_program(folder.best if program is None else program)
         trials, value = replay(prog, cases, step_limit=cfg.step_limit,
                                aggregate=cfg.aggregate)
-        return format_replay(prog, cases, trials, cfg.aggregate, value)
+        return format_replay(prog, cases, trials, cfg.aggregate, value) + noise_note(cfg.noise)
 
     @staticmethod
     def replay_program(cfg: EvolveConfig | None, program: str | Path) -> str:
