@@ -189,8 +189,14 @@ def cmd_animate(args) -> int:
     if out.suffix not in (".gif", ".mp4"):
         from coevo.runs.config import ConfigError
         raise ConfigError(f"{out}: an animation is written as .gif or .mp4")
-    trial = simulate(prog, c, start=tuple(c.starts[k]))
-    _, anim = trial_animation(trial, c, f"{name} on {c.name}", every=args.every)
+    noisy = args.sensor_noise or args.motor_noise
+    if args.sensor_noise < 0 or args.motor_noise < 0 or args.seed < 0:
+        from coevo.runs.config import ConfigError
+        raise ConfigError("--sensor-noise, --motor-noise and --seed must be >= 0")
+    trial = simulate(prog, c, start=tuple(c.starts[k]), sensor_noise=args.sensor_noise,
+                     motor_noise=args.motor_noise, seed=args.seed, key=(0, 0, k))
+    title = f"{name} on {c.name}" + (" (noisy)" if noisy else "")
+    _, anim = trial_animation(trial, c, title, every=args.every)
     print(save_animation(anim, out))
     return 0
 
@@ -304,6 +310,12 @@ def build_parser() -> argparse.ArgumentParser:
     am.add_argument("--course", default="bilateral", help="course name or JSON file")
     am.add_argument("--start", type=int, default=0, help="index of the course's start")
     am.add_argument("--every", type=int, default=2, help="draw every n-th step")
+    am.add_argument("--sensor-noise", type=float, default=0.0,
+                    help="sigma of the noise added to each look (default 0)")
+    am.add_argument("--motor-noise", type=float, default=0.0,
+                    help="sigma of the noise added to each step's turn, revolutions")
+    am.add_argument("--seed", type=int, default=0, help="seed of the noise draws "
+                    "(keyed (seed, 0, 0, start index))")
     am.add_argument("--out", help="output file, .gif or .mp4")
     am.set_defaults(fn=cmd_animate)
 
