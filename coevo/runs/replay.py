@@ -34,8 +34,17 @@ def read_program(path: str | Path) -> Program:
 def replay(program: Program, cases: list, step_limit: int = STEP_LIMIT,
            aggregate: str = "mean") -> tuple[list[Trial], float]:
     """Every case's trial and the aggregate fitness over their scores."""
-    trials = [simulate(program, c.segments, start=s, step_limit=step_limit) for c, s in cases]
+    # the Course itself, so that a moving course moves (replays are noiseless)
+    trials = [simulate(program, c, start=s, step_limit=step_limit) for c, s in cases]
     return trials, float(AGGREGATORS[aggregate]([t.score for t in trials]))
+
+
+def noise_note(noise) -> str:
+    """The line a replay of a noisy run ends with (replays run the noiseless model)."""
+    if noise is None or not noise.on:
+        return ""
+    return (f"\nnoiseless replay: the run's trials had noise (sensor {noise.sensor:g}, motor "
+            f"{noise.motor:g}), keyed by each trial's identity")
 
 
 def format_replay(program: Program, cases: list, trials: list[Trial], agg_name: str,
