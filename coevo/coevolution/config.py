@@ -30,11 +30,11 @@ def _check_meeting(cfg) -> None:
 
 
 @dataclass(frozen=True)
-class CritterPoolConfig(CritterConfig):
-    """The critter pool of a coevolution. ``births_per_epoch`` 0 means ``pool_size``; the
-    two pools' births per epoch set the ratio at which their batches alternate.
-    ``sampling`` names how this pool's newborns draw opponents from the other pool
-    (``sampling_size``: the tournament of the fitness-biased rule).
+class MeetingConfig:
+    """How a pool of a coevolution meets the other. ``births_per_epoch`` 0 means
+    ``pool_size``; the two pools' births per epoch set the ratio at which their batches
+    alternate. ``sampling`` names how this pool's newborns draw opponents from the other
+    pool (``sampling_size``: the tournament of the fitness-biased rule).
 
     Remedies for a disengaged race (coevolution.md, "Keeping the race engaged"), all off by
     default: ``aggregate`` overrides the run's aggregate for this pool (e.g. ``"regret"``
@@ -45,17 +45,12 @@ class CritterPoolConfig(CritterConfig):
     Rosin and Belew's shared sampling.
     """
 
-    batch_size: int = 50
     births_per_epoch: int = 0
     sampling: str = "uniform"
     sampling_size: int = 7
     aggregate: str = ""
     fitness_sharing: bool = False
     batch_opponents: bool = False
-
-    def __post_init__(self) -> None:
-        super().__post_init__()
-        _check_meeting(self)
 
     @property
     def epoch_births(self) -> int:
@@ -63,39 +58,33 @@ class CritterPoolConfig(CritterConfig):
 
 
 @dataclass(frozen=True)
-class LayoutPoolConfig(PoolConfig):
-    """The layout pool of a coevolution; ``genome`` holds the arena, the starts, the
-    validity rules and the variation rates (see :class:`LayoutConfig`). With
-    ``minimal_criterion`` (Brant and Stanley's MCC) a newborn layout is inserted only if
-    some of the critters it met survived it and not all did.
+class CritterPoolConfig(CritterConfig, MeetingConfig):
+    """The critter pool of a coevolution: a GP pool (:class:`CritterConfig`) that meets the
+    layouts (:class:`MeetingConfig`)."""
 
-    Remedies for a disengaged race (coevolution.md, "Keeping the race engaged"), all off by
-    default: ``aggregate`` overrides the run's aggregate for this pool (e.g. ``"regret"``
-    for layouts); ``fitness_sharing`` selects parents and the slot to replace by Rosin and
-    Belew's competitive fitness sharing of the recorded scores (the logged fitness stays the
-    aggregate); ``batch_opponents`` gives every newborn of a batch the same opponents, so
-    that their fitness values are comparable; ``sampling = "shared"`` picks that set by
-    Rosin and Belew's shared sampling.
-    """
+    batch_size: int = 50
+
+    def __post_init__(self) -> None:
+        super().__post_init__()
+        _check_meeting(self)
+
+
+@dataclass(frozen=True)
+class LayoutPoolConfig(PoolConfig, MeetingConfig):
+    """The layout pool of a coevolution (meeting the critters as :class:`MeetingConfig`
+    says); ``genome`` holds the arena, the starts, the validity rules and the variation
+    rates (see :class:`LayoutConfig`). With ``minimal_criterion`` (Brant and Stanley's MCC)
+    a newborn layout is inserted only if some of the critters it met survived it and not
+    all did."""
 
     pool_size: int = 100
     batch_size: int = 5
-    births_per_epoch: int = 0
-    sampling: str = "uniform"
-    sampling_size: int = 7
-    aggregate: str = ""
-    fitness_sharing: bool = False
-    batch_opponents: bool = False
     minimal_criterion: bool = False
     genome: LayoutConfig = field(default_factory=LayoutConfig)
 
     def __post_init__(self) -> None:
         super().__post_init__()
         _check_meeting(self)
-
-    @property
-    def epoch_births(self) -> int:
-        return self.births_per_epoch or self.pool_size
 
 
 @dataclass(frozen=True)
