@@ -171,4 +171,33 @@ def compare_runs(paths: list[str | Path], out: str | Path, seed: int = 0) -> lis
         for ax, m in zip(axes[0], measures, strict=True):
             plot_strip(ax, ends, m, seed)
     paths_out += save_figure(fig, out / "end_measures")
+    if kind == "coevolve":
+        paths_out += mean_ciao_figures(runs, cond, out)
     return paths_out
+
+
+def mean_ciao_figures(runs: list[RunFolder], cond: pd.DataFrame, out: Path) -> list[Path]:
+    """Per condition, both sides' CIAO matrices averaged over its runs (cell by cell, over
+    the runs that have that pair of epochs), from every epoch's champions."""
+    from coevo.analysis.raceplots import ciao_figure
+    from coevo.analysis.tournaments import (
+        ciao,
+        layout_matrix,
+        run_champion_encounters,
+        score_matrix,
+    )
+    from coevo.runs.kinds import folder_run
+
+    paths: list[Path] = []
+    for name, g in cond.groupby("condition", sort=True):
+        mats, virulence = [], 1.0
+        for i in g.index:
+            _, cfg = folder_run(runs[i])
+            virulence = cfg.virulence
+            mats.append(score_matrix(run_champion_encounters(runs[i].path)))
+        mean = pd.concat(mats).groupby(level=0).mean().sort_index(axis=1)
+        safe = str(name).replace("/", "_")
+        fig = ciao_figure(ciao(mean), ciao(layout_matrix(mean, virulence)),
+                          f"{name}: CIAO, mean of {len(mats)} runs")
+        paths += save_figure(fig, out / f"ciao-{safe}")
+    return paths

@@ -205,9 +205,23 @@ def champions_figure(panels: list[tuple[int, object, list]], title: str | None =
             ax.set_title(head, fontsize=STYLE["axes.labelsize"], linespacing=1.2)
         for ax in list(axes.flat)[n:]:
             ax.set_visible(False)
+        fig.legend(*marker_legend(), loc="outside lower center", ncol=3,
+                   fontsize=STYLE["legend.fontsize"], frameon=False)
         if title:
             fig.suptitle(title, fontsize=STYLE["axes.titlesize"])
     return fig
+
+
+def marker_legend() -> tuple[list, list[str]]:
+    """Proxy handles and labels for the markers of every trail: the filled start triangle,
+    the open triangles of the poses, the ``x`` of a death."""
+    from matplotlib.lines import Line2D
+
+    return ([Line2D([], [], linestyle="none", marker="^", markersize=5, color="grey"),
+             Line2D([], [], linestyle="none", marker="^", markersize=5, color="grey",
+                    markerfacecolor="none"),
+             Line2D([], [], linestyle="none", marker="x", markersize=5, color="grey")],
+            ["start pose", "pose every few steps", "death (collision, whiplash or error)"])
 
 
 def plot_coevolution(run_dir: Path) -> list[Path]:
@@ -242,6 +256,8 @@ def plot_coevolution(run_dir: Path) -> list[Path]:
 
     out = run_dir / "figures"
     paths = save_figure(fitness_figure(epochs, cfg.experiment), out / "fitness")
-    title = f"{cfg.experiment}: each epoch's champion critter on its champion layout"
+    shown = ", ".join(str(e) for e, _, _ in panels)
+    title = (f"{cfg.experiment}: champion critter on champion layout, epochs {shown} "
+             f"(of 0-{int(epochs['epoch'].max())})")
     paths += save_figure(champions_figure(panels, title), out / "champions")
     return paths

@@ -208,3 +208,14 @@ def test_coevo_analysis_exports_the_coevolution_functions():
     for name in ("plot_pool_fitness", "fitness_figure", "champions_figure", "pick_epochs",
                  "champion_files", "champion_panels"):
         assert getattr(mod, name) is globals()[name]
+
+
+def test_champions_figure_explains_its_markers():
+    course = coevo.course("open-40")
+    trials = [coevo.simulate("(turn 0.02)", course.segments, start=tuple(course.starts[0]),
+                             step_limit=20)]
+    fig = champions_figure([(0, course, trials), (7, course, trials)], "t")
+    labels = [t.get_text() for leg in fig.legends for t in leg.get_texts()]
+    assert labels == ["start pose", "pose every few steps",
+                      "death (collision, whiplash or error)"]
+    assert [a.get_title().split("\n")[0] for a in fig.axes[:2]] == ["epoch 0", "epoch 7"]

@@ -170,6 +170,14 @@ def test_compare_groups_runs_by_their_differing_keys(quick_runs, tmp_path):
         assert (out / name).is_file()
 
 
+def test_compare_averages_ciao_over_a_conditions_runs(quick_runs, tmp_path):
+    co, _ = quick_runs
+    out = tmp_path / "cmp-co"
+    assert main(["compare", str(co), "--out", str(out)]) == 0
+    assert (out / "ciao-all.png").is_file() and (out / "ciao-all.pdf").is_file()
+    assert (out / "critter_best_summary.csv").is_file()
+
+
 def test_animate_writes_a_gif(tmp_path):
     out = tmp_path / "a.gif"
     assert main(["animate", "(turn 0.02)", "--course", "empty-box", "--out", str(out),
