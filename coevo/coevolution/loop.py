@@ -248,8 +248,9 @@ class Coevolution:
         me, other = self.sides[r], self.sides[1 - r]
         k = self.cfg.encounters
         if me.sampler.shared:  # one set for the batch, chosen from the recorded scores
-            beaten_by = [{o for o, v in rec if v < 0.5} for rec in other.records]
-            picks = shared_sample(self.rng["opponents"], beaten_by, set(me.slot_of), k)
+            # an opponent defeated a member where its own recorded score was above one half
+            defeated = [{o for o, v in rec if v > 0.5} for rec in other.records]
+            picks = shared_sample(self.rng["opponents"], defeated, set(me.slot_of), k)
             row = [(other.pool.ids[j], other.pool.genomes[j]) for j in picks]
             return [row] * n
         fit = other.pool.fitness

@@ -70,26 +70,28 @@ def parse_sampling(spec: str) -> tuple[tuple[str, ...], np.ndarray]:
     return tuple(names), wts / wts.sum()
 
 
-def shared_sample(rng: np.random.Generator, beaten_by: list[set[int]], alive: set[int],
+def shared_sample(rng: np.random.Generator, defeated: list[set[int]], alive: set[int],
                   k: int) -> list[int]:
     """Rosin and Belew's (1997) shared sampling: ``k`` opponents (indices into
-    ``beaten_by``) chosen greedily, each time the one whose defeats are worth most, a defeat
-    by member ``i`` being worth ``1 / (1 + c_i)`` where ``c_i`` counts the opponents already
-    chosen that ``i`` beat. ``beaten_by[j]`` holds the ids of the members that beat
-    opponent ``j``; only ``alive`` members count. Ties go to a random order drawn once."""
-    order = rng.permutation(len(beaten_by))
+    ``defeated``) chosen greedily, each time the one whose victories are worth most, a
+    victory over member ``i`` being worth ``1 / (1 + c_i)`` where ``c_i`` counts the
+    opponents already chosen that defeated ``i``: the sample covers as many members as it
+    can, members that few opponents defeat weighing more. ``defeated[j]`` holds the ids of
+    the members that opponent ``j`` defeated; only ``alive`` members count. Ties go to a
+    random order drawn once."""
+    order = rng.permutation(len(defeated))
     count: dict[int, int] = {}
     chosen: list[int] = []
     left = list(order)
     for _ in range(min(k, len(left))):
         best, best_value = -1, -1.0
         for pos, j in enumerate(left):
-            value = sum(1.0 / (1 + count.get(i, 0)) for i in beaten_by[j] if i in alive)
+            value = sum(1.0 / (1 + count.get(i, 0)) for i in defeated[j] if i in alive)
             if value > best_value:
                 best, best_value = pos, value
         j = left.pop(best)
         chosen.append(int(j))
-        for i in beaten_by[j]:
+        for i in defeated[j]:
             count[i] = count.get(i, 0) + 1
     while len(chosen) < k:  # fewer opponents than k: repeat from the start
         chosen.append(chosen[len(chosen) % max(1, len(order))])

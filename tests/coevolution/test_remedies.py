@@ -175,11 +175,24 @@ def test_a_batch_shares_its_opponents(how):
     assert len(sets) > 1
 
 
-def test_shared_sample_prefers_opponents_few_members_beat():
+def test_shared_sample_covers_the_members_opponents_defeat():
     rng = np.random.default_rng(0)
-    # opponent 0 is beaten by members 1, 2, 3; opponent 1 by member 1 only;
-    # opponent 2 by members 2 and 3: after 0 is taken, 1 is worth 1/2, 2 worth 1
-    beaten = [{1, 2, 3}, {1}, {2, 3}, set()]
-    assert shared_sample(rng, beaten, {1, 2, 3}, 3) == [0, 2, 1]
+    # opponent 0 defeated members 1, 2, 3; opponent 1 member 1 only; opponent 2 members 2
+    # and 3: after 0 is taken, a victory over 1 is worth 1/2 and over 2 or 3 1/2 each
+    defeated = [{1, 2, 3}, {1}, {2, 3}, set()]
+    assert shared_sample(rng, defeated, {1, 2, 3}, 2) == [0, 2]
+    # a member few opponents defeat weighs more: 4 is defeated only by opponent 3
+    defeated = [{1, 2}, {1, 2}, {1}, {4}]
+    assert shared_sample(rng, defeated, {1, 2, 4}, 2)[1] == 3
     # dead members do not count
-    assert shared_sample(rng, beaten, {1}, 1) in ([0], [1])
+    assert shared_sample(rng, [{1, 2, 3}, {9}], {9}, 1) == [1]
+
+
+def test_shared_sampling_picks_opponents_that_won():
+    cfg = config(**{"critters.sampling": "shared"})
+    loop, logs, enc, births = run(cfg)
+    crit = enc[(enc["initiator"] == "critter")]
+    uniform = run(config())[2]
+    uni = uniform[uniform["initiator"] == "critter"]
+    # the shared sample is made of opponents that defeat critters: harder than uniform
+    assert crit["score"].mean() < uni["score"].mean()
