@@ -26,8 +26,6 @@ from __future__ import annotations
 import inspect
 import itertools
 import math
-import os
-import tempfile
 from collections.abc import Iterable, Sequence
 from pathlib import Path
 
@@ -291,20 +289,12 @@ _WRITERS = {".md": to_markdown, ".tex": to_latex, ".csv": to_csv}
 
 
 def write_text(path: str | Path, text: str) -> Path:
-    """Write ``text`` atomically: a temporary file in the same folder, then ``os.replace``,
-    so a reader never sees half a table and a crash leaves the old file intact."""
+    """Write ``text`` atomically (:func:`coevo.runs.io.atomic_write`), so a reader never
+    sees half a table and a crash leaves the old file intact."""
+    from coevo.runs.io import atomic_write
+
     path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8", newline="") as f:
-            f.write(text)
-            f.flush()
-            os.fsync(f.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
+    atomic_write(path, lambda f: f.write(str.encode(text, "utf-8")))
     return path
 
 

@@ -23,7 +23,9 @@ def _file_mode() -> int:
     return 0o666 & ~mask
 
 
-def _atomic(path: Path, write) -> None:
+def atomic_write(path: Path, write) -> None:
+    """Call ``write(f)`` on a temporary file in ``path``'s folder (mode: the umask's), then
+    rename it over ``path``: a reader sees the old file or the new one, never a torn one."""
     path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
     try:
@@ -39,7 +41,7 @@ def _atomic(path: Path, write) -> None:
 
 
 def write_text(path: str | Path, text: str) -> None:
-    _atomic(Path(path), lambda f: f.write(text.encode()))
+    atomic_write(Path(path), lambda f: f.write(text.encode()))
 
 
 def write_json(path: str | Path, data) -> None:
@@ -47,7 +49,7 @@ def write_json(path: str | Path, data) -> None:
 
 
 def write_parquet(path: str | Path, df: pd.DataFrame) -> None:
-    _atomic(Path(path), lambda f: df.to_parquet(f, index=False))
+    atomic_write(Path(path), lambda f: df.to_parquet(f, index=False))
 
 
 def read_json(path: str | Path):

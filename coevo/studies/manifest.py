@@ -9,14 +9,13 @@ costs nothing.
 from __future__ import annotations
 
 import json
-import os
-import tempfile
-from collections.abc import Callable, Iterable
+from collections.abc import Iterable
 from pathlib import Path
 from typing import Any
 
 import pandas as pd
 
+from coevo.runs.io import atomic_write
 from coevo.studies.study import RunSpec, Study
 
 MANIFEST = "manifest.parquet"
@@ -26,22 +25,6 @@ STATUSES = ("pending", "running", "done", "failed")
 HEAD = ("run", "condition", "experiment", "seed", "overrides")
 TAIL = ("status", "attempts", "resumed", "wall_seconds", "worker", "started", "finished",
         "error")
-
-
-def atomic_write(path: Path, write: Callable[[Any], None]) -> None:
-    """Write via a temporary file in the same folder and ``os.replace``: a reader (or a
-    rerun after a kill) sees the old file or the new one, never a torn one."""
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    try:
-        with os.fdopen(fd, "wb") as f:
-            write(f)
-            f.flush()
-            os.fsync(f.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
 
 
 def override_column(key: str, taken: Iterable[str]) -> str:

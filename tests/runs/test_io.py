@@ -30,7 +30,7 @@ def test_a_write_interrupted_part_way_leaves_the_old_file(tmp_path):
         raise KeyboardInterrupt  # Ctrl-C, or a full disk, in the middle of the write
 
     with pytest.raises(KeyboardInterrupt):
-        io._atomic(p, half_then_fail)
+        io.atomic_write(p, half_then_fail)
     assert json.loads(p.read_text()) == {"born": 50}
     assert sorted(x.name for x in tmp_path.iterdir()) == ["state.json"]
 
