@@ -121,6 +121,17 @@ def random_starts(rng: np.random.Generator, layout: Layout, cfg: LayoutConfig) -
                        f"in {cfg.max_tries} draws")
 
 
+def _rotate(rng: np.random.Generator, seg: np.ndarray, cfg: LayoutConfig) -> None:
+    """Rotate the segment ``seg[0:4]`` (a view, changed in place) about its midpoint by a
+    Gaussian angle of ``sigma_rotate`` revolutions."""
+    a = 2.0 * math.pi * rng.normal(0.0, cfg.sigma_rotate)
+    ca, sa = math.cos(a), math.sin(a)
+    mid = 0.5 * (seg[0:2] + seg[2:4])
+    for j in (0, 2):
+        dx, dy = seg[j:j + 2] - mid
+        seg[j:j + 2] = mid + (ca * dx - sa * dy, sa * dx + ca * dy)
+
+
 def _crossover(rng: np.random.Generator, mother: np.ndarray, father: np.ndarray,
                cfg: LayoutConfig) -> np.ndarray:
     x0, y0, x1, y1 = cfg.arena
@@ -161,13 +172,7 @@ def vary(rng: np.random.Generator, mother: Layout, father: Layout,
         i = int(rng.integers(len(segs)))
         segs[i] += np.tile(rng.normal(0.0, cfg.sigma_move, 2), 2)
     if rng.random() < cfg.p_rotate_segment and len(segs):
-        i = int(rng.integers(len(segs)))
-        a = 2.0 * math.pi * rng.normal(0.0, cfg.sigma_rotate)
-        ca, sa = math.cos(a), math.sin(a)
-        mid = 0.5 * (segs[i, 0:2] + segs[i, 2:4])
-        for j in (0, 2):
-            dx, dy = segs[i, j:j + 2] - mid
-            segs[i, j:j + 2] = mid + (ca * dx - sa * dy, sa * dx + ca * dy)
+        _rotate(rng, segs[int(rng.integers(len(segs)))], cfg)
     if rng.random() < cfg.p_add:
         segs = np.vstack([segs, random_segment(rng, cfg)])
     if rng.random() < cfg.p_delete and len(segs):
@@ -203,13 +208,7 @@ def _vary_moving(rng: np.random.Generator, mother: Layout, father: Layout,
         i = int(rng.integers(len(rows)))
         rows[i, 0:4] += np.tile(rng.normal(0.0, cfg.sigma_move, 2), 2)
     if rng.random() < cfg.p_rotate_segment and len(rows):
-        i = int(rng.integers(len(rows)))
-        a = 2.0 * math.pi * rng.normal(0.0, cfg.sigma_rotate)
-        ca, sa = math.cos(a), math.sin(a)
-        mid = 0.5 * (rows[i, 0:2] + rows[i, 2:4])
-        for j in (0, 2):
-            dx, dy = rows[i, j:j + 2] - mid
-            rows[i, j:j + 2] = mid + (ca * dx - sa * dy, sa * dx + ca * dy)
+        _rotate(rng, rows[int(rng.integers(len(rows)))], cfg)
     if rng.random() < cfg.p_add:
         rows = np.vstack([rows, np.r_[random_segment(rng, cfg), random_motion(rng, cfg)]])
     if rng.random() < cfg.p_delete and len(rows):

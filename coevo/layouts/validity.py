@@ -295,13 +295,9 @@ def _check_moving(layout: Layout, cfg: LayoutConfig, g: _Geometry) -> str | None
     box = swept_box(s, layout.motion)
     if not ((box[:, 0:2] >= g.lo).all() and (box[:, 2:4] <= g.hi).all()):
         return "outside_arena"
-    if not cfg.min_segments <= len(s) <= cfg.max_segments:
-        return "segment_count"
-    lengths = np.hypot(s[:, 2] - s[:, 0], s[:, 3] - s[:, 1])
-    if len(s) and (lengths.min() < cfg.min_length or lengths.max() > cfg.max_length):
-        return "segment_length"
-    if lengths.sum() > cfg.max_material:
-        return "material"
+    reason = _size_rules(s, cfg)
+    if reason is not None:
+        return reason
     geoms = swept_regions(layout)
     if len(s) == 0:
         return check_layout(Layout(s), cfg)
@@ -342,6 +338,18 @@ def _check_moving(layout: Layout, cfg: LayoutConfig, g: _Geometry) -> str | None
     return None
 
 
+def _size_rules(s: np.ndarray, cfg: LayoutConfig) -> str | None:
+    """The cheap rules on the segments' count, lengths and material."""
+    if not cfg.min_segments <= len(s) <= cfg.max_segments:
+        return "segment_count"
+    lengths = np.hypot(s[:, 2] - s[:, 0], s[:, 3] - s[:, 1])
+    if len(s) and (lengths.min() < cfg.min_length or lengths.max() > cfg.max_length):
+        return "segment_length"
+    if lengths.sum() > cfg.max_material:
+        return "material"
+    return None
+
+
 def check_layout(layout: Layout, cfg: LayoutConfig) -> str | None:
     """None if ``layout`` is valid under ``cfg``, else the first failing reason of REASONS
     (for a moving layout, at every time of a trial: see the module's note)."""
@@ -352,13 +360,9 @@ def check_layout(layout: Layout, cfg: LayoutConfig) -> str | None:
     ends = s.reshape(-1, 2)
     if not (np.isfinite(ends).all() and (ends >= g.lo).all() and (ends <= g.hi).all()):
         return "outside_arena"
-    if not cfg.min_segments <= len(s) <= cfg.max_segments:
-        return "segment_count"
-    lengths = np.hypot(s[:, 2] - s[:, 0], s[:, 3] - s[:, 1])
-    if len(s) and (lengths.min() < cfg.min_length or lengths.max() > cfg.max_length):
-        return "segment_length"
-    if lengths.sum() > cfg.max_material:
-        return "material"
+    reason = _size_rules(s, cfg)
+    if reason is not None:
+        return reason
     if len(s) and point_segment_distance(g.starts, s).min() < cfg.start_clearance:
         return "start_clearance"
     if cfg.escape_circle and not _escape_ok(layout, cfg, g):
