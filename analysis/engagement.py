@@ -17,7 +17,16 @@ For every run of a study folder (read from its run folders, never its births):
 
 Writes ``runs.csv`` (one row per run), ``summary.{md,tex,csv}`` (median, IQR and bootstrap
 interval per condition and measure), ``tests.{md,tex,csv}`` (Mann-Whitney U with Holm over
-the family, A12) and ``measures.{pdf,png}``.
+the family, A12), ``medians.{md,tex,csv}``, ``measures.{pdf,png}`` (end measures per run),
+``curves.{pdf,png}`` with ``curves.csv`` (per epoch and condition: median and IQR over the
+seeds of each run's median encounter steps, share survived and critters' best fitness) and
+``times.csv`` (the sweep's wall seconds per run, from its manifest).
+
+Which conditions are compared (one family, Holm over all of its tests):
+every pair (default), each with ``--baseline``, or with ``--pairs one-factor`` the pairs
+whose names differ in exactly one of their comma-separated parts (in a factorial study such
+as ``zero-sum,aggregate=mean`` ... ``engaged,aggregate=min``: each factor at each level of
+the other).
 """
 
 from __future__ import annotations
@@ -33,12 +42,13 @@ from scipy import stats as st
 
 from coevo.analysis import suite
 from coevo.analysis.analyze import final_champion
-from coevo.analysis.compare import end_measures, plot_strip
+from coevo.analysis.compare import end_measures, plot_bands, plot_strip
 from coevo.analysis.plots import PAGE_WIDTH, STYLE, new_figure, save_figure
 from coevo.analysis.stats import compare, describe, write_tables
 from coevo.analysis.tournaments import run_champion_encounters, score_matrix
 from coevo.runs.folder import RunFolder
 from coevo.runs.io import write_text
+from coevo.runs.tables import read_table
 
 MEASURES = ("median_steps_last_fifth", "survived_last_fifth", "late_vs_early",
             "early_vs_early", "master_trend", "heldout_mean", "heldout_min")
@@ -63,10 +73,56 @@ def run_measures(folder: RunFolder, courses) -> dict:
     return out
 
 
+def run_curves(folder: RunFolder) -> pd.DataFrame:
+    """Per epoch of one run: median encounter steps, share survived, critters' best."""
+    enc = read_table(folder.path, "encounters")
+    g = enc.groupby("epoch")
+    out = pd.DataFrame({"median_steps": g["steps"].median(),
+                        "survived": g["cause"].agg(lambda c: float((c == "survived").mean()))})
+    ep = read_table(folder.path, "epochs")
+    best = ep[ep["pool"] == "critter"].set_index("epoch")["best"]
+    out["critter_best"] = best.reindex(out.index)
+    return out.reset_index()
+
+
+def one_factor_pairs(conds: list[str]) -> list[tuple[str, str]]:
+    """Pairs of condition names that differ in exactly one comma-separated part."""
+    parts = {c: c.split(",") for c in conds}
+    pairs = []
+    for i, a in enumerate(conds):
+        for b in conds[i + 1:]:
+            pa, pb = parts[a], parts[b]
+            if len(pa) == len(pb) and sum(x != y for x, y in zip(pa, pb, strict=True)) == 1:
+                pairs.append((a, b))
+    return pairs
+
+
 def study_runs(study: Path) -> list[tuple[str, int, RunFolder]]:
     definition = json.loads((study / "study" / "resolved.json").read_text())
     return [(r["condition"], r["seed"], RunFolder(study / r["run"]))
             for r in definition["runs"] if (study / r["run"] / "run.json").is_file()]
+
+
+CURVES = (("median_steps", "median encounter (steps)"), ("survived", "share survived"),
+          ("critter_best", "critters' best fitness"))
+
+
+def write_curves(df: pd.DataFrame, out: Path) -> list[Path]:
+    """Each measure per epoch: median and IQR over the seeds, per condition."""
+    q = (df.melt(id_vars=["condition", "seed", "epoch"], value_vars=[m for m, _ in CURVES],
+                 var_name="measure")
+         .groupby(["condition", "measure", "epoch"])["value"]
+         .quantile([0.25, 0.5, 0.75]).unstack())
+    q.columns = ["q25", "median", "q75"]
+    write_text(out / "curves.csv", q.reset_index().to_csv(index=False))
+    fig, axes = new_figure(PAGE_WIDTH, 2.4, 1, len(CURVES))
+    with mpl.rc_context(STYLE):
+        for ax, (m, label) in zip(axes[0], CURVES, strict=True):
+            tidy = df.rename(columns={"epoch": "x", m: "y"})[["condition", "seed", "x", "y"]]
+            plot_bands(ax, tidy, "epoch", label)
+            if ax is not axes[0][0]:
+                ax.get_legend().remove()
+    return [out / "curves.csv", *save_figure(fig, out / "curves")]
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -74,18 +130,34 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("study", type=Path)
     ap.add_argument("--out", type=Path, required=True)
     ap.add_argument("--baseline", help="compare every condition with this one only")
+    ap.add_argument("--pairs", choices=("all", "one-factor"), default="all",
+                    help="which pairs of conditions to compare (without --baseline)")
     args = ap.parse_args(argv)
     courses = suite.suite_courses("heldout")
-    rows = [{"condition": c, "seed": s, **run_measures(f, courses)}
-            for c, s, f in study_runs(args.study)]
+    rows, curves = [], []
+    for c, s, f in study_runs(args.study):
+        rows.append({"condition": c, "seed": s, **run_measures(f, courses)})
+        curves.append(run_curves(f).assign(condition=c, seed=s))
     runs = pd.DataFrame(rows)
     write_text(args.out / "runs.csv", runs.to_csv(index=False))
     paths = [args.out / "runs.csv"]
+    paths += write_curves(pd.concat(curves, ignore_index=True), args.out)
+    manifest = args.study / "manifest.parquet"
+    if manifest.is_file():
+        times = pd.read_parquet(manifest)
+        keep = [c for c in ("condition", "seed", "status", "attempts", "resumed", "wall_seconds", "worker")
+                if c in times.columns]
+        write_text(args.out / "times.csv", times[keep].to_csv(index=False))
+        paths.append(args.out / "times.csv")
     summary = []
     tests = []
     conds = sorted(runs["condition"].unique())
-    pairs = None if not args.baseline else [(c, args.baseline) for c in conds
-                                           if c != args.baseline]
+    if args.baseline:
+        pairs = [(c, args.baseline) for c in conds if c != args.baseline]
+    elif args.pairs == "one-factor":
+        pairs = one_factor_pairs(conds)
+    else:
+        pairs = None
     for k, m in enumerate(MEASURES):
         d = describe(runs, m, seed=np.random.SeedSequence([13, k]))
         d.insert(0, "measure", m)

@@ -62,11 +62,12 @@ def test_shipped_configs_load():
             read_toml(ROOT / "coevo" / "experiments" / f"{name}.toml"), name)
         assert cfg.aggregate == agg and cfg.critters.pool_size == 1000
         assert cfg.layouts.pool_size == 100 and cfg.encounters == 5
+        assert cfg.virulence == 0.75  # the engaged default (engagement-screening study)
 
 
 @pytest.mark.parametrize("agg", ["mean", "min"])
 def test_every_encounter_is_recorded_on_both_sides(agg):
-    eng, logs = run_engine(tiny_config(aggregate=agg))
+    eng, logs = run_engine(tiny_config(aggregate=agg, virulence=1.0))
     enc = frames(logs, "encounters")
     assert (enc["layout_score"] == 1 - enc["score"]).all()  # zero-sum at virulence 1
     f = AGGREGATORS[agg]

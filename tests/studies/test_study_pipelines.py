@@ -65,14 +65,31 @@ def test_analysis_scripts_on_tiny_studies(tmp_path):
     eng = tmp_path / "eng.toml"
     eng.write_text('study = "eng"\nexperiments = ["hosts-parasites-mean"]\nseeds = 2\n[set]\n'
                    '"critters.pool_size" = 12\n"layouts.pool_size" = 4\nepochs = 2\n'
-                   '[conditions.zero-sum]\n[conditions.virulence]\nvirulence = 0.75\n')
+                   '[conditions.zero-sum]\nvirulence = 1.0\n[conditions.virulence]\nvirulence = 0.75\n'
+                   '[grid]\naggregate = ["mean", "min"]\n')
     _sweep(eng, tmp_path / "eng")
     out = tmp_path / "eng-out"
     r = subprocess.run([sys.executable, "analysis/engagement.py", str(tmp_path / "eng"),
-                        "--out", str(out), "--baseline", "zero-sum"], cwd=ROOT,
-                       capture_output=True, text=True, timeout=600)
+                        "--out", str(out), "--baseline", "zero-sum,aggregate=mean"],
+                       cwd=ROOT, capture_output=True, text=True, timeout=600)
     assert r.returncode == 0, r.stderr[-2000:]
     runs = pd.read_csv(out / "runs.csv")
-    assert len(runs) == 4 and runs["median_steps_last_fifth"].between(0, 300).all()
+    assert len(runs) == 8 and runs["median_steps_last_fifth"].between(0, 300).all()
     tests = pd.read_csv(out / "tests.csv")
-    assert set(tests["a"]) == {"virulence"} and set(tests["b"]) == {"zero-sum"}
+    assert set(tests["b"]) == {"zero-sum,aggregate=mean"} and len(set(tests["a"])) == 3
+    curves = pd.read_csv(out / "curves.csv")
+    assert set(curves["measure"]) == {"median_steps", "survived", "critter_best"}
+    assert set(curves["epoch"]) == {0, 1, 2} and (curves["q25"] <= curves["q75"]).all()
+    assert (out / "curves.png").is_file()
+    assert len(pd.read_csv(out / "times.csv")) == 8
+    # the factorial family: each factor at each level of the other, 4 pairs
+    r = subprocess.run([sys.executable, "analysis/engagement.py", str(tmp_path / "eng"),
+                        "--out", str(out), "--pairs", "one-factor"], cwd=ROOT,
+                       capture_output=True, text=True, timeout=600)
+    assert r.returncode == 0, r.stderr[-2000:]
+    pairs = pd.read_csv(out / "tests.csv")[["a", "b"]].drop_duplicates()
+    assert sorted(map(tuple, pairs.to_numpy().tolist())) == [
+        ("virulence,aggregate=mean", "virulence,aggregate=min"),
+        ("virulence,aggregate=mean", "zero-sum,aggregate=mean"),
+        ("virulence,aggregate=min", "zero-sum,aggregate=min"),
+        ("zero-sum,aggregate=mean", "zero-sum,aggregate=min")]
