@@ -6,8 +6,9 @@
 
 For every run of a study folder (read from its run folders, never its births):
 
-* engagement, over the last fifth of epochs: the median encounter length (steps) and the
-  share of encounters the critter survived;
+* engagement, over the last fifth of epochs: the median encounter length (steps), the
+  share of encounters the critter survived and the median coverage of the encounters' trails
+  (grid cells; circling covers 10-20 in a whole trial, a straight run 151);
 * progress, from the champions of every epoch (:mod:`coevo.analysis.tournaments`): the mean
   score of the last fifth's critter champions against the first fifth's layout champions
   (``late_vs_early``), beside the first fifth's critters against them (``early_vs_early``),
@@ -50,7 +51,8 @@ from coevo.runs.folder import RunFolder
 from coevo.runs.io import write_text
 from coevo.runs.tables import read_table
 
-MEASURES = ("median_steps_last_fifth", "survived_last_fifth", "late_vs_early",
+MEASURES = ("median_steps_last_fifth", "survived_last_fifth", "median_cells_last_fifth",
+            "late_vs_early",
             "early_vs_early", "master_trend", "heldout_mean", "heldout_min")
 
 
@@ -77,7 +79,7 @@ def run_curves(folder: RunFolder) -> pd.DataFrame:
     """Per epoch of one run: median encounter steps, share survived, critters' best."""
     enc = read_table(folder.path, "encounters")
     g = enc.groupby("epoch")
-    out = pd.DataFrame({"median_steps": g["steps"].median(),
+    out = pd.DataFrame({"median_steps": g["steps"].median(), "median_cells": g["cells"].median(),
                         "survived": g["cause"].agg(lambda c: float((c == "survived").mean()))})
     ep = read_table(folder.path, "epochs")
     best = ep[ep["pool"] == "critter"].set_index("epoch")["best"]
@@ -103,8 +105,8 @@ def study_runs(study: Path) -> list[tuple[str, int, RunFolder]]:
             for r in definition["runs"] if (study / r["run"] / "run.json").is_file()]
 
 
-CURVES = (("median_steps", "median encounter (steps)"), ("survived", "share survived"),
-          ("critter_best", "critters' best fitness"))
+CURVES = (("median_steps", "median encounter (steps)"), ("median_cells", "median cells"),
+          ("survived", "share survived"), ("critter_best", "critters' best fitness"))
 
 
 def write_curves(df: pd.DataFrame, out: Path) -> list[Path]:
@@ -176,7 +178,7 @@ def main(argv: list[str] | None = None) -> int:
     paths += write_tables(tests, args.out / "tests")
     wide = summary.pivot(index="condition", columns="measure", values="median")[list(MEASURES)]
     paths += write_tables(wide.reset_index(), args.out / "medians")
-    shown = ("median_steps_last_fifth", "survived_last_fifth", "late_vs_early",
+    shown = ("median_steps_last_fifth", "median_cells_last_fifth", "late_vs_early",
              "heldout_mean")
     fig, axes = new_figure(PAGE_WIDTH, 2.8, 1, len(shown))
     with mpl.rc_context(STYLE):

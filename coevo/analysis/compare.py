@@ -74,7 +74,8 @@ def conditions(runs: list[RunFolder]) -> pd.DataFrame:
 def end_measures(folder: RunFolder, kind: str) -> dict[str, float]:
     """What a run ends with. Single pool: the best fitness at the end. Coevolution: the
     critters' best and median fitness and the layouts' mean at the last epoch, and the
-    engagement over the last fifth of epochs (median encounter steps, share survived)."""
+    engagement over the last fifth of epochs (median encounter steps, share survived, median
+    coverage cells)."""
     if kind == "evolve":
         s = read_table(folder.path, "summary")
         return {"best_fitness": float(s["best_fitness"].iloc[-1]),
@@ -89,6 +90,9 @@ def end_measures(folder: RunFolder, kind: str) -> dict[str, float]:
     tail = enc[enc["epoch"] > top - max(1, round(top / 5))]
     out["median_steps_last_fifth"] = float(tail["steps"].median())
     out["survived_last_fifth"] = float((tail["cause"] == "survived").mean())
+    # long encounters are not engagement when the critters circle: a circle at or near the
+    # turn limit covers 10-20 cells in a whole trial, a straight run 151
+    out["median_cells_last_fifth"] = float(tail["cells"].median())
     return out
 
 

@@ -62,7 +62,8 @@ def test_shipped_configs_load():
             read_toml(ROOT / "coevo" / "experiments" / f"{name}.toml"), name)
         assert cfg.aggregate == agg and cfg.critters.pool_size == 1000
         assert cfg.layouts.pool_size == 100 and cfg.encounters == 5
-        assert cfg.virulence == 0.75  # the engaged default (engagement-screening study)
+        # the engaged default (engagement-screening study)
+        assert cfg.virulence == 0.75 and cfg.score == "paper_x_coverage"
 
 
 @pytest.mark.parametrize("agg", ["mean", "min"])

@@ -25,10 +25,10 @@ EXP = ROOT / "coevo" / "experiments"
 
 
 def config(**kw) -> CoevolveConfig:
-    """A tiny run of the shipped experiment, zero-sum unless told (the remedies are
-    measured against the race that collapsed)."""
+    """A tiny run of the shipped experiment, zero-sum with the paper's score unless told
+    (the remedies are measured against the race that collapsed)."""
     data = read_toml(EXP / "hosts-parasites-mean.toml")
-    data["virulence"] = 1.0
+    data["virulence"], data["score"] = 1.0, "paper"
     data["critters"].update(pool_size=24, batch_size=6)
     data["layouts"].update(pool_size=8, batch_size=2)
     data["epochs"] = 2
@@ -57,11 +57,12 @@ def _digest(df: pd.DataFrame, cols: list[str]) -> str:
 
 
 # digests of the tables of two quick runs, written by the code before the remedies existed
-# (when zero-sum was the shipped default: the mean run pins it, the min run pins 0.75)
+# (when zero-sum with the paper's score was the shipped default: the runs pin those)
 GOLDEN = {
-    "mean": ("c8bd6715534b2b7e", "82547ca1130ed105", ["--set", "virulence=1.0"]),
+    "mean": ("c8bd6715534b2b7e", "82547ca1130ed105",
+             ["--set", "virulence=1.0", "--set", 'score="paper"']),
     "min": ("4cbea165dcc36684", "21078271823fa497",
-            ["--set", "virulence=0.75", "--set",
+            ["--set", "virulence=0.75", "--set", 'score="paper"', "--set",
              'critters.sampling="uniform:0.5,hall_of_fame:0.5"',
              "--set", 'layouts.sampling="tournament"']),
 }

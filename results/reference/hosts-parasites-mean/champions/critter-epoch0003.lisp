@@ -1,2 +1,2 @@
-;; critter 372, epoch 3
-(turn (+ (- (iflte 0.5 0.1 0.01 2) (iflte 0.1 0 0.5 2)) (abs (look-for-obstacle 0.01))))
+;; critter 3596, epoch 3
+(* 0.5 (turn (* (+ (look-for-obstacle (* 0 2)) (* (- 0 (* 0.1 0.5)) 0.01)) (% 0.01 0.1))))

@@ -1,2 +1,2 @@
-;; critter 372, epoch 5
-(turn (+ (- (iflte 0.5 0.1 0.01 2) (iflte 0.1 0 0.5 2)) (abs (look-for-obstacle 0.01))))
+;; critter 2729, epoch 5
+(turn (* (look-for-obstacle (abs 0)) (* (abs (- 0.5 0.1)) (+ (abs (+ (look-for-obstacle 0) (look-for-obstacle 0))) (abs 0.01)))))

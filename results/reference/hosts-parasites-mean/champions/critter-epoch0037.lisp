@@ -1,2 +1,2 @@
-;; critter 31944, epoch 37
-(* (turn (iflte (turn (- (- 0 (look-for-obstacle 0.01)) (look-for-obstacle (- (look-for-obstacle 2) (abs 0.01))))) (% (+ (- 0 (* (abs (+ 0.1 0.1)) (+ (- 0 2) (* 0 0)))) 0.1) 0.5) (* (- 0 2) (iflte 0.01 0 0.5 0)) (turn 0.01))) (% 0.01 0.01))
+;; critter 35485, epoch 37
+(turn (* (- 0.01 2) (* (abs (- 0.5 0.1)) (* (abs (- 0.5 0.1)) (+ (abs (* (+ (abs (* (+ (look-for-obstacle (* 0 (look-for-obstacle (iflte (- 0.5 0.1) (look-for-obstacle 2) (abs 0.01) (turn 0.01))))) (* (abs (* 0.5 (* (- 0.01 2) (* (* 0 0.1) (+ (abs (% 0.01 2)) (abs 0.01)))))) 0.01)) (look-for-obstacle 2))) (* (abs (* 0.1 (+ (* (- (+ 2 0.5) (iflte 0 0.01 0 0.5)) (look-for-obstacle (look-for-obstacle 0.01))) (abs 2)))) 0.01)) (look-for-obstacle 2))) (abs 0.01))))))

@@ -1,2 +1,2 @@
-;; critter 1950, epoch 3
-(* (turn (look-for-obstacle (+ 0.1 0))) (iflte (iflte (+ 0.1 2) (% 0 2) (abs 0.5) (- (- 2 0) 0)) (* (- 2 0.1) (% 2 0.01)) (- (iflte 0.1 2 0.5 0) (turn 0.01)) (- (iflte 0 0.5 0.1 0) (- 0.01 0.5))))
+;; critter 372, epoch 3
+(turn (+ (- (iflte 0.5 0.1 0.01 2) (iflte 0.1 0 0.5 2)) (abs (look-for-obstacle 0.01))))

@@ -1,2 +1,2 @@
-;; critter 7933, epoch 8
-(iflte (abs (look-for-obstacle 0.01)) (look-for-obstacle (turn (- 0 0.1))) (% (iflte 0.01 (look-for-obstacle 0) 0.1 (iflte (* 2 0.01) (% (turn 2) (abs 0.01)) (* 0.01 2) (- 0 0.01))) 0) (% 0.5 (- 0 0.1)))
+;; critter 8668, epoch 8
+(- (- (turn (abs 0.01)) (- (abs 0.5) (iflte 2 0.5 0.1 0))) (turn (- (turn (* (turn 0.01) (* 0.1 (+ 2 0)))) (- (% (iflte 0.1 2 0.5 0) (iflte 2 0.1 2 0.1)) (iflte 2 0.5 0.1 0)))))

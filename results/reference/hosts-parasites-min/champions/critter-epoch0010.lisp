@@ -1,2 +1,2 @@
-;; critter 7933, epoch 10
-(iflte (abs (look-for-obstacle 0.01)) (look-for-obstacle (turn (- 0 0.1))) (% (iflte 0.01 (look-for-obstacle 0) 0.1 (iflte (* 2 0.01) (% (turn 2) (abs 0.01)) (* 0.01 2) (- 0 0.01))) 0) (% 0.5 (- 0 0.1)))
+;; critter 10357, epoch 10
+(- (% (abs (* 2 0.01)) (- (look-for-obstacle 0.5) (look-for-obstacle (- 0 (* (- (- (turn (% (iflte 0.01 0.01 (turn (turn (abs 0.01))) 0.01) (+ 2 0.01))) (abs (abs (iflte 0 (look-for-obstacle 0.1) (turn (* 2 0.01)) (* (% (* 2 0.01) (- (* 0 0.1) (turn (* 2 0.01)))) 0.1))))) (turn (- (- 0 (* 0.5 (abs 2))) (look-for-obstacle 0.5)))) (* 0.5 0.1)))))) (- (% (look-for-obstacle 0.5) (turn 0.01)) (turn (% 0.01 0.5))))

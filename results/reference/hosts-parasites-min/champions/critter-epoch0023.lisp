@@ -1,2 +1,2 @@
-;; critter 11709, epoch 23
-(* (+ (* 0 0.01) (turn (* 2 0.01))) (abs (% (abs (turn 0.01)) (* 0.1 (- 0.01 (- 0.01 0.5))))))
+;; critter 23932, epoch 23
+(iflte (turn (- (% (look-for-obstacle (abs 0.01)) (abs 0.01)) (turn (* 0.1 (look-for-obstacle 0.1))))) 2 (% 0 0.01) (* (- (- (turn (turn 0.01)) (abs (turn 2))) (turn (* 0.1 (look-for-obstacle 0.1)))) 2))

@@ -1,2 +1,2 @@
-;; critter 11941, epoch 27
-(turn (+ (turn (* 2 0.01)) (iflte (* 0.1 (iflte (* 2 0.01) (* 0.1 0.1) (* 0.01 2) (iflte (* 0.1 0.1) (- (- 0 2) (look-for-obstacle 0.5)) (turn (* 0.1 0.01)) (iflte (* 0.1 0.1) (* 0 0.5) (turn (% 0 2)) (% 0.01 2))))) (- (abs 0.01) (- 0.01 0.5)) (% 0 2) (- (iflte 2 (+ 0.01 0.1) 0.1 (+ 2 0.5)) 0.1))))
+;; critter 26279, epoch 27
+(- (- (turn (iflte 0.1 (- (turn (- 0.1 0.5)) 2) (% (- (turn (turn 0.01)) (abs (abs (turn (% (- (turn (turn 0.01)) (turn (* 0.1 (look-for-obstacle 0.1)))) (- 0 (* 0.5 (abs 2)))))))) (+ 2 0.5)) (% (look-for-obstacle (abs 0.01)) (abs (* 0.5 0.5))))) (turn (% (abs 2) (iflte 2 0.1 2 0.1)))) (- (- (* (abs 0.01) (% 0.01 (iflte 2 0.1 (look-for-obstacle 0.1) (- (turn (turn 0.01)) (abs (abs (turn (- 0.1 0.5)))))))) (turn (* 2 0.01))) 2))

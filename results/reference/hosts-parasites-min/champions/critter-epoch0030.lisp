@@ -1,2 +1,2 @@
-;; critter 11941, epoch 30
-(turn (+ (turn (* 2 0.01)) (iflte (* 0.1 (iflte (* 2 0.01) (* 0.1 0.1) (* 0.01 2) (iflte (* 0.1 0.1) (- (- 0 2) (look-for-obstacle 0.5)) (turn (* 0.1 0.01)) (iflte (* 0.1 0.1) (* 0 0.5) (turn (% 0 2)) (% 0.01 2))))) (- (abs 0.01) (- 0.01 0.5)) (% 0 2) (- (iflte 2 (+ 0.01 0.1) 0.1 (+ 2 0.5)) 0.1))))
+;; critter 29907, epoch 30
+(iflte (turn (- (- (turn 0.01) (turn (* 0.1 (look-for-obstacle (abs (abs (- 0 (* 0.5 (abs 2))))))))) (turn (* 0.1 (look-for-obstacle 0.1))))) 2 (% 0 0.5) (- (turn (turn 0.01)) (- 0.1 0.5)))

@@ -1,2 +1,2 @@
-;; critter 28535, epoch 35
-(* (turn (- (* 0.5 0.01) (+ 0.01 0.1))) (iflte (% 0.5 (- (turn (* 0.1 0.01)) 0.1)) (* (* 0.1 0.1) (% (- (* 0.1 0.01) (- 0 0.1)) 0.01)) (- (iflte 2 0.5 0.1 (turn (* 0.1 0.01))) (* 0.01 0.01)) (- (iflte (look-for-obstacle 0.5) 0.5 0.1 0) (- 0.01 0.5))))
+;; critter 28882, epoch 35
+(iflte (turn (- (- (turn (turn 0.01)) (abs (turn (* 0.1 (look-for-obstacle 0.1))))) (- (turn (- 0.1 0.5)) 2))) 2 (% (abs 2) 0.5) (* (abs (iflte (* (turn (turn (abs (* (abs 2) 0.01)))) (* 0.1 (look-for-obstacle 0.5))) (- (turn (+ 2 0.01)) 2) (% (turn (* 0.1 (look-for-obstacle 0.1))) (look-for-obstacle (iflte (turn (abs (turn 2))) (turn 0.01) (% (% 0.01 0.5) (- (turn (- 0.1 0.5)) 2)) (- (turn (* 0.1 (look-for-obstacle 0.1))) (abs (abs (% (abs 2) 0.5))))))) (abs 2))) 2))

@@ -1,2 +1,2 @@
-;; critter 90521, epoch 90
-(turn (turn (+ (turn (turn (turn (turn (turn (turn (+ (turn (turn (turn (turn (turn (+ (turn (turn (+ (turn (+ (* (turn (+ (turn (* 2 0.01)) 0.01)) (- 0 0.1)) (iflte (- 0 (* (- 0 0.1) 0.01)) (* 2 (iflte (* 0.1 0.1) (* 0.1 0.1) (% 0 2) (% 0 2))) (% (% 0 2) 2) (% 0 2)))) (iflte (- 0 0.1) (- 2 (- (- 0 0.1) 0.5)) (% 0 2) (turn (* 2 0.01)))))) (iflte (- 0 (* 2 0.01)) (- 2 (- (* 0.1 0.1) 0.5)) (% 0 2) (- (turn 0.1) 0.1)))))))) (% 0 2)))))))) (iflte (- 0 (* 2 0.01)) (- 2 (- (* 2 0.01) 0.5)) (% 0 2) (* 2 0.01)))))
+;; critter 90873, epoch 90
+(turn (look-for-obstacle (abs (turn (- (- (turn (turn 0.01)) (abs (% (% 0.01 0.5) (- (+ (% (* 0.1 (look-for-obstacle 0.1)) (abs (- 0.5 2))) 0.5) 2)))) (turn (* 0.1 (look-for-obstacle 0.1))))))))
