@@ -117,13 +117,16 @@ def write_curves(df: pd.DataFrame, out: Path) -> list[Path]:
          .quantile([0.25, 0.5, 0.75]).unstack())
     q.columns = ["q25", "median", "q75"]
     write_text(out / "curves.csv", q.reset_index().to_csv(index=False))
-    fig, axes = new_figure(PAGE_WIDTH, 2.4, 1, len(CURVES))
+    fig, axes = new_figure(PAGE_WIDTH, 2.2, 1, len(CURVES))
     with mpl.rc_context(STYLE):
         for ax, (m, label) in zip(axes[0], CURVES, strict=True):
             tidy = df.rename(columns={"epoch": "x", m: "y"})[["condition", "seed", "x", "y"]]
             plot_bands(ax, tidy, "epoch", label)
-            if ax is not axes[0][0]:
-                ax.get_legend().remove()
+            ax.get_legend().remove()
+        handles, labels = axes[0][0].get_legend_handles_labels()
+        fig.legend(handles, labels, loc="outside lower center", ncol=min(4, len(labels)),
+                   frameon=False, fontsize=STYLE["legend.fontsize"],
+                   title="median and IQR over seeds", title_fontsize=STYLE["legend.fontsize"])
     return [out / "curves.csv", *save_figure(fig, out / "curves")]
 
 
@@ -147,8 +150,8 @@ def main(argv: list[str] | None = None) -> int:
     manifest = args.study / "manifest.parquet"
     if manifest.is_file():
         times = pd.read_parquet(manifest)
-        keep = [c for c in ("condition", "seed", "status", "attempts", "resumed", "wall_seconds", "worker")
-                if c in times.columns]
+        keep = [c for c in ("condition", "seed", "status", "attempts", "resumed",
+                            "wall_seconds", "worker") if c in times.columns]
         write_text(args.out / "times.csv", times[keep].to_csv(index=False))
         paths.append(args.out / "times.csv")
     summary = []

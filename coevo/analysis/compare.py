@@ -112,9 +112,10 @@ def plot_bands(ax, df: pd.DataFrame, xlabel: str, ylabel: str):
     for k, (cond, g) in enumerate(df.groupby("condition", sort=True)):
         q = g.groupby("x")["y"].quantile([0.25, 0.5, 0.75]).unstack()
         color = CASE_COLORS[k % len(CASE_COLORS)]
+        dash = ("-", "--", ":")[(k // len(CASE_COLORS)) % 3]  # more conditions than colours
         ax.fill_between(q.index.to_numpy(), q[0.25].to_numpy(), q[0.75].to_numpy(),
                         color=color, alpha=0.25, linewidth=0)
-        ax.plot(q.index.to_numpy(), q[0.5].to_numpy(), color=color,
+        ax.plot(q.index.to_numpy(), q[0.5].to_numpy(), color=color, linestyle=dash,
                 label=f"{cond} (n={g['seed'].nunique()})")
     ax.set_xlabel(xlabel, fontsize=STYLE["axes.labelsize"])
     ax.set_ylabel(ylabel, fontsize=STYLE["axes.labelsize"])

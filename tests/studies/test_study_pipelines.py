@@ -65,7 +65,8 @@ def test_analysis_scripts_on_tiny_studies(tmp_path):
     eng = tmp_path / "eng.toml"
     eng.write_text('study = "eng"\nexperiments = ["hosts-parasites-mean"]\nseeds = 2\n[set]\n'
                    '"critters.pool_size" = 12\n"layouts.pool_size" = 4\nepochs = 2\n'
-                   '[conditions.zero-sum]\nvirulence = 1.0\n[conditions.virulence]\nvirulence = 0.75\n'
+                   '[conditions.zero-sum]\nvirulence = 1.0\n'
+                   '[conditions.virulence]\nvirulence = 0.75\n'
                    '[grid]\naggregate = ["mean", "min"]\n')
     _sweep(eng, tmp_path / "eng")
     out = tmp_path / "eng-out"

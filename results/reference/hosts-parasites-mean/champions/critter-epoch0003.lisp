@@ -1,2 +1,2 @@
-;; critter 3596, epoch 3
-(* 0.5 (turn (* (+ (look-for-obstacle (* 0 2)) (* (- 0 (* 0.1 0.5)) 0.01)) (% 0.01 0.1))))
+;; critter 3597, epoch 3
+(- (iflte (* (* (+ 0.01 0.5) (+ 0.5 0.5)) (look-for-obstacle (look-for-obstacle 0.01))) (+ (% (* 0 0.5) (iflte 0.1 0.1 0 2)) (* (+ 2 0.1) (* (abs (- 0.5 0.1)) (+ (+ 0 0.1) (* 0.5 0.5))))) (look-for-obstacle (% 2 2)) (iflte (- 0.5 0.1) (turn (look-for-obstacle 2)) (turn (iflte 0 0.01 0 0.5)) 0.01)) (abs (turn (- (turn 0) (* (look-for-obstacle (+ 2 0.01)) (* (iflte 0 (abs 0) 0.1 0.5) (look-for-obstacle 0.01)))))))

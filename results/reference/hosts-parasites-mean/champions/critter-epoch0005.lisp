@@ -1,2 +1,2 @@
-;; critter 2729, epoch 5
-(turn (* (look-for-obstacle (abs 0)) (* (abs (- 0.5 0.1)) (+ (abs (+ (look-for-obstacle 0) (look-for-obstacle 0))) (abs 0.01)))))
+;; critter 3604, epoch 5
+(- (+ (* (iflte (% 0.01 0.5) (abs 0) (+ 0.01 0.5) (+ 0.1 0.5)) (look-for-obstacle 0)) 0.5) (abs (turn (- (turn 0) (* (look-for-obstacle (+ 2 0.01)) (* (iflte 0 (abs 0) 0.1 0.5) (look-for-obstacle 0.01)))))))

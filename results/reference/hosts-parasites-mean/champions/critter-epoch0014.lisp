@@ -1,2 +1,2 @@
-;; critter 12373, epoch 14
-(turn (* (- 0.01 2) (* (* (abs (- 0.5 0.1)) (+ 0.01 (* 0.5 0.5))) (+ (abs (* (abs (iflte (* (- (% 0.01 0.01) (iflte 0 0.01 0 0.5)) (- 0.1 0.01)) (+ (look-for-obstacle (* (abs (- 0.5 0.1)) (+ (abs (* (+ (look-for-obstacle (* 0 2)) (* (abs (abs (+ (* (abs (- 0.5 0.1)) (+ (abs (+ (look-for-obstacle 0) (look-for-obstacle 0))) (* 0.5 (* (- 0.01 2) (* (abs (abs (- 0.5 0.1))) (+ (abs (* (look-for-obstacle 0.01) (look-for-obstacle 2))) (abs 0.01))))))) (% 0.01 2)))) 0.01)) (look-for-obstacle 2))) (abs 0.01)))) (+ 2 0.5)) (look-for-obstacle (abs 2)) (- 0.5 0.1))) (look-for-obstacle 2))) (abs 0.01)))))
+;; critter 9949, epoch 14
+(turn (% (* (look-for-obstacle (% 0.01 0.5)) (* (iflte 0 (abs 0) 0.1 0.5) (look-for-obstacle 0.01))) (- (* (- (* 0 0.5) 2) (% 0.5 0.5)) (* (look-for-obstacle 0.01) (iflte (% 0.01 0.5) 0 (- 0 0.01) (+ 0.1 (look-for-obstacle (% 2 2))))))))

@@ -1,2 +1,2 @@
-;; critter 1580, epoch 4
-(* (turn (look-for-obstacle (turn 0.01))) (iflte (iflte (+ 0.1 2) (% 0 2) (abs 0.5) (abs 0)) (* (- 2 0.1) (% 2 0.01)) (- (iflte 0.1 2 0.5 0) (abs (abs 0.5))) (- (iflte 0 0.5 0.1 0) (- 0.01 0.5))))
+;; critter 1210, epoch 4
+(+ (abs 0.1) (* (turn (look-for-obstacle 2)) (% (+ 0 2) (iflte 2 0.1 0.01 0))))

@@ -1,2 +1,2 @@
-;; critter 10357, epoch 10
-(- (% (abs (* 2 0.01)) (- (look-for-obstacle 0.5) (look-for-obstacle (- 0 (* (- (- (turn (% (iflte 0.01 0.01 (turn (turn (abs 0.01))) 0.01) (+ 2 0.01))) (abs (abs (iflte 0 (look-for-obstacle 0.1) (turn (* 2 0.01)) (* (% (* 2 0.01) (- (* 0 0.1) (turn (* 2 0.01)))) 0.1))))) (turn (- (- 0 (* 0.5 (abs 2))) (look-for-obstacle 0.5)))) (* 0.5 0.1)))))) (- (% (look-for-obstacle 0.5) (turn 0.01)) (turn (% 0.01 0.5))))
+;; critter 5389, epoch 10
+(* (* (turn (look-for-obstacle (look-for-obstacle (turn (iflte 2 0.01 2 0))))) (- 0 (turn 0.01))) (iflte (- (abs (* 0.01 0)) (look-for-obstacle (+ 0.1 2))) (* (iflte 0.5 2 0.1 0) (% 2 0.01)) (- (iflte 0.1 2 0.5 0) (- 0.01 0.5)) (- (% 0.01 0.1) (- 0.01 0.5))))

@@ -1,2 +1,2 @@
-;; critter 9999, epoch 13
-(- (- (turn (abs (* (+ 0 (abs (+ 0.5 0))) 0.01))) (- (% (iflte 0.1 2 0.5 0) (* 0 0.1)) (iflte 2 0.5 0.1 0))) (turn (* (abs 0.01) 2)))
+;; critter 13095, epoch 13
+(* (turn (* (turn (look-for-obstacle (look-for-obstacle (turn (iflte 2 0.01 2 0))))) (- 0 (turn 0.01)))) (iflte (iflte (turn (- 0.1 0.1)) 0 (% 2 0.01) (abs 0)) (* (iflte (iflte (+ 0.1 2) (iflte (+ 0.1 2) (% 0 2) (iflte (- (abs (* 0.01 0)) (look-for-obstacle (+ 0.1 2))) (* (iflte 0.5 2 0.1 0) (% 2 0.01)) (% 0.1 0.5) (- (% 0.01 0.1) (- 0.01 0.5))) (% 2 0.01)) (abs 0.5) (abs 0)) (* (- 0.5 (* (- 0.5 0.5) (% 2 0.01))) (% 2 0.01)) (- 0 (turn 0.01)) (- (iflte 0.01 0.01 0.1 0.01) (- 0.01 0.5))) (% 2 0.01)) (- 0 (turn 0.01)) (- (* (iflte 0.01 0.1 0.1 0.1) 2) (- 0.01 0.5))))

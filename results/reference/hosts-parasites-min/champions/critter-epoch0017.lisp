@@ -1,2 +1,2 @@
-;; critter 11392, epoch 17
-(- (- (turn (abs (* (+ 0 (abs 0.5)) 0.01))) (- (% (iflte 0.1 2 0.5 0) (* 0 0.1)) (iflte 2 2 0.1 0))) (turn (* (abs 0.01) 2)))
+;; critter 17276, epoch 17
+(* (* (turn (look-for-obstacle (look-for-obstacle (turn (iflte 2 0.01 2 0))))) (% 2 0.01)) (iflte (- (abs (* 0.01 (abs (look-for-obstacle 2)))) (look-for-obstacle (turn 0.01))) (* (iflte 0.5 2 0.1 0) (% 2 (* (iflte 0.5 2 0.1 0) (% 2 0.01)))) (- (iflte 0.1 2 0.5 0) (turn 0.01)) (- (- (iflte (turn 0.01) (% (% (- (- (* (abs 0) 2) (- (% 0.5 (look-for-obstacle (+ (- 0.5 0.5) (turn (- 0.1 0.1))))) (turn (- 0.1 0.1)))) (turn (- (- 0 2) (look-for-obstacle 0.5)))) (% 0.01 0.1)) 0.01) 0.1 0.01) (- 0.01 0.5)) (abs (look-for-obstacle 2)))))

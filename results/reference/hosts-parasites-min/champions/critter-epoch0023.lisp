@@ -1,2 +1,2 @@
-;; critter 23932, epoch 23
-(iflte (turn (- (% (look-for-obstacle (abs 0.01)) (abs 0.01)) (turn (* 0.1 (look-for-obstacle 0.1))))) 2 (% 0 0.01) (* (- (- (turn (turn 0.01)) (abs (turn 2))) (turn (* 0.1 (look-for-obstacle 0.1)))) 2))
+;; critter 22205, epoch 23
+(* (* (turn (look-for-obstacle (look-for-obstacle (turn (iflte 2 0.01 2 0))))) (- (- (look-for-obstacle 0.01) (turn (- 0.5 0.5))) (- 0.01 0.5))) (iflte (- (abs (* 0.01 (abs (look-for-obstacle 2)))) (look-for-obstacle (turn 0.01))) (* (iflte 0.5 (* (- 0.5 0.5) (% 2 0.01)) 0.1 0) (% 2 (* (iflte 0.5 2 0.1 0) (% 2 0.01)))) (- (iflte 0.1 2 0.5 0) (turn 0.01)) (- (- (iflte (turn 0.01) (% (% (- (- (* (abs 0) 2) (- (% 0.5 (look-for-obstacle (+ (- 0.5 0.5) (turn (- 0.1 0.1))))) (turn (- 0.1 0.1)))) (turn (- (- 0 2) (look-for-obstacle 0.5)))) (% 0.01 0.1)) 0.01) 0.1 0.01) (- 0.01 0.5)) (- 0.01 0.5))))

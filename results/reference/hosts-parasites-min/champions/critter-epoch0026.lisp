@@ -1,2 +1,2 @@
-;; critter 26279, epoch 26
-(- (- (turn (iflte 0.1 (- (turn (- 0.1 0.5)) 2) (% (- (turn (turn 0.01)) (abs (abs (turn (% (- (turn (turn 0.01)) (turn (* 0.1 (look-for-obstacle 0.1)))) (- 0 (* 0.5 (abs 2)))))))) (+ 2 0.5)) (% (look-for-obstacle (abs 0.01)) (abs (* 0.5 0.5))))) (turn (% (abs 2) (iflte 2 0.1 2 0.1)))) (- (- (* (abs 0.01) (% 0.01 (iflte 2 0.1 (look-for-obstacle 0.1) (- (turn (turn 0.01)) (abs (abs (turn (- 0.1 0.5)))))))) (turn (* 2 0.01))) 2))
+;; critter 26808, epoch 26
+(* (* (turn (abs (* 0.01 (abs (look-for-obstacle 2))))) (turn 0.01)) (iflte (- 0.01 (look-for-obstacle 2)) (iflte 0.1 2 0.5 0) (* (iflte 0.5 2 0.1 0) (% 2 (turn (abs (* 0.01 (abs (look-for-obstacle 2))))))) (look-for-obstacle (% (turn (* (turn (* (- 0.5 0.5) (% 2 0.01))) (turn 0.01))) 2))))

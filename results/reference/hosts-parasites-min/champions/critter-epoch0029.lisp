@@ -1,2 +1,2 @@
-;; critter 29907, epoch 29
-(iflte (turn (- (- (turn 0.01) (turn (* 0.1 (look-for-obstacle (abs (abs (- 0 (* 0.5 (abs 2))))))))) (turn (* 0.1 (look-for-obstacle 0.1))))) 2 (% 0 0.5) (- (turn (turn 0.01)) (- 0.1 0.5)))
+;; critter 26274, epoch 29
+(* (* (turn (abs (* 0.01 (abs (look-for-obstacle 2))))) (turn 0.01)) (iflte (- 0.01 (look-for-obstacle 2)) (iflte 0.1 2 0.5 0) (* (iflte 0.5 2 0.1 0) (% 2 (turn (abs (* 0.01 (abs (look-for-obstacle 2))))))) (look-for-obstacle (% (turn (* (- 0.1 0.1) (turn 0.01))) 2))))

@@ -1,2 +1,2 @@
-;; critter 28882, epoch 33
-(iflte (turn (- (- (turn (turn 0.01)) (abs (turn (* 0.1 (look-for-obstacle 0.1))))) (- (turn (- 0.1 0.5)) 2))) 2 (% (abs 2) 0.5) (* (abs (iflte (* (turn (turn (abs (* (abs 2) 0.01)))) (* 0.1 (look-for-obstacle 0.5))) (- (turn (+ 2 0.01)) 2) (% (turn (* 0.1 (look-for-obstacle 0.1))) (look-for-obstacle (iflte (turn (abs (turn 2))) (turn 0.01) (% (% 0.01 0.5) (- (turn (- 0.1 0.5)) 2)) (- (turn (* 0.1 (look-for-obstacle 0.1))) (abs (abs (% (abs 2) 0.5))))))) (abs 2))) 2))
+;; critter 25933, epoch 33
+(* (* (turn (abs (* 0.01 (abs (look-for-obstacle 2))))) (turn 0.01)) (iflte (- 0.01 (look-for-obstacle 2)) (iflte 0.1 2 0.5 0) (* (iflte 0.5 2 0.1 0) (% 2 (turn (abs (* 0.01 (abs (look-for-obstacle 2))))))) (look-for-obstacle (% (turn (* (turn (look-for-obstacle (look-for-obstacle (turn (iflte 2 (turn (look-for-obstacle (look-for-obstacle (turn (iflte 2 0.01 2 0))))) 2 0))))) (look-for-obstacle (iflte 0.01 0.01 0.1 0.01)))) 2))))

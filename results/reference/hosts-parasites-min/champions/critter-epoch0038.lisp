@@ -1,2 +1,2 @@
-;; critter 35813, epoch 38
-(iflte (turn (- (- (turn (turn 0.01)) (abs (turn (* 0.1 (look-for-obstacle 0.1))))) (- (turn (- 0.1 0.5)) 2))) 2 (% (abs 2) 0.5) (* (abs (iflte (* (turn (turn (abs 2))) (* 0.1 (look-for-obstacle 0.5))) (- (turn (+ 2 0.01)) 2) (% (turn (* 0.1 (look-for-obstacle 0.1))) (look-for-obstacle (iflte (turn (abs (turn 2))) (turn 0.01) (% (% 0.01 0.5) (- (turn (- 0.1 0.5)) 2)) (- (turn 0.01) (abs (abs (turn 2))))))) (abs 2))) 2))
+;; critter 34093, epoch 38
+(* (* (turn (abs (* 0.01 (look-for-obstacle 2)))) (turn (abs (look-for-obstacle 2)))) (iflte (iflte 0.01 0.01 0.1 0.01) (iflte 0.1 2 0.5 0) (* (iflte 0.5 2 0.1 0) (% 2 (turn (abs (* 0.01 (- 0.01 0.5)))))) (* (- 0.01 0.5) (% 2 (turn (abs (* 0.01 (abs (look-for-obstacle 2)))))))))

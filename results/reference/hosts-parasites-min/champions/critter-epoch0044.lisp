@@ -1,2 +1,2 @@
-;; critter 27865, epoch 44
-(iflte (turn (- (- (turn (turn 0.01)) (abs (turn (* 0.1 (look-for-obstacle 0.1))))) (- (turn (- 0.1 0.5)) 2))) 2 (% (abs 2) 0.5) (* (abs (iflte (* (turn (turn (abs (* (abs 2) 0.01)))) (* 0.1 (look-for-obstacle 0.5))) (- (turn (+ 2 0.01)) 2) (% (turn (* 0.1 (look-for-obstacle 0.1))) (look-for-obstacle (iflte (turn (abs (turn 2))) (turn 0.01) (% (% 0.01 0.5) (- (turn (- 0.1 0.5)) 2)) (- (turn (* 0.1 (look-for-obstacle 0.1))) (abs (abs (turn 2))))))) (abs 2))) 2))
+;; critter 36196, epoch 44
+(* (* (turn (abs (look-for-obstacle (% (iflte (+ 0.1 2) (iflte (abs 0.5) (% 0 2) (% 0 2) (% 2 0.01)) (abs 0.5) (* (turn (abs (* 0.01 (abs (look-for-obstacle 2))))) (turn 0.01))) 2)))) (turn 0.01)) (iflte (- 0.01 (look-for-obstacle 2)) (iflte 0.1 2 0.5 0) (- 2 (turn 0.01)) (look-for-obstacle (% (turn (iflte (iflte (+ 0.1 2) (% 0 2) 0.5 (- (iflte 0.1 2 0.5 0) (turn (* 0.01 0)))) (- 0.5 0.5) (- 0 0.5) (turn 0.01))) 2))))

@@ -1,2 +1,2 @@
-;; critter 58000, epoch 58
-(iflte (turn (- (- (turn (turn 0.01)) (abs (turn (% (% 0.01 0.5) (- (turn (abs (abs (- 0 (turn (turn 0.01)))))) 2))))) (* 0.1 (look-for-obstacle 0.1)))) 2 (% (abs 2) 0.5) (* (abs (iflte (* (turn (turn (abs 0.01))) (* 0.1 (turn (* 0.1 (look-for-obstacle 0.1))))) (turn 2) (% (- (- 0.5 2) (abs (turn 2))) (look-for-obstacle (abs 2))) (abs 2))) 2))
+;; critter 58467, epoch 58
+(* (turn (* (turn (look-for-obstacle (look-for-obstacle (turn (iflte 2 0.01 2 0))))) (- (- 0 0.5) (turn 0.01)))) (iflte (iflte (+ 0.1 2) 0 (iflte 0.5 2 0.1 0) (abs 0)) 0.5 (- 0 (turn 0.01)) (- (* (turn (* (- (iflte (look-for-obstacle (look-for-obstacle (% (turn (turn 0.01)) 2))) (- (- 0 (turn 0.01)) (- 0.01 0.5)) (iflte 0.5 2 0.1 0) (* (turn 0.01) (- 0 (abs 0)))) (* 0.01 (abs (look-for-obstacle 2)))) 2)) 2) (abs 0.5))))

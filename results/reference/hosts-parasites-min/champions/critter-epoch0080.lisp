@@ -1,2 +1,2 @@
-;; critter 80909, epoch 80
-(iflte (turn (- (- (turn (turn 0.01)) (abs (turn (* 0.1 (- (abs 0.01) (abs (abs (turn (- 0.1 0.5))))))))) (turn (* 0.1 (look-for-obstacle 0.1))))) 2 (% (abs 2) 0.5) (* (abs (iflte (* (turn (turn (turn 0.01))) (* 0.1 (turn (look-for-obstacle (abs 0.01))))) (% (abs (abs (turn 2))) (- (turn (- 0.1 0.5)) 2)) (% (- (turn (% (iflte (look-for-obstacle 0.1) (- (turn (look-for-obstacle 0.1)) (abs (abs (turn 2)))) (% (- (turn 0.01) (abs 0.01)) (- (abs 0.01) (abs (turn 2)))) (% (look-for-obstacle (abs 0.01)) (abs (- (- 0.1 0.5) 2)))) (+ 2 0.5))) 0.5) (look-for-obstacle (turn 2))) (abs 2))) 2))
+;; critter 80282, epoch 80
+(* (turn (* (turn (look-for-obstacle (* (iflte 0.01 0.1 0.1 0.1) 2))) (- (- 0 0.5) (look-for-obstacle (turn (- 0.01 0.5)))))) (- (- 0 0.5) (turn 0.01)))

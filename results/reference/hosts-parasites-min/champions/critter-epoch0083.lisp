@@ -1,2 +1,2 @@
-;; critter 80026, epoch 83
-(iflte (turn (- (abs (turn (turn 0.01))) (turn (* 0.1 (look-for-obstacle 0.1))))) 2 (% (abs 2) 0.5) (* (abs (iflte (* (turn (turn (turn 0.01))) (* 0.1 (turn (look-for-obstacle (abs (turn (- (- (turn (turn 0.01)) (abs (turn (* (abs 0.01) (% (% (turn (- 0.1 0.5)) (+ 2 0.01)) (abs (- (abs (- 0 0.1)) 2))))))) (turn (* 0.1 (look-for-obstacle 0.1)))))))))) (% (% 0.01 0.5) (- (turn (- 0.1 0.5)) 2)) (turn 0.01) (abs 2))) 2))
+;; critter 83356, epoch 83
+(* (turn (* (turn (look-for-obstacle (* (iflte 0.01 0.1 0.1 0.1) 2))) (- (- 0 0.5) (look-for-obstacle (turn (- (- (abs (* 0.01 0)) 0.01) 0.5)))))) (- (- 0 0.5) (turn 0.01)))

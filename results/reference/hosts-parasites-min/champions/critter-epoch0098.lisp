@@ -1,2 +1,2 @@
-;; critter 93830, epoch 98
-(iflte (turn (look-for-obstacle (abs 0.01))) 2 (* (+ (% (* 0.1 (look-for-obstacle 0.1)) (abs (- 0.5 2))) 0.5) 2) (* (abs (turn 2)) (abs (iflte (* (turn (turn (abs (* 0.1 (% (abs 2) (abs (- 0.5 2))))))) (turn (turn 0.01))) (- (look-for-obstacle 0.1) 2) (% (- (abs 2) (abs (abs (- 0 (turn (turn 0.01)))))) (look-for-obstacle (turn 2))) (abs 2)))))
+;; critter 95460, epoch 98
+(* (turn (* (turn (look-for-obstacle (look-for-obstacle (turn (iflte 2 0.01 2 0))))) (- (- 0 0.5) (turn 0.01)))) (iflte (iflte (+ 0.1 2) 0 0.5 (abs 0)) (* (iflte (iflte (- (abs (abs (* 0.01 (abs 0.01)))) 0.01) (* (look-for-obstacle 0.01) (% (look-for-obstacle (abs 0)) 0.01)) (* (% (abs (iflte 0.5 2 0.1 0)) 0.01) (% 2 0.01)) (- (iflte (+ 0.1 2) (iflte (abs 0.5) (% 0 2) (* 0.01 0) 2) (abs 0.5) 0.01) (- 0.01 0.5))) (iflte 0.1 2 0.5 0) (turn 0.01) (look-for-obstacle (look-for-obstacle (look-for-obstacle (look-for-obstacle 2))))) (% 2 0.01)) (- 0 (turn 0.01)) (% 2 0.01)))
