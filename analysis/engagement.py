@@ -20,7 +20,8 @@ Writes ``runs.csv`` (one row per run), ``summary.{md,tex,csv}`` (median, IQR and
 interval per condition and measure), ``tests.{md,tex,csv}`` (Mann-Whitney U with Holm over
 the family, A12), ``medians.{md,tex,csv}``, ``measures.{pdf,png}`` (end measures per run),
 ``curves.{pdf,png}`` with ``curves.csv`` (per epoch and condition: median and IQR over the
-seeds of each run's median encounter steps, share survived and critters' best fitness) and
+seeds of each run's median encounter steps and cells, share survived, critters' best
+fitness, and every epoch's champion critter on the held-out suite, mean and min) and
 ``times.csv`` (the sweep's wall seconds per run, from its manifest).
 
 Which conditions are compared (one family, Holm over all of its tests):
@@ -46,7 +47,7 @@ from coevo.analysis.analyze import final_champion
 from coevo.analysis.compare import end_measures, plot_bands, plot_strip
 from coevo.analysis.plots import PAGE_WIDTH, STYLE, new_figure, save_figure
 from coevo.analysis.stats import compare, describe, write_tables
-from coevo.analysis.tournaments import run_champion_encounters, score_matrix
+from coevo.analysis.tournaments import read_champions, run_champion_encounters, score_matrix
 from coevo.runs.folder import RunFolder
 from coevo.runs.io import write_text
 from coevo.runs.tables import read_table
@@ -75,8 +76,9 @@ def run_measures(folder: RunFolder, courses) -> dict:
     return out
 
 
-def run_curves(folder: RunFolder) -> pd.DataFrame:
-    """Per epoch of one run: median encounter steps, share survived, critters' best."""
+def run_curves(folder: RunFolder, courses) -> pd.DataFrame:
+    """Per epoch of one run: median encounter steps and cells, share survived, critters'
+    best, and that epoch's champion critter on the held-out suite (mean and min)."""
     enc = read_table(folder.path, "encounters")
     g = enc.groupby("epoch")
     out = pd.DataFrame({"median_steps": g["steps"].median(), "median_cells": g["cells"].median(),
@@ -84,6 +86,12 @@ def run_curves(folder: RunFolder) -> pd.DataFrame:
     ep = read_table(folder.path, "epochs")
     best = ep[ep["pool"] == "critter"].set_index("epoch")["best"]
     out["critter_best"] = best.reindex(out.index)
+    critters, _ = read_champions(folder.path)
+    ev = suite.evaluate({e: p for e, p in critters.items()}, courses).summary
+    ev = ev[ev["course"] == "(suite)"].set_index("program")
+    ev.index = ev.index.astype(int)  # the names are the epochs as text
+    out["heldout_mean"] = ev["mean"].reindex(out.index)
+    out["heldout_min"] = ev["min"].reindex(out.index)
     return out.reset_index()
 
 
@@ -106,7 +114,8 @@ def study_runs(study: Path) -> list[tuple[str, int, RunFolder]]:
 
 
 CURVES = (("median_steps", "median encounter (steps)"), ("median_cells", "median cells"),
-          ("survived", "share survived"), ("critter_best", "critters' best fitness"))
+          ("survived", "share survived"), ("critter_best", "critters' best fitness"),
+          ("heldout_mean", "champion held-out, mean"), ("heldout_min", "champion held-out, min"))
 
 
 def write_curves(df: pd.DataFrame, out: Path) -> list[Path]:
@@ -117,9 +126,9 @@ def write_curves(df: pd.DataFrame, out: Path) -> list[Path]:
          .quantile([0.25, 0.5, 0.75]).unstack())
     q.columns = ["q25", "median", "q75"]
     write_text(out / "curves.csv", q.reset_index().to_csv(index=False))
-    fig, axes = new_figure(PAGE_WIDTH, 2.2, 1, len(CURVES))
+    fig, axes = new_figure(PAGE_WIDTH, 4.2, 2, 3)
     with mpl.rc_context(STYLE):
-        for ax, (m, label) in zip(axes[0], CURVES, strict=True):
+        for ax, (m, label) in zip(axes.flat, CURVES, strict=True):
             tidy = df.rename(columns={"epoch": "x", m: "y"})[["condition", "seed", "x", "y"]]
             plot_bands(ax, tidy, "epoch", label)
             ax.get_legend().remove()
@@ -142,7 +151,7 @@ def main(argv: list[str] | None = None) -> int:
     rows, curves = [], []
     for c, s, f in study_runs(args.study):
         rows.append({"condition": c, "seed": s, **run_measures(f, courses)})
-        curves.append(run_curves(f).assign(condition=c, seed=s))
+        curves.append(run_curves(f, courses).assign(condition=c, seed=s))
     runs = pd.DataFrame(rows)
     write_text(args.out / "runs.csv", runs.to_csv(index=False))
     paths = [args.out / "runs.csv"]

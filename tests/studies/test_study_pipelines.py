@@ -79,7 +79,8 @@ def test_analysis_scripts_on_tiny_studies(tmp_path):
     tests = pd.read_csv(out / "tests.csv")
     assert set(tests["b"]) == {"zero-sum,aggregate=mean"} and len(set(tests["a"])) == 3
     curves = pd.read_csv(out / "curves.csv")
-    assert set(curves["measure"]) == {"median_steps", "median_cells", "survived", "critter_best"}
+    assert set(curves["measure"]) == {"median_steps", "median_cells", "survived", "critter_best",
+                                      "heldout_mean", "heldout_min"}
     assert set(curves["epoch"]) == {0, 1, 2} and (curves["q25"] <= curves["q75"]).all()
     assert (out / "curves.png").is_file()
     assert len(pd.read_csv(out / "times.csv")) == 8
