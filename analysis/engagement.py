@@ -133,7 +133,8 @@ def write_curves(df: pd.DataFrame, out: Path) -> list[Path]:
             plot_bands(ax, tidy, "epoch", label)
             ax.get_legend().remove()
         handles, labels = axes[0][0].get_legend_handles_labels()
-        fig.legend(handles, labels, loc="outside lower center", ncol=min(4, len(labels)),
+        ncol = min(4 if max(map(len, labels)) < 26 else 2, len(labels))
+        fig.legend(handles, labels, loc="outside lower center", ncol=ncol,
                    frameon=False, fontsize=STYLE["legend.fontsize"],
                    title="median and IQR over seeds", title_fontsize=STYLE["legend.fontsize"])
     return [out / "curves.csv", *save_figure(fig, out / "curves")]
