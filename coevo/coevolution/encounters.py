@@ -5,11 +5,15 @@ from __future__ import annotations
 
 import numpy as np
 
-from coevo.engine.batch import simulate_batch
+from coevo.engine import numba_engine as ne
+from coevo.engine.batch import BatchResult, _check_seed, check_noise, coverage_origin, run_tasks
 from coevo.engine.scores import score_of
 from coevo.engine.trial import CAUSES
 from coevo.lang.program import Program
 from coevo.layouts.genome import Layout
+from coevo.world.course import Course, check_segments
+
+_CAUSE_NAMES = np.asarray(CAUSES, dtype=object)
 
 #: The roles of an encounter, in the column order of every score array: the host (a
 #: critter, which runs) and the parasite (a layout, which is run on).
@@ -44,62 +48,116 @@ class Encounters:
         self.arena = tuple(arena)
         self.step_limit, self.virulence, self.rng = step_limit, virulence, rng
         self.count = 0
-        self._walled: dict[int, np.ndarray] = {}
+        self._walled: dict[int, tuple[np.ndarray, object, tuple]] = {}
 
-    def _segments(self, ident: int, layout: Layout):
-        """The layout's walled segments, or a Course of them when some segment moves."""
-        segs = self._walled.get(ident)
-        if segs is None:
-            segs = self._walled[ident] = layout.walled_world(self.arena)
-        return segs
+    def _course(self, ident: int, layout: Layout) -> tuple[np.ndarray, object, tuple]:
+        """The layout's walled segments, their motion (None if static) and the coverage
+        grid's corner, cached by the layout's id."""
+        c = self._walled.get(ident)
+        if c is None:
+            world = layout.walled_world(self.arena)
+            if isinstance(world, Course):
+                segs, mot = world.segments, world.motion
+            else:
+                segs, mot = check_segments(world, f"layout {ident}"), None
+            c = self._walled[ident] = (segs, mot, coverage_origin(segs))
+        return c
 
     def _starts_of(self, layout: Layout) -> np.ndarray:
         return self.starts if layout.starts is None else layout.starts
 
     def play(self, members: list[list[tuple[int, object]]], pairs: np.ndarray, epoch: int,
-             initiator: str) -> tuple[np.ndarray, np.ndarray, list[dict], int]:
+             initiator: str) -> tuple[np.ndarray, np.ndarray, dict[str, np.ndarray], int]:
         """Run every pair; ``members[r]`` lists ``(id, genome)`` of role ``r`` and
         ``pairs[t, r]`` indexes it. Returns ``scores`` ``(n, 2)`` (column ``r``: what role
-        ``r`` scored), whether each critter survived, one encounters-table row per pair,
-        and the critter-steps done."""
+        ``r`` scored), whether each critter survived, the encounters-table rows as columns
+        (one entry per pair), and the critter-steps done.
+
+        Every layout of ``members[1]`` is one packed course (what ``simulate_batch`` would
+        pack for the pairs' cases; the trials are those of ``simulate_batch``, bit for bit,
+        through the same task runners)."""
         programs: list[tuple[int, Program]] = members[0]
         layouts: list[tuple[int, Layout]] = members[1]
-        starts = self.rng.integers(self.n_starts, size=len(pairs))
-        cases = []
-        case_of: dict[tuple[int, int], int] = {}
-        task = np.empty((len(pairs), 2), dtype=np.int64)
-        case_keys = []
-        for t, ((ci, li), si) in enumerate(zip(pairs.tolist(), starts, strict=True)):
-            key = (li, int(si))
-            if key not in case_of:
-                lid, lay = layouts[li]
-                case_of[key] = len(cases)
-                cases.append((self._segments(lid, lay), tuple(self._starts_of(lay)[si])))
-                case_keys.append((lid, int(si)))
-            task[t] = (ci, case_of[key])
-        noise = {}
+        pairs = np.asarray(pairs, dtype=np.int64).reshape(-1, 2)
+        n = len(pairs)
+        starts = self.rng.integers(self.n_starts, size=n)
+        ci, li = pairs[:, 0], pairs[:, 1]
+        pid = np.fromiter((i for i, _ in programs), np.int64, len(programs))
+        lid = np.fromiter((i for i, _ in layouts), np.int64, len(layouts))
+        seg_list, mot_list = [], []
+        origin = np.empty((len(layouts), 2), dtype=np.float64)
+        own = False
+        for k, (ident, lay) in enumerate(layouts):
+            segs, mot, org = self._course(ident, lay)
+            seg_list.append(segs)
+            mot_list.append(mot)
+            origin[k] = org
+            own = own or lay.starts is not None
+        if own:
+            pose = np.array([self._starts_of(layouts[j][1])[s]
+                             for j, s in zip(li.tolist(), starts.tolist(), strict=True)],
+                            dtype=np.float64).reshape(-1, 3)
+        else:
+            pose = self.starts[starts]
+        sig_s = sig_m = 0.0
+        t_key = None
         if self.noise is not None and self.noise.on:
             # a trial's draws: (seed, critter id, layout id, start index), whatever the batch
-            noise = {"sensor_noise": self.noise.sensor, "motor_noise": self.noise.motor,
-                     "seed": self.seed, "program_keys": [i for i, _ in programs],
-                     "case_keys": case_keys}
-        res = simulate_batch([p for _, p in programs], cases, pairs=task,
-                             step_limit=self.step_limit, cell=self.cell, **noise)
-        critter = score_of(self.score, res, self.cell)
+            sig_s, sig_m = check_noise(self.noise.sensor, self.noise.motor)
+            t_key = np.c_[pid[ci].astype(np.uint64), lid[li].astype(np.uint64),
+                          starts.astype(np.int64).astype(np.uint64)]
+        outs = run_tasks([p for _, p in programs], seg_list, mot_list, ci, li, pose,
+                         origin[li], t_key, self.step_limit, self.cell, ne.GRID_FROM, True,
+                         sig_s, sig_m, _check_seed(self.seed), None)
+        res = BatchResult(*outs[:6], step_limit=self.step_limit, cells=outs[6])
+        critter = np.asarray(score_of(self.score, res, self.cell), dtype=np.float64)
         scores = np.column_stack([critter, layout_score(critter, self.virulence)])
-        rows = []
-        for t, (ci, li) in enumerate(pairs.tolist()):
-            st = self._starts_of(layouts[li][1])[starts[t]]
-            rows.append({
-                "encounter": self.count, "epoch": epoch, "initiator": initiator,
-                "critter_id": programs[ci][0], "layout_id": layouts[li][0],
-                "start_x": float(st[0]), "start_y": float(st[1]), "start_heading": float(st[2]),
-                "steps": int(res.steps[t]), "cause": CAUSES[res.cause[t]],
-                "cells": int(res.cells[t]),
-                "score": float(scores[t, 0]), "layout_score": float(scores[t, 1])})
-            self.count += 1
+        rows = {
+            "encounter": np.arange(self.count, self.count + n, dtype=np.int64),
+            "epoch": np.full(n, epoch, dtype=np.int64),
+            "initiator": np.full(n, initiator, dtype=object),
+            "critter_id": pid[ci], "layout_id": lid[li],
+            "start_x": pose[:, 0].copy(), "start_y": pose[:, 1].copy(),
+            "start_heading": pose[:, 2].copy(),
+            "steps": res.steps, "cause": _CAUSE_NAMES[res.cause],
+            "cells": res.cells, "score": scores[:, 0].copy(),
+            "layout_score": scores[:, 1].copy()}
+        self.count += n
         return scores, res.steps == self.step_limit, rows, res.critter_steps
 
     def forget(self) -> None:
         """Drop the cached walled segments (after a checkpoint is loaded)."""
         self._walled.clear()
+
+
+class ColumnRows:
+    """Table rows kept as chunks of columns: :meth:`extend` takes a dict of equal-length
+    columns (what :meth:`Encounters.play` returns); iterating gives each row as a dict of
+    Python scalars (as a list of row dicts would); :meth:`columns` gives the whole columns
+    for a table writer."""
+
+    def __init__(self) -> None:
+        self._chunks: list[dict[str, np.ndarray]] = []
+        self._n = 0
+
+    def extend(self, cols: dict[str, np.ndarray]) -> None:
+        n = len(next(iter(cols.values()))) if cols else 0
+        if n:
+            self._chunks.append(cols)
+            self._n += n
+
+    def __len__(self) -> int:
+        return self._n
+
+    def __iter__(self):
+        for chunk in self._chunks:
+            lists = {k: v.tolist() for k, v in chunk.items()}
+            keys = list(lists)
+            for i in range(len(lists[keys[0]])):
+                yield {k: lists[k][i] for k in keys}
+
+    def columns(self) -> dict[str, np.ndarray] | list:
+        """The rows as ``{column: array}``; ``[]`` (no rows) when there are none."""
+        if not self._chunks:
+            return []
+        return {k: np.concatenate([c[k] for c in self._chunks]) for k in self._chunks[0]}

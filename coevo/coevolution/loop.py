@@ -19,7 +19,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from coevo.coevolution.config import CoevolveConfig
-from coevo.coevolution.encounters import ROLES, Encounters
+from coevo.coevolution.encounters import ROLES, ColumnRows, Encounters
 from coevo.coevolution.sampling import Sampler, shared_sample
 from coevo.critters.species import CritterSpecies
 from coevo.layouts.species import LayoutSpecies
@@ -100,7 +100,7 @@ class EpochLog:
 
     epoch: int
     births: list[dict] = field(default_factory=list)
-    encounters: list[dict] = field(default_factory=list)
+    encounters: ColumnRows = field(default_factory=ColumnRows)  # iterates row dicts
     rejections: dict[str, Counter] = field(default_factory=dict)  # pool -> reason -> count
     stats: list[dict] = field(default_factory=list)
     champions: dict = field(default_factory=dict)  # pool -> (id, genome)

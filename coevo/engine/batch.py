@@ -290,6 +290,49 @@ def _expand_cases(cases) -> list[tuple[np.ndarray, tuple[float, float, float], o
     return out
 
 
+def run_tasks(progs: Sequence[Program], seg_list: Sequence[np.ndarray],
+              mot_list: Sequence[np.ndarray | None], t_prog: np.ndarray, t_course: np.ndarray,
+              t_pose: np.ndarray, t_origin: np.ndarray, t_key: np.ndarray | None, steps: int,
+              cell: float, grid_from: int, reuse: bool, sig_s: float, sig_m: float,
+              seed: np.uint64, threads: int | None) -> tuple[np.ndarray, ...]:
+    """The compiled task runners on checked inputs (what :func:`simulate_batch` does after
+    its checks): task ``i`` runs ``progs[t_prog[i]]`` on course ``seg_list[t_course[i]]``
+    (moving by ``mot_list``) from ``t_pose[i]``, coverage from ``t_origin[i]``, keyed by
+    ``t_key[i]`` when noisy. Returns the output arrays ``(steps, cause, sum_abs_turn,
+    sum_turn, left, right, cells)``."""
+    n_tasks = len(t_prog)
+    outs = (np.zeros(n_tasks, np.int64), np.zeros(n_tasks, np.int8),
+            np.zeros(n_tasks, np.float64), np.zeros(n_tasks, np.float64),
+            np.zeros(n_tasks, np.int64), np.zeros(n_tasks, np.int64),
+            np.zeros(n_tasks, np.int64))
+    if not n_tasks:
+        return outs
+    cop, cia, cfa, code_off, max_code = pack_programs(progs)
+    segs, seg_off = pack_segments(seg_list)
+    grid = ne.build_broadphase(segs, seg_off)
+    max_segs = int(np.diff(seg_off).max())
+    dyn = pack_dyn(seg_list, mot_list, t_key, sig_s, sig_m, seed)
+    args = (cop, cia, cfa, code_off, segs, seg_off, grid, np.ascontiguousarray(t_prog),
+            np.ascontiguousarray(t_course), np.ascontiguousarray(t_pose),
+            np.ascontiguousarray(t_origin), steps, max_code, max_segs, grid_from, reuse, cell,
+            outs, dyn)
+    # a few trials are not worth waking the thread pool for (same results either way)
+    workers = (1 if n_tasks < _SERIAL_BELOW else nb.get_num_threads()) if threads is None \
+        else int(threads)
+    if workers < 1:
+        raise ValueError(f"threads must be at least 1, got {threads}")
+    if workers == 1:
+        ne.run_tasks_serial(*args)
+    else:
+        prev = nb.get_num_threads()
+        nb.set_num_threads(min(workers, nb.config.NUMBA_NUM_THREADS))
+        try:
+            ne.run_tasks_parallel(*args, nb.get_num_threads())
+        finally:
+            nb.set_num_threads(prev)
+    return outs
+
+
 def simulate_batch(programs: Sequence[Program | str], cases, *, pairs=None,
                    step_limit: int = STEP_LIMIT, threads: int | None = None, cell: float = CELL,
                    origin=None, brute: bool = False, grid_from: int = ne.GRID_FROM,
@@ -351,46 +394,18 @@ def simulate_batch(programs: Sequence[Program | str], cases, *, pairs=None,
         shape = (len(pairs),)
         t_prog = np.ascontiguousarray(pairs[:, 0])
         t_case = np.ascontiguousarray(pairs[:, 1])
-    n_tasks = len(t_prog)
-    outs = (np.zeros(n_tasks, np.int64), np.zeros(n_tasks, np.int8),
-            np.zeros(n_tasks, np.float64), np.zeros(n_tasks, np.float64),
-            np.zeros(n_tasks, np.int64), np.zeros(n_tasks, np.int64),
-            np.zeros(n_tasks, np.int64))
-    if n_tasks:
-        cop, cia, cfa, code_off, max_code = pack_programs(progs)
-        segs, seg_off = pack_segments(seg_list)
-        grid = ne.build_broadphase(segs, seg_off)
-        max_segs = int(np.diff(seg_off).max())
-        t_course = np.ascontiguousarray(case_course[t_case])
-        t_pose = np.ascontiguousarray(case_pose[t_case])
-        t_origin = np.ascontiguousarray(case_origin[t_case])
-        t_key = None
-        if sig_s > 0.0 or sig_m > 0.0:
-            pk = (np.arange(len(progs)) if program_keys is None
-                  else _key_words(program_keys, 1, "program_keys")[:, 0])
-            ck = (np.c_[np.arange(len(flat)), np.zeros(len(flat), np.int64)]
-                  if case_keys is None else _key_words(case_keys, 2, "case_keys"))
-            if len(pk) != len(progs) or len(ck) != len(flat):
-                raise ValueError("program_keys and case_keys need one entry per program and "
-                                 "per case")
-            t_key = np.c_[np.asarray(pk, np.uint64)[t_prog], np.asarray(ck, np.uint64)[t_case]]
-        dyn = pack_dyn(seg_list, mot_list, t_key, sig_s, sig_m, seed_w)
-        args = (cop, cia, cfa, code_off, segs, seg_off, grid, t_prog, t_course, t_pose,
-                t_origin, steps, max_code, max_segs, _grid_from(brute, grid_from), not brute, cell,
-                outs, dyn)
-        # a few trials are not worth waking the thread pool for (same results either way)
-        workers = (1 if n_tasks < _SERIAL_BELOW else nb.get_num_threads()) if threads is None \
-            else int(threads)
-        if workers < 1:
-            raise ValueError(f"threads must be at least 1, got {threads}")
-        if workers == 1:
-            ne.run_tasks_serial(*args)
-        else:
-            prev = nb.get_num_threads()
-            nb.set_num_threads(min(workers, nb.config.NUMBA_NUM_THREADS))
-            try:
-                ne.run_tasks_parallel(*args, nb.get_num_threads())
-            finally:
-                nb.set_num_threads(prev)
+    t_key = None
+    if len(t_prog) and (sig_s > 0.0 or sig_m > 0.0):
+        pk = (np.arange(len(progs)) if program_keys is None
+              else _key_words(program_keys, 1, "program_keys")[:, 0])
+        ck = (np.c_[np.arange(len(flat)), np.zeros(len(flat), np.int64)]
+              if case_keys is None else _key_words(case_keys, 2, "case_keys"))
+        if len(pk) != len(progs) or len(ck) != len(flat):
+            raise ValueError("program_keys and case_keys need one entry per program and "
+                             "per case")
+        t_key = np.c_[np.asarray(pk, np.uint64)[t_prog], np.asarray(ck, np.uint64)[t_case]]
+    outs = run_tasks(progs, seg_list, mot_list, t_prog, case_course[t_case],
+                     case_pose[t_case], case_origin[t_case], t_key, steps, cell,
+                     _grid_from(brute, grid_from), not brute, sig_s, sig_m, seed_w, threads)
     return BatchResult(*(o.reshape(shape) for o in outs[:6]), step_limit=steps,
                        cells=outs[6].reshape(shape))
