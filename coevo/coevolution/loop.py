@@ -23,10 +23,14 @@ from coevo.coevolution.encounters import ROLES, ColumnRows, Encounters
 from coevo.coevolution.sampling import Sampler, shared_sample
 from coevo.critters.species import CritterSpecies
 from coevo.layouts.species import LayoutSpecies
+from coevo.pools import kernels
 from coevo.pools.aggregators import AGGREGATORS, agg_min, aggregate_1d
 from coevo.pools.pool import Pool
 from coevo.pools.selection import REPLACEMENT
 from coevo.pools.species import Species
+
+#: the registered replacement rules that have a compiled twin
+_REPLACE_CODE = {REPLACEMENT[name]: code for name, code in kernels.REPLACE_CODES.items()}
 
 
 def fitness_entropy(fitness: np.ndarray, bins: int = 100) -> float:
@@ -147,6 +151,10 @@ class Coevolution:
         return aggregate_1d(self._agg[side.name],
                             np.asarray([s for _, s in record], dtype=np.float64))
 
+    def _fitness_of(self, side: Side, scores: np.ndarray) -> float:
+        """:meth:`_fitness` of a record whose scores are ``scores`` (float64, 1-d)."""
+        return aggregate_1d(self._agg[side.name], np.array(scores, dtype=np.float64))
+
     def _play(self, log: EpochLog, members, pairs, initiator: str):
         scores, survived, rows, work = self.encounters.play(
             members, np.asarray(pairs, dtype=np.int64).reshape(-1, 2), log.epoch, initiator)
@@ -156,18 +164,32 @@ class Coevolution:
 
     def _credit(self, side: Side, ident: int, opponent: int, score: float) -> None:
         """Record an encounter on an opponent, if it is still in its pool."""
-        slot = side.slot_of.get(ident)
-        if slot is not None:
-            v = float(score)
-            side.records[slot].append((opponent, v))
-            values = side.values[slot]
-            values.append(v)
-            agg = self._agg[side.name]
-            if agg is agg_min:  # a running min is the min, exactly
-                fit = min(float(side.pool.fitness[slot]), v)
+        self._credit_all(side, [ident], [opponent], [float(score)])
+
+    def _credit_all(self, side: Side, idents: list[int], opponents: list[int],
+                    scores: list[float]) -> None:
+        """Record encounters ``(opponent, score)`` on the members ``idents`` still in the
+        pool, in order, then set each credited member's fitness once: the aggregate of its
+        whole record, what crediting one at a time leaves (no fitness of this side is read
+        in between: the batch reads and changes only the other side's)."""
+        slot_of, records, values = side.slot_of, side.records, side.values
+        fitness = side.pool.fitness
+        running = self._agg[side.name] is agg_min
+        touched: dict[int, float] = {}
+        for ident, opponent, v in zip(idents, opponents, scores, strict=True):
+            slot = slot_of.get(ident)
+            if slot is None:
+                continue
+            records[slot].append((opponent, v))
+            values[slot].append(v)
+            if running:  # a running min is the min, exactly
+                touched[slot] = min(touched.get(slot, float(fitness[slot])), v)
             else:
-                fit = aggregate_1d(agg, np.asarray(values, dtype=np.float64))
-            side.pool.set_fitness(slot, fit)
+                touched[slot] = 0.0
+        agg = self._agg[side.name]
+        for slot, low in touched.items():
+            side.pool.set_fitness(slot, low if running else
+                                  aggregate_1d(agg, np.asarray(values[slot], dtype=np.float64)))
 
     @staticmethod
     def shared_fitness(side: Side) -> np.ndarray:
@@ -281,39 +303,48 @@ class Coevolution:
         members: list = [None, None]
         members[r], members[1 - r] = list(zip(ids, kids, strict=True)), distinct
         pairs = np.empty((len(which), 2), dtype=np.int64)
-        for t, (i, j) in enumerate(which):
-            pairs[t, r], pairs[t, 1 - r] = i, j
+        if which:
+            w = np.asarray(which, dtype=np.int64)
+            pairs[:, r], pairs[:, 1 - r] = w[:, 0], w[:, 1]
         scores, survived = self._play(log, members, pairs, me.name)
         k = self.cfg.encounters
-        if me.cfg.fitness_sharing:  # all of the batch's opponents credited first
-            for i in range(n):
-                for (oid, _), v in zip(opps[i], scores[i * k:(i + 1) * k, 1 - r], strict=True):
-                    self._credit(other, oid, ids[i], v)
-            shared = self.shared_fitness(me)
+        opp_ids = [oid for row in opps for oid, _ in row]  # newborn by newborn
+        met = np.repeat(np.asarray(ids, dtype=np.int64), k).tolist()
+        theirs, mine = scores[:, 1 - r].tolist(), scores[:, r]
+        sharing = me.cfg.fitness_sharing
+        # the opponents are credited before any insertion: inserting reads and changes only
+        # this side's fitness, so the order between the two does not matter
+        self._credit_all(other, opp_ids, met, theirs)
+        shared = self.shared_fitness(me) if sharing else None
+        mcc = getattr(me.cfg, "minimal_criterion", False)
+        mine_list = mine.tolist()
         for i in range(n):
-            s = scores[i * k:(i + 1) * k]
-            if not me.cfg.fitness_sharing:
-                for (oid, _), v in zip(opps[i], s[:, 1 - r], strict=True):
-                    self._credit(other, oid, ids[i], v)
-            record = [(oid, float(v)) for (oid, _), v in zip(opps[i], s[:, r], strict=True)]
-            if getattr(me.cfg, "minimal_criterion", False):
+            record = list(zip(opp_ids[i * k:(i + 1) * k], mine_list[i * k:(i + 1) * k],
+                              strict=True))
+            fit = self._fitness_of(me, mine[i * k:(i + 1) * k])
+            if mcc:
                 lived = survived[i * k:(i + 1) * k]
                 if lived.all() or not lived.any():
                     log.rejections[me.name]["minimal_criterion"] += 1
                     log.births.append(self._birth_row(me, ids[i], log.epoch, me.births,
-                                                      parents[i], kids[i], record,
-                                                      self._fitness(me, record), -1))
+                                                      parents[i], kids[i], record, fit, -1))
                     me.births += 1
                     continue
-            self._insert(log, me, kids[i], ids[i], parents[i], record,
-                         shared if me.cfg.fitness_sharing else None)
+            self._insert(log, me, kids[i], ids[i], parents[i], record, shared, fit)
 
     def _insert(self, log: EpochLog, side: Side, genome, ident: int, parents, record,
-                selection: np.ndarray | None = None) -> None:
-        fit = self._fitness(side, record)
-        slot = REPLACEMENT[side.cfg.replacement](
-            self.rng["replace"], side.pool.fitness if selection is None else selection,
-            side.cfg.replacement_size)
+                selection: np.ndarray | None = None, fit: float | None = None) -> None:
+        if fit is None:
+            fit = self._fitness(side, record)
+        rule = REPLACEMENT[side.cfg.replacement]
+        code = _REPLACE_CODE.get(rule)
+        sel = side.pool.fitness if selection is None else selection
+        if code is None:
+            slot = rule(self.rng["replace"], sel, side.cfg.replacement_size)
+        else:  # the same draws, compiled
+            slot = int(kernels.replace_slot(self.rng["replace"],
+                                            np.ascontiguousarray(sel, dtype=np.float64),
+                                            side.cfg.replacement_size, code))
         old = side.replace(slot, genome, ident, record, fit)
         log.births.append(self._birth_row(side, ident, log.epoch, side.births, parents, genome,
                                           record, fit, old))
