@@ -318,33 +318,50 @@ class Coevolution:
         shared = self.shared_fitness(me) if sharing else None
         mcc = getattr(me.cfg, "minimal_criterion", False)
         mine_list = mine.tolist()
+        fits = np.array([self._fitness_of(me, mine[i * k:(i + 1) * k]) for i in range(n)],
+                        dtype=np.float64)
+        take = np.ones(n, dtype=np.bool_)
+        if mcc:  # a newborn that all its critters survived, or none, is not inserted
+            lived = survived.reshape(n, k)
+            take = lived.any(axis=1) & ~lived.all(axis=1)
+        slots = self._slots(me, fits, take, shared)
         for i in range(n):
             record = list(zip(opp_ids[i * k:(i + 1) * k], mine_list[i * k:(i + 1) * k],
                               strict=True))
-            fit = self._fitness_of(me, mine[i * k:(i + 1) * k])
-            if mcc:
-                lived = survived[i * k:(i + 1) * k]
-                if lived.all() or not lived.any():
-                    log.rejections[me.name]["minimal_criterion"] += 1
-                    log.births.append(self._birth_row(me, ids[i], log.epoch, me.births,
-                                                      parents[i], kids[i], record, fit, -1))
-                    me.births += 1
-                    continue
-            self._insert(log, me, kids[i], ids[i], parents[i], record, shared, fit)
+            fit = float(fits[i])
+            if not take[i]:
+                log.rejections[me.name]["minimal_criterion"] += 1
+                log.births.append(self._birth_row(me, ids[i], log.epoch, me.births,
+                                                  parents[i], kids[i], record, fit, -1))
+                me.births += 1
+                continue
+            self._insert(log, me, kids[i], ids[i], parents[i], record, shared, fit,
+                         None if slots is None else int(slots[i]))
+
+    def _slots(self, side: Side, fits: np.ndarray, take: np.ndarray,
+               selection: np.ndarray | None) -> np.ndarray | None:
+        """The slots the newborns ``take`` will replace, drawn in one compiled call where
+        the rule has a compiled twin (None otherwise: :meth:`_insert` draws): inserting
+        newborn ``i`` puts ``fits[i]`` in its slot before the next draw, unless the draws
+        read a fixed ``selection`` array (fitness sharing's)."""
+        code = _REPLACE_CODE.get(REPLACEMENT[side.cfg.replacement])
+        if code is None:
+            return None
+        sel = side.pool.fitness if selection is None else selection
+        return kernels.replace_slots(self.rng["replace"], np.array(sel, dtype=np.float64),
+                                     side.cfg.replacement_size, code, fits, take,
+                                     selection is None)
 
     def _insert(self, log: EpochLog, side: Side, genome, ident: int, parents, record,
-                selection: np.ndarray | None = None, fit: float | None = None) -> None:
+                selection: np.ndarray | None = None, fit: float | None = None,
+                slot: int | None = None) -> None:
+        """Insert a newborn in ``slot`` (default: drawn now by the replacement rule)."""
         if fit is None:
             fit = self._fitness(side, record)
-        rule = REPLACEMENT[side.cfg.replacement]
-        code = _REPLACE_CODE.get(rule)
-        sel = side.pool.fitness if selection is None else selection
-        if code is None:
-            slot = rule(self.rng["replace"], sel, side.cfg.replacement_size)
-        else:  # the same draws, compiled
-            slot = int(kernels.replace_slot(self.rng["replace"],
-                                            np.ascontiguousarray(sel, dtype=np.float64),
-                                            side.cfg.replacement_size, code))
+        if slot is None:
+            slot = REPLACEMENT[side.cfg.replacement](
+                self.rng["replace"], side.pool.fitness if selection is None else selection,
+                side.cfg.replacement_size)
         old = side.replace(slot, genome, ident, record, fit)
         log.births.append(self._birth_row(side, ident, log.epoch, side.births, parents, genome,
                                           record, fit, old))

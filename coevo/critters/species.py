@@ -17,6 +17,57 @@ from coevo.pools.selection import SELECTION
 from coevo.pools.species import SPECIES
 
 
+class ProgramStore:
+    """A pool's programs as 2-d arrays (row ``s``: slot ``s``, ``lens[s]`` nodes), what the
+    compiled breeding reads; :meth:`sync` brings it up to date from the pool's changed
+    slots."""
+
+    def __init__(self) -> None:
+        self.ops = np.zeros((0, 0), np.int8)
+        self.ars = np.zeros((0, 0), np.int32)
+        self.vals = np.zeros((0, 0), np.float64)
+        self.lens = np.zeros(0, np.int64)
+
+    def _rebuild(self, genomes: list[Program]) -> None:
+        n = len(genomes)
+        width = max(64, 2 * max((len(g) for g in genomes), default=1))
+        self.ops = np.zeros((max(n, 1), width), np.int8)
+        self.ars = np.zeros((max(n, 1), width), np.int32)
+        self.vals = np.zeros((max(n, 1), width), np.float64)
+        self.lens = np.zeros(max(n, 1), np.int64)
+        for s in range(n):
+            self._put(s, genomes[s])
+
+    def _put(self, s: int, g: Program) -> None:
+        m = len(g)
+        self.ops[s, :m] = g.op
+        self.ars[s, :m] = g.arity
+        self.vals[s, :m] = g.value
+        self.lens[s] = m
+
+    def sync(self, pool: Pool[Program]) -> None:
+        genomes, changed = pool.genomes, pool.changed
+        if len(genomes) > self.lens.shape[0] or any(
+                len(genomes[s]) > self.ops.shape[1] for s in changed):
+            self._rebuild(genomes)
+        else:
+            for s in changed:
+                self._put(s, genomes[s])
+        changed.clear()
+
+
+def _store(pool: Pool[Program]) -> ProgramStore:
+    """The pool's :class:`ProgramStore` (made on first use, kept on the pool)."""
+    store = getattr(pool, "_program_store", None)
+    if store is None:
+        store = pool._program_store = ProgramStore()
+        store._rebuild(pool.genomes)
+        pool.changed.clear()
+    else:
+        store.sync(pool)
+    return store
+
+
 def breed_unique(rng: np.random.Generator, pool: Pool[Program], n: int, select, tsize: int,
                  variation: VariationConfig, generator: GeneratorConfig,
                  max_tries: int, fitness: np.ndarray | None = None
@@ -32,6 +83,30 @@ def breed_unique(rng: np.random.Generator, pool: Pool[Program], n: int, select, 
     kids: list[Program] = []
     parents = np.empty((n, 2), dtype=np.int64)
     pending: set[str] = set()
+    if code is not None and not variation.mutation_rate > 0.0 and len(genomes):
+        # one compiled call per child within the size limit: the same draws (tested)
+        store = _store(pool)
+        for k in range(n):
+            left, found = max_tries, False
+            while left > 0 and not found:
+                tries, a, b, crossed, op, ar, val = kernels.breed_child(
+                    rng, pf, tsize, code, variation.crossover_rate, variation.p_internal,
+                    store.ops, store.ars, store.vals, store.lens, max_size, left)
+                left -= tries
+                if a < 0:
+                    break
+                child = Program.trusted(op, ar, val) if crossed else genomes[a]
+                key = child.text
+                if key in pool or key in pending:
+                    continue
+                pending.add(key)
+                kids.append(child)
+                parents[k] = (pool.ids[a], pool.ids[b])
+                found = True
+            if not found:
+                raise TriesExhaustedError(f"no new unique offspring within {max_tries} tries: "
+                                          "the pool has converged")
+        return kids, parents
     for k in range(n):
         for _ in range(max_tries):
             if code is None:

@@ -235,15 +235,13 @@ def pack_programs(programs: Sequence[Program]) -> tuple[np.ndarray, ...]:
     if not programs:
         return (np.zeros(0, np.int32), np.zeros(0, np.int32), np.zeros(0, np.float64),
                 np.zeros(1, np.int64), 0)
-    packed = [p.packed for p in programs]
-    lens = np.array([len(c) for c in packed], dtype=np.int64) // 2
-    off = np.zeros(len(packed) + 1, dtype=np.int64)
+    codes = [p.code for p in programs]
+    lens = np.fromiter((c[0].shape[0] for c in codes), np.int64, len(codes))
+    off = np.zeros(len(codes) + 1, dtype=np.int64)
     np.cumsum(lens, out=off[1:])
-    allcode = np.concatenate(packed)
-    word = allcode[0::2]
-    cop = (word & 0xFF).astype(np.int32)
-    cia = (word >> 8).astype(np.int32)
-    cfa = np.ascontiguousarray(allcode[1::2]).view(np.float64)
+    cop = np.concatenate([c[0] for c in codes])
+    cia = np.concatenate([c[1] for c in codes])
+    cfa = np.concatenate([c[2] for c in codes])
     return cop, cia, cfa, off, int(lens.max())
 
 

@@ -168,7 +168,13 @@ class Program:
         taken is evaluated; arguments are emitted left to right, so side effects of ``turn``
         happen in reading order.
         """
-        code = kernels.compile_code(self.op, self.arity, self.value, self.size)
+        if "size" in self.__dict__:
+            code = kernels.compile_code(self.op, self.arity, self.value, self.size)
+        else:  # the sizes and the bytecode in one compiled call
+            size, *code = kernels.bytecode(self.op, self.arity, self.value)
+            size.setflags(write=False)
+            self.__dict__["size"] = size
+        code = tuple(code)
         for a in code:
             a.setflags(write=False)
         return code

@@ -25,6 +25,9 @@ class Pool(Generic[G]):
         self._fitness = np.empty(16, dtype=np.float64)
         self._view: np.ndarray | None = None
         self._index: set[str] = set()
+        #: slots added or replaced since a mirror of the genomes (a flat program store)
+        #: last read them; the mirror clears it
+        self.changed: set[int] = set()
 
     def __len__(self) -> int:
         return len(self.genomes)
@@ -55,6 +58,7 @@ class Pool(Generic[G]):
         self.keys.append(k)
         self.ids.append(ident)
         self._index.add(k)
+        self.changed.add(n)
 
     def replace(self, slot: int, genome: G, ident: int, fitness: float,
                 key: str | None = None) -> None:
@@ -65,6 +69,7 @@ class Pool(Generic[G]):
         self.genomes[slot], self.keys[slot], self.ids[slot] = genome, k, ident
         self._fitness[slot] = float(fitness)
         self._index.add(k)
+        self.changed.add(slot)
 
     def set_fitness(self, slot: int, fitness: float) -> None:
         self._fitness[slot] = float(fitness)

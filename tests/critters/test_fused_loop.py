@@ -1,0 +1,126 @@
+"""The fused compiled loop helpers (breeding over a flat program store, a batch's
+replacement draws) against their Python definitions: the same children, parents and slots,
+and the same generator state after each call."""
+
+from __future__ import annotations
+
+import numpy as np
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from coevo.critters.species import ProgramStore, _store, breed_unique
+from coevo.lang.generate import GeneratorConfig, random_program
+from coevo.lang.program import Program
+from coevo.lang.variation import VariationConfig, breed
+from coevo.limits import TriesExhaustedError
+from coevo.pools import kernels as pk
+from coevo.pools import selection
+from coevo.pools.pool import Pool
+
+ODD_TERMINALS = (0.0, -0.0, 0.01, 2.0, -3.5, 1e-300, 123456789.0, 2.0 ** 60, 1 / 3)
+GEN = GeneratorConfig(terminals=ODD_TERMINALS, max_depth=5, max_size=60)
+
+
+def same_state(a: np.random.Generator, b: np.random.Generator) -> bool:
+    return a.bit_generator.state == b.bit_generator.state
+
+
+def make_pool(seed: int, n: int) -> Pool[Program]:
+    rng = np.random.default_rng(seed)
+    pool: Pool[Program] = Pool(key=lambda p: p.text)
+    while len(pool) < n:
+        p = random_program(rng, GEN)
+        if p.text not in pool:
+            pool.add(p, len(pool), float(rng.random()))
+    return pool
+
+
+def python_breed_unique(rng, pool, n, select, tsize, var, max_tries, pf):
+    """The definition: two selections, ``breed``, the size limit and uniqueness."""
+    kids, parents, pending = [], [], set()
+    for _ in range(n):
+        for _ in range(max_tries):
+            a, b = select(rng, pf, tsize), select(rng, pf, tsize)
+            child = breed(rng, pool.genomes[a], pool.genomes[b], var, GEN)
+            if len(child) > var.max_size or child.text in pool or child.text in pending:
+                continue
+            pending.add(child.text)
+            kids.append(child)
+            parents.append((pool.ids[a], pool.ids[b]))
+            break
+        else:
+            raise TriesExhaustedError("exhausted")
+    return kids, np.asarray(parents, dtype=np.int64).reshape(-1, 2)
+
+
+@settings(max_examples=30, deadline=None)
+@given(st.integers(0, 2**32 - 1), st.sampled_from(["tournament", "random"]),
+       st.sampled_from([1.0, 0.6]), st.sampled_from([0.9, 0.0]), st.sampled_from([200, 40, 12]))
+def test_compiled_breeding_over_the_store_is_the_python_loop(seed, rule, rate, p_int, limit):
+    var = VariationConfig(crossover_rate=rate, p_internal=p_int, max_size=limit)
+    pool = make_pool(seed, 25)
+    select = selection.SELECTION[rule]
+    a, b = np.random.default_rng(seed), np.random.default_rng(seed)
+    for step in range(6):
+        pf = pool.fitness.copy()
+        try:
+            want = python_breed_unique(a, pool, 3, select, 7, var, 50, pf)
+        except TriesExhaustedError:
+            want = None
+        try:
+            got = breed_unique(b, pool, 3, select, 7, var, GEN, 50, pf)
+        except TriesExhaustedError:
+            got = None
+        assert (want is None) == (got is None) and same_state(a, b)
+        if want is None:
+            return
+        assert [k.text for k in got[0]] == [k.text for k in want[0]]
+        assert np.array_equal(got[1], want[1])
+        for k, kid in enumerate(got[0]):  # the pool changes: the store must follow it
+            pool.replace((step * 3 + k) % len(pool), kid, 1000 + 3 * step + k, 0.5 + k / 10)
+
+
+def test_store_follows_the_pool_and_grows_for_long_programs():
+    pool = make_pool(3, 10)
+    store = _store(pool)
+    rng = np.random.default_rng(1)
+    big = None
+    while big is None:
+        p = random_program(rng, GeneratorConfig(max_depth=9, max_size=500))
+        if len(p) > store.ops.shape[1]:
+            big = p
+    pool.replace(4, big, 99, 0.1)
+    store = _store(pool)
+    assert isinstance(store, ProgramStore) and not pool.changed
+    for s, g in enumerate(pool.genomes):
+        m = int(store.lens[s])
+        assert m == len(g)
+        assert np.array_equal(store.ops[s, :m], g.op)
+        assert np.array_equal(store.ars[s, :m], g.arity)
+        assert np.array_equal(store.vals[s, :m].view(np.int64), g.value.view(np.int64))
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.integers(0, 2**32 - 1), st.integers(1, 9), st.booleans())
+def test_batch_replacement_is_one_draw_per_insertion(seed, size, update):
+    rng = np.random.default_rng(seed)
+    n = int(rng.integers(1, 60))
+    f = rng.choice([0.0, 0.25, 0.5, 1.0], n) if rng.random() < 0.5 else rng.random(n)
+    if rng.random() < 0.2:
+        f[rng.integers(n)] = np.nan
+    k = int(rng.integers(1, 12))
+    fits = rng.random(k)
+    take = rng.random(k) < 0.8
+    for name, code in pk.REPLACE_CODES.items():
+        a, b = np.random.default_rng(seed + 1), np.random.default_rng(seed + 1)
+        want, live = [], f.copy()
+        for i in range(k):
+            if not take[i]:
+                want.append(-1)
+                continue
+            slot = selection.REPLACEMENT[name](a, live, size)
+            want.append(slot)
+            if update:
+                live[slot] = fits[i]
+        got = pk.replace_slots(b, f.copy(), size, code, fits, take, update)
+        assert got.tolist() == want and same_state(a, b), name
