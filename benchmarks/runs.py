@@ -208,13 +208,13 @@ def steady_state(pool_size: int, births: int) -> dict:
     cases = [(course.segments, (12.0, 2.0, 0.25))]
     warm = SteadyStateGP(GPConfig(pool_size=50, individuals=80), cases, 2)
     while not warm.done:
-        warm.step()
+        warm.step_many()
     gp_run = SteadyStateGP(cfg, cases, 21)
     gp_run.step()  # the initial pool
     progs, fit = list(gp_run.pool.genomes), gp_run.pool.fitness.copy()
     t0 = time.perf_counter()
     while not gp_run.done:
-        gp_run.step()
+        gp_run.step_many()  # what a run calls (a compiled loop of births where it can)
     coevo_s = time.perf_counter() - t0
     deap_s = deap_loop(progs, fit, births, 21)
     return {"coevo_per": coevo_s / births, "deap_per": deap_s / births}

@@ -13,13 +13,15 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from coevo import limits
+from coevo.critters import compiled
 from coevo.critters.config import CritterConfig
-from coevo.critters.species import CritterSpecies
+from coevo.critters.species import CritterSpecies, _store
 from coevo.engine.noise import NoiseConfig
 from coevo.engine.prepared import PreparedCases
 from coevo.engine.scores import check_score, score_of
 from coevo.engine.trial import CELL, STEP_LIMIT
 from coevo.lang.program import Program, parse
+from coevo.limits import TriesExhaustedError
 from coevo.pools import kernels
 from coevo.pools.aggregators import AGGREGATORS, aggregate_rows
 from coevo.pools.pool import Pool
@@ -159,6 +161,79 @@ class SteadyStateGP:
         self.born += n
         return Births(ids, parents, kids, case_score, res.steps, res.cause, res.cells, fit,
                       inserted, replaced, res.critter_steps)
+
+    def _compiled_loop(self) -> bool:
+        """Whether :meth:`step_many` can run births in one compiled call: batches of one,
+        no mutation, one fitness case scored by the paper's score with a built-in
+        aggregate, and selection and replacement rules with compiled twins."""
+        c = self.cfg
+        return (c.batch_size == 1 and not c.variation.mutation_rate > 0.0
+                and self.n_cases == 1 and c.score == "paper"
+                and c.aggregate in ("mean", "min", "max", "median")
+                and self._replace_code is not None
+                and c.selection in kernels.SELECT_CODES and len(self.pool) > 0)
+
+    def step_many(self, limit: int | None = None) -> Births:
+        """Up to ``limit`` births (default: the rest of the run) as :meth:`step` would make
+        them one batch after another, the same births bit for bit, in one compiled call
+        where the configuration allows (:mod:`coevo.critters.compiled`); otherwise one
+        :meth:`step`."""
+        if self.done:
+            raise RuntimeError("the run is complete")
+        if self.born == 0 or not self._compiled_loop():
+            return self.step(limit)
+        n = self.cfg.individuals - self.born
+        if limit is not None:
+            n = max(1, min(n, limit))
+        return self._births_compiled(n)
+
+    def _births_compiled(self, n: int) -> Births:
+        c, v, pool = self.cfg, self.cfg.variation, self.pool
+        store = _store(pool, v.max_size)
+        fitness = np.array(pool.fitness, dtype=np.float64)
+        ids = np.asarray(pool.ids, dtype=np.int64)
+        prep = self._prepared
+        nc = prep.n_cases
+        o_op = np.empty(n * v.max_size, np.int8)
+        o_ar = np.empty(n * v.max_size, np.int32)
+        o_val = np.empty(n * v.max_size, np.float64)
+        o_off = np.zeros(n + 1, np.int64)
+        outs = (o_op, o_ar, o_val, o_off, np.empty((n, 2), np.int64),
+                np.zeros((n, nc), np.int64), np.zeros((n, nc), np.int8),
+                np.zeros((n, nc), np.float64), np.zeros((n, nc), np.float64),
+                np.zeros((n, nc), np.int64), np.zeros((n, nc), np.int64),
+                np.zeros((n, nc), np.int64), np.zeros((n, nc), np.float64),
+                np.zeros(n, np.float64), np.zeros(n, np.bool_), np.full(n, -1, np.int64),
+                np.full(n, -1, np.int64))
+        motion, moving, _, sig_s, sig_m, seed = prep._dyn
+        cases = (prep.segs, prep.seg_off, prep.grid, prep.course, prep.pose, prep.origin,
+                 prep.step_limit, max(prep.max_segs, 1), prep.cell, motion, moving, sig_s,
+                 sig_m, seed)
+        breed = (kernels.SELECT_CODES[c.selection], c.tournament_size, v.crossover_rate,
+                 v.p_internal, v.max_size, c.max_breed_tries, self._replace_code,
+                 c.replacement_size, c.insertion == "if_better")
+        made = compiled.births_loop(
+            self.rng_breed, self.rng_replace, n, self.born,
+            (fitness, ids, store.hashes, store.ops, store.ars, store.vals, store.lens),
+            breed, cases, outs)
+        (_, _, _, _, parents, steps, cause, _, _, _, _, cells, score, fit, inserted,
+         replaced, slots) = (o[:made] if i != 3 else o for i, o in enumerate(outs))
+        kids = [Program.trusted(o_op[o_off[k]:o_off[k + 1]], o_ar[o_off[k]:o_off[k + 1]],
+                                o_val[o_off[k]:o_off[k + 1]]) for k in range(made)]
+        first = self.born
+        for k in range(made):
+            if inserted[k]:
+                slot = int(slots[k])
+                pool.replace(slot, kids[k], first + k, float(fit[k]))
+                self.case_score[slot] = score[k]
+        pool.changed.clear()  # the compiled loop wrote the store's rows itself
+        self.born += made
+        if made < n:
+            raise TriesExhaustedError(f"no new unique offspring within {c.max_breed_tries} "
+                                      "tries: the pool has converged")
+        return Births(np.arange(first, first + made), parents, kids, score, steps, cause,
+                      cells, fit, inserted, replaced,
+                      int(steps.sum() + (cause != 0).sum()))
 
     def _initial(self) -> Births:
         progs, _ = self.species.initial(self.rng_init, self.cfg.pool_size)

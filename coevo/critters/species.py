@@ -6,6 +6,7 @@ from collections import Counter
 
 import numpy as np
 
+from coevo.critters import compiled
 from coevo.critters.config import CritterConfig
 from coevo.lang.generate import GeneratorConfig, ramped_programs
 from coevo.lang.program import Program, parse
@@ -27,14 +28,16 @@ class ProgramStore:
         self.ars = np.zeros((0, 0), np.int32)
         self.vals = np.zeros((0, 0), np.float64)
         self.lens = np.zeros(0, np.int64)
+        self.hashes = np.zeros(0, np.uint64)  # compiled.program_hash of each row
 
-    def _rebuild(self, genomes: list[Program]) -> None:
+    def _rebuild(self, genomes: list[Program], min_width: int = 0) -> None:
         n = len(genomes)
-        width = max(64, 2 * max((len(g) for g in genomes), default=1))
+        width = max(64, min_width, 2 * max((len(g) for g in genomes), default=1))
         self.ops = np.zeros((max(n, 1), width), np.int8)
         self.ars = np.zeros((max(n, 1), width), np.int32)
         self.vals = np.zeros((max(n, 1), width), np.float64)
         self.lens = np.zeros(max(n, 1), np.int64)
+        self.hashes = np.zeros(max(n, 1), np.uint64)
         for s in range(n):
             self._put(s, genomes[s])
 
@@ -44,27 +47,29 @@ class ProgramStore:
         self.ars[s, :m] = g.arity
         self.vals[s, :m] = g.value
         self.lens[s] = m
+        self.hashes[s] = compiled.program_hash(g.op, g.arity, g.value.view(np.int64), m)
 
-    def sync(self, pool: Pool[Program]) -> None:
+    def sync(self, pool: Pool[Program], min_width: int = 0) -> None:
         genomes, changed = pool.genomes, pool.changed
-        if len(genomes) > self.lens.shape[0] or any(
+        if len(genomes) != self.lens.shape[0] or self.ops.shape[1] < min_width or any(
                 len(genomes[s]) > self.ops.shape[1] for s in changed):
-            self._rebuild(genomes)
+            self._rebuild(genomes, min_width)
         else:
             for s in changed:
                 self._put(s, genomes[s])
         changed.clear()
 
 
-def _store(pool: Pool[Program]) -> ProgramStore:
-    """The pool's :class:`ProgramStore` (made on first use, kept on the pool)."""
+def _store(pool: Pool[Program], min_width: int = 0) -> ProgramStore:
+    """The pool's :class:`ProgramStore`, rows at least ``min_width`` wide (made on first
+    use, kept on the pool)."""
     store = getattr(pool, "_program_store", None)
     if store is None:
         store = pool._program_store = ProgramStore()
-        store._rebuild(pool.genomes)
+        store._rebuild(pool.genomes, min_width)
         pool.changed.clear()
     else:
-        store.sync(pool)
+        store.sync(pool, min_width)
     return store
 
 

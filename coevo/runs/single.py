@@ -195,7 +195,10 @@ class EvolveRun:
         batches = 0
         while not self.gp.done:
             t0 = time.perf_counter()
-            b = self.gp.step(limit=self._next_summary - self.gp.born)
+            # up to the next summary in one compiled call where the run allows it (the
+            # same births); batch by batch when asked to stop after a number of batches
+            step = self.gp.step if stop_after is not None else self.gp.step_many
+            b = step(limit=self._next_summary - self.gp.born)
             self.elapsed += time.perf_counter() - t0
             self.critter_steps += b.critter_steps
             self._pending.append(b)

@@ -124,3 +124,74 @@ def test_batch_replacement_is_one_draw_per_insertion(seed, size, update):
                 live[slot] = fits[i]
         got = pk.replace_slots(b, f.copy(), size, code, fits, take, update)
         assert got.tolist() == want and same_state(a, b), name
+
+
+def _gp_pair(cfg, seed):
+    import coevo
+    from coevo.critters.gp import SteadyStateGP
+
+    course = coevo.course("bilateral")
+    cases = [(course.segments, (12.0, 2.0, 0.25))]
+    a, b = SteadyStateGP(cfg, cases, seed), SteadyStateGP(cfg, cases, seed)
+    a.step()
+    b.step()
+    return a, b
+
+
+@settings(max_examples=6, deadline=None)
+@given(st.integers(0, 2**32 - 1), st.sampled_from(["always", "if_better"]),
+       st.sampled_from(["inverse_tournament", "worst", "random"]),
+       st.sampled_from(["tournament", "random"]), st.sampled_from([200, 30]),
+       st.sampled_from([False, True]))
+def test_compiled_births_are_the_steps(seed, insertion, replacement, select, limit, noisy):
+    """``step_many`` (one compiled call for many births) gives the births, the pool and
+    the generators' states that ``step`` gives one birth at a time."""
+    from coevo.critters.gp import GPConfig
+    from coevo.engine.noise import NoiseConfig
+
+    cfg = GPConfig(pool_size=60, individuals=460, batch_size=1, insertion=insertion,
+                   replacement=replacement, selection=select,
+                   variation=VariationConfig(max_size=limit),
+                   generator=GeneratorConfig(max_size=30),
+                   noise=NoiseConfig(sensor=0.05, motor=0.01) if noisy else NoiseConfig())
+    a, b = _gp_pair(cfg, seed)
+    assert b._compiled_loop()
+    ba, bb = [], []
+    while not a.done:
+        ba.append(a.step())
+    while not b.done:
+        bb.append(b.step_many(150))
+    assert len(bb) == 3
+    for f in ("ids", "parents", "case_score", "case_steps", "case_cause", "case_cells",
+              "fitness", "inserted", "replaced"):
+        x = np.concatenate([getattr(z, f) for z in ba])
+        y = np.concatenate([getattr(z, f) for z in bb])
+        assert x.dtype == y.dtype and np.array_equal(x, y), f
+    assert sum(z.critter_steps for z in ba) == sum(z.critter_steps for z in bb)
+    assert [p.text for z in ba for p in z.programs] == [p.text for z in bb for p in z.programs]
+    assert a.pool.keys == b.pool.keys and a.pool.ids == b.pool.ids
+    assert np.array_equal(a.pool.fitness, b.pool.fitness)
+    assert all(np.array_equal(x, y) for x, y in zip(a.case_score, b.case_score, strict=True))
+    assert same_state(a.rng_breed, b.rng_breed) and same_state(a.rng_replace, b.rng_replace)
+
+
+def test_program_hash_and_sameness_follow_the_text():
+    """Equal text exactly when the compiled loop's comparison says so (signed zeros,
+    arities and constants' bits apart)."""
+    from coevo.critters.compiled import _same, program_hash
+    from coevo.lang.program import parse
+
+    texts = ["(+ -0.0 0)", "(+ 0 0)", "(+ 0 -0.0)", "(+)", "(+ 1)", "(+ 1 2)", "(+ (+ 1) 2)",
+             "(+ 1 (+ 2))", "(turn 0.1)", "(turn 0.10000000000000002)", "(abs 1)",
+             "(- 1 2)", "(iflte 1 2 3 4)"]
+    progs = [parse(t) for t in texts]
+    rng = np.random.default_rng(0)
+    progs += [random_program(rng, GEN) for _ in range(200)]
+    for p in progs:
+        for q in progs:
+            same = bool(_same(p.op, p.arity, p.value.view(np.int64), len(p), q.op, q.arity,
+                              q.value.view(np.int64), len(q)))
+            assert same == (p.text == q.text), (p.text, q.text)
+            if same:
+                assert (program_hash(p.op, p.arity, p.value.view(np.int64), len(p))
+                        == program_hash(q.op, q.arity, q.value.view(np.int64), len(q)))

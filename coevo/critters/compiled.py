@@ -1,0 +1,178 @@
+"""The single-pool steady-state loop compiled: many births of batch size 1 in one call.
+
+Each birth is the paper's algorithm exactly as :meth:`SteadyStateGP.step` runs it: two
+parents by the compiled selection, the compiled crossover (no mutation), bred again while
+the child is over the size limit or already in the pool; the child run on every fitness
+case by the engine's :func:`~coevo.engine.numba_engine.run_trial` with the arguments
+:class:`~coevo.engine.prepared.PreparedCases` gives it; its paper score
+(:func:`~coevo.engine.prepared.trial_scores`); the replacement draw; the insertion. Same
+draws in the same order on the same two generators, so the same run (tested against
+``step``, and by ``benchmarks/same_tables.py``).
+
+Uniqueness without the text: two programs print the same Lisp text exactly when their
+opcodes, arities and the bits of their constants are equal (the printer writes a function
+node's name and arity and a constant's shortest round-trip text, ``-0.0`` apart from
+``0``), so the loop compares those arrays against the pool's (a 64-bit hash per slot
+first). The caller keeps the pool's text index; :meth:`Pool.replace` raises on a text
+duplicate, so a disagreement could not pass silently.
+
+One call unboxes the two ``Generator`` objects once (Numba does it through ``ctypes`` on
+every call, a few microseconds each: as long as a small trial).
+"""
+
+from __future__ import annotations
+
+import numba as nb
+import numpy as np
+
+from coevo.engine import numba_engine as ne
+from coevo.engine.prepared import trial_scores
+from coevo.lang import kernels as lk
+from coevo.lang import opcodes as oc
+from coevo.pools import kernels as pk
+
+_JIT = {"cache": True, "nogil": True, "error_model": "numpy"}
+_FNV_OFFSET = np.uint64(0xCBF29CE484222325)
+_FNV_PRIME = np.uint64(0x100000001B3)
+
+
+@nb.njit(**_JIT)
+def program_hash(op, ar, bits, n):
+    """FNV-1a over the first ``n`` nodes' opcode and arity, and a constant's bits."""
+    h = _FNV_OFFSET
+    for i in range(n):
+        h = (h ^ np.uint64((np.int64(op[i]) & 0xFF) | (np.int64(ar[i]) << 8))) * _FNV_PRIME
+        if op[i] == oc.CONST:
+            h = (h ^ np.uint64(bits[i])) * _FNV_PRIME
+    return h
+
+
+@nb.njit(**_JIT)
+def _same(op, ar, bits, n, s_op, s_ar, s_bits, m):
+    """Whether the two programs print the same text: equal opcodes, arities and constants'
+    bits."""
+    if n != m:
+        return False
+    for i in range(n):
+        if op[i] != s_op[i] or ar[i] != s_ar[i]:
+            return False
+        if op[i] == oc.CONST and bits[i] != s_bits[i]:
+            return False
+    return True
+
+
+@nb.njit(**_JIT)
+def _in_pool(op, ar, bits, n, h, hashes, ops, ars, sbits, lens):
+    for s in range(lens.shape[0]):
+        if hashes[s] == h and _same(op, ar, bits, n, ops[s], ars[s], sbits[s], lens[s]):
+            return True
+    return False
+
+
+@nb.njit(**_JIT)
+def births_loop(rng_b, rng_r, n_births, first_id, pool, breed, cases, outs):
+    """Up to ``n_births`` births (ids ``first_id, ...``); returns how many were made (fewer:
+    no new unique child within the tries, at the next one).
+
+    ``pool`` = ``(fitness, ids, hashes, ops, ars, vals, lens)``, updated in place by every
+    insertion (rows of width at least the size limit); ``breed`` = ``(select code,
+    tournament size, crossover rate, p_internal, size limit, tries, replace code,
+    replacement size, if_better)``; ``cases`` = the prepared cases ``(segs, seg_off, grid,
+    course, pose, origin, step_limit, max_segs, cell, motion, moving, sig_s, sig_m, seed)``;
+    ``outs`` = ``(child op, arity, value, offsets, parents, steps, cause, sum |turn|, sum
+    turn, left, right, cells, score, fitness, inserted, replaced id, slot)`` per birth (per
+    birth and case for the trial columns).
+    """
+    fitness, ids, hashes, ops, ars, vals, lens = pool
+    sel_code, tsize, xrate, p_int, max_size, max_tries, rep_code, rsize, if_better = breed
+    (segs, seg_off, grid, course, pose, origin, step_limit, max_segs, cell, motion, moving,
+     sig_s, sig_m, seed) = cases
+    (o_op, o_ar, o_val, o_off, o_par, o_steps, o_cause, o_sabs, o_ssig, o_left, o_right,
+     o_cells, o_score, o_fit, o_ins, o_rep, o_slot) = outs
+    sbits = vals.view(np.int64)
+    n_cases = course.shape[0]
+    noisy = sig_s > 0.0 or sig_m > 0.0
+    stack = np.empty(2 * max_size + 2, np.float64)
+    trail = np.empty((1, 3), np.float64)
+    scratch = ne.new_scratch(max_segs, step_limit)
+    t_steps = np.zeros(1, np.int64)
+    t_sabs = np.zeros(1, np.float64)
+    t_ssig = np.zeros(1, np.float64)
+    t_score = np.zeros(1, np.float64)
+    for k in range(n_births):
+        found = False
+        a = b = 0
+        op = ops[0, :0].copy()
+        ar = ars[0, :0].copy()
+        val = vals[0, :0].copy()
+        h = np.uint64(0)
+        for _ in range(max_tries):
+            a = pk.select(rng_b, fitness, tsize, sel_code)
+            b = pk.select(rng_b, fitness, tsize, sel_code)
+            la = lens[a]
+            lb = lens[b]
+            crossed, op, ar, val = lk.crossover_arrays(
+                rng_b, xrate, p_int, ops[a, :la], ars[a, :la], vals[a, :la], ops[b, :lb],
+                ars[b, :lb], vals[b, :lb])
+            if not crossed:  # the mother: over the limit, or in the pool
+                continue
+            n = op.shape[0]
+            if n > max_size:
+                continue
+            bits = val.view(np.int64)
+            h = program_hash(op, ar, bits, n)
+            if _in_pool(op, ar, bits, n, h, hashes, ops, ars, sbits, lens):
+                continue
+            found = True
+            break
+        if not found:
+            return k
+        n = op.shape[0]
+        o0 = o_off[k]
+        o_off[k + 1] = o0 + n
+        o_op[o0:o0 + n] = op
+        o_ar[o0:o0 + n] = ar
+        o_val[o0:o0 + n] = val
+        o_par[k, 0] = ids[a]
+        o_par[k, 1] = ids[b]
+        ident = first_id + k
+        _, cop, cia, cfa = lk.bytecode(op, ar, val)
+        for c in range(n_cases):
+            cc = course[c]
+            k1 = np.uint64(ident) if noisy else np.uint64(0)
+            k2 = np.uint64(c) if noisy else np.uint64(0)
+            st, cause, sabs, ssig, left, right, cells = ne.run_trial(
+                cop, cia, cfa, 0, cop.shape[0], segs, seg_off[cc], seg_off[cc + 1], cc, grid,
+                pose[c, 0], pose[c, 1], pose[c, 2], step_limit, trail, False, stack, scratch,
+                ne.GRID_FROM, True, origin[c, 0], origin[c, 1], cell, motion, moving[cc],
+                sig_s, sig_m, seed, k1, k2, np.uint64(0))
+            o_steps[k, c] = st
+            o_cause[k, c] = cause
+            o_sabs[k, c] = sabs
+            o_ssig[k, c] = ssig
+            o_left[k, c] = left
+            o_right[k, c] = right
+            o_cells[k, c] = cells
+            t_steps[0] = st
+            t_sabs[0] = sabs
+            t_ssig[0] = ssig
+            trial_scores(t_steps, step_limit, t_sabs, t_ssig, t_score)
+            o_score[k, c] = t_score[0]
+        fit = o_score[k, 0]  # one case: its score is every built-in aggregate
+        o_fit[k] = fit
+        slot = pk.replace_slot(rng_r, fitness, rsize, rep_code)
+        o_slot[k] = slot
+        if if_better and not fit > fitness[slot]:
+            o_ins[k] = False
+            o_rep[k] = -1
+            continue
+        o_ins[k] = True
+        o_rep[k] = ids[slot]
+        fitness[slot] = fit
+        ids[slot] = ident
+        hashes[slot] = h
+        ops[slot, :n] = op
+        ars[slot, :n] = ar
+        vals[slot, :n] = val
+        lens[slot] = n
+    return n_births
