@@ -20,7 +20,7 @@ from coevo.engine.noise import NoiseConfig
 from coevo.engine.prepared import PreparedCases
 from coevo.engine.scores import check_score, score_of
 from coevo.engine.trial import CELL, STEP_LIMIT
-from coevo.lang.program import Program, parse
+from coevo.lang.program import Program, parse, print_texts
 from coevo.limits import TriesExhaustedError
 from coevo.pools import kernels
 from coevo.pools.aggregators import AGGREGATORS, aggregate_rows
@@ -218,8 +218,15 @@ class SteadyStateGP:
             breed, cases, outs)
         (_, _, _, _, parents, steps, cause, _, _, _, _, cells, score, fit, inserted,
          replaced, slots) = (o[:made] if i != 3 else o for i, o in enumerate(outs))
-        kids = [Program.trusted(o_op[o_off[k]:o_off[k + 1]], o_ar[o_off[k]:o_off[k + 1]],
-                                o_val[o_off[k]:o_off[k + 1]]) for k in range(made)]
+        off = o_off[:made + 1]
+        texts = print_texts(o_op, o_ar, o_val, off)
+        bounds = off.tolist()
+        kids = []
+        for k in range(made):
+            a, b = bounds[k], bounds[k + 1]
+            kid = Program.trusted(o_op[a:b], o_ar[a:b], o_val[a:b])
+            kid.__dict__["text"] = texts[k]  # what Program.text prints (print_texts)
+            kids.append(kid)
         first = self.born
         for k in range(made):
             if inserted[k]:

@@ -177,6 +177,26 @@ def print_program(op, arity, bits, name_buf, name_off, const_index, const_buf, c
     return m
 
 
+@nb.njit(**_JIT)
+def print_many(op, arity, bits, off, name_buf, name_off, const_index, const_buf, const_off,
+               out, out_off, start):
+    """:func:`print_program` of programs ``start, start + 1, ...`` (program ``p``: nodes
+    ``off[p]:off[p + 1]``) one after another into ``out``, program ``p``'s text at
+    ``out[out_off[p]:out_off[p + 1]]`` (``out_off[start]`` set by the caller). Returns
+    ``(p, i)``: the number of programs when all are printed, else the program whose
+    constant at node ``i`` (its own index) is not in ``const_index`` yet."""
+    n = off.shape[0] - 1
+    for p in range(start, n):
+        a = off[p]
+        b = off[p + 1]
+        m = print_program(op[a:b], arity[a:b], bits[a:b], name_buf, name_off, const_index,
+                          const_buf, const_off, out[out_off[p]:])
+        if m < 0:
+            return p, -1 - m
+        out_off[p + 1] = out_off[p] + m
+    return n, 0
+
+
 # -- crossover -----------------------------------------------------------------------------
 @nb.njit(**_JIT)
 def pick_point(rng, arity, p_internal):

@@ -272,6 +272,30 @@ class _Printer:
             self.add(int(bits[i]), float(value[i]))
 
 
+    def texts(self, op: np.ndarray, arity: np.ndarray, value: np.ndarray,
+              off: np.ndarray) -> list[str]:
+        """The texts of many programs (program ``p``: nodes ``off[p]:off[p + 1]``) in one
+        compiled call (more when new constants turn up)."""
+        n = off.shape[0] - 1
+        lens = np.diff(off)
+        out = np.zeros(int((27 * lens + 8).sum()) + 8, dtype=np.uint8)
+        out_off = np.zeros(n + 1, dtype=np.int64)
+        bits = value.view(np.int64)
+        start = 0
+        while True:
+            p, i = kernels.print_many(op, arity, bits, off, self.name_buf, self.name_off,
+                                      self.index, self.const_buf, self.const_off, out,
+                                      out_off, start)
+            if p == n:
+                break
+            j = int(off[p]) + int(i)
+            self.add(int(bits[j]), float(value[j]))
+            start = int(p)
+        whole = out[: out_off[n]].tobytes().decode("ascii")
+        b = out_off.tolist()
+        return [whole[b[k]:b[k + 1]] for k in range(n)]
+
+
 _PRINTER: _Printer | None = None
 
 
@@ -282,6 +306,16 @@ def print_text(op: np.ndarray, arity: np.ndarray, value: np.ndarray) -> str:
     if _PRINTER is None:
         _PRINTER = _Printer()
     return _PRINTER.text(op, arity, value)
+
+
+def print_texts(op: np.ndarray, arity: np.ndarray, value: np.ndarray,
+                off: np.ndarray) -> list[str]:
+    """:func:`print_text` of each of many programs stored back to back (program ``p``:
+    nodes ``off[p]:off[p + 1]`` of the three arrays), in one compiled call."""
+    global _PRINTER
+    if _PRINTER is None:
+        _PRINTER = _Printer()
+    return _PRINTER.texts(op, arity, value, off)
 
 
 def parse(text: str) -> Program:

@@ -195,3 +195,20 @@ def test_program_hash_and_sameness_follow_the_text():
             if same:
                 assert (program_hash(p.op, p.arity, p.value.view(np.int64), len(p))
                         == program_hash(q.op, q.arity, q.value.view(np.int64), len(q)))
+
+
+@settings(max_examples=30, deadline=None)
+@given(st.integers(0, 2**32 - 1))
+def test_printing_many_programs_is_printing_each(seed):
+    from coevo.lang.program import print_python, print_texts
+
+    rng = np.random.default_rng(seed)
+    cfg = GeneratorConfig(terminals=tuple(rng.random(5) * 10.0 ** rng.integers(-5, 5, 5)),
+                          max_depth=5, max_size=60)
+    progs = [random_program(rng, cfg) for _ in range(int(rng.integers(1, 40)))]
+    off = np.zeros(len(progs) + 1, np.int64)
+    np.cumsum([len(p) for p in progs], out=off[1:])
+    texts = print_texts(np.concatenate([p.op for p in progs]),
+                        np.concatenate([p.arity for p in progs]),
+                        np.concatenate([p.value for p in progs]), off)
+    assert texts == [print_python(p.op, p.arity, p.value) for p in progs]
