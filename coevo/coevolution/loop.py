@@ -277,16 +277,12 @@ class Coevolution:
             return [row] * n
         fit = other.pool.fitness
         out = []
-        for _ in range(1 if me.cfg.batch_opponents else n):
-            picks = me.sampler.draw(self.rng["opponents"], fit, len(other.hof),
-                                    self.cfg.encounters)
-            row = []
-            for where, idx in picks:
-                if where == "pool":
-                    row.append((other.pool.ids[idx], other.pool.genomes[idx]))
-                else:
-                    row.append((other.hof[idx]["id"], other.hof_genomes[idx]))
-            out.append(row)
+        rows = me.sampler.draw_rows(self.rng["opponents"], fit, len(other.hof),
+                                    self.cfg.encounters, 1 if me.cfg.batch_opponents else n)
+        ids, genomes = other.pool.ids, other.pool.genomes
+        for picks in rows:
+            out.append([(ids[i], genomes[i]) if where == "pool"
+                        else (other.hof[i]["id"], other.hof_genomes[i]) for where, i in picks])
         return out * n if me.cfg.batch_opponents else out
 
     def _batch(self, log: EpochLog, r: int, n: int) -> None:

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from coevo.pools import kernels
 from coevo.registry import Registry
 
 SAMPLING: Registry = Registry("sampling rule")
@@ -107,6 +108,15 @@ class Sampler:
         self.shared = self.names == (SHARED,)
         self.rules = [] if self.shared else [SAMPLING[n] for n in self.names]
         self.size = size
+
+    def draw_rows(self, rng: np.random.Generator, fitness: np.ndarray, hof_size: int,
+                  k: int, rows: int) -> list[list[tuple[str, int]]]:
+        """``rows`` calls of :meth:`draw`, one after another; the ``uniform`` rule alone in
+        one compiled call (``kernels.uniform_rows``: the same draws)."""
+        if self.names == ("uniform",) and len(fitness):
+            picks = kernels.uniform_rows(rng, len(fitness), k, rows).tolist()
+            return [[("pool", j) for j in row] for row in picks]
+        return [self.draw(rng, fitness, hof_size, k) for _ in range(rows)]
 
     def draw(self, rng: np.random.Generator, fitness: np.ndarray, hof_size: int,
              k: int) -> list[tuple[str, int]]:

@@ -48,6 +48,13 @@ def program_hash(op, ar, bits, n):
 
 
 @nb.njit(**_JIT)
+def hash_rows(ops, ars, bits, lens, out):
+    """:func:`program_hash` of every row of a program store into ``out``."""
+    for s in range(lens.shape[0]):
+        out[s] = program_hash(ops[s], ars[s], bits[s], lens[s])
+
+
+@nb.njit(**_JIT)
 def _same(op, ar, bits, n, s_op, s_ar, s_bits, m):
     """Whether the two programs print the same text: equal opcodes, arities and constants'
     bits."""

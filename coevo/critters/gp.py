@@ -214,7 +214,7 @@ class SteadyStateGP:
                  c.replacement_size, c.insertion == "if_better")
         made = compiled.births_loop(
             self.rng_breed, self.rng_replace, n, self.born,
-            (fitness, ids, store.hashes, store.ops, store.ars, store.vals, store.lens),
+            (fitness, ids, store.hash_rows(), store.ops, store.ars, store.vals, store.lens),
             breed, cases, outs)
         (_, _, _, _, parents, steps, cause, _, _, _, _, cells, score, fit, inserted,
          replaced, slots) = (o[:made] if i != 3 else o for i, o in enumerate(outs))

@@ -28,7 +28,7 @@ class ProgramStore:
         self.ars = np.zeros((0, 0), np.int32)
         self.vals = np.zeros((0, 0), np.float64)
         self.lens = np.zeros(0, np.int64)
-        self.hashes = np.zeros(0, np.uint64)  # compiled.program_hash of each row
+        self.hashes = np.zeros(0, np.uint64)  # per row, as of the last hash_rows()
 
     def _rebuild(self, genomes: list[Program], min_width: int = 0) -> None:
         n = len(genomes)
@@ -47,7 +47,13 @@ class ProgramStore:
         self.ars[s, :m] = g.arity
         self.vals[s, :m] = g.value
         self.lens[s] = m
-        self.hashes[s] = compiled.program_hash(g.op, g.arity, g.value.view(np.int64), m)
+
+    def hash_rows(self) -> np.ndarray:
+        """:attr:`hashes` brought up to date (``compiled.program_hash`` of every row), for
+        the compiled loop's uniqueness test."""
+        compiled.hash_rows(self.ops, self.ars, self.vals.view(np.int64), self.lens,
+                           self.hashes)
+        return self.hashes
 
     def sync(self, pool: Pool[Program], min_width: int = 0) -> None:
         genomes, changed = pool.genomes, pool.changed

@@ -11,7 +11,7 @@ import numpy as np
 
 from coevo.engine import numba_engine as ne
 from coevo.engine.trial import CAUSES, CELL, STEP_LIMIT, Trial, penalties, trial_score
-from coevo.lang.program import Program, parse
+from coevo.lang.program import Program, parse, prepare_code
 from coevo.limits import MAX_STEP_LIMIT
 from coevo.world.course import Course, CourseError, check_motion, check_pose, check_segments
 from coevo.world.draws import M64
@@ -235,6 +235,7 @@ def pack_programs(programs: Sequence[Program]) -> tuple[np.ndarray, ...]:
     if not programs:
         return (np.zeros(0, np.int32), np.zeros(0, np.int32), np.zeros(0, np.float64),
                 np.zeros(1, np.int64), 0)
+    prepare_code(programs)
     codes = [p.code for p in programs]
     lens = np.fromiter((c[0].shape[0] for c in codes), np.int64, len(codes))
     off = np.zeros(len(codes) + 1, dtype=np.int64)
@@ -307,8 +308,9 @@ def run_tasks(progs: Sequence[Program], seg_list: Sequence[np.ndarray],
         return outs
     cop, cia, cfa, code_off, max_code = pack_programs(progs)
     segs, seg_off = pack_segments(seg_list)
-    grid = ne.build_broadphase(segs, seg_off)
     max_segs = int(np.diff(seg_off).max())
+    # no course has the grid's size: the trials never read it (same results)
+    grid = ne.build_broadphase(segs, seg_off) if max_segs >= grid_from else _no_grid()
     dyn = pack_dyn(seg_list, mot_list, t_key, sig_s, sig_m, seed)
     args = (cop, cia, cfa, code_off, segs, seg_off, grid, np.ascontiguousarray(t_prog),
             np.ascontiguousarray(t_course), np.ascontiguousarray(t_pose),
@@ -329,6 +331,18 @@ def run_tasks(progs: Sequence[Program], seg_list: Sequence[np.ndarray],
         finally:
             nb.set_num_threads(prev)
     return outs
+
+
+_NO_GRID: list = []
+
+
+def _no_grid():
+    """The broad phase of no course: what the task runners get when no course of a batch
+    is large enough to use its grid (built once)."""
+    if not _NO_GRID:
+        _NO_GRID.append(ne.build_broadphase(np.zeros((0, 4), np.float64),
+                                            np.zeros(1, np.int64)))
+    return _NO_GRID[0]
 
 
 def simulate_batch(programs: Sequence[Program | str], cases, *, pairs=None,

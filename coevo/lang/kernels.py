@@ -265,3 +265,29 @@ def bytecode(op, arity, value):
     size = subtree_sizes(arity)
     cop, cia, cfa = compile_code(op, arity, value, size)
     return size, cop, cia, cfa
+
+
+@nb.njit(**_JIT)
+def bytecode_many(op, arity, value, off):
+    """:func:`bytecode` of programs stored back to back (program ``p``: nodes
+    ``off[p]:off[p + 1]``): ``(size, cop, cia, cfa, code_off)``, the sizes at the nodes'
+    places and program ``p``'s bytecode at ``code_off[p]:code_off[p + 1]``."""
+    n = off.shape[0] - 1
+    size = np.empty(op.shape[0], np.int64)
+    cop = np.empty(2 * op.shape[0], np.int32)
+    cia = np.empty(2 * op.shape[0], np.int32)
+    cfa = np.empty(2 * op.shape[0], np.float64)
+    code_off = np.zeros(n + 1, np.int64)
+    for p in range(n):
+        a = off[p]
+        b = off[p + 1]
+        sz, c_op, c_ia, c_fa = bytecode(op[a:b], arity[a:b], value[a:b])
+        size[a:b] = sz
+        m = c_op.shape[0]
+        c0 = code_off[p]
+        cop[c0:c0 + m] = c_op
+        cia[c0:c0 + m] = c_ia
+        cfa[c0:c0 + m] = c_fa
+        code_off[p + 1] = c0 + m
+    e = code_off[n]
+    return size, cop[:e].copy(), cia[:e].copy(), cfa[:e].copy(), code_off

@@ -318,6 +318,28 @@ def print_texts(op: np.ndarray, arity: np.ndarray, value: np.ndarray,
     return _PRINTER.texts(op, arity, value, off)
 
 
+def prepare_code(programs) -> None:
+    """Give every program without its bytecode yet (:attr:`Program.code`, and its subtree
+    sizes) both, computed in one compiled call (``kernels.bytecode_many``: the same arrays
+    as computing them one program at a time)."""
+    todo = [p for p in programs if "code" not in p.__dict__]
+    if not todo:
+        return
+    off = np.zeros(len(todo) + 1, dtype=np.int64)
+    np.cumsum([p.op.shape[0] for p in todo], out=off[1:])
+    size, cop, cia, cfa, code_off = kernels.bytecode_many(
+        np.concatenate([p.op for p in todo]), np.concatenate([p.arity for p in todo]),
+        np.concatenate([p.value for p in todo]), off)
+    for a in (size, cop, cia, cfa):
+        a.setflags(write=False)
+    b, c = off.tolist(), code_off.tolist()
+    for k, p in enumerate(todo):
+        d = p.__dict__
+        if "size" not in d:
+            d["size"] = size[b[k]:b[k + 1]]
+        d["code"] = (cop[c[k]:c[k + 1]], cia[c[k]:c[k + 1]], cfa[c[k]:c[k + 1]])
+
+
 def parse(text: str) -> Program:
     """Parse the Lisp form of a program.
 

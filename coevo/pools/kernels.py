@@ -118,3 +118,29 @@ def breed_child(rng, fitness, tsize, sel_code, crossover_rate, p_internal, ops, 
         return t + 1, a, b, crossed, op, ar, val
     e_op = ops[0, :0].copy()
     return max_tries, -1, -1, False, e_op, ars[0, :0].copy(), vals[0, :0].copy()
+
+
+@nb.njit(**_JIT)
+def uniform_rows(rng, n_pool, k, rows):
+    """``rows`` draws of ``k`` opponent slots by the ``uniform`` sampling rule, each row as
+    ``Sampler.draw`` makes it: one ``integers(0, n_pool)`` per draw, a slot already in the
+    row drawn again (at most ``100 k`` times a row) when the pool has ``k`` members."""
+    out = np.empty((rows, k), np.int64)
+    distinct = n_pool >= k
+    for r in range(rows):
+        m = 0
+        redraws = 0
+        while m < k:
+            pick = rng.integers(0, n_pool)
+            if distinct and redraws < 100 * k:
+                seen = False
+                for j in range(m):
+                    if out[r, j] == pick:
+                        seen = True
+                        break
+                if seen:
+                    redraws += 1
+                    continue
+            out[r, m] = pick
+            m += 1
+    return out

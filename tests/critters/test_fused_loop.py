@@ -212,3 +212,37 @@ def test_printing_many_programs_is_printing_each(seed):
                         np.concatenate([p.arity for p in progs]),
                         np.concatenate([p.value for p in progs]), off)
     assert texts == [print_python(p.op, p.arity, p.value) for p in progs]
+
+
+@settings(max_examples=30, deadline=None)
+@given(st.integers(0, 2**32 - 1))
+def test_bytecode_of_many_programs_is_each_programs(seed):
+    from coevo.lang.program import prepare_code
+
+    rng = np.random.default_rng(seed)
+    progs = [random_program(rng, GEN) for _ in range(int(rng.integers(1, 30)))]
+    fresh = [Program(p.op, p.arity, p.value) for p in progs]
+    for p in fresh[::3]:
+        p.size  # noqa: B018 - some with their sizes already
+    prepare_code(fresh)
+    for p, q in zip(progs, fresh, strict=True):
+        assert "code" in q.__dict__
+        assert np.array_equal(p.size, q.size)
+        for x, y in zip(p.code, q.code, strict=True):
+            assert x.dtype == y.dtype and np.array_equal(x.view(np.uint8), y.view(np.uint8))
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.integers(0, 2**32 - 1), st.integers(1, 9), st.integers(1, 30), st.integers(1, 6))
+def test_uniform_rows_are_the_sampler_draws(seed, k, n_pool, rows):
+    from coevo.coevolution.sampling import Sampler
+
+    s = Sampler("uniform", 7)
+    f = np.random.default_rng(seed).random(n_pool)
+    a, b = np.random.default_rng(seed + 7), np.random.default_rng(seed + 7)
+    want = [s.draw(a, f, 3, k) for _ in range(rows)]
+    got = s.draw_rows(b, f, 3, k, rows)
+    assert got == want and same_state(a, b)
+    mixed = Sampler("uniform:0.5,hall_of_fame:0.5", 7)
+    assert mixed.draw_rows(b, f, 3, k, rows) == [mixed.draw(a, f, 3, k) for _ in range(rows)]
+    assert same_state(a, b)
