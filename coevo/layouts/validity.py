@@ -55,6 +55,7 @@ import functools
 import math
 from dataclasses import dataclass
 
+import numba as nb
 import numpy as np
 import shapely
 
@@ -142,6 +143,41 @@ def point_segment_distance(points: np.ndarray, segments: np.ndarray) -> np.ndarr
     return np.hypot(q[..., 0], q[..., 1])
 
 
+@nb.njit(cache=True, nogil=True)
+def _min_distance(points: np.ndarray, segments: np.ndarray, out: np.ndarray) -> np.ndarray:
+    n, k = points.shape[0], segments.shape[0]
+    for i in range(n):
+        px = points[i, 0]
+        py = points[i, 1]
+        best = np.inf
+        for j in range(k):
+            ax = segments[j, 0]
+            ay = segments[j, 1]
+            dx = segments[j, 2] - ax
+            dy = segments[j, 3] - ay
+            dd = dx * dx + dy * dy
+            apx = px - ax
+            apy = py - ay
+            t = (apx * dx + apy * dy) / dd if dd > 0 else 0.0
+            if t < 0.0:
+                t = 0.0
+            elif t > 1.0:
+                t = 1.0
+            d = np.hypot(apx - t * dx, apy - t * dy)
+            if d < best or j == 0:
+                best = d
+        out[i] = best
+    return out
+
+
+def min_distance(points: np.ndarray, segments: np.ndarray) -> np.ndarray:
+    """``point_segment_distance(points, segments).min(axis=1)`` compiled, the same
+    operations per pair (tested bit for bit); at least one segment."""
+    p = np.ascontiguousarray(points, dtype=np.float64).reshape(-1, 2)
+    s = np.ascontiguousarray(segments, dtype=np.float64).reshape(-1, 4)
+    return _min_distance(p, s, np.empty(p.shape[0], np.float64))
+
+
 def _lines(layout: Layout):
     return shapely.multilinestrings(layout.segments.reshape(-1, 2, 2))
 
@@ -184,7 +220,7 @@ def _clear_candidates(layout: Layout, g: _Geometry) -> np.ndarray:
     (exact distances; the walls by the candidates' placement)."""
     cand = g.candidates
     if len(cand) and layout.count:
-        clear = point_segment_distance(cand, layout.segments).min(axis=1)
+        clear = min_distance(cand, layout.segments)
         cand = cand[clear >= RADIUS + g.radius + 1e-9]
     return cand
 
@@ -241,7 +277,7 @@ def _escape_ok(layout: Layout, cfg: LayoutConfig, g: _Geometry) -> bool:
     flat = c.reshape(-1, 2)
     clear = np.minimum(flat - g.lo, g.hi - flat).min(axis=1) >= need  # walls
     if layout.count:
-        clear &= point_segment_distance(flat, layout.segments).min(axis=1) >= need
+        clear &= min_distance(flat, layout.segments) >= need
     return bool(clear.reshape(-1, 2).any(axis=1).all())
 
 
@@ -363,7 +399,7 @@ def check_layout(layout: Layout, cfg: LayoutConfig) -> str | None:
     reason = _size_rules(s, cfg)
     if reason is not None:
         return reason
-    if len(s) and point_segment_distance(g.starts, s).min() < cfg.start_clearance:
+    if len(s) and min_distance(g.starts, s).min() < cfg.start_clearance:
         return "start_clearance"
     if cfg.escape_circle and not _escape_ok(layout, cfg, g):
         return "start_circle"
