@@ -183,3 +183,66 @@ def births_loop(rng_b, rng_r, n_births, first_id, pool, breed, cases, outs):
         vals[slot, :n] = val
         lens[slot] = n
     return n_births
+
+
+@nb.njit(**_JIT)
+def _in_batch(op, ar, bits, n, h, o_hash, o_op, o_ar, o_bits, o_off, k):
+    for j in range(k):
+        a = o_off[j]
+        b = o_off[j + 1]
+        if o_hash[j] == h and _same(op, ar, bits, n, o_op[a:b], o_ar[a:b], o_bits[a:b], b - a):
+            return True
+    return False
+
+
+@nb.njit(**_JIT)
+def breed_batch(rng, n, pool, breed):
+    """``n`` children new to the pool and to each other, each as ``breed_unique`` breeds it
+    (select twice, crossover, bred again while over the size limit or a duplicate, at most
+    ``tries`` times a child). ``pool`` = ``(fitness, ids, hashes, ops, ars, vals, lens)``
+    (not changed), ``breed`` = ``(select code, tournament size, crossover rate,
+    p_internal, size limit, tries)``. Returns ``(made, op, arity, value, offsets,
+    parents)``: ``made < n`` when child ``made`` found no new program within the tries."""
+    fitness, ids, hashes, ops, ars, vals, lens = pool
+    sel_code, tsize, xrate, p_int, max_size, max_tries = breed
+    sbits = vals.view(np.int64)
+    o_op = np.empty(n * max_size, ops.dtype)
+    o_ar = np.empty(n * max_size, ars.dtype)
+    o_val = np.empty(n * max_size, vals.dtype)
+    o_bits = o_val.view(np.int64)
+    o_off = np.zeros(n + 1, np.int64)
+    o_hash = np.zeros(n, np.uint64)
+    o_par = np.empty((n, 2), np.int64)
+    for k in range(n):
+        found = False
+        for _ in range(max_tries):
+            a = pk.select(rng, fitness, tsize, sel_code)
+            b = pk.select(rng, fitness, tsize, sel_code)
+            la = lens[a]
+            lb = lens[b]
+            crossed, op, ar, val = lk.crossover_arrays(
+                rng, xrate, p_int, ops[a, :la], ars[a, :la], vals[a, :la], ops[b, :lb],
+                ars[b, :lb], vals[b, :lb])
+            if not crossed:  # the mother: over the limit, or in the pool
+                continue
+            m = op.shape[0]
+            if m > max_size:
+                continue
+            bits = val.view(np.int64)
+            h = program_hash(op, ar, bits, m)
+            if _in_pool(op, ar, bits, m, h, hashes, ops, ars, sbits, lens) or _in_batch(
+                    op, ar, bits, m, h, o_hash, o_op, o_ar, o_bits, o_off, k):
+                continue
+            o0 = o_off[k]
+            o_op[o0:o0 + m] = op
+            o_ar[o0:o0 + m] = ar
+            o_val[o0:o0 + m] = val
+            o_off[k + 1] = o0 + m
+            o_hash[k] = h
+            o_par[k, 0] = ids[a]
+            o_par[k, 1] = ids[b]
+            found = True
+            break
+        if not found:
+            return k, o_op, o_ar, o_val, o_off, o_par
+    return n, o_op, o_ar, o_val, o_off, o_par

@@ -9,7 +9,7 @@ import numpy as np
 from coevo.critters import compiled
 from coevo.critters.config import CritterConfig
 from coevo.lang.generate import GeneratorConfig, ramped_programs
-from coevo.lang.program import Program, parse
+from coevo.lang.program import Program, parse, print_texts
 from coevo.lang.variation import VariationConfig, breed_fast
 from coevo.limits import TriesExhaustedError
 from coevo.pools import kernels
@@ -28,7 +28,8 @@ class ProgramStore:
         self.ars = np.zeros((0, 0), np.int32)
         self.vals = np.zeros((0, 0), np.float64)
         self.lens = np.zeros(0, np.int64)
-        self.hashes = np.zeros(0, np.uint64)  # per row, as of the last hash_rows()
+        self.hashes = np.zeros(0, np.uint64)  # per row, kept once hash_rows() was called
+        self._hashed = False
 
     def _rebuild(self, genomes: list[Program], min_width: int = 0) -> None:
         n = len(genomes)
@@ -38,6 +39,7 @@ class ProgramStore:
         self.vals = np.zeros((max(n, 1), width), np.float64)
         self.lens = np.zeros(max(n, 1), np.int64)
         self.hashes = np.zeros(max(n, 1), np.uint64)
+        self._hashed = False
         for s in range(n):
             self._put(s, genomes[s])
 
@@ -47,12 +49,16 @@ class ProgramStore:
         self.ars[s, :m] = g.arity
         self.vals[s, :m] = g.value
         self.lens[s] = m
+        if self._hashed:
+            self.hashes[s] = compiled.program_hash(g.op, g.arity, g.value.view(np.int64), m)
 
     def hash_rows(self) -> np.ndarray:
-        """:attr:`hashes` brought up to date (``compiled.program_hash`` of every row), for
-        the compiled loop's uniqueness test."""
-        compiled.hash_rows(self.ops, self.ars, self.vals.view(np.int64), self.lens,
-                           self.hashes)
+        """:attr:`hashes` (``compiled.program_hash`` of every row, for the compiled loops'
+        uniqueness test), computed on first use, then kept up to date row by row."""
+        if not self._hashed:
+            compiled.hash_rows(self.ops, self.ars, self.vals.view(np.int64), self.lens,
+                               self.hashes)
+            self._hashed = True
         return self.hashes
 
     def sync(self, pool: Pool[Program], min_width: int = 0) -> None:
@@ -95,29 +101,25 @@ def breed_unique(rng: np.random.Generator, pool: Pool[Program], n: int, select, 
     parents = np.empty((n, 2), dtype=np.int64)
     pending: set[str] = set()
     if code is not None and not variation.mutation_rate > 0.0 and len(genomes):
-        # one compiled call per child within the size limit: the same draws (tested)
+        # the batch in one compiled call, duplicates found by the programs' arrays (what
+        # their texts are equal by; tested): the same draws, the same children
         store = _store(pool)
+        made, op, ar, val, off, par = compiled.breed_batch(
+            rng, n, (pf, np.asarray(pool.ids, dtype=np.int64), store.hash_rows(), store.ops,
+                     store.ars, store.vals, store.lens),
+            (code, tsize, variation.crossover_rate, variation.p_internal, max_size,
+             max_tries))
+        if made < n:
+            raise TriesExhaustedError(f"no new unique offspring within {max_tries} tries: "
+                                      "the pool has converged")
+        texts = print_texts(op, ar, val, off)
+        bounds = off.tolist()
         for k in range(n):
-            left, found = max_tries, False
-            while left > 0 and not found:
-                tries, a, b, crossed, op, ar, val = kernels.breed_child(
-                    rng, pf, tsize, code, variation.crossover_rate, variation.p_internal,
-                    store.ops, store.ars, store.vals, store.lens, max_size, left)
-                left -= tries
-                if a < 0:
-                    break
-                child = Program.trusted(op, ar, val) if crossed else genomes[a]
-                key = child.text
-                if key in pool or key in pending:
-                    continue
-                pending.add(key)
-                kids.append(child)
-                parents[k] = (pool.ids[a], pool.ids[b])
-                found = True
-            if not found:
-                raise TriesExhaustedError(f"no new unique offspring within {max_tries} tries: "
-                                          "the pool has converged")
-        return kids, parents
+            a, b = bounds[k], bounds[k + 1]
+            kid = Program.trusted(op[a:b].copy(), ar[a:b].copy(), val[a:b].copy())
+            kid.__dict__["text"] = texts[k]
+            kids.append(kid)
+        return kids, par
     for k in range(n):
         for _ in range(max_tries):
             if code is None:
