@@ -143,7 +143,7 @@ def births_loop(rng_b, rng_r, n_births, first_id, pool, breed, cases, outs):
         o_par[k, 0] = ids[a]
         o_par[k, 1] = ids[b]
         ident = first_id + k
-        _, cop, cia, cfa = lk.bytecode(op, ar, val)
+        _, cop, cia, cfa = lk.run_bytecode(op, ar, val)  # the engine's bytecode
         for c in range(n_cases):
             cc = course[c]
             k1 = np.uint64(ident) if noisy else np.uint64(0)

@@ -169,7 +169,7 @@ def simulate(prog: Program | str, segments, start=None, step_limit: int = STEP_L
     steps = _check_step_limit(step_limit)
     cell = _check_cell(cell)
     ox, oy = _check_origin(origin) or coverage_origin(segs)
-    cop, cia, cfa = prog.code
+    cop, cia, cfa = prog.run_code
     trail = np.empty((steps + 1, 3), dtype=np.float64)
     stack = np.empty(len(cop) + 1, dtype=np.float64)
     grid = ne.build_broadphase(segs, np.array([0, len(segs)], dtype=np.int64))
@@ -236,7 +236,7 @@ def pack_programs(programs: Sequence[Program]) -> tuple[np.ndarray, ...]:
         return (np.zeros(0, np.int32), np.zeros(0, np.int32), np.zeros(0, np.float64),
                 np.zeros(1, np.int64), 0)
     prepare_code(programs)
-    codes = [p.code for p in programs]
+    codes = [p.run_code for p in programs]
     lens = np.fromiter((c[0].shape[0] for c in codes), np.int64, len(codes))
     off = np.zeros(len(codes) + 1, dtype=np.int64)
     np.cumsum(lens, out=off[1:])

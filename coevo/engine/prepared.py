@@ -107,7 +107,7 @@ class PreparedCases:
         identities: the trial of ``ids[p]`` on case ``c`` is keyed ``(ids[p], c, 0)``."""
         n = len(programs)
         if n == 1:
-            cop, cia, cfa = programs[0].code
+            cop, cia, cfa = programs[0].run_code
             code_off = np.array([0, cop.shape[0]], dtype=np.int64)
             max_code = int(cop.shape[0])
         else:

@@ -269,11 +269,11 @@ def bytecode(op, arity, value):
 
 @nb.njit(**_JIT)
 def bytecode_many(op, arity, value, off):
-    """:func:`bytecode` of programs stored back to back (program ``p``: nodes
+    """:func:`run_bytecode` of programs stored back to back (program ``p``: nodes
     ``off[p]:off[p + 1]``): ``(size, cop, cia, cfa, code_off)``, the sizes at the nodes'
     places and program ``p``'s bytecode at ``code_off[p]:code_off[p + 1]``."""
     n = off.shape[0] - 1
-    size = np.empty(op.shape[0], np.int64)
+    size = np.empty(op.shape[0], np.int32)
     cop = np.empty(2 * op.shape[0], np.int32)
     cia = np.empty(2 * op.shape[0], np.int32)
     cfa = np.empty(2 * op.shape[0], np.float64)
@@ -281,7 +281,7 @@ def bytecode_many(op, arity, value, off):
     for p in range(n):
         a = off[p]
         b = off[p + 1]
-        sz, c_op, c_ia, c_fa = bytecode(op[a:b], arity[a:b], value[a:b])
+        sz, c_op, c_ia, c_fa = run_bytecode(op[a:b], arity[a:b], value[a:b])
         size[a:b] = sz
         m = c_op.shape[0]
         c0 = code_off[p]
@@ -291,3 +291,127 @@ def bytecode_many(op, arity, value, off):
         code_off[p + 1] = c0 + m
     e = code_off[n]
     return size, cop[:e].copy(), cia[:e].copy(), cfa[:e].copy(), code_off
+
+
+# -- constant folding (the bytecode the engine runs) -----------------------------------------
+@nb.njit(**_JIT)
+def eval_pure(cop, cia, cfa):
+    """The value the engine's interpreter leaves on its stack for bytecode without ``look``
+    or ``turn``: the same instructions, the same operations in the same order (the
+    interpreter of ``coevo.engine.numba_engine.run_trial``)."""
+    stack = np.empty(cop.shape[0] + 1, np.float64)
+    sp = 0
+    pc = 0
+    n = cop.shape[0]
+    while pc < n:
+        o = cop[pc]
+        if o == oc.PUSH:
+            stack[sp] = cfa[pc]
+            sp += 1
+        elif o == oc.ADD:
+            k = cia[pc]
+            if k == 0:
+                stack[sp] = 0.0
+                sp += 1
+            else:
+                base = sp - k
+                acc = stack[base]
+                for j in range(base + 1, sp):
+                    acc += stack[j]
+                stack[base] = acc
+                sp = base + 1
+        elif o == oc.SUB:
+            k = cia[pc]
+            base = sp - k
+            if k == 1:
+                stack[base] = -stack[base]
+            else:
+                acc = stack[base]
+                for j in range(base + 1, sp):
+                    acc -= stack[j]
+                stack[base] = acc
+                sp = base + 1
+        elif o == oc.MUL:
+            k = cia[pc]
+            if k == 0:
+                stack[sp] = 1.0
+                sp += 1
+            else:
+                base = sp - k
+                acc = stack[base]
+                for j in range(base + 1, sp):
+                    acc *= stack[j]
+                stack[base] = acc
+                sp = base + 1
+        elif o == oc.DIV:
+            b = stack[sp - 1]
+            sp -= 1
+            if b == 0.0:
+                stack[sp - 1] = 1.0
+            else:
+                stack[sp - 1] = stack[sp - 1] / b
+        elif o == oc.ABS:
+            stack[sp - 1] = abs(stack[sp - 1])
+        elif o == oc.JNLE:
+            b = stack[sp - 1]
+            a = stack[sp - 2]
+            sp -= 2
+            if not (a <= b):
+                pc = cia[pc]
+                continue
+        elif o == oc.JMP:
+            pc = cia[pc]
+            continue
+        pc += 1
+    return stack[0]
+
+
+@nb.njit(**_JIT)
+def fold_pure(op, arity, value, size):
+    """The prefix program with every subtree that neither looks nor turns (and is not a
+    lone constant) replaced by one constant node holding the value the interpreter
+    computes for it (:func:`eval_pure` of its bytecode). Such a subtree has no effect and
+    the same value at every step, so the folded program's trials are the program's, bit
+    for bit; the folded constants may be non-finite (then they are what the subtree
+    gives, as the interpreter would)."""
+    n = op.shape[0]
+    pure = np.ones(n, np.bool_)
+    for i in range(n - 1, -1, -1):
+        if op[i] == oc.LOOK or op[i] == oc.TURN:
+            pure[i] = False
+        else:
+            j = i + 1
+            for _ in range(arity[i]):
+                if not pure[j]:
+                    pure[i] = False
+                j += size[j]
+    f_op = np.empty(n, op.dtype)
+    f_ar = np.empty(n, arity.dtype)
+    f_val = np.empty(n, value.dtype)
+    m = 0
+    i = 0
+    while i < n:
+        if pure[i] and op[i] != oc.CONST:
+            e = i + size[i]
+            cop, cia, cfa = compile_code(op[i:e], arity[i:e], value[i:e], size[i:e])
+            f_op[m] = oc.CONST
+            f_ar[m] = 0
+            f_val[m] = eval_pure(cop, cia, cfa)
+            i = e
+        else:
+            f_op[m] = op[i]
+            f_ar[m] = arity[i]
+            f_val[m] = value[i]
+            i += 1
+        m += 1
+    return f_op[:m].copy(), f_ar[:m].copy(), f_val[:m].copy()
+
+
+@nb.njit(**_JIT)
+def run_bytecode(op, arity, value):
+    """``(size, cop, cia, cfa)``: the subtree sizes and the bytecode the engine runs, that
+    of the program with its pure subtrees folded (:func:`fold_pure`)."""
+    size = subtree_sizes(arity)
+    f_op, f_ar, f_val = fold_pure(op, arity, value, size)
+    cop, cia, cfa = compile_code(f_op, f_ar, f_val, subtree_sizes(f_ar))
+    return size, cop, cia, cfa

@@ -180,6 +180,20 @@ class Program:
         return code
 
     @cached_property
+    def run_code(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The bytecode the engine runs: :attr:`code` of the program with every subtree
+        that neither looks nor turns folded into the constant the interpreter computes for
+        it (``kernels.fold_pure``): the same trials, bit for bit, in fewer instructions."""
+        size, *code = kernels.run_bytecode(self.op, self.arity, self.value)
+        if "size" not in self.__dict__:
+            size.setflags(write=False)
+            self.__dict__["size"] = size
+        code = tuple(code)
+        for a in code:
+            a.setflags(write=False)
+        return code
+
+    @cached_property
     def packed(self) -> np.ndarray:
         """The bytecode as one int64 array ``[op | iarg << 8, bits of farg, ...]``, so that a
         batch of programs packs with a single concatenation."""
@@ -319,10 +333,10 @@ def print_texts(op: np.ndarray, arity: np.ndarray, value: np.ndarray,
 
 
 def prepare_code(programs) -> None:
-    """Give every program without its bytecode yet (:attr:`Program.code`, and its subtree
-    sizes) both, computed in one compiled call (``kernels.bytecode_many``: the same arrays
-    as computing them one program at a time)."""
-    todo = [p for p in programs if "code" not in p.__dict__]
+    """Give every program without its engine bytecode yet (:attr:`Program.run_code`, and
+    its subtree sizes) both, computed in one compiled call (``kernels.bytecode_many``: the
+    same arrays as computing them one program at a time)."""
+    todo = [p for p in programs if "run_code" not in p.__dict__]
     if not todo:
         return
     off = np.zeros(len(todo) + 1, dtype=np.int64)
@@ -337,7 +351,7 @@ def prepare_code(programs) -> None:
         d = p.__dict__
         if "size" not in d:
             d["size"] = size[b[k]:b[k + 1]]
-        d["code"] = (cop[c[k]:c[k + 1]], cia[c[k]:c[k + 1]], cfa[c[k]:c[k + 1]])
+        d["run_code"] = (cop[c[k]:c[k + 1]], cia[c[k]:c[k + 1]], cfa[c[k]:c[k + 1]])
 
 
 def parse(text: str) -> Program:

@@ -226,9 +226,9 @@ def test_bytecode_of_many_programs_is_each_programs(seed):
         p.size  # noqa: B018 - some with their sizes already
     prepare_code(fresh)
     for p, q in zip(progs, fresh, strict=True):
-        assert "code" in q.__dict__
-        assert np.array_equal(p.size, q.size)
-        for x, y in zip(p.code, q.code, strict=True):
+        assert "run_code" in q.__dict__
+        assert p.size.dtype == q.size.dtype and np.array_equal(p.size, q.size)
+        for x, y in zip(p.run_code, q.run_code, strict=True):
             assert x.dtype == y.dtype and np.array_equal(x.view(np.uint8), y.view(np.uint8))
 
 

@@ -1,0 +1,72 @@
+"""Constant folding: the engine's bytecode (``Program.run_code``) gives the trials of the
+plain compilation (``Program.code``), bit for bit, and every folded constant is what the
+interpreter computes for its subtree."""
+
+from __future__ import annotations
+
+import numpy as np
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+import coevo
+from coevo.engine import numba_engine as ne
+from coevo.lang import kernels
+from coevo.lang import opcodes as oc
+from coevo.lang.generate import GeneratorConfig, random_program
+
+ODD = (0.0, -0.0, 0.01, 2.0, -3.5, 1e-300, 123456789.0, 2.0 ** 60, 1 / 3, 1e300, -1e300)
+
+
+def run(codes, segs, start, steps=300):
+    """Every bytecode of ``codes`` on one course from ``start``, the engine's serial
+    runner (grid and look reuse as in a run)."""
+    off = np.zeros(len(codes) + 1, np.int64)
+    np.cumsum([len(c[0]) for c in codes], out=off[1:])
+    cop, cia, cfa = (np.concatenate([c[i] for c in codes]) for i in range(3))
+    n = len(codes)
+    outs = (np.zeros(n, np.int64), np.zeros(n, np.int8), np.zeros(n), np.zeros(n),
+            np.zeros(n, np.int64), np.zeros(n, np.int64), np.zeros(n, np.int64))
+    seg_off = np.array([0, len(segs)], np.int64)
+    grid = ne.build_broadphase(segs, seg_off)
+    ne.run_tasks_serial(cop, cia, cfa, off, segs, seg_off, grid, np.arange(n),
+                        np.zeros(n, np.int64), np.tile(start, (n, 1)),
+                        np.zeros((n, 2)), steps, int(np.diff(off).max()), len(segs),
+                        ne.GRID_FROM, True, 1.0, outs, ne.static_dyn(1))
+    return outs
+
+
+@settings(max_examples=25, deadline=None)
+@given(st.integers(0, 2**32 - 1), st.sampled_from([5, 8]))
+def test_folded_bytecode_runs_the_same_trials(seed, depth):
+    rng = np.random.default_rng(seed)
+    cfg = GeneratorConfig(terminals=ODD, max_depth=depth, max_size=300)
+    progs = [random_program(rng, cfg) for _ in range(60)]
+    course = coevo.course("bilateral")
+    start = np.array([12.0, 2.0, 0.25])
+    plain = run([p.code for p in progs], course.segments, start)
+    folded = run([p.run_code for p in progs], course.segments, start)
+    for a, b in zip(plain, folded, strict=True):
+        assert a.dtype == b.dtype and np.array_equal(a.view(np.uint8), b.view(np.uint8))
+    assert sum(len(p.run_code[0]) for p in progs) < sum(len(p.code[0]) for p in progs)
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.integers(0, 2**32 - 1))
+def test_folded_constants_are_the_interpreters_values(seed):
+    rng = np.random.default_rng(seed)
+    cfg = GeneratorConfig(terminals=ODD, max_depth=6, max_size=200)
+    for _ in range(20):
+        p = random_program(rng, cfg)
+        f_op, f_ar, f_val = kernels.fold_pure(p.op, p.arity, p.value, p.size)
+        # no foldable subtree is left, and what is left of the program is its impure part
+        size = kernels.subtree_sizes(f_ar)
+        g_op, _, g_val = kernels.fold_pure(f_op, f_ar, f_val, size)
+        assert np.array_equal(g_op, f_op) and np.array_equal(g_val.view(np.int64),
+                                                             f_val.view(np.int64))
+        impure = np.isin(p.op, [oc.LOOK, oc.TURN]).sum()
+        assert np.isin(f_op, [oc.LOOK, oc.TURN]).sum() == impure
+        if not impure:  # a pure program folds to one constant: its value
+            assert len(f_op) == 1
+            cop, cia, cfa = p.code
+            assert np.float64(f_val[0]).tobytes() == np.float64(
+                kernels.eval_pure(cop, cia, cfa)).tobytes()
