@@ -260,6 +260,11 @@ class DeapTrial:
         return self.raw * self.excess_penalty * self.unbalance_penalty
 
     @property
+    def score(self):
+        """The trial's score, by the name of the engines' ``Trial.score``."""
+        return self.fitness
+
+    @property
     def critter_steps(self):
         """Steps simulated: the survived ones, plus the fatal one if the critter died."""
         return self.steps + (self.cause != "survived")
