@@ -103,7 +103,7 @@ class EpochLog:
     """Rows produced by one epoch (epoch 0: the initial pools), column lists per table."""
 
     epoch: int
-    births: list[dict] = field(default_factory=list)
+    births: ColumnRows = field(default_factory=ColumnRows)  # iterates row dicts
     encounters: ColumnRows = field(default_factory=ColumnRows)  # iterates row dicts
     rejections: dict[str, Counter] = field(default_factory=dict)  # pool -> reason -> count
     stats: list[dict] = field(default_factory=list)
@@ -238,11 +238,17 @@ class Coevolution:
                 opponent = members[1 - r][pair[1 - r]][0]
                 records[r][pair[r]].append((opponent, float(scores[t, r])))
         for r, side in enumerate(self.sides):
+            fits = []
             for (i, g), rec in zip(members[r], records[r], strict=True):
                 fit = self._fitness(side, rec)
                 side.add(g, i, rec, fit)
-                log.births.append(self._birth_row(side, i, 0, i, (-1, -1), g, rec, fit, -1))
-            side.next_id = side.births = len(members[r])
+                fits.append(fit)
+            n = len(members[r])
+            log.births.extend(self._birth_rows(
+                side, [i for i, _ in members[r]], 0, 0, np.full((n, 2), -1),
+                [g for _, g in members[r]], [len(rec) for rec in records[r]], fits,
+                [-1] * n))
+            side.next_id = side.births = n
         self._close_epoch(log)
         return log
 
@@ -321,18 +327,21 @@ class Coevolution:
             lived = survived.reshape(n, k)
             take = lived.any(axis=1) & ~lived.all(axis=1)
         slots = self._slots(me, fits, take, shared)
+        replaced = []
+        first_birth = me.births
         for i in range(n):
             record = list(zip(opp_ids[i * k:(i + 1) * k], mine_list[i * k:(i + 1) * k],
                               strict=True))
             fit = float(fits[i])
             if not take[i]:
                 log.rejections[me.name]["minimal_criterion"] += 1
-                log.births.append(self._birth_row(me, ids[i], log.epoch, me.births,
-                                                  parents[i], kids[i], record, fit, -1))
+                replaced.append(-1)
                 me.births += 1
                 continue
-            self._insert(log, me, kids[i], ids[i], parents[i], record, shared, fit,
-                         None if slots is None else int(slots[i]))
+            replaced.append(self._insert(log, me, kids[i], ids[i], parents[i], record, shared,
+                                         fit, None if slots is None else int(slots[i])))
+        log.births.extend(self._birth_rows(me, ids, log.epoch, first_birth, parents, kids,
+                                           [k] * n, fits, replaced))
 
     def _slots(self, side: Side, fits: np.ndarray, take: np.ndarray,
                selection: np.ndarray | None) -> np.ndarray | None:
@@ -350,8 +359,9 @@ class Coevolution:
 
     def _insert(self, log: EpochLog, side: Side, genome, ident: int, parents, record,
                 selection: np.ndarray | None = None, fit: float | None = None,
-                slot: int | None = None) -> None:
-        """Insert a newborn in ``slot`` (default: drawn now by the replacement rule)."""
+                slot: int | None = None) -> int:
+        """Insert a newborn in ``slot`` (default: drawn now by the replacement rule), count
+        its birth; returns the id of the member it replaced (the caller logs the row)."""
         if fit is None:
             fit = self._fitness(side, record)
         if slot is None:
@@ -359,19 +369,29 @@ class Coevolution:
                 self.rng["replace"], side.pool.fitness if selection is None else selection,
                 side.cfg.replacement_size)
         old = side.replace(slot, genome, ident, record, fit)
-        log.births.append(self._birth_row(side, ident, log.epoch, side.births, parents, genome,
-                                          record, fit, old))
         side.births += 1
+        return int(old)
 
     @staticmethod
-    def _birth_row(side: Side, ident: int, epoch: int, birth: int, parents, genome, record,
-                   fitness: float, replaced: int) -> dict:
-        """One row of the births table; ``fitness`` is the aggregate of the newborn's own
+    def _birth_rows(side: Side, ids, epoch: int, first_birth: int, parents, genomes,
+                    encounters, fitness, replaced) -> dict[str, np.ndarray]:
+        """Rows of the births table, as columns, for newborns born one after another from
+        birth number ``first_birth``; ``fitness`` is the aggregate of each newborn's own
         first encounters (it changes later, as opponents meet it: see the encounters)."""
-        return {"pool": side.name, "id": int(ident), "epoch": epoch, "birth": int(birth),
-                "parent_a": int(parents[0]), "parent_b": int(parents[1]),
-                **side.species.describe(genome), "encounters": len(record),
-                "fitness": fitness, "replaced": int(replaced)}
+        n = len(ids)
+        desc = [side.species.describe(g) for g in genomes]
+        par = np.asarray(parents, dtype=np.int64).reshape(n, 2)
+        return {"pool": np.full(n, side.name, dtype=object),
+                "id": np.asarray(ids, dtype=np.int64),
+                "epoch": np.full(n, epoch, dtype=np.int64),
+                "birth": np.arange(first_birth, first_birth + n, dtype=np.int64),
+                "parent_a": par[:, 0].copy(), "parent_b": par[:, 1].copy(),
+                "genome": np.array([d["genome"] for d in desc], dtype=object),
+                "size": np.array([d["size"] for d in desc], dtype=np.int64),
+                "material": np.array([d["material"] for d in desc], dtype=np.float64),
+                "encounters": np.asarray(encounters, dtype=np.int64),
+                "fitness": np.asarray(fitness, dtype=np.float64),
+                "replaced": np.asarray(replaced, dtype=np.int64)}
 
     # -- epoch end -------------------------------------------------------------------
     def _close_epoch(self, log: EpochLog) -> None:

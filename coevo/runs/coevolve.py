@@ -76,7 +76,7 @@ class CoevolveRun:
 
     def _write_epoch(self, log: EpochLog) -> None:
         e, out = log.epoch, self.folder.path
-        write_part(out, table("coevolve", "births"), e, log.births)
+        write_part(out, table("coevolve", "births"), e, log.births.columns())
         write_part(out, table("coevolve", "encounters"), e, log.encounters.columns())
         write_part(out, table("coevolve", "epochs"), e, log.stats)
         write_part(out, table("coevolve", "rejections"), e,
