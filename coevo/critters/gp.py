@@ -107,6 +107,7 @@ class SteadyStateGP:
         self._aggregate = AGGREGATORS[cfg.aggregate]
         self._replace = REPLACEMENT[cfg.replacement]
         self._replace_code = _REPLACE_CODE.get(self._replace)  # None: no compiled twin
+        self._exhausted = False  # the compiled loop's last birth found no new child
         # the noise is keyed by the run's seed (a SeedSequence's entropy, if given one)
         noise_seed = seed.entropy if isinstance(seed, np.random.SeedSequence) else seed
         if not isinstance(noise_seed, int | np.integer):
@@ -180,12 +181,19 @@ class SteadyStateGP:
         :meth:`step`."""
         if self.done:
             raise RuntimeError("the run is complete")
+        if self._exhausted:
+            self._raise_exhausted()
         if self.born == 0 or not self._compiled_loop():
             return self.step(limit)
         n = self.cfg.individuals - self.born
         if limit is not None:
             n = max(1, min(n, limit))
         return self._births_compiled(n)
+
+    def _raise_exhausted(self) -> None:
+        self._exhausted = False
+        raise TriesExhaustedError(f"no new unique offspring within {self.cfg.max_breed_tries} "
+                                  "tries: the pool has converged")
 
     def _births_compiled(self, n: int) -> Births:
         c, v, pool = self.cfg, self.cfg.variation, self.pool
@@ -235,9 +243,10 @@ class SteadyStateGP:
                 self.case_score[slot] = score[k]
         pool.changed.clear()  # the compiled loop wrote the store's rows itself
         self.born += made
-        if made < n:
-            raise TriesExhaustedError(f"no new unique offspring within {c.max_breed_tries} "
-                                      "tries: the pool has converged")
+        if made < n:  # birth ``made`` failed: raise now, or at the next call (as step does)
+            self._exhausted = made > 0
+            if not made:
+                self._raise_exhausted()
         return Births(np.arange(first, first + made), parents, kids, score, steps, cause,
                       cells, fit, inserted, replaced,
                       int(steps.sum() + (cause != 0).sum()))

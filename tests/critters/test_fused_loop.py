@@ -246,3 +246,29 @@ def test_uniform_rows_are_the_sampler_draws(seed, k, n_pool, rows):
     mixed = Sampler("uniform:0.5,hall_of_fame:0.5", 7)
     assert mixed.draw_rows(b, f, 3, k, rows) == [mixed.draw(a, f, 3, k) for _ in range(rows)]
     assert same_state(a, b)
+
+
+def test_compiled_births_raise_where_step_raises():
+    """A converged pool: ``step_many`` returns the births made before the one that found no
+    new child, then raises as ``step`` does at that birth, with the same draws."""
+    from coevo.critters.gp import GPConfig
+
+    cfg = GPConfig(pool_size=8, individuals=5000, batch_size=1, max_breed_tries=3,
+                   variation=VariationConfig(max_size=6),
+                   generator=GeneratorConfig(max_size=6, min_depth=1, max_depth=2))
+    a, b = _gp_pair(cfg, 4)
+    made_a = 0
+    try:
+        while True:
+            a.step()
+            made_a += 1
+    except TriesExhaustedError:
+        pass
+    made_b = 0
+    try:
+        while True:
+            made_b += len(b.step_many(1000).ids)
+    except TriesExhaustedError:
+        pass
+    assert 0 < made_a == made_b and a.born == b.born
+    assert same_state(a.rng_breed, b.rng_breed) and same_state(a.rng_replace, b.rng_replace)
