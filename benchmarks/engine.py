@@ -170,7 +170,7 @@ def main(argv=None) -> int:
     # -- program preparation, outside the clocks ----------------------------------------
     t0 = time.perf_counter()
     for p in programs:
-        p.code  # noqa: B018  (bytecode, cached on the Program)
+        p.run_code  # noqa: B018  (the engine's bytecode, cached on the Program)
     t_bytecode = time.perf_counter() - t0
     trees = [deap_peer.program_to_tree(p) for p in programs]
     t0 = time.perf_counter()

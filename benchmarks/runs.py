@@ -18,7 +18,8 @@ comparable on a shared machine):
    ``simulate_batch(..., pairs=...)`` on all cores (what the run's batches use); steps
    checked equal.
 3. The steady-state loop per individual: DEAP (``tools.selTournament``, ``gp.cxOnePoint``,
-   ``PrimitiveTree``, the model of ``deap_peer.py``) against coevo's ``SteadyStateGP``, on
+   ``PrimitiveTree``, the model of ``deap_peer.py``) against coevo's ``SteadyStateGP``
+   (``step_many``, what a run calls: the compiled loop of births), on
    bilat-pool-1's settings (pool 1000, tournaments of 7, inverse-tournament replacement of
    7, size limit 200, unique offspring), from the same evaluated initial pool, for 2000
    births each. ``ratio_vs_deap`` = DEAP seconds per birth / coevo seconds per birth.
@@ -83,7 +84,7 @@ def timed_run(path: str, seed: int, sets: list[str]) -> tuple[float, Path]:
 def prepared(texts) -> list:
     progs = [coevo.parse(t) for t in texts]
     for p in progs:
-        p.packed  # noqa: B018 - bytecode before the clock
+        p.run_code  # noqa: B018 - the engine's bytecode before the clock
     return progs
 
 
@@ -239,7 +240,7 @@ def segments(n_programs: int) -> dict:
     rng = np.random.default_rng(np.random.SeedSequence(7))
     progs = ramped_programs(rng, n_programs)
     for p in progs:
-        p.packed  # noqa: B018
+        p.run_code  # noqa: B018
     out = {}
     for n in (20, 132):
         case = [(clutter(n, rng), (20.0, 4.0, 0.25))]
