@@ -10,6 +10,7 @@ import numpy as np
 
 from coevo.layouts.genome import Layout, LayoutConfig
 from coevo.layouts.operators import breed_layout, random_layout, random_starts
+from coevo.pools import kernels
 from coevo.pools.config import PoolConfig
 from coevo.pools.pool import Pool
 from coevo.pools.selection import SELECTION
@@ -53,9 +54,15 @@ class LayoutSpecies:
         parents = np.empty((n, 2), dtype=np.int64)
         rejections: Counter = Counter()
         forbidden = set(pool.keys)
+        code = kernels.SELECT_CODES.get(self.pool_cfg.selection)
+        if code is not None:
+            pf = np.ascontiguousarray(pf, dtype=np.float64)
         for i in range(n):
-            a = self._select(rng, pf, tsize)
-            b = self._select(rng, pf, tsize)
+            if code is None:
+                a = self._select(rng, pf, tsize)
+                b = self._select(rng, pf, tsize)
+            else:  # the same draws, one compiled call
+                a, b = kernels.select_pair(rng, pf, tsize, code)
             kid, rej = breed_layout(rng, pool.genomes[a], pool.genomes[b], self.genome,
                                     forbidden)
             rejections.update(rej)
