@@ -432,7 +432,8 @@ class Coevolution:
             return {"genomes": [enc(g) for g in side.pool.genomes], "ids": list(side.pool.ids),
                     "fitness": side.pool.fitness.tolist(),
                     "records": [list(rec) for rec in side.records],  # tuples: arrays
-                    "hof": side.hof, "hof_genomes": [enc(g) for g in side.hof_genomes],
+                    "hof": [dict(h) for h in side.hof],  # a snapshot: the hall grows
+                    "hof_genomes": [enc(g) for g in side.hof_genomes],
                     "next_id": side.next_id, "births": side.births}
         return {"epochs_done": self.epochs_done, "encounter_count": self.encounters.count,
                 "sides": {side.name: side_state(side) for side in self.sides},

@@ -10,7 +10,7 @@ from coevo.coevolution.config import CoevolveConfig
 from coevo.coevolution.loop import Coevolution, EpochLog
 from coevo.runs.config import ConfigError, dump_toml, from_dict, to_dict
 from coevo.runs.folder import RunFolder, write_checkpoint
-from coevo.runs.io import read_json, write_json, write_text
+from coevo.runs.io import OrderedWriter, read_json, write_json, write_text
 from coevo.runs.kinds import RUN_KINDS
 from coevo.runs.memory import BASELINE
 from coevo.runs.replay import format_replay, noise_note, read_program, replay
@@ -39,6 +39,7 @@ class CoevolveRun:
         self.loop = Coevolution(cfg)
         self.critter_steps = 0
         self.elapsed = 0.0
+        self._writer = OrderedWriter()
 
     @property
     def done(self) -> bool:
@@ -75,24 +76,45 @@ class CoevolveRun:
                     f.unlink()
 
     def _write_epoch(self, log: EpochLog) -> None:
+        """The epoch's table parts, champions and checkpoint, written in the background
+        (in that order, each atomically) while the next epoch runs; built here, from
+        snapshots."""
+        self._writer.wait()
         e, out = log.epoch, self.folder.path
-        write_part(out, table("coevolve", "births"), e, log.births.columns())
-        write_part(out, table("coevolve", "encounters"), e, log.encounters.columns())
-        write_part(out, table("coevolve", "epochs"), e, log.stats)
-        write_part(out, table("coevolve", "rejections"), e,
-                   [{"pool": pool, "epoch": e, "reason": r, "count": int(c)}
-                    for pool, counts in log.rejections.items()
-                    for r, c in sorted(counts.items())])
+        parts = [(table("coevolve", "births"), log.births.columns()),
+                 (table("coevolve", "encounters"), log.encounters.columns()),
+                 (table("coevolve", "epochs"), log.stats),
+                 (table("coevolve", "rejections"),
+                  [{"pool": pool, "epoch": e, "reason": r, "count": int(c)}
+                   for pool, counts in log.rejections.items()
+                   for r, c in sorted(counts.items())])]
+        champions = []
         for side in self.loop.sides:
             ident, genome = log.champions[side.name]
             suffix, text = side.species.champion_file(genome, ident, e, self.cfg.experiment)
-            write_text(self.folder.champions / f"{side.name}-epoch{e:04d}.{suffix}", text)
-        write_checkpoint(self.folder.checkpoint, {
-            "loop": self.loop.state(), "critter_steps": self.critter_steps,
-            "elapsed": self.elapsed})
+            champions.append((self.folder.champions / f"{side.name}-epoch{e:04d}.{suffix}",
+                              text))
+        state = {"loop": self.loop.state(), "critter_steps": self.critter_steps,
+                 "elapsed": self.elapsed}
+        checkpoint = self.folder.checkpoint
+
+        def write() -> None:
+            for tab, rows in parts:
+                write_part(out, tab, e, rows)
+            for path, text in champions:
+                write_text(path, text)
+            write_checkpoint(checkpoint, state)
+
+        self._writer.submit(write)
 
     def run(self, progress: Callable[[dict], None] | None = None,
             stop_after: int | None = None) -> None:
+        try:
+            self._run(progress, stop_after)
+        finally:
+            self._writer.wait()
+
+    def _run(self, progress: Callable[[dict], None] | None, stop_after: int | None) -> None:
         epochs = 0
         while not self.loop.done:
             t0 = time.perf_counter()
@@ -109,6 +131,7 @@ class CoevolveRun:
             epochs += 1
             if stop_after is not None and epochs >= stop_after:
                 return
+        self._writer.wait()  # run.json after every other file
         write_json(self.folder.run_json, {
             "experiment": self.cfg.experiment, "seed": self.cfg.seed, "kind": "coevolve",
             "epochs": self.loop.epochs_done, "births": self.loop.births,

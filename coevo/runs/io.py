@@ -11,6 +11,7 @@ from __future__ import annotations
 import json
 import os
 import tempfile
+import threading
 from pathlib import Path
 
 import pandas as pd
@@ -54,3 +55,42 @@ def write_parquet(path: str | Path, df: pd.DataFrame) -> None:
 
 def read_json(path: str | Path):
     return json.loads(Path(path).read_text())
+
+
+class OrderedWriter:
+    """Writes a run's files on one background thread, one job after another in the order
+    given, while the run computes on: the files a reader (or a resumed run) can see are a
+    prefix of what the run wrote, as when it writes them itself, since each job writes its
+    files atomically in order and a job whose predecessor failed writes nothing.
+
+    :meth:`submit` first waits for the job before it (one job in flight: its data is a
+    snapshot the caller no longer changes) and raises that job's error, if any;
+    :meth:`wait` waits for the last one (call it before the run returns, normally or not).
+    """
+
+    def __init__(self) -> None:
+        self._thread: threading.Thread | None = None
+        self._error: BaseException | None = None
+
+    def _run(self, job) -> None:
+        try:
+            job()
+        except BaseException as e:  # raised in the run's thread by the next submit or wait
+            self._error = e
+
+    def wait(self) -> None:
+        """Block until the job in flight is done; raise its error (once)."""
+        if self._thread is not None:
+            self._thread.join()
+            self._thread = None
+        if self._error is not None:
+            e, self._error = self._error, None
+            raise e
+
+    def submit(self, job) -> None:
+        """Run ``job()`` (a function writing files) after the previous job, in the
+        background."""
+        self.wait()
+        self._thread = threading.Thread(target=self._run, args=(job,), name="coevo-writer",
+                                        daemon=True)
+        self._thread.start()

@@ -15,7 +15,7 @@ from coevo.critters.gp import Births, GPConfig, SteadyStateGP
 from coevo.engine.trial import CAUSES
 from coevo.runs.config import ConfigError, dump_toml, from_dict, to_dict
 from coevo.runs.folder import RunFolder, write_checkpoint
-from coevo.runs.io import read_json, write_json, write_parquet, write_text
+from coevo.runs.io import OrderedWriter, read_json, write_json, write_parquet, write_text
 from coevo.runs.kinds import RUN_KINDS
 from coevo.runs.memory import BASELINE
 from coevo.runs.replay import format_replay, noise_note, read_program, replay
@@ -103,6 +103,7 @@ class EvolveRun:
         self.critter_steps = 0
         self.elapsed = 0.0
         self._next_summary = cfg.summary_every
+        self._writer = OrderedWriter()
 
     # -- progress --------------------------------------------------------------------
     @property
@@ -175,23 +176,38 @@ class EvolveRun:
                    for k, v in enumerate(self.gp.case_score[best])}}
 
     def _flush(self) -> None:
+        self._writer.wait()  # the last flush's files are written: its frames are free
         births = pd.concat([*self.births, self._births_frame(self._pending)],
                            ignore_index=True)
         self._pending = []
         self.births = [births]
-        write_parquet(self.folder.table("births"), births)
-        write_parquet(self.folder.table("summary"),
-                      SUMMARY.frame(self.summary, len(self.cases)))
+        summary = SUMMARY.frame(self.summary, len(self.cases))
         pool = self.gp.pool
-        write_text(self.folder.best, pool.keys[pool.best()] + "\n")
-        write_checkpoint(self.folder.checkpoint, {
-            "gp": self.gp.state(), "summary": self.summary,
-            "critter_steps": self.critter_steps, "elapsed": self.elapsed,
-            "next_summary": self._next_summary})
+        best = pool.keys[pool.best()] + "\n"
+        state = {"gp": self.gp.state(), "summary": list(self.summary),
+                 "critter_steps": self.critter_steps, "elapsed": self.elapsed,
+                 "next_summary": self._next_summary}
+        folder = self.folder
+
+        def write() -> None:  # snapshots: nothing here changes after this flush
+            write_parquet(folder.table("births"), births)
+            write_parquet(folder.table("summary"), summary)
+            write_text(folder.best, best)
+            write_checkpoint(folder.checkpoint, state)
+
+        # the files are written while the run goes on (in order, atomically, the checkpoint
+        # last; run() waits for them before it returns)
+        self._writer.submit(write)
 
     def run(self, progress: Callable[[dict], None] | None = None,
             stop_after: int | None = None) -> None:
         """Run to the configured number of individuals (or ``stop_after`` more batches)."""
+        try:
+            self._run(progress, stop_after)
+        finally:
+            self._writer.wait()
+
+    def _run(self, progress: Callable[[dict], None] | None, stop_after: int | None) -> None:
         batches = 0
         while not self.gp.done:
             t0 = time.perf_counter()
@@ -216,6 +232,7 @@ class EvolveRun:
             batches += 1
             if stop_after is not None and batches >= stop_after:
                 return
+        self._writer.wait()  # run.json after every other file
         write_json(self.folder.run_json, {
             "experiment": self.cfg.experiment, "seed": self.cfg.seed, "kind": "evolve",
             "individuals": self.gp.born, "critter_steps": self.critter_steps,
