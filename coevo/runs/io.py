@@ -66,9 +66,11 @@ class OrderedWriter:
     :meth:`submit` first waits for the job before it (one job in flight: its data is a
     snapshot the caller no longer changes) and raises that job's error, if any;
     :meth:`wait` waits for the last one (call it before the run returns, normally or not).
+    With ``background=False`` a job runs in :meth:`submit` itself.
     """
 
-    def __init__(self) -> None:
+    def __init__(self, background: bool = True) -> None:
+        self.background = background
         self._thread: threading.Thread | None = None
         self._error: BaseException | None = None
 
@@ -91,6 +93,9 @@ class OrderedWriter:
         """Run ``job()`` (a function writing files) after the previous job, in the
         background."""
         self.wait()
+        if not self.background:
+            job()
+            return
         self._thread = threading.Thread(target=self._run, args=(job,), name="coevo-writer",
                                         daemon=True)
         self._thread.start()

@@ -103,7 +103,11 @@ class EvolveRun:
         self.critter_steps = 0
         self.elapsed = 0.0
         self._next_summary = cfg.summary_every
-        self._writer = OrderedWriter()
+        # written in the run's thread: its flushes rewrite the whole births table, and
+        # pyarrow's encoding threads beside the compiled loop made a 40000-individual run
+        # slower on 2 busy cores (7.8 s against 6.8 s), where the host-parasite run's many
+        # small files gain (coevolve.py)
+        self._writer = OrderedWriter(background=False)
 
     # -- progress --------------------------------------------------------------------
     @property
@@ -195,9 +199,7 @@ class EvolveRun:
             write_text(folder.best, best)
             write_checkpoint(folder.checkpoint, state)
 
-        # the files are written while the run goes on (in order, atomically, the checkpoint
-        # last; run() waits for them before it returns)
-        self._writer.submit(write)
+        self._writer.submit(write)  # in order, atomically, the checkpoint last
 
     def run(self, progress: Callable[[dict], None] | None = None,
             stop_after: int | None = None) -> None:

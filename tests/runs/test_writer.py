@@ -44,3 +44,9 @@ def test_an_error_is_raised_once_and_stops_later_jobs():
     w.submit(lambda: done.append("later"))
     w.wait()
     assert done == ["later"]
+
+
+def test_without_background_a_job_runs_in_submit():
+    w, done = OrderedWriter(background=False), []
+    w.submit(lambda: done.append(threading.current_thread().name))
+    assert done == [threading.current_thread().name]
