@@ -27,6 +27,10 @@ from coevo.pools.aggregators import AGGREGATORS, aggregate_rows
 from coevo.pools.pool import Pool
 from coevo.pools.selection import REPLACEMENT
 
+#: nodes at most in the compiled loop's program store (pool size times size limit) and in
+#: one call's children (births times size limit): larger runs go batch by batch
+_STORE_NODES = 1 << 22
+
 #: the registered replacement rules that have a compiled twin
 _REPLACE_CODE = {REPLACEMENT[name]: code for name, code in kernels.REPLACE_CODES.items()}
 
@@ -169,6 +173,7 @@ class SteadyStateGP:
         aggregate, and selection and replacement rules with compiled twins."""
         c = self.cfg
         return (c.batch_size == 1 and not c.variation.mutation_rate > 0.0
+                and c.variation.max_size * max(len(self.pool), 1) <= _STORE_NODES
                 and self.n_cases == 1 and c.score == "paper"
                 and c.aggregate in ("mean", "min", "max", "median")
                 and self._replace_code is not None
@@ -188,7 +193,7 @@ class SteadyStateGP:
         n = self.cfg.individuals - self.born
         if limit is not None:
             n = max(1, min(n, limit))
-        return self._births_compiled(n)
+        return self._births_compiled(min(n, max(1, _STORE_NODES // self.cfg.variation.max_size)))
 
     def _raise_exhausted(self) -> None:
         self._exhausted = False

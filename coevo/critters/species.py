@@ -17,6 +17,9 @@ from coevo.pools.pool import Pool
 from coevo.pools.selection import SELECTION
 from coevo.pools.species import SPECIES
 
+#: nodes at most in the children's buffers of one compiled breeding call
+_BATCH_NODES = 1 << 22
+
 
 class ProgramStore:
     """A pool's programs as 2-d arrays (row ``s``: slot ``s``, ``lens[s]`` nodes), what the
@@ -100,7 +103,8 @@ def breed_unique(rng: np.random.Generator, pool: Pool[Program], n: int, select, 
     kids: list[Program] = []
     parents = np.empty((n, 2), dtype=np.int64)
     pending: set[str] = set()
-    if code is not None and not variation.mutation_rate > 0.0 and len(genomes):
+    if (code is not None and not variation.mutation_rate > 0.0 and len(genomes)
+            and n * max_size <= _BATCH_NODES):
         # the batch in one compiled call, duplicates found by the programs' arrays (what
         # their texts are equal by; tested): the same draws, the same children
         store = _store(pool)

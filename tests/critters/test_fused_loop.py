@@ -272,3 +272,18 @@ def test_compiled_births_raise_where_step_raises():
         pass
     assert 0 < made_a == made_b and a.born == b.born
     assert same_state(a.rng_breed, b.rng_breed) and same_state(a.rng_replace, b.rng_replace)
+
+
+def test_large_size_limits_go_batch_by_batch():
+    """A store beyond the compiled loop's bound (pool size times size limit) is not made:
+    ``step_many`` is ``step`` then."""
+    from coevo.critters.gp import _STORE_NODES, GPConfig
+
+    cfg = GPConfig(pool_size=60, individuals=70, batch_size=1,
+                   variation=VariationConfig(max_size=_STORE_NODES // 60 + 1),
+                   generator=GeneratorConfig(max_size=30))
+    a, b = _gp_pair(cfg, 3)
+    assert not b._compiled_loop()
+    assert len(b.step_many().ids) == 1
+    a.step()
+    assert a.pool.keys == b.pool.keys
