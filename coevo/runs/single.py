@@ -103,10 +103,10 @@ class EvolveRun:
         self.critter_steps = 0
         self.elapsed = 0.0
         self._next_summary = cfg.summary_every
-        # written in the run's thread: its flushes rewrite the whole births table, and
-        # pyarrow's encoding threads beside the compiled loop made a 40000-individual run
-        # slower on 2 busy cores (7.8 s against 6.8 s), where the host-parasite run's many
-        # small files gain (coevolve.py)
+        # written in the run's thread: its flushes rewrite the whole births table, and in
+        # the background a 40000-individual run on 2 busy cores was no faster (7.0 s
+        # against 7.1 s, mean of 7 runs each), where the host-parasite run's many small
+        # files gain (coevolve.py)
         self._writer = OrderedWriter(background=False)
 
     # -- progress --------------------------------------------------------------------
