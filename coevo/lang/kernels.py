@@ -370,10 +370,93 @@ def eval_pure(cop, cia, cfa):
 def fold_pure(op, arity, value, size):
     """The prefix program with every subtree that neither looks nor turns (and is not a
     lone constant) replaced by one constant node holding the value the interpreter
-    computes for it (:func:`eval_pure` of its bytecode). Such a subtree has no effect and
-    the same value at every step, so the folded program's trials are the program's, bit
-    for bit; the folded constants may be non-finite (then they are what the subtree
-    gives, as the interpreter would)."""
+    computes for it. Such a subtree has no effect and the same value at every step, so
+    the folded program's trials are the program's, bit for bit; the folded constants may
+    be non-finite (then they are what the subtree gives, as the interpreter would).
+
+    The values come from one right-to-left pass over the nodes with the interpreter's
+    operations in its order (``+``, ``-`` and ``*`` left to right from the first argument,
+    unary ``-`` a negation, ``+`` and ``*`` of nothing 0 and 1, protected ``%``, ``iflte``
+    the value of the branch it takes): :func:`eval_pure` of the subtree's bytecode, which
+    the tests hold it to."""
+    n = op.shape[0]
+    pure = np.ones(n, np.bool_)
+    val = np.empty(n, np.float64)
+    stack = np.empty(n + 1, np.float64)  # values of the subtrees to the right, top last
+    sp = 0
+    for i in range(n - 1, -1, -1):
+        o = op[i]
+        k = arity[i]
+        if o == oc.LOOK or o == oc.TURN:
+            pure[i] = False
+        else:
+            j = i + 1
+            for _ in range(k):
+                if not pure[j]:
+                    pure[i] = False
+                j += size[j]
+        # the arguments, first to last, are stack[sp - 1], stack[sp - 2], ...
+        v = 0.0
+        if not pure[i]:
+            v = 0.0
+        elif o == oc.CONST:
+            v = value[i]
+        elif o == oc.ADD:
+            if k == 0:
+                v = 0.0
+            else:
+                v = stack[sp - 1]
+                for a in range(2, k + 1):
+                    v += stack[sp - a]
+        elif o == oc.SUB:
+            if k == 1:
+                v = -stack[sp - 1]
+            else:
+                v = stack[sp - 1]
+                for a in range(2, k + 1):
+                    v -= stack[sp - a]
+        elif o == oc.MUL:
+            if k == 0:
+                v = 1.0
+            else:
+                v = stack[sp - 1]
+                for a in range(2, k + 1):
+                    v *= stack[sp - a]
+        elif o == oc.DIV:
+            b = stack[sp - 2]
+            v = 1.0 if b == 0.0 else stack[sp - 1] / b
+        elif o == oc.ABS:
+            v = abs(stack[sp - 1])
+        elif o == oc.IFLTE:
+            v = stack[sp - 3] if stack[sp - 1] <= stack[sp - 2] else stack[sp - 4]
+        sp -= k
+        stack[sp] = v
+        sp += 1
+        val[i] = v
+    f_op = np.empty(n, op.dtype)
+    f_ar = np.empty(n, arity.dtype)
+    f_val = np.empty(n, value.dtype)
+    m = 0
+    i = 0
+    while i < n:
+        if pure[i] and op[i] != oc.CONST:
+            f_op[m] = oc.CONST
+            f_ar[m] = 0
+            f_val[m] = val[i]
+            i += size[i]
+        else:
+            f_op[m] = op[i]
+            f_ar[m] = arity[i]
+            f_val[m] = value[i]
+            i += 1
+        m += 1
+    return f_op[:m].copy(), f_ar[:m].copy(), f_val[:m].copy()
+
+
+@nb.njit(**_JIT)
+def fold_pure_by_bytecode(op, arity, value, size):
+    """:func:`fold_pure` by its definition: each maximal pure subtree compiled and run by
+    :func:`eval_pure` (slower; kept for the tests)."""
     n = op.shape[0]
     pure = np.ones(n, np.bool_)
     for i in range(n - 1, -1, -1):

@@ -51,6 +51,21 @@ def test_folded_bytecode_runs_the_same_trials(seed, depth):
 
 
 @settings(max_examples=60, deadline=None)
+@given(st.integers(0, 2**32 - 1), st.sampled_from([4, 6, 9]))
+def test_one_pass_folding_is_folding_by_the_interpreter(seed, depth):
+    """The one right-to-left pass gives the constants the interpreter computes for each
+    pure subtree's bytecode, bit for bit (nan and the signs of zeros included)."""
+    rng = np.random.default_rng(seed)
+    cfg = GeneratorConfig(terminals=ODD, max_depth=depth, max_size=400)
+    for _ in range(20):
+        p = random_program(rng, cfg)
+        got = kernels.fold_pure(p.op, p.arity, p.value, p.size)
+        want = kernels.fold_pure_by_bytecode(p.op, p.arity, p.value, p.size)
+        for g, w in zip(got, want, strict=True):
+            assert g.dtype == w.dtype and np.array_equal(g.view(np.uint8), w.view(np.uint8))
+
+
+@settings(max_examples=60, deadline=None)
 @given(st.integers(0, 2**32 - 1))
 def test_folded_constants_are_the_interpreters_values(seed):
     rng = np.random.default_rng(seed)
@@ -70,3 +85,17 @@ def test_folded_constants_are_the_interpreters_values(seed):
             cop, cia, cfa = p.code
             assert np.float64(f_val[0]).tobytes() == np.float64(
                 kernels.eval_pure(cop, cia, cfa)).tobytes()
+
+
+def test_folding_every_arity_and_odd_value():
+    texts = ["(+)", "(*)", "(- 3)", "(+ 1 2 3)", "(* 2 3 4)", "(- 1 2 3)", "(% 1 0)",
+             "(% 0 -0.0)", "(% 1e300 1e-300)", "(- (* 1e300 1e300) (* 1e300 1e300))",
+             "(iflte (- (* 1e300 1e300) (* 1e300 1e300)) 0 1 2)", "(iflte 1 2 3 4)",
+             "(iflte 2 1 3 4)", "(abs -0.0)", "(- 0)", "(+ -0.0)", "(* -0.0 5)"]
+    for t in texts:
+        for wrap in ("{}", "(turn {})", "(look-for-obstacle (+ {} (turn 1) {}))"):
+            p = coevo.parse(wrap.format(t, t))
+            got = kernels.fold_pure(p.op, p.arity, p.value, p.size)
+            want = kernels.fold_pure_by_bytecode(p.op, p.arity, p.value, p.size)
+            for g, w in zip(got, want, strict=True):
+                assert np.array_equal(g.view(np.uint8), w.view(np.uint8)), t
