@@ -14,8 +14,6 @@ import math
 import numba as nb
 import numpy as np
 
-from coevo.lang import kernels as lk
-
 _JIT = {"cache": True, "nogil": True}
 
 #: rule codes of the compiled rules, by the registered names
@@ -92,32 +90,6 @@ def replace_slots(rng, fitness, size, code, fits, take, update):
             if update:
                 fitness[slot] = fits[i]
     return out
-
-
-@nb.njit(**_JIT)
-def breed_child(rng, fitness, tsize, sel_code, crossover_rate, p_internal, ops, ars, vals,
-                lens, max_size, max_tries):
-    """Up to ``max_tries`` tries of the compiled breeding rule over a flat program store
-    (slot ``s`` is ``ops[s, :lens[s]]``, ``ars``, ``vals``): two parents by
-    :func:`select_pair`, then ``crossover_arrays``; a try whose child is longer than
-    ``max_size`` is dropped and the next one made. Returns ``(tries, mother, father,
-    crossed, op, arity, value)`` of the first child within the limit (the arrays empty when
-    not crossed: the child is the mother), ``mother = -1`` if none. The draws are those of
-    the Python loop (``select`` twice, then ``breed_fast`` without mutation)."""
-    for t in range(max_tries):
-        a = select(rng, fitness, tsize, sel_code)
-        b = select(rng, fitness, tsize, sel_code)
-        la = lens[a]
-        lb = lens[b]
-        crossed, op, ar, val = lk.crossover_arrays(
-            rng, crossover_rate, p_internal, ops[a, :la], ars[a, :la], vals[a, :la],
-            ops[b, :lb], ars[b, :lb], vals[b, :lb])
-        n = op.shape[0] if crossed else la
-        if n > max_size:
-            continue
-        return t + 1, a, b, crossed, op, ar, val
-    e_op = ops[0, :0].copy()
-    return max_tries, -1, -1, False, e_op, ars[0, :0].copy(), vals[0, :0].copy()
 
 
 @nb.njit(**_JIT)
