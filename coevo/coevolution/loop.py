@@ -19,14 +19,18 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from coevo.coevolution.config import CoevolveConfig
-from coevo.coevolution.encounters import ROLES, Encounters
+from coevo.coevolution.encounters import ROLES, ColumnRows, Encounters
 from coevo.coevolution.sampling import Sampler, shared_sample
 from coevo.critters.species import CritterSpecies
 from coevo.layouts.species import LayoutSpecies
+from coevo.pools import kernels
 from coevo.pools.aggregators import AGGREGATORS, agg_min, aggregate_1d
 from coevo.pools.pool import Pool
 from coevo.pools.selection import REPLACEMENT
 from coevo.pools.species import Species
+
+#: the registered replacement rules that have a compiled twin
+_REPLACE_CODE = {REPLACEMENT[name]: code for name, code in kernels.REPLACE_CODES.items()}
 
 
 def fitness_entropy(fitness: np.ndarray, bins: int = 100) -> float:
@@ -99,8 +103,8 @@ class EpochLog:
     """Rows produced by one epoch (epoch 0: the initial pools), column lists per table."""
 
     epoch: int
-    births: list[dict] = field(default_factory=list)
-    encounters: list[dict] = field(default_factory=list)
+    births: ColumnRows = field(default_factory=ColumnRows)  # iterates row dicts
+    encounters: ColumnRows = field(default_factory=ColumnRows)  # iterates row dicts
     rejections: dict[str, Counter] = field(default_factory=dict)  # pool -> reason -> count
     stats: list[dict] = field(default_factory=list)
     champions: dict = field(default_factory=dict)  # pool -> (id, genome)
@@ -147,6 +151,10 @@ class Coevolution:
         return aggregate_1d(self._agg[side.name],
                             np.asarray([s for _, s in record], dtype=np.float64))
 
+    def _fitness_of(self, side: Side, scores: np.ndarray) -> float:
+        """:meth:`_fitness` of a record whose scores are ``scores`` (float64, 1-d)."""
+        return aggregate_1d(self._agg[side.name], np.array(scores, dtype=np.float64))
+
     def _play(self, log: EpochLog, members, pairs, initiator: str):
         scores, survived, rows, work = self.encounters.play(
             members, np.asarray(pairs, dtype=np.int64).reshape(-1, 2), log.epoch, initiator)
@@ -156,18 +164,32 @@ class Coevolution:
 
     def _credit(self, side: Side, ident: int, opponent: int, score: float) -> None:
         """Record an encounter on an opponent, if it is still in its pool."""
-        slot = side.slot_of.get(ident)
-        if slot is not None:
-            v = float(score)
-            side.records[slot].append((opponent, v))
-            values = side.values[slot]
-            values.append(v)
-            agg = self._agg[side.name]
-            if agg is agg_min:  # a running min is the min, exactly
-                fit = min(float(side.pool.fitness[slot]), v)
+        self._credit_all(side, [ident], [opponent], [float(score)])
+
+    def _credit_all(self, side: Side, idents: list[int], opponents: list[int],
+                    scores: list[float]) -> None:
+        """Record encounters ``(opponent, score)`` on the members ``idents`` still in the
+        pool, in order, then set each credited member's fitness once: the aggregate of its
+        whole record, what crediting one at a time leaves (no fitness of this side is read
+        in between: the batch reads and changes only the other side's)."""
+        slot_of, records, values = side.slot_of, side.records, side.values
+        fitness = side.pool.fitness
+        running = self._agg[side.name] is agg_min
+        touched: dict[int, float] = {}
+        for ident, opponent, v in zip(idents, opponents, scores, strict=True):
+            slot = slot_of.get(ident)
+            if slot is None:
+                continue
+            records[slot].append((opponent, v))
+            values[slot].append(v)
+            if running:  # a running min is the min, exactly
+                touched[slot] = min(touched.get(slot, float(fitness[slot])), v)
             else:
-                fit = aggregate_1d(agg, np.asarray(values, dtype=np.float64))
-            side.pool.set_fitness(slot, fit)
+                touched[slot] = 0.0
+        agg = self._agg[side.name]
+        for slot, low in touched.items():
+            side.pool.set_fitness(slot, low if running else
+                                  aggregate_1d(agg, np.asarray(values[slot], dtype=np.float64)))
 
     @staticmethod
     def shared_fitness(side: Side) -> np.ndarray:
@@ -216,11 +238,17 @@ class Coevolution:
                 opponent = members[1 - r][pair[1 - r]][0]
                 records[r][pair[r]].append((opponent, float(scores[t, r])))
         for r, side in enumerate(self.sides):
+            fits = []
             for (i, g), rec in zip(members[r], records[r], strict=True):
                 fit = self._fitness(side, rec)
                 side.add(g, i, rec, fit)
-                log.births.append(self._birth_row(side, i, 0, i, (-1, -1), g, rec, fit, -1))
-            side.next_id = side.births = len(members[r])
+                fits.append(fit)
+            n = len(members[r])
+            log.births.extend(self._birth_rows(
+                side, [i for i, _ in members[r]], 0, 0, np.full((n, 2), -1),
+                [g for _, g in members[r]], [len(rec) for rec in records[r]], fits,
+                [-1] * n))
+            side.next_id = side.births = n
         self._close_epoch(log)
         return log
 
@@ -255,16 +283,12 @@ class Coevolution:
             return [row] * n
         fit = other.pool.fitness
         out = []
-        for _ in range(1 if me.cfg.batch_opponents else n):
-            picks = me.sampler.draw(self.rng["opponents"], fit, len(other.hof),
-                                    self.cfg.encounters)
-            row = []
-            for where, idx in picks:
-                if where == "pool":
-                    row.append((other.pool.ids[idx], other.pool.genomes[idx]))
-                else:
-                    row.append((other.hof[idx]["id"], other.hof_genomes[idx]))
-            out.append(row)
+        rows = me.sampler.draw_rows(self.rng["opponents"], fit, len(other.hof),
+                                    self.cfg.encounters, 1 if me.cfg.batch_opponents else n)
+        ids, genomes = other.pool.ids, other.pool.genomes
+        for picks in rows:
+            out.append([(ids[i], genomes[i]) if where == "pool"
+                        else (other.hof[i]["id"], other.hof_genomes[i]) for where, i in picks])
         return out * n if me.cfg.batch_opponents else out
 
     def _batch(self, log: EpochLog, r: int, n: int) -> None:
@@ -281,53 +305,93 @@ class Coevolution:
         members: list = [None, None]
         members[r], members[1 - r] = list(zip(ids, kids, strict=True)), distinct
         pairs = np.empty((len(which), 2), dtype=np.int64)
-        for t, (i, j) in enumerate(which):
-            pairs[t, r], pairs[t, 1 - r] = i, j
+        if which:
+            w = np.asarray(which, dtype=np.int64)
+            pairs[:, r], pairs[:, 1 - r] = w[:, 0], w[:, 1]
         scores, survived = self._play(log, members, pairs, me.name)
         k = self.cfg.encounters
-        if me.cfg.fitness_sharing:  # all of the batch's opponents credited first
-            for i in range(n):
-                for (oid, _), v in zip(opps[i], scores[i * k:(i + 1) * k, 1 - r], strict=True):
-                    self._credit(other, oid, ids[i], v)
-            shared = self.shared_fitness(me)
+        opp_ids = [oid for row in opps for oid, _ in row]  # newborn by newborn
+        met = np.repeat(np.asarray(ids, dtype=np.int64), k).tolist()
+        theirs, mine = scores[:, 1 - r].tolist(), scores[:, r]
+        sharing = me.cfg.fitness_sharing
+        # the opponents are credited before any insertion: inserting reads and changes only
+        # this side's fitness, so the order between the two does not matter
+        self._credit_all(other, opp_ids, met, theirs)
+        shared = self.shared_fitness(me) if sharing else None
+        mcc = getattr(me.cfg, "minimal_criterion", False)
+        mine_list = mine.tolist()
+        fits = np.array([self._fitness_of(me, mine[i * k:(i + 1) * k]) for i in range(n)],
+                        dtype=np.float64)
+        take = np.ones(n, dtype=np.bool_)
+        if mcc:  # a newborn that all its critters survived, or none, is not inserted
+            lived = survived.reshape(n, k)
+            take = lived.any(axis=1) & ~lived.all(axis=1)
+        slots = self._slots(me, fits, take, shared)
+        replaced = []
+        first_birth = me.births
         for i in range(n):
-            s = scores[i * k:(i + 1) * k]
-            if not me.cfg.fitness_sharing:
-                for (oid, _), v in zip(opps[i], s[:, 1 - r], strict=True):
-                    self._credit(other, oid, ids[i], v)
-            record = [(oid, float(v)) for (oid, _), v in zip(opps[i], s[:, r], strict=True)]
-            if getattr(me.cfg, "minimal_criterion", False):
-                lived = survived[i * k:(i + 1) * k]
-                if lived.all() or not lived.any():
-                    log.rejections[me.name]["minimal_criterion"] += 1
-                    log.births.append(self._birth_row(me, ids[i], log.epoch, me.births,
-                                                      parents[i], kids[i], record,
-                                                      self._fitness(me, record), -1))
-                    me.births += 1
-                    continue
-            self._insert(log, me, kids[i], ids[i], parents[i], record,
-                         shared if me.cfg.fitness_sharing else None)
+            record = list(zip(opp_ids[i * k:(i + 1) * k], mine_list[i * k:(i + 1) * k],
+                              strict=True))
+            fit = float(fits[i])
+            if not take[i]:
+                log.rejections[me.name]["minimal_criterion"] += 1
+                replaced.append(-1)
+                me.births += 1
+                continue
+            replaced.append(self._insert(log, me, kids[i], ids[i], parents[i], record, shared,
+                                         fit, None if slots is None else int(slots[i])))
+        log.births.extend(self._birth_rows(me, ids, log.epoch, first_birth, parents, kids,
+                                           [k] * n, fits, replaced))
+
+    def _slots(self, side: Side, fits: np.ndarray, take: np.ndarray,
+               selection: np.ndarray | None) -> np.ndarray | None:
+        """The slots the newborns ``take`` will replace, drawn in one compiled call where
+        the rule has a compiled twin (None otherwise: :meth:`_insert` draws): inserting
+        newborn ``i`` puts ``fits[i]`` in its slot before the next draw, unless the draws
+        read a fixed ``selection`` array (fitness sharing's)."""
+        code = _REPLACE_CODE.get(REPLACEMENT[side.cfg.replacement])
+        if code is None:
+            return None
+        sel = side.pool.fitness if selection is None else selection
+        return kernels.replace_slots(self.rng["replace"], np.array(sel, dtype=np.float64),
+                                     side.cfg.replacement_size, code, fits, take,
+                                     selection is None)
 
     def _insert(self, log: EpochLog, side: Side, genome, ident: int, parents, record,
-                selection: np.ndarray | None = None) -> None:
-        fit = self._fitness(side, record)
-        slot = REPLACEMENT[side.cfg.replacement](
-            self.rng["replace"], side.pool.fitness if selection is None else selection,
-            side.cfg.replacement_size)
+                selection: np.ndarray | None = None, fit: float | None = None,
+                slot: int | None = None) -> int:
+        """Insert a newborn in ``slot`` (default: drawn now by the replacement rule), count
+        its birth; returns the id of the member it replaced (the caller logs the row)."""
+        if fit is None:
+            fit = self._fitness(side, record)
+        if slot is None:
+            slot = REPLACEMENT[side.cfg.replacement](
+                self.rng["replace"], side.pool.fitness if selection is None else selection,
+                side.cfg.replacement_size)
         old = side.replace(slot, genome, ident, record, fit)
-        log.births.append(self._birth_row(side, ident, log.epoch, side.births, parents, genome,
-                                          record, fit, old))
         side.births += 1
+        return int(old)
 
     @staticmethod
-    def _birth_row(side: Side, ident: int, epoch: int, birth: int, parents, genome, record,
-                   fitness: float, replaced: int) -> dict:
-        """One row of the births table; ``fitness`` is the aggregate of the newborn's own
+    def _birth_rows(side: Side, ids, epoch: int, first_birth: int, parents, genomes,
+                    encounters, fitness, replaced) -> dict[str, np.ndarray]:
+        """Rows of the births table, as columns, for newborns born one after another from
+        birth number ``first_birth``; ``fitness`` is the aggregate of each newborn's own
         first encounters (it changes later, as opponents meet it: see the encounters)."""
-        return {"pool": side.name, "id": int(ident), "epoch": epoch, "birth": int(birth),
-                "parent_a": int(parents[0]), "parent_b": int(parents[1]),
-                **side.species.describe(genome), "encounters": len(record),
-                "fitness": fitness, "replaced": int(replaced)}
+        n = len(ids)
+        desc = [side.species.describe(g) for g in genomes]
+        par = np.asarray(parents, dtype=np.int64).reshape(n, 2)
+        return {"pool": np.full(n, side.name, dtype=object),
+                "id": np.asarray(ids, dtype=np.int64),
+                "epoch": np.full(n, epoch, dtype=np.int64),
+                "birth": np.arange(first_birth, first_birth + n, dtype=np.int64),
+                "parent_a": par[:, 0].copy(), "parent_b": par[:, 1].copy(),
+                "genome": np.array([d["genome"] for d in desc], dtype=object),
+                "size": np.array([d["size"] for d in desc], dtype=np.int64),
+                "material": np.array([d["material"] for d in desc], dtype=np.float64),
+                "encounters": np.asarray(encounters, dtype=np.int64),
+                "fitness": np.asarray(fitness, dtype=np.float64),
+                "replaced": np.asarray(replaced, dtype=np.int64)}
 
     # -- epoch end -------------------------------------------------------------------
     def _close_epoch(self, log: EpochLog) -> None:
@@ -368,7 +432,8 @@ class Coevolution:
             return {"genomes": [enc(g) for g in side.pool.genomes], "ids": list(side.pool.ids),
                     "fitness": side.pool.fitness.tolist(),
                     "records": [list(rec) for rec in side.records],  # tuples: arrays
-                    "hof": side.hof, "hof_genomes": [enc(g) for g in side.hof_genomes],
+                    "hof": [dict(h) for h in side.hof],  # a snapshot: the hall grows
+                    "hof_genomes": [enc(g) for g in side.hof_genomes],
                     "next_id": side.next_id, "births": side.births}
         return {"epochs_done": self.epochs_done, "encounter_count": self.encounters.count,
                 "sides": {side.name: side_state(side) for side in self.sides},

@@ -6,15 +6,86 @@ from collections import Counter
 
 import numpy as np
 
+from coevo.critters import compiled
 from coevo.critters.config import CritterConfig
 from coevo.lang.generate import GeneratorConfig, ramped_programs
-from coevo.lang.program import Program, parse
+from coevo.lang.program import Program, parse, print_texts
 from coevo.lang.variation import VariationConfig, breed_fast
 from coevo.limits import TriesExhaustedError
 from coevo.pools import kernels
 from coevo.pools.pool import Pool
 from coevo.pools.selection import SELECTION
 from coevo.pools.species import SPECIES
+
+#: nodes at most in the children's buffers of one compiled breeding call
+_BATCH_NODES = 1 << 22
+
+
+class ProgramStore:
+    """A pool's programs as 2-d arrays (row ``s``: slot ``s``, ``lens[s]`` nodes), what the
+    compiled breeding reads; :meth:`sync` brings it up to date from the pool's changed
+    slots."""
+
+    def __init__(self) -> None:
+        self.ops = np.zeros((0, 0), np.int8)
+        self.ars = np.zeros((0, 0), np.int32)
+        self.vals = np.zeros((0, 0), np.float64)
+        self.lens = np.zeros(0, np.int64)
+        self.hashes = np.zeros(0, np.uint64)  # per row, kept once hash_rows() was called
+        self._hashed = False
+
+    def _rebuild(self, genomes: list[Program], min_width: int = 0) -> None:
+        n = len(genomes)
+        width = max(64, min_width, 2 * max((len(g) for g in genomes), default=1))
+        self.ops = np.zeros((max(n, 1), width), np.int8)
+        self.ars = np.zeros((max(n, 1), width), np.int32)
+        self.vals = np.zeros((max(n, 1), width), np.float64)
+        self.lens = np.zeros(max(n, 1), np.int64)
+        self.hashes = np.zeros(max(n, 1), np.uint64)
+        self._hashed = False
+        for s in range(n):
+            self._put(s, genomes[s])
+
+    def _put(self, s: int, g: Program) -> None:
+        m = len(g)
+        self.ops[s, :m] = g.op
+        self.ars[s, :m] = g.arity
+        self.vals[s, :m] = g.value
+        self.lens[s] = m
+        if self._hashed:
+            self.hashes[s] = compiled.program_hash(g.op, g.arity, g.value.view(np.int64), m)
+
+    def hash_rows(self) -> np.ndarray:
+        """:attr:`hashes` (``compiled.program_hash`` of every row, for the compiled loops'
+        uniqueness test), computed on first use, then kept up to date row by row."""
+        if not self._hashed:
+            compiled.hash_rows(self.ops, self.ars, self.vals.view(np.int64), self.lens,
+                               self.hashes)
+            self._hashed = True
+        return self.hashes
+
+    def sync(self, pool: Pool[Program], min_width: int = 0) -> None:
+        genomes, changed = pool.genomes, pool.changed
+        if len(genomes) != self.lens.shape[0] or self.ops.shape[1] < min_width or any(
+                len(genomes[s]) > self.ops.shape[1] for s in changed):
+            self._rebuild(genomes, min_width)
+        else:
+            for s in changed:
+                self._put(s, genomes[s])
+        changed.clear()
+
+
+def _store(pool: Pool[Program], min_width: int = 0) -> ProgramStore:
+    """The pool's :class:`ProgramStore`, rows at least ``min_width`` wide (made on first
+    use, kept on the pool)."""
+    store = getattr(pool, "_program_store", None)
+    if store is None:
+        store = pool._program_store = ProgramStore()
+        store._rebuild(pool.genomes, min_width)
+        pool.changed.clear()
+    else:
+        store.sync(pool, min_width)
+    return store
 
 
 def breed_unique(rng: np.random.Generator, pool: Pool[Program], n: int, select, tsize: int,
@@ -32,6 +103,27 @@ def breed_unique(rng: np.random.Generator, pool: Pool[Program], n: int, select, 
     kids: list[Program] = []
     parents = np.empty((n, 2), dtype=np.int64)
     pending: set[str] = set()
+    if (code is not None and not variation.mutation_rate > 0.0 and len(genomes)
+            and n * max_size <= _BATCH_NODES):
+        # the batch in one compiled call, duplicates found by the programs' arrays (what
+        # their texts are equal by; tested): the same draws, the same children
+        store = _store(pool)
+        made, op, ar, val, off, par = compiled.breed_batch(
+            rng, n, (pf, np.asarray(pool.ids, dtype=np.int64), store.hash_rows(), store.ops,
+                     store.ars, store.vals, store.lens),
+            (code, tsize, variation.crossover_rate, variation.p_internal, max_size,
+             max_tries))
+        if made < n:
+            raise TriesExhaustedError(f"no new unique offspring within {max_tries} tries: "
+                                      "the pool has converged")
+        texts = print_texts(op, ar, val, off)
+        bounds = off.tolist()
+        for k in range(n):
+            a, b = bounds[k], bounds[k + 1]
+            kid = Program.trusted(op[a:b].copy(), ar[a:b].copy(), val[a:b].copy())
+            kid.__dict__["text"] = texts[k]
+            kids.append(kid)
+        return kids, par
     for k in range(n):
         for _ in range(max_tries):
             if code is None:

@@ -11,7 +11,7 @@ import numpy as np
 
 from coevo.engine import numba_engine as ne
 from coevo.engine.trial import CAUSES, CELL, STEP_LIMIT, Trial, penalties, trial_score
-from coevo.lang.program import Program, parse
+from coevo.lang.program import Program, parse, prepare_code
 from coevo.limits import MAX_STEP_LIMIT
 from coevo.world.course import Course, CourseError, check_motion, check_pose, check_segments
 from coevo.world.draws import M64
@@ -169,7 +169,7 @@ def simulate(prog: Program | str, segments, start=None, step_limit: int = STEP_L
     steps = _check_step_limit(step_limit)
     cell = _check_cell(cell)
     ox, oy = _check_origin(origin) or coverage_origin(segs)
-    cop, cia, cfa = prog.code
+    cop, cia, cfa = prog.run_code
     trail = np.empty((steps + 1, 3), dtype=np.float64)
     stack = np.empty(len(cop) + 1, dtype=np.float64)
     grid = ne.build_broadphase(segs, np.array([0, len(segs)], dtype=np.int64))
@@ -235,15 +235,14 @@ def pack_programs(programs: Sequence[Program]) -> tuple[np.ndarray, ...]:
     if not programs:
         return (np.zeros(0, np.int32), np.zeros(0, np.int32), np.zeros(0, np.float64),
                 np.zeros(1, np.int64), 0)
-    packed = [p.packed for p in programs]
-    lens = np.array([len(c) for c in packed], dtype=np.int64) // 2
-    off = np.zeros(len(packed) + 1, dtype=np.int64)
+    prepare_code(programs)
+    codes = [p.run_code for p in programs]
+    lens = np.fromiter((c[0].shape[0] for c in codes), np.int64, len(codes))
+    off = np.zeros(len(codes) + 1, dtype=np.int64)
     np.cumsum(lens, out=off[1:])
-    allcode = np.concatenate(packed)
-    word = allcode[0::2]
-    cop = (word & 0xFF).astype(np.int32)
-    cia = (word >> 8).astype(np.int32)
-    cfa = np.ascontiguousarray(allcode[1::2]).view(np.float64)
+    cop = np.concatenate([c[0] for c in codes])
+    cia = np.concatenate([c[1] for c in codes])
+    cfa = np.concatenate([c[2] for c in codes])
     return cop, cia, cfa, off, int(lens.max())
 
 
@@ -288,6 +287,62 @@ def _expand_cases(cases) -> list[tuple[np.ndarray, tuple[float, float, float], o
         out.append((_segments_of(segs, f"case {k} segments"), check_pose(start, f"case {k} start"),
                     segs.motion if isinstance(segs, Course) else None))
     return out
+
+
+def run_tasks(progs: Sequence[Program], seg_list: Sequence[np.ndarray],
+              mot_list: Sequence[np.ndarray | None], t_prog: np.ndarray, t_course: np.ndarray,
+              t_pose: np.ndarray, t_origin: np.ndarray, t_key: np.ndarray | None, steps: int,
+              cell: float, grid_from: int, reuse: bool, sig_s: float, sig_m: float,
+              seed: np.uint64, threads: int | None) -> tuple[np.ndarray, ...]:
+    """The compiled task runners on checked inputs (what :func:`simulate_batch` does after
+    its checks): task ``i`` runs ``progs[t_prog[i]]`` on course ``seg_list[t_course[i]]``
+    (moving by ``mot_list``) from ``t_pose[i]``, coverage from ``t_origin[i]``, keyed by
+    ``t_key[i]`` when noisy. Returns the output arrays ``(steps, cause, sum_abs_turn,
+    sum_turn, left, right, cells)``."""
+    n_tasks = len(t_prog)
+    outs = (np.zeros(n_tasks, np.int64), np.zeros(n_tasks, np.int8),
+            np.zeros(n_tasks, np.float64), np.zeros(n_tasks, np.float64),
+            np.zeros(n_tasks, np.int64), np.zeros(n_tasks, np.int64),
+            np.zeros(n_tasks, np.int64))
+    if not n_tasks:
+        return outs
+    cop, cia, cfa, code_off, max_code = pack_programs(progs)
+    segs, seg_off = pack_segments(seg_list)
+    max_segs = int(np.diff(seg_off).max())
+    # no course has the grid's size: the trials never read it (same results)
+    grid = ne.build_broadphase(segs, seg_off) if max_segs >= grid_from else _no_grid()
+    dyn = pack_dyn(seg_list, mot_list, t_key, sig_s, sig_m, seed)
+    args = (cop, cia, cfa, code_off, segs, seg_off, grid, np.ascontiguousarray(t_prog),
+            np.ascontiguousarray(t_course), np.ascontiguousarray(t_pose),
+            np.ascontiguousarray(t_origin), steps, max_code, max_segs, grid_from, reuse, cell,
+            outs, dyn)
+    # a few trials are not worth waking the thread pool for (same results either way)
+    workers = (1 if n_tasks < _SERIAL_BELOW else nb.get_num_threads()) if threads is None \
+        else int(threads)
+    if workers < 1:
+        raise ValueError(f"threads must be at least 1, got {threads}")
+    if workers == 1:
+        ne.run_tasks_serial(*args)
+    else:
+        prev = nb.get_num_threads()
+        nb.set_num_threads(min(workers, nb.config.NUMBA_NUM_THREADS))
+        try:
+            ne.run_tasks_parallel(*args, nb.get_num_threads())
+        finally:
+            nb.set_num_threads(prev)
+    return outs
+
+
+_NO_GRID: list = []
+
+
+def _no_grid():
+    """The broad phase of no course: what the task runners get when no course of a batch
+    is large enough to use its grid (built once)."""
+    if not _NO_GRID:
+        _NO_GRID.append(ne.build_broadphase(np.zeros((0, 4), np.float64),
+                                            np.zeros(1, np.int64)))
+    return _NO_GRID[0]
 
 
 def simulate_batch(programs: Sequence[Program | str], cases, *, pairs=None,
@@ -351,46 +406,18 @@ def simulate_batch(programs: Sequence[Program | str], cases, *, pairs=None,
         shape = (len(pairs),)
         t_prog = np.ascontiguousarray(pairs[:, 0])
         t_case = np.ascontiguousarray(pairs[:, 1])
-    n_tasks = len(t_prog)
-    outs = (np.zeros(n_tasks, np.int64), np.zeros(n_tasks, np.int8),
-            np.zeros(n_tasks, np.float64), np.zeros(n_tasks, np.float64),
-            np.zeros(n_tasks, np.int64), np.zeros(n_tasks, np.int64),
-            np.zeros(n_tasks, np.int64))
-    if n_tasks:
-        cop, cia, cfa, code_off, max_code = pack_programs(progs)
-        segs, seg_off = pack_segments(seg_list)
-        grid = ne.build_broadphase(segs, seg_off)
-        max_segs = int(np.diff(seg_off).max())
-        t_course = np.ascontiguousarray(case_course[t_case])
-        t_pose = np.ascontiguousarray(case_pose[t_case])
-        t_origin = np.ascontiguousarray(case_origin[t_case])
-        t_key = None
-        if sig_s > 0.0 or sig_m > 0.0:
-            pk = (np.arange(len(progs)) if program_keys is None
-                  else _key_words(program_keys, 1, "program_keys")[:, 0])
-            ck = (np.c_[np.arange(len(flat)), np.zeros(len(flat), np.int64)]
-                  if case_keys is None else _key_words(case_keys, 2, "case_keys"))
-            if len(pk) != len(progs) or len(ck) != len(flat):
-                raise ValueError("program_keys and case_keys need one entry per program and "
-                                 "per case")
-            t_key = np.c_[np.asarray(pk, np.uint64)[t_prog], np.asarray(ck, np.uint64)[t_case]]
-        dyn = pack_dyn(seg_list, mot_list, t_key, sig_s, sig_m, seed_w)
-        args = (cop, cia, cfa, code_off, segs, seg_off, grid, t_prog, t_course, t_pose,
-                t_origin, steps, max_code, max_segs, _grid_from(brute, grid_from), not brute, cell,
-                outs, dyn)
-        # a few trials are not worth waking the thread pool for (same results either way)
-        workers = (1 if n_tasks < _SERIAL_BELOW else nb.get_num_threads()) if threads is None \
-            else int(threads)
-        if workers < 1:
-            raise ValueError(f"threads must be at least 1, got {threads}")
-        if workers == 1:
-            ne.run_tasks_serial(*args)
-        else:
-            prev = nb.get_num_threads()
-            nb.set_num_threads(min(workers, nb.config.NUMBA_NUM_THREADS))
-            try:
-                ne.run_tasks_parallel(*args, nb.get_num_threads())
-            finally:
-                nb.set_num_threads(prev)
+    t_key = None
+    if len(t_prog) and (sig_s > 0.0 or sig_m > 0.0):
+        pk = (np.arange(len(progs)) if program_keys is None
+              else _key_words(program_keys, 1, "program_keys")[:, 0])
+        ck = (np.c_[np.arange(len(flat)), np.zeros(len(flat), np.int64)]
+              if case_keys is None else _key_words(case_keys, 2, "case_keys"))
+        if len(pk) != len(progs) or len(ck) != len(flat):
+            raise ValueError("program_keys and case_keys need one entry per program and "
+                             "per case")
+        t_key = np.c_[np.asarray(pk, np.uint64)[t_prog], np.asarray(ck, np.uint64)[t_case]]
+    outs = run_tasks(progs, seg_list, mot_list, t_prog, case_course[t_case],
+                     case_pose[t_case], case_origin[t_case], t_key, steps, cell,
+                     _grid_from(brute, grid_from), not brute, sig_s, sig_m, seed_w, threads)
     return BatchResult(*(o.reshape(shape) for o in outs[:6]), step_limit=steps,
                        cells=outs[6].reshape(shape))

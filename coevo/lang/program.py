@@ -168,7 +168,27 @@ class Program:
         taken is evaluated; arguments are emitted left to right, so side effects of ``turn``
         happen in reading order.
         """
-        code = kernels.compile_code(self.op, self.arity, self.value, self.size)
+        if "size" in self.__dict__:
+            code = kernels.compile_code(self.op, self.arity, self.value, self.size)
+        else:  # the sizes and the bytecode in one compiled call
+            size, *code = kernels.bytecode(self.op, self.arity, self.value)
+            size.setflags(write=False)
+            self.__dict__["size"] = size
+        code = tuple(code)
+        for a in code:
+            a.setflags(write=False)
+        return code
+
+    @cached_property
+    def run_code(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The bytecode the engine runs: :attr:`code` of the program with every subtree
+        that neither looks nor turns folded into the constant the interpreter computes for
+        it (``kernels.fold_pure``): the same trials, bit for bit, in fewer instructions."""
+        size, *code = kernels.run_bytecode(self.op, self.arity, self.value)
+        if "size" not in self.__dict__:
+            size.setflags(write=False)
+            self.__dict__["size"] = size
+        code = tuple(code)
         for a in code:
             a.setflags(write=False)
         return code
@@ -266,6 +286,30 @@ class _Printer:
             self.add(int(bits[i]), float(value[i]))
 
 
+    def texts(self, op: np.ndarray, arity: np.ndarray, value: np.ndarray,
+              off: np.ndarray) -> list[str]:
+        """The texts of many programs (program ``p``: nodes ``off[p]:off[p + 1]``) in one
+        compiled call (more when new constants turn up)."""
+        n = off.shape[0] - 1
+        lens = np.diff(off)
+        out = np.zeros(int((27 * lens + 8).sum()) + 8, dtype=np.uint8)
+        out_off = np.zeros(n + 1, dtype=np.int64)
+        bits = value.view(np.int64)
+        start = 0
+        while True:
+            p, i = kernels.print_many(op, arity, bits, off, self.name_buf, self.name_off,
+                                      self.index, self.const_buf, self.const_off, out,
+                                      out_off, start)
+            if p == n:
+                break
+            j = int(off[p]) + int(i)
+            self.add(int(bits[j]), float(value[j]))
+            start = int(p)
+        whole = out[: out_off[n]].tobytes().decode("ascii")
+        b = out_off.tolist()
+        return [whole[b[k]:b[k + 1]] for k in range(n)]
+
+
 _PRINTER: _Printer | None = None
 
 
@@ -276,6 +320,38 @@ def print_text(op: np.ndarray, arity: np.ndarray, value: np.ndarray) -> str:
     if _PRINTER is None:
         _PRINTER = _Printer()
     return _PRINTER.text(op, arity, value)
+
+
+def print_texts(op: np.ndarray, arity: np.ndarray, value: np.ndarray,
+                off: np.ndarray) -> list[str]:
+    """:func:`print_text` of each of many programs stored back to back (program ``p``:
+    nodes ``off[p]:off[p + 1]`` of the three arrays), in one compiled call."""
+    global _PRINTER
+    if _PRINTER is None:
+        _PRINTER = _Printer()
+    return _PRINTER.texts(op, arity, value, off)
+
+
+def prepare_code(programs) -> None:
+    """Give every program without its engine bytecode yet (:attr:`Program.run_code`, and
+    its subtree sizes) both, computed in one compiled call (``kernels.bytecode_many``: the
+    same arrays as computing them one program at a time)."""
+    todo = [p for p in programs if "run_code" not in p.__dict__]
+    if not todo:
+        return
+    off = np.zeros(len(todo) + 1, dtype=np.int64)
+    np.cumsum([p.op.shape[0] for p in todo], out=off[1:])
+    size, cop, cia, cfa, code_off = kernels.bytecode_many(
+        np.concatenate([p.op for p in todo]), np.concatenate([p.arity for p in todo]),
+        np.concatenate([p.value for p in todo]), off)
+    for a in (size, cop, cia, cfa):
+        a.setflags(write=False)
+    b, c = off.tolist(), code_off.tolist()
+    for k, p in enumerate(todo):
+        d = p.__dict__
+        if "size" not in d:
+            d["size"] = size[b[k]:b[k + 1]]
+        d["run_code"] = (cop[c[k]:c[k + 1]], cia[c[k]:c[k + 1]], cfa[c[k]:c[k + 1]])
 
 
 def parse(text: str) -> Program:

@@ -12,6 +12,7 @@ from __future__ import annotations
 import math
 
 import numba as nb
+import numpy as np
 
 _JIT = {"cache": True, "nogil": True}
 
@@ -72,3 +73,46 @@ def replace_slot(rng, fitness, size, code):
                 best = i
         return best
     return rng.integers(0, n)
+
+
+@nb.njit(**_JIT)
+def replace_slots(rng, fitness, size, code, fits, take, update):
+    """The slots of a batch's insertions, in order: for each newborn ``i`` with ``take[i]``
+    the :func:`replace_slot` draw on ``fitness`` (-1 where not taken); with ``update`` the
+    newborn's fitness ``fits[i]`` is written into its slot before the next draw (what
+    inserting one at a time does to the pool's fitness). ``fitness`` is changed in place:
+    pass a copy."""
+    out = np.full(fits.shape[0], -1, dtype=np.int64)
+    for i in range(fits.shape[0]):
+        if take[i]:
+            slot = replace_slot(rng, fitness, size, code)
+            out[i] = slot
+            if update:
+                fitness[slot] = fits[i]
+    return out
+
+
+@nb.njit(**_JIT)
+def uniform_rows(rng, n_pool, k, rows):
+    """``rows`` draws of ``k`` opponent slots by the ``uniform`` sampling rule, each row as
+    ``Sampler.draw`` makes it: one ``integers(0, n_pool)`` per draw, a slot already in the
+    row drawn again (at most ``100 k`` times a row) when the pool has ``k`` members."""
+    out = np.empty((rows, k), np.int64)
+    distinct = n_pool >= k
+    for r in range(rows):
+        m = 0
+        redraws = 0
+        while m < k:
+            pick = rng.integers(0, n_pool)
+            if distinct and redraws < 100 * k:
+                seen = False
+                for j in range(m):
+                    if out[r, j] == pick:
+                        seen = True
+                        break
+                if seen:
+                    redraws += 1
+                    continue
+            out[r, m] = pick
+            m += 1
+    return out

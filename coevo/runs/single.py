@@ -15,7 +15,7 @@ from coevo.critters.gp import Births, GPConfig, SteadyStateGP
 from coevo.engine.trial import CAUSES
 from coevo.runs.config import ConfigError, dump_toml, from_dict, to_dict
 from coevo.runs.folder import RunFolder, write_checkpoint
-from coevo.runs.io import read_json, write_json, write_parquet, write_text
+from coevo.runs.io import OrderedWriter, read_json, write_json, write_parquet, write_text
 from coevo.runs.kinds import RUN_KINDS
 from coevo.runs.memory import BASELINE
 from coevo.runs.replay import format_replay, noise_note, read_program, replay
@@ -103,6 +103,11 @@ class EvolveRun:
         self.critter_steps = 0
         self.elapsed = 0.0
         self._next_summary = cfg.summary_every
+        # written in the run's thread: its flushes rewrite the whole births table, and in
+        # the background a 40000-individual run on 2 busy cores was no faster (7.0 s
+        # against 7.1 s, mean of 7 runs each), where the host-parasite run's many small
+        # files gain (coevolve.py)
+        self._writer = OrderedWriter(background=False)
 
     # -- progress --------------------------------------------------------------------
     @property
@@ -175,27 +180,43 @@ class EvolveRun:
                    for k, v in enumerate(self.gp.case_score[best])}}
 
     def _flush(self) -> None:
+        self._writer.wait()  # the last flush's files are written: its frames are free
         births = pd.concat([*self.births, self._births_frame(self._pending)],
                            ignore_index=True)
         self._pending = []
         self.births = [births]
-        write_parquet(self.folder.table("births"), births)
-        write_parquet(self.folder.table("summary"),
-                      SUMMARY.frame(self.summary, len(self.cases)))
+        summary = SUMMARY.frame(self.summary, len(self.cases))
         pool = self.gp.pool
-        write_text(self.folder.best, pool.keys[pool.best()] + "\n")
-        write_checkpoint(self.folder.checkpoint, {
-            "gp": self.gp.state(), "summary": self.summary,
-            "critter_steps": self.critter_steps, "elapsed": self.elapsed,
-            "next_summary": self._next_summary})
+        best = pool.keys[pool.best()] + "\n"
+        state = {"gp": self.gp.state(), "summary": list(self.summary),
+                 "critter_steps": self.critter_steps, "elapsed": self.elapsed,
+                 "next_summary": self._next_summary}
+        folder = self.folder
+
+        def write() -> None:  # snapshots: nothing here changes after this flush
+            write_parquet(folder.table("births"), births)
+            write_parquet(folder.table("summary"), summary)
+            write_text(folder.best, best)
+            write_checkpoint(folder.checkpoint, state)
+
+        self._writer.submit(write)  # in order, atomically, the checkpoint last
 
     def run(self, progress: Callable[[dict], None] | None = None,
             stop_after: int | None = None) -> None:
         """Run to the configured number of individuals (or ``stop_after`` more batches)."""
+        try:
+            self._run(progress, stop_after)
+        finally:
+            self._writer.wait()
+
+    def _run(self, progress: Callable[[dict], None] | None, stop_after: int | None) -> None:
         batches = 0
         while not self.gp.done:
             t0 = time.perf_counter()
-            b = self.gp.step(limit=self._next_summary - self.gp.born)
+            # up to the next summary in one compiled call where the run allows it (the
+            # same births); batch by batch when asked to stop after a number of batches
+            step = self.gp.step if stop_after is not None else self.gp.step_many
+            b = step(limit=self._next_summary - self.gp.born)
             self.elapsed += time.perf_counter() - t0
             self.critter_steps += b.critter_steps
             self._pending.append(b)
@@ -213,6 +234,7 @@ class EvolveRun:
             batches += 1
             if stop_after is not None and batches >= stop_after:
                 return
+        self._writer.wait()  # run.json after every other file
         write_json(self.folder.run_json, {
             "experiment": self.cfg.experiment, "seed": self.cfg.seed, "kind": "evolve",
             "individuals": self.gp.born, "critter_steps": self.critter_steps,
