@@ -140,6 +140,21 @@ def write_curves(df: pd.DataFrame, out: Path) -> list[Path]:
     return [out / "curves.csv", *save_figure(fig, out / "curves")]
 
 
+def measures_figure(runs: pd.DataFrame, shown: tuple[str, ...], stem: Path) -> list[Path]:
+    """End measures per run, one panel each; a condition's parts one per line, by value."""
+    short = runs.assign(condition=runs["condition"].map(
+        lambda c: "\n".join(part.split("=", 1)[-1] for part in c.split(","))))
+    many = short["condition"].nunique() > 4
+    fig, axes = new_figure(PAGE_WIDTH, 5.2 if many else 4.4, 2, 2)
+    with mpl.rc_context(STYLE):
+        for ax, m in zip(axes.flat, shown, strict=True):
+            plot_strip(ax, short, m)
+            for label in ax.get_xticklabels():
+                label.set_rotation(40 if many else 0)
+                label.set_horizontalalignment("right" if many else "center")
+    return save_figure(fig, stem)
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("study", type=Path)
@@ -193,11 +208,7 @@ def main(argv: list[str] | None = None) -> int:
     paths += write_tables(wide.reset_index(), args.out / "medians")
     shown = ("median_steps_last_fifth", "median_cells_last_fifth", "late_vs_early",
              "heldout_mean")
-    fig, axes = new_figure(PAGE_WIDTH, 2.8, 1, len(shown))
-    with mpl.rc_context(STYLE):
-        for ax, m in zip(axes[0], shown, strict=True):
-            plot_strip(ax, runs, m)
-    paths += save_figure(fig, args.out / "measures")
+    paths += measures_figure(runs, shown, args.out / "measures")
     for p in paths:
         print(p)
     return 0
