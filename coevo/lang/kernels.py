@@ -433,6 +433,14 @@ def fold_pure(op, arity, value, size):
         stack[sp] = v
         sp += 1
         val[i] = v
+    return _folded(op, arity, value, size, pure, val)
+
+
+@nb.njit(**_JIT)
+def _folded(op, arity, value, size, pure, val):
+    """The program with each maximal pure subtree (``pure``, not already a constant)
+    replaced by the constant ``val`` of its root."""
+    n = op.shape[0]
     f_op = np.empty(n, op.dtype)
     f_ar = np.empty(n, arity.dtype)
     f_val = np.empty(n, value.dtype)
@@ -468,26 +476,17 @@ def fold_pure_by_bytecode(op, arity, value, size):
                 if not pure[j]:
                     pure[i] = False
                 j += size[j]
-    f_op = np.empty(n, op.dtype)
-    f_ar = np.empty(n, arity.dtype)
-    f_val = np.empty(n, value.dtype)
-    m = 0
+    val = np.zeros(n, np.float64)
     i = 0
-    while i < n:
+    while i < n:  # only the maximal pure subtrees' roots are read by _folded
         if pure[i] and op[i] != oc.CONST:
             e = i + size[i]
             cop, cia, cfa = compile_code(op[i:e], arity[i:e], value[i:e], size[i:e])
-            f_op[m] = oc.CONST
-            f_ar[m] = 0
-            f_val[m] = eval_pure(cop, cia, cfa)
+            val[i] = eval_pure(cop, cia, cfa)
             i = e
         else:
-            f_op[m] = op[i]
-            f_ar[m] = arity[i]
-            f_val[m] = value[i]
             i += 1
-        m += 1
-    return f_op[:m].copy(), f_ar[:m].copy(), f_val[:m].copy()
+    return _folded(op, arity, value, size, pure, val)
 
 
 @nb.njit(**_JIT)

@@ -20,6 +20,13 @@ from coevo.lang import kernels
 from coevo.lang import opcodes as oc
 
 
+def _frozen(arrays) -> tuple[np.ndarray, ...]:
+    """The arrays as a tuple, each read-only (programs are immutable and share them)."""
+    arrays = tuple(arrays)
+    for a in arrays:
+        a.setflags(write=False)
+    return arrays
+
 class ProgramError(ValueError):
     """A program text or program array that is not a valid critter program."""
 
@@ -169,29 +176,24 @@ class Program:
         happen in reading order.
         """
         if "size" in self.__dict__:
-            code = kernels.compile_code(self.op, self.arity, self.value, self.size)
-        else:  # the sizes and the bytecode in one compiled call
-            size, *code = kernels.bytecode(self.op, self.arity, self.value)
+            return _frozen(kernels.compile_code(self.op, self.arity, self.value, self.size))
+        # the sizes and the bytecode in one compiled call
+        return self._keep_size(kernels.bytecode(self.op, self.arity, self.value))
+
+    def _keep_size(self, size_and_code) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Keep the subtree sizes a kernel computed with the code (if not yet known)."""
+        size, *code = size_and_code
+        if "size" not in self.__dict__:
             size.setflags(write=False)
             self.__dict__["size"] = size
-        code = tuple(code)
-        for a in code:
-            a.setflags(write=False)
-        return code
+        return _frozen(code)
 
     @cached_property
     def run_code(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """The bytecode the engine runs: :attr:`code` of the program with every subtree
         that neither looks nor turns folded into the constant the interpreter computes for
         it (``kernels.fold_pure``): the same trials, bit for bit, in fewer instructions."""
-        size, *code = kernels.run_bytecode(self.op, self.arity, self.value)
-        if "size" not in self.__dict__:
-            size.setflags(write=False)
-            self.__dict__["size"] = size
-        code = tuple(code)
-        for a in code:
-            a.setflags(write=False)
-        return code
+        return self._keep_size(kernels.run_bytecode(self.op, self.arity, self.value))
 
     @cached_property
     def packed(self) -> np.ndarray:
