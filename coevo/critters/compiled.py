@@ -106,32 +106,13 @@ def births_loop(rng_b, rng_r, n_births, first_id, pool, breed, cases, outs):
     t_sabs = np.zeros(1, np.float64)
     t_ssig = np.zeros(1, np.float64)
     t_score = np.zeros(1, np.float64)
+    no_hash = np.zeros(0, np.uint64)
+    no_off = np.zeros(1, np.int64)
+    no_bits = vals[0, :0].view(np.int64)
     for k in range(n_births):
-        found = False
-        a = b = 0
-        op = ops[0, :0].copy()
-        ar = ars[0, :0].copy()
-        val = vals[0, :0].copy()
-        h = np.uint64(0)
-        for _ in range(max_tries):
-            a = pk.select(rng_b, fitness, tsize, sel_code)
-            b = pk.select(rng_b, fitness, tsize, sel_code)
-            la = lens[a]
-            lb = lens[b]
-            crossed, op, ar, val = lk.crossover_arrays(
-                rng_b, xrate, p_int, ops[a, :la], ars[a, :la], vals[a, :la], ops[b, :lb],
-                ars[b, :lb], vals[b, :lb])
-            if not crossed:  # the mother: over the limit, or in the pool
-                continue
-            n = op.shape[0]
-            if n > max_size:
-                continue
-            bits = val.view(np.int64)
-            h = program_hash(op, ar, bits, n)
-            if _in_pool(op, ar, bits, n, h, hashes, ops, ars, sbits, lens):
-                continue
-            found = True
-            break
+        found, op, ar, val, h, a, b = _new_child(
+            rng_b, fitness, hashes, ops, ars, vals, sbits, lens, sel_code, tsize, xrate, p_int,
+            max_size, max_tries, no_hash, ops[0, :0], ars[0, :0], no_bits, no_off, 0)
         if not found:
             return k
         n = op.shape[0]
@@ -196,6 +177,39 @@ def _in_batch(op, ar, bits, n, h, o_hash, o_op, o_ar, o_bits, o_off, k):
 
 
 @nb.njit(**_JIT)
+def _new_child(rng, fitness, hashes, ops, ars, vals, sbits, lens, sel_code, tsize, xrate,
+               p_int, max_size, max_tries, o_hash, o_op, o_ar, o_bits, o_off, k):
+    """One child as ``breed_unique`` breeds it: select twice, crossover, again while over
+    the size limit, in the pool or among the batch's first ``k`` children, at most
+    ``max_tries`` times. ``(found, op, arity, value, hash, mother slot, father slot)``."""
+    a = b = 0
+    op = ops[0, :0].copy()
+    ar = ars[0, :0].copy()
+    val = vals[0, :0].copy()
+    h = np.uint64(0)
+    for _ in range(max_tries):
+        a = pk.select(rng, fitness, tsize, sel_code)
+        b = pk.select(rng, fitness, tsize, sel_code)
+        la = lens[a]
+        lb = lens[b]
+        crossed, op, ar, val = lk.crossover_arrays(
+            rng, xrate, p_int, ops[a, :la], ars[a, :la], vals[a, :la], ops[b, :lb],
+            ars[b, :lb], vals[b, :lb])
+        if not crossed:  # the mother: over the limit, or in the pool
+            continue
+        m = op.shape[0]
+        if m > max_size:
+            continue
+        bits = val.view(np.int64)
+        h = program_hash(op, ar, bits, m)
+        if _in_pool(op, ar, bits, m, h, hashes, ops, ars, sbits, lens) or _in_batch(
+                op, ar, bits, m, h, o_hash, o_op, o_ar, o_bits, o_off, k):
+            continue
+        return True, op, ar, val, h, a, b
+    return False, op, ar, val, h, a, b
+
+
+@nb.njit(**_JIT)
 def breed_batch(rng, n, pool, breed):
     """``n`` children new to the pool and to each other, each as ``breed_unique`` breeds it
     (select twice, crossover, bred again while over the size limit or a duplicate, at most
@@ -214,35 +228,18 @@ def breed_batch(rng, n, pool, breed):
     o_hash = np.zeros(n, np.uint64)
     o_par = np.empty((n, 2), np.int64)
     for k in range(n):
-        found = False
-        for _ in range(max_tries):
-            a = pk.select(rng, fitness, tsize, sel_code)
-            b = pk.select(rng, fitness, tsize, sel_code)
-            la = lens[a]
-            lb = lens[b]
-            crossed, op, ar, val = lk.crossover_arrays(
-                rng, xrate, p_int, ops[a, :la], ars[a, :la], vals[a, :la], ops[b, :lb],
-                ars[b, :lb], vals[b, :lb])
-            if not crossed:  # the mother: over the limit, or in the pool
-                continue
-            m = op.shape[0]
-            if m > max_size:
-                continue
-            bits = val.view(np.int64)
-            h = program_hash(op, ar, bits, m)
-            if _in_pool(op, ar, bits, m, h, hashes, ops, ars, sbits, lens) or _in_batch(
-                    op, ar, bits, m, h, o_hash, o_op, o_ar, o_bits, o_off, k):
-                continue
-            o0 = o_off[k]
-            o_op[o0:o0 + m] = op
-            o_ar[o0:o0 + m] = ar
-            o_val[o0:o0 + m] = val
-            o_off[k + 1] = o0 + m
-            o_hash[k] = h
-            o_par[k, 0] = ids[a]
-            o_par[k, 1] = ids[b]
-            found = True
-            break
+        found, op, ar, val, h, a, b = _new_child(
+            rng, fitness, hashes, ops, ars, vals, sbits, lens, sel_code, tsize, xrate, p_int,
+            max_size, max_tries, o_hash, o_op, o_ar, o_bits, o_off, k)
         if not found:
             return k, o_op, o_ar, o_val, o_off, o_par
+        m = op.shape[0]
+        o0 = o_off[k]
+        o_op[o0:o0 + m] = op
+        o_ar[o0:o0 + m] = ar
+        o_val[o0:o0 + m] = val
+        o_off[k + 1] = o0 + m
+        o_hash[k] = h
+        o_par[k, 0] = ids[a]
+        o_par[k, 1] = ids[b]
     return n, o_op, o_ar, o_val, o_off, o_par
