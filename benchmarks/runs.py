@@ -257,6 +257,9 @@ def segments(n_programs: int) -> dict:
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true", help="a smoke run of every part")
+    ap.add_argument("--coevolve-set", action="append", default=[], metavar="KEY=VALUE",
+                    help="an override for the host-parasite run (repeatable), e.g. the "
+                    "zero-sum race of before: virulence=1.0 and 'score=\"paper\"'")
     args = ap.parse_args(argv)
     q = args.quick
     p1 = pool1(1500 if q else 40000)
@@ -266,8 +269,8 @@ def main(argv: list[str] | None = None) -> int:
     for k, (size, rate, dt) in enumerate(p1["quarters"]):
         print(f"  quarter {k + 1}: mean size {size:5.1f}, {rate / 1e6:.2f} M critter-steps/s "
               f"({dt:.2f} s)")
-    co = coevolve(["epochs=1", "critters.pool_size=100", "layouts.pool_size=20"] if q
-                  else ["epochs=20"])
+    co = coevolve((["epochs=1", "critters.pool_size=100", "layouts.pool_size=20"] if q
+                   else ["epochs=20"]) + args.coevolve_set)
     print(f"hosts-parasites-mean: run {co['wall']:.2f} s, its {co['encounters']:,} encounters "
           f"alone {co['trials']:.2f} s (all cores): trials {co['trials'] / co['wall']:.0%} "
           f"of the run (target {TARGET_COEVO:.0%})")
