@@ -20,6 +20,7 @@ from coevo.runs.kinds import RUN_KINDS
 from coevo.runs.memory import BASELINE
 from coevo.runs.replay import format_replay, noise_note, read_program, replay
 from coevo.runs.schema import table
+from coevo.runs.tables import drop_parts_after, part_path
 from coevo.world.course import Course, CourseError, check_pose, course
 
 BIRTHS = table("evolve", "births")
@@ -86,9 +87,11 @@ def resolve_cases(cfg: EvolveConfig, where: str) -> list[tuple[Course, tuple]]:
 class EvolveRun:
     """Drives a :class:`SteadyStateGP` and keeps its run folder up to date.
 
-    Every ``summary_every`` individuals it rewrites the births and summary tables and then
-    the checkpoint (all atomically), so a killed run resumes from the last checkpoint,
-    dropping the rows written after it, to the same tables.
+    Every ``summary_every`` individuals it writes the births since the last summary as one
+    more part of the births table (``births.parquet/part-NNNNN.parquet``, as a coevolution
+    writes its tables: the cost of a flush does not grow with the run), rewrites the small
+    summary table, and then the checkpoint (all atomically), so a killed run resumes from
+    the last checkpoint, dropping the parts written after it, to the same tables.
     """
 
     unit = "ind"
@@ -97,16 +100,15 @@ class EvolveRun:
         self.cfg, self.folder = cfg, folder
         self.cases = resolve_cases(cfg, str(folder.config)) if cases is None else cases
         self.gp = SteadyStateGP(cfg, [(c.segments, s) for c, s in self.cases], cfg.seed)
-        self.births: list[pd.DataFrame] = []  # written rows (one frame after each flush)
+        self._parts = 0  # births parts written (one per flush)
         self._pending: list[Births] = []  # batches since the last flush
         self.summary: list[dict] = []
         self.critter_steps = 0
         self.elapsed = 0.0
         self._next_summary = cfg.summary_every
-        # written in the run's thread: its flushes rewrite the whole births table, and in
-        # the background a 40000-individual run on 2 busy cores was no faster (7.0 s
-        # against 7.1 s, mean of 7 runs each), where the host-parasite run's many small
-        # files gain (coevolve.py)
+        # written in the run's thread: in the background a 40000-individual run on 2 busy
+        # cores was no faster (7.0 s against 7.1 s, mean of 7 runs each, when each flush
+        # rewrote the whole births table), where the host-parasite run's files gain
         self._writer = OrderedWriter(background=False)
 
     # -- progress --------------------------------------------------------------------
@@ -130,7 +132,11 @@ class EvolveRun:
     def load_checkpoint(self) -> None:
         """Continue from the checkpoint (none: the run was killed before it, start over)."""
         ck = self.folder.checkpoint
-        if not ck.exists():
+        births = self.folder.table("births")
+        if not ck.exists():  # start over: no births part is kept
+            if births.is_file():
+                births.unlink()
+            drop_parts_after(self.folder.path, "births", -1)
             return
         state = read_json(ck)
         self.gp.load_state(state["gp"])
@@ -138,8 +144,17 @@ class EvolveRun:
         self.critter_steps = state["critter_steps"]
         self.elapsed = state["elapsed"]
         self._next_summary = state["next_summary"]
-        births = pd.read_parquet(self.folder.table("births"))
-        self.births = [births[births["id"] < self.gp.born].reset_index(drop=True)]
+        if births.is_file():  # a folder of the one-file layout: its rows become part 0
+            rows = pd.read_parquet(births)
+            rows = rows[rows["id"] < self.gp.born].reset_index(drop=True)
+            tmp = births.with_name(births.name + ".old")
+            births.replace(tmp)
+            write_parquet(part_path(self.folder.path, "births", 0), rows)
+            tmp.unlink()
+            self._parts = 1
+        else:
+            self._parts = int(state["births_parts"])
+            drop_parts_after(self.folder.path, "births", self._parts - 1)
 
     def _births_frame(self, batches: list[Births]) -> pd.DataFrame:
         """The births table rows of several batches, built in one go (a DataFrame per
@@ -181,20 +196,20 @@ class EvolveRun:
 
     def _flush(self) -> None:
         self._writer.wait()  # the last flush's files are written: its frames are free
-        births = pd.concat([*self.births, self._births_frame(self._pending)],
-                           ignore_index=True)
+        births = self._births_frame(self._pending)
         self._pending = []
-        self.births = [births]
+        part = part_path(self.folder.path, "births", self._parts)
+        self._parts += 1
         summary = SUMMARY.frame(self.summary, len(self.cases))
         pool = self.gp.pool
         best = pool.keys[pool.best()] + "\n"
         state = {"gp": self.gp.state(), "summary": list(self.summary),
                  "critter_steps": self.critter_steps, "elapsed": self.elapsed,
-                 "next_summary": self._next_summary}
+                 "next_summary": self._next_summary, "births_parts": self._parts}
         folder = self.folder
 
         def write() -> None:  # snapshots: nothing here changes after this flush
-            write_parquet(folder.table("births"), births)
+            write_parquet(part, births)
             write_parquet(folder.table("summary"), summary)
             write_text(folder.best, best)
             write_checkpoint(folder.checkpoint, state)
@@ -261,11 +276,11 @@ class EvolveKind:
 
     @staticmethod
     def memory(cfg: EvolveConfig) -> tuple[int, str]:
-        """Rough peak bytes: the births table (every individual's row, a program's text at
-        half the size limit), held three times while a flush concatenates and writes it,
-        plus the pool and one batch's trials."""
+        """Rough peak bytes: the births since the last summary (a row each, a program's
+        text at half the size limit), held three times while a flush builds and writes its
+        part, plus the pool and one batch's trials."""
         row = 150 + 60 * len(cfg.cases) + 3 * cfg.variation.max_size + 60
-        births = 3 * cfg.individuals * row
+        births = 3 * min(cfg.individuals, cfg.summary_every + cfg.batch_size) * row
         pool = cfg.pool_size * (40 * cfg.variation.max_size + 600)
         batch = cfg.batch_size * len(cfg.cases) * 64 + 24 * (cfg.step_limit + 1)
         return BASELINE + births + pool + batch, "lower individuals or pool_size"

@@ -13,6 +13,7 @@ from coevo.runs.config import ConfigError, apply_overrides, dump_toml, read_toml
 from coevo.runs.folder import RunFolder
 from coevo.runs.replay import read_program, replay
 from coevo.runs.single import EvolveConfig, load_evolve_config, load_run
+from coevo.runs.tables import read_table
 
 ROOT = Path(__file__).resolve().parents[2]
 EXP = ROOT / "coevo" / "experiments"
@@ -155,6 +156,44 @@ def test_resume_after_interruption_gives_the_same_tables(tmp_path):
         pd.testing.assert_frame_equal(pd.read_parquet(full / table),
                                       pd.read_parquet(part / table))
     assert (full / "best.txt").read_text() == (part / "best.txt").read_text()
+
+
+def test_births_are_written_a_part_per_summary(tmp_path):
+    out = run_cli(tmp_path, "parts")
+    cfg, _ = load_run(out)
+    parts = sorted((out / "births.parquet").glob("part-*.parquet"))
+    summary = pd.read_parquet(out / "summary.parquet")
+    assert len(parts) == len(summary)  # a flush writes its own rows, never the earlier ones
+    ends = [0, *summary["individuals"].tolist()]
+    for k, f in enumerate(parts):
+        ids = pd.read_parquet(f)["id"]
+        assert ids.min() == ends[k] and ids.max() == ends[k + 1] - 1
+    assert len(read_table(out, "births")) == cfg.individuals
+
+
+def test_resume_of_a_folder_with_births_in_one_file(tmp_path):
+    """Folders written before the births table came in parts resume to the same tables."""
+    import json
+
+    full = run_cli(tmp_path, "full")
+    from coevo.runs.single import EvolveRun
+    cfg, cases = load_run(full)
+    old = tmp_path / "old"
+    run = EvolveRun(cfg, RunFolder(old), cases)
+    run.start()
+    run.run(stop_after=12)
+    births = read_table(old, "births")
+    for f in (old / "births.parquet").iterdir():
+        f.unlink()
+    (old / "births.parquet").rmdir()
+    births.to_parquet(old / "births.parquet", index=False)  # the one-file layout
+    ck = RunFolder(old).checkpoint
+    state = json.loads(ck.read_text())
+    del state["births_parts"]
+    ck.write_text(json.dumps(state))
+    assert main(["resume", str(old)]) == 0
+    pd.testing.assert_frame_equal(read_table(full, "births"), read_table(old, "births"))
+    assert (old / "births.parquet").is_dir()
 
 
 def test_replay_program_file(tmp_path, capsys):
