@@ -133,9 +133,11 @@ class EvolveRun:
         """Continue from the checkpoint (none: the run was killed before it, start over)."""
         ck = self.folder.checkpoint
         births = self.folder.table("births")
+        one_file = births.with_name(births.name + ".old")  # the one-file layout, moved aside
+        if births.is_file():
+            births.replace(one_file)
         if not ck.exists():  # start over: no births part is kept
-            if births.is_file():
-                births.unlink()
+            one_file.unlink(missing_ok=True)
             drop_parts_after(self.folder.path, "births", -1)
             return
         state = read_json(ck)
@@ -144,13 +146,12 @@ class EvolveRun:
         self.critter_steps = state["critter_steps"]
         self.elapsed = state["elapsed"]
         self._next_summary = state["next_summary"]
-        if births.is_file():  # a folder of the one-file layout: its rows become part 0
-            rows = pd.read_parquet(births)
+        if one_file.is_file():  # its rows become part 0 (again, if a kill cut this short)
+            rows = pd.read_parquet(one_file)
             rows = rows[rows["id"] < self.gp.born].reset_index(drop=True)
-            tmp = births.with_name(births.name + ".old")
-            births.replace(tmp)
+            drop_parts_after(self.folder.path, "births", -1)
             write_parquet(part_path(self.folder.path, "births", 0), rows)
-            tmp.unlink()
+            one_file.unlink()
             self._parts = 1
         else:
             self._parts = int(state["births_parts"])

@@ -141,15 +141,20 @@ def test_existing_run_folder_is_not_overwritten(tmp_path, capsys):
     assert after == {k: v for k, v in before.items() if not k.name.startswith(".lock")}
 
 
-def test_resume_after_interruption_gives_the_same_tables(tmp_path):
-    full = run_cli(tmp_path, "full")
-    # interrupt a second run part-way by hand: build it, stop after a few batches
+def interrupted(full: Path, out: Path) -> Path:
+    """A second run of ``full``'s configuration, stopped by hand after a few batches (past
+    the first checkpoint at 50, not at the end)."""
     from coevo.runs.single import EvolveRun
     cfg, cases = load_run(full)
-    part = tmp_path / "part"
-    run = EvolveRun(cfg, RunFolder(part), cases)
+    run = EvolveRun(cfg, RunFolder(out), cases)
     run.start()
-    run.run(stop_after=12)  # past the first checkpoint at 50, not at the end
+    run.run(stop_after=12)
+    return out
+
+
+def test_resume_after_interruption_gives_the_same_tables(tmp_path):
+    full = run_cli(tmp_path, "full")
+    part = interrupted(full, tmp_path / "part")
     assert not (part / "run.json").exists()
     assert main(["resume", str(part)]) == 0
     for table in ("births.parquet", "summary.parquet"):
@@ -176,12 +181,7 @@ def test_resume_of_a_folder_with_births_in_one_file(tmp_path):
     import json
 
     full = run_cli(tmp_path, "full")
-    from coevo.runs.single import EvolveRun
-    cfg, cases = load_run(full)
-    old = tmp_path / "old"
-    run = EvolveRun(cfg, RunFolder(old), cases)
-    run.start()
-    run.run(stop_after=12)
+    old = interrupted(full, tmp_path / "old")
     births = read_table(old, "births")
     for f in (old / "births.parquet").iterdir():
         f.unlink()
@@ -194,6 +194,31 @@ def test_resume_of_a_folder_with_births_in_one_file(tmp_path):
     assert main(["resume", str(old)]) == 0
     pd.testing.assert_frame_equal(read_table(full, "births"), read_table(old, "births"))
     assert (old / "births.parquet").is_dir()
+
+
+def test_resume_after_a_kill_during_the_layout_conversion(tmp_path):
+    """A kill after the one-file table was moved aside (``births.parquet.old``), before or
+    after its part 0 was written: the next resume converts it again, to the same tables."""
+    import json
+
+    full = run_cli(tmp_path, "full")
+    for case in ("before part 0", "after part 0"):
+        out = interrupted(full, tmp_path / case.replace(" ", "-"))
+        rows = read_table(out, "births")
+        for f in (out / "births.parquet").iterdir():
+            f.unlink()
+        rows.to_parquet(out / "births.parquet.old", index=False)
+        if case == "before part 0":
+            (out / "births.parquet").rmdir()
+        else:
+            rows.head(3).to_parquet(out / "births.parquet" / "part-00000.parquet")
+        ck = RunFolder(out).checkpoint
+        state = json.loads(ck.read_text())
+        del state["births_parts"]
+        ck.write_text(json.dumps(state))
+        assert main(["resume", str(out)]) == 0, case
+        pd.testing.assert_frame_equal(read_table(full, "births"), read_table(out, "births"))
+        assert not (out / "births.parquet.old").exists()
 
 
 def test_replay_program_file(tmp_path, capsys):
