@@ -20,7 +20,7 @@ from coevo.engine.noise import NoiseConfig
 from coevo.engine.prepared import PreparedCases
 from coevo.engine.scores import check_score, score_of
 from coevo.engine.trial import CELL, STEP_LIMIT
-from coevo.lang.program import Program, parse, print_texts
+from coevo.lang.program import Printer, Program, parse, print_texts
 from coevo.limits import TriesExhaustedError
 from coevo.pools import kernels
 from coevo.pools.aggregators import AGGREGATORS, aggregate_rows
@@ -73,21 +73,57 @@ class GPConfig(CritterConfig):
         limits.check_max("step_limit", self.step_limit, limits.MAX_STEP_LIMIT)
 
 
-@dataclass
 class Births:
-    """The individuals of one batch, as evaluated, in birth order."""
+    """The individuals of one batch, as evaluated, in birth order.
 
-    ids: np.ndarray
-    parents: np.ndarray  # (n, 2), -1 for the initial pool
-    programs: list[Program]
-    case_score: np.ndarray  # (n, n_cases)
-    case_steps: np.ndarray
-    case_cause: np.ndarray
-    case_cells: np.ndarray
-    fitness: np.ndarray
-    inserted: np.ndarray
-    replaced: np.ndarray  # id of the individual replaced, -1 if none
-    critter_steps: int
+    The programs are given as :class:`Program` objects, or (what the compiled loop makes)
+    as prefix arrays stored back to back, ``code = (op, arity, value, offsets)``: then the
+    objects are made only when :attr:`programs` is read, and :meth:`texts` prints them all
+    in one compiled call (a run's log needs their text, not the objects)."""
+
+    __slots__ = ("ids", "parents", "case_score", "case_steps", "case_cause", "case_cells",
+                 "fitness", "inserted", "replaced", "critter_steps", "code", "_programs")
+
+    def __init__(self, ids: np.ndarray, parents: np.ndarray, programs: list[Program] | None,
+                 case_score: np.ndarray, case_steps: np.ndarray, case_cause: np.ndarray,
+                 case_cells: np.ndarray, fitness: np.ndarray, inserted: np.ndarray,
+                 replaced: np.ndarray, critter_steps: int, code: tuple | None = None) -> None:
+        if (programs is None) == (code is None):
+            raise ValueError("give the programs as objects or as code, not both or neither")
+        self.ids, self.parents = ids, parents  # parents (n, 2), -1 for the initial pool
+        self.case_score, self.case_steps = case_score, case_steps  # (n, n_cases)
+        self.case_cause, self.case_cells = case_cause, case_cells
+        self.fitness, self.inserted = fitness, inserted
+        self.replaced = replaced  # id of the individual replaced, -1 if none
+        self.critter_steps = critter_steps
+        self.code = code
+        self._programs = programs
+
+    def __len__(self) -> int:
+        return len(self.ids)
+
+    @property
+    def programs(self) -> list[Program]:
+        if self._programs is None:
+            op, ar, val, off = self.code
+            b = off.tolist()
+            self._programs = [Program.trusted(op[b[k]:b[k + 1]], ar[b[k]:b[k + 1]],
+                                              val[b[k]:b[k + 1]]) for k in range(len(b) - 1)]
+        return self._programs
+
+    @property
+    def sizes(self) -> np.ndarray:
+        if self.code is not None:
+            return np.diff(self.code[3]).astype(np.int64)
+        return np.array([len(p) for p in self._programs], dtype=np.int64)
+
+    def texts(self, printer: Printer | None = None) -> list[str]:
+        """The programs' texts; ``printer``: the :class:`Printer` to print code with (one
+        per thread: a printer is not shared between threads)."""
+        if self.code is None:
+            return [p.text for p in self._programs]
+        op, ar, val, off = self.code
+        return (printer or Printer()).texts(op, ar, val, off)
 
 
 class SteadyStateGP:
@@ -232,29 +268,38 @@ class SteadyStateGP:
         (_, _, _, _, parents, steps, cause, _, _, _, _, cells, score, fit, inserted,
          replaced, slots) = (o[:made] if i != 3 else o for i, o in enumerate(outs))
         off = o_off[:made + 1]
-        texts = print_texts(o_op, o_ar, o_val, off)
-        bounds = off.tolist()
-        kids = []
-        for k in range(made):
-            a, b = bounds[k], bounds[k + 1]
-            kid = Program.trusted(o_op[a:b], o_ar[a:b], o_val[a:b])
-            kid.__dict__["text"] = texts[k]  # what Program.text prints (print_texts)
-            kids.append(kid)
+        for a in (o_op, o_ar, o_val, off):
+            a.setflags(write=False)  # the children's arrays: their Programs take views
         first = self.born
-        for k in range(made):
-            if inserted[k]:
-                slot = int(slots[k])
-                pool.replace(slot, kids[k], first + k, float(fit[k]))
-                self.case_score[slot] = score[k]
+        # the pool as the births left it: the last child inserted in each slot (one after
+        # another, each insertion replaces the slot's occupant, so the others are gone)
+        ins = np.flatnonzero(inserted)
+        if ins.size:
+            rev = ins[::-1]
+            slot_of, where = np.unique(slots[rev], return_index=True)
+            last = rev[where]
+            b = off.tolist()
+            lo, hi = [b[k] for k in last.tolist()], [b[k + 1] for k in last.tolist()]
+            kids = [Program.trusted(o_op[x:y], o_ar[x:y], o_val[x:y]) for x, y in zip(lo, hi)]
+            sel = np.concatenate([np.arange(x, y) for x, y in zip(lo, hi)])
+            k_off = np.zeros(len(kids) + 1, np.int64)
+            np.cumsum(np.asarray(hi) - np.asarray(lo), out=k_off[1:])
+            texts = print_texts(o_op[sel], o_ar[sel], o_val[sel], k_off)
+            for kid, t in zip(kids, texts):
+                kid.__dict__["text"] = t  # what Program.text prints (print_texts)
+            pool.replace_many(slot_of.tolist(), kids, (first + last).tolist(),
+                              fit[last].tolist(), texts)
+            for s_, k in zip(slot_of.tolist(), last.tolist()):
+                self.case_score[s_] = score[k]
         pool.changed.clear()  # the compiled loop wrote the store's rows itself
         self.born += made
         if made < n:  # birth ``made`` failed: raise now, or at the next call (as step does)
             self._exhausted = made > 0
             if not made:
                 self._raise_exhausted()
-        return Births(np.arange(first, first + made), parents, kids, score, steps, cause,
+        return Births(np.arange(first, first + made), parents, None, score, steps, cause,
                       cells, fit, inserted, replaced,
-                      int(steps.sum() + (cause != 0).sum()))
+                      int(steps.sum() + (cause != 0).sum()), code=(o_op, o_ar, o_val, off))
 
     def _initial(self) -> Births:
         progs, _ = self.species.initial(self.rng_init, self.cfg.pool_size)

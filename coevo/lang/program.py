@@ -244,9 +244,11 @@ def print_python(op: np.ndarray, arity: np.ndarray, value: np.ndarray) -> str:
     return " ".join(tokens)
 
 
-class _Printer:
+class Printer:
     """The compiled printer's tables: function names by opcode, and the text of every
-    literal met so far by its bits (appended to as new constants appear)."""
+    literal met so far by its bits (appended to as new constants appear). Not for two
+    threads at once: a thread that prints beside the run's (a background writer) keeps its
+    own."""
 
     def __init__(self) -> None:
         names = [oc.NAMES.get(o, "").encode() for o in range(max(oc.NAMES) + 1)]
@@ -312,7 +314,7 @@ class _Printer:
         return [whole[b[k]:b[k + 1]] for k in range(n)]
 
 
-_PRINTER: _Printer | None = None
+_PRINTER: Printer | None = None
 
 
 def print_text(op: np.ndarray, arity: np.ndarray, value: np.ndarray) -> str:
@@ -320,7 +322,7 @@ def print_text(op: np.ndarray, arity: np.ndarray, value: np.ndarray) -> str:
     :func:`print_python`, tested)."""
     global _PRINTER
     if _PRINTER is None:
-        _PRINTER = _Printer()
+        _PRINTER = Printer()
     return _PRINTER.text(op, arity, value)
 
 
@@ -330,7 +332,7 @@ def print_texts(op: np.ndarray, arity: np.ndarray, value: np.ndarray,
     nodes ``off[p]:off[p + 1]`` of the three arrays), in one compiled call."""
     global _PRINTER
     if _PRINTER is None:
-        _PRINTER = _Printer()
+        _PRINTER = Printer()
     return _PRINTER.texts(op, arity, value, off)
 
 

@@ -71,6 +71,21 @@ class Pool(Generic[G]):
         self._index.add(k)
         self.changed.add(slot)
 
+    def replace_many(self, slots: list[int], genomes: list[G], idents: list[int],
+                     fitness: list[float], keys: list[str]) -> None:
+        """Put ``genomes[i]`` in ``slots[i]`` (distinct slots), all at once: the pool that
+        replacing them one after another leaves, whatever their order, so a newcomer may
+        take the key of a member that another one replaces."""
+        for s in slots:
+            self._index.discard(self.keys[s])
+        for s, g, i, f, k in zip(slots, genomes, idents, fitness, keys, strict=True):
+            if k in self._index:
+                raise ValueError(f"duplicate individual {k!r}")
+            self.genomes[s], self.keys[s], self.ids[s] = g, k, i
+            self._fitness[s] = float(f)
+            self._index.add(k)
+            self.changed.add(s)
+
     def set_fitness(self, slot: int, fitness: float) -> None:
         self._fitness[slot] = float(fitness)
 

@@ -15,6 +15,7 @@ from coevo.critters.gp import Births, GPConfig, SteadyStateGP
 from coevo.engine.trial import CAUSES
 from coevo.runs.config import ConfigError, dump_toml, from_dict, to_dict
 from coevo.runs.folder import RunFolder, write_checkpoint
+from coevo.lang.program import Printer
 from coevo.runs.io import OrderedWriter, read_json, write_json, write_parquet, write_text
 from coevo.runs.kinds import RUN_KINDS
 from coevo.runs.memory import BASELINE
@@ -106,10 +107,11 @@ class EvolveRun:
         self.critter_steps = 0
         self.elapsed = 0.0
         self._next_summary = cfg.summary_every
-        # written in the run's thread: in the background a 40000-individual run on 2 busy
-        # cores was no faster (7.0 s against 7.1 s, mean of 7 runs each, when each flush
-        # rewrote the whole births table), where the host-parasite run's files gain
-        self._writer = OrderedWriter(background=False)
+        # the files of a flush (its births rows built and printed, the checkpoint encoded)
+        # are written by a background thread while the compiled loop runs on (it holds no
+        # lock): 5.7 s against 6.6 s for bilat-pool-1 on a quiet 2-core machine
+        self._writer = OrderedWriter()
+        self._printer = Printer()  # the writer thread's own (a printer is one thread's)
 
     # -- progress --------------------------------------------------------------------
     @property
@@ -159,20 +161,20 @@ class EvolveRun:
 
     def _births_frame(self, batches: list[Births]) -> pd.DataFrame:
         """The births table rows of several batches, built in one go (a DataFrame per
-        batch of one cost more than the whole evolution)."""
+        batch of one cost more than the whole evolution), by the writer's thread: the
+        compiled loop's children are printed here, with the writer's own printer."""
         def cat(f):
             return np.concatenate([f(b) for b in batches])
 
         ids = cat(lambda b: b.ids).astype(np.int64)
         parents = cat(lambda b: b.parents).astype(np.int64)
-        programs = [p for b in batches for p in b.programs]
         case_score, case_steps, case_cause, case_cells = (
             cat(lambda b: b.case_score), cat(lambda b: b.case_steps),
             cat(lambda b: b.case_cause), cat(lambda b: b.case_cells))
         cols: dict = {"id": ids, "parent_a": parents[:, 0], "parent_b": parents[:, 1],
                       "birth": ids.copy(),
-                      "size": np.array([len(p) for p in programs], dtype=np.int64),
-                      "program": [p.text for p in programs]}
+                      "size": cat(lambda b: b.sizes),
+                      "program": [t for b in batches for t in b.texts(self._printer)]}
         for k in range(case_score.shape[1]):
             cols[f"case{k}_score"] = case_score[:, k]
             cols[f"case{k}_steps"] = case_steps[:, k].astype(np.int64)
@@ -197,21 +199,21 @@ class EvolveRun:
 
     def _flush(self) -> None:
         self._writer.wait()  # the last flush's files are written: its frames are free
-        births = self._births_frame(self._pending)
-        self._pending = []
+        batches, self._pending = self._pending, []
         part = part_path(self.folder.path, "births", self._parts)
         self._parts += 1
-        summary = SUMMARY.frame(self.summary, len(self.cases))
+        summary = list(self.summary)
+        n_cases = len(self.cases)
         pool = self.gp.pool
         best = pool.keys[pool.best()] + "\n"
-        state = {"gp": self.gp.state(), "summary": list(self.summary),
+        state = {"gp": self.gp.state(), "summary": summary,
                  "critter_steps": self.critter_steps, "elapsed": self.elapsed,
                  "next_summary": self._next_summary, "births_parts": self._parts}
         folder = self.folder
 
         def write() -> None:  # snapshots: nothing here changes after this flush
-            write_parquet(part, births)
-            write_parquet(folder.table("summary"), summary)
+            write_parquet(part, self._births_frame(batches))
+            write_parquet(folder.table("summary"), SUMMARY.frame(summary, n_cases))
             write_text(folder.best, best)
             write_checkpoint(folder.checkpoint, state)
 
