@@ -279,17 +279,17 @@ class SteadyStateGP:
             slot_of, where = np.unique(slots[rev], return_index=True)
             last = rev[where]
             b = off.tolist()
-            lo, hi = [b[k] for k in last.tolist()], [b[k + 1] for k in last.tolist()]
-            kids = [Program.trusted(o_op[x:y], o_ar[x:y], o_val[x:y]) for x, y in zip(lo, hi)]
-            sel = np.concatenate([np.arange(x, y) for x, y in zip(lo, hi)])
+            spans = [(b[k], b[k + 1]) for k in last.tolist()]
+            kids = [Program.trusted(o_op[x:y], o_ar[x:y], o_val[x:y]) for x, y in spans]
+            sel = np.concatenate([np.arange(x, y) for x, y in spans])
             k_off = np.zeros(len(kids) + 1, np.int64)
-            np.cumsum(np.asarray(hi) - np.asarray(lo), out=k_off[1:])
+            np.cumsum([y - x for x, y in spans], out=k_off[1:])
             texts = print_texts(o_op[sel], o_ar[sel], o_val[sel], k_off)
-            for kid, t in zip(kids, texts):
+            for kid, t in zip(kids, texts, strict=True):
                 kid.__dict__["text"] = t  # what Program.text prints (print_texts)
             pool.replace_many(slot_of.tolist(), kids, (first + last).tolist(),
                               fit[last].tolist(), texts)
-            for s_, k in zip(slot_of.tolist(), last.tolist()):
+            for s_, k in zip(slot_of.tolist(), last.tolist(), strict=True):
                 self.case_score[s_] = score[k]
         pool.changed.clear()  # the compiled loop wrote the store's rows itself
         self.born += made

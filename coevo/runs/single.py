@@ -13,9 +13,9 @@ import pandas as pd
 from coevo import limits
 from coevo.critters.gp import Births, GPConfig, SteadyStateGP
 from coevo.engine.trial import CAUSES
+from coevo.lang.program import Printer
 from coevo.runs.config import ConfigError, dump_toml, from_dict, to_dict
 from coevo.runs.folder import RunFolder, write_checkpoint
-from coevo.lang.program import Printer
 from coevo.runs.io import OrderedWriter, read_json, write_json, write_parquet, write_text
 from coevo.runs.kinds import RUN_KINDS
 from coevo.runs.memory import BASELINE
