@@ -44,3 +44,23 @@ def test_pool_config_refuses_unknown_rules():
         PoolConfig(selection="roulette")
     with pytest.raises(ValueError, match="pool_size"):
         PoolConfig(pool_size=1)
+
+
+def test_replace_many_is_the_pool_that_replacing_one_after_another_leaves():
+    # a newcomer may take the key of a member that another newcomer replaces
+    seq, many = make([0.1, 0.2, 0.3]), make([0.1, 0.2, 0.3])
+    seq.replace(0, "x", 10, 0.5)
+    seq.replace(2, "g0", 11, 0.6)  # "g0" left the pool above
+    many.replace_many([2, 0], ["g0", "x"], [11, 10], [0.6, 0.5], ["g0", "x"])
+    for pool in (seq, many):
+        assert pool.genomes == ["x", "g1", "g0"] and pool.keys == pool.genomes
+        assert pool.ids == [10, 1, 11]
+        assert pool.fitness.tolist() == [0.5, 0.2, 0.6]
+        assert set(pool.changed) == {0, 2}
+    assert "g2" not in many and "g0" in many
+
+
+def test_replace_many_refuses_a_key_still_in_the_pool():
+    pool = make([0.1, 0.2, 0.3])
+    with pytest.raises(ValueError, match="duplicate individual 'g1'"):
+        pool.replace_many([0], ["g1"], [9], [0.4], ["g1"])
