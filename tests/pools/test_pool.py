@@ -49,6 +49,8 @@ def test_pool_config_refuses_unknown_rules():
 def test_replace_many_is_the_pool_that_replacing_one_after_another_leaves():
     # a newcomer may take the key of a member that another newcomer replaces
     seq, many = make([0.1, 0.2, 0.3]), make([0.1, 0.2, 0.3])
+    seq.changed.clear()
+    many.changed.clear()
     seq.replace(0, "x", 10, 0.5)
     seq.replace(2, "g0", 11, 0.6)  # "g0" left the pool above
     many.replace_many([2, 0], ["g0", "x"], [11, 10], [0.6, 0.5], ["g0", "x"])
