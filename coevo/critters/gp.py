@@ -278,13 +278,17 @@ class SteadyStateGP:
             rev = ins[::-1]
             slot_of, where = np.unique(slots[rev], return_index=True)
             last = rev[where]
-            b = off.tolist()
-            spans = [(b[k], b[k + 1]) for k in last.tolist()]
-            kids = [Program.trusted(o_op[x:y], o_ar[x:y], o_val[x:y]) for x, y in spans]
-            sel = np.concatenate([np.arange(x, y) for x, y in spans])
-            k_off = np.zeros(len(kids) + 1, np.int64)
-            np.cumsum([y - x for x, y in spans], out=k_off[1:])
-            texts = print_texts(o_op[sel], o_ar[sel], o_val[sel], k_off)
+            lens = off[last + 1] - off[last]
+            k_off = np.zeros(len(last) + 1, np.int64)
+            np.cumsum(lens, out=k_off[1:])
+            sel = np.repeat(off[last] - k_off[:-1], lens) + np.arange(k_off[-1])
+            k_op, k_ar, k_val = o_op[sel], o_ar[sel], o_val[sel]
+            for a in (k_op, k_ar, k_val):
+                a.setflags(write=False)
+            b = k_off.tolist()
+            kids = [Program.trusted(k_op[b[i]:b[i + 1]], k_ar[b[i]:b[i + 1]],
+                                    k_val[b[i]:b[i + 1]]) for i in range(len(last))]
+            texts = print_texts(k_op, k_ar, k_val, k_off)
             for kid, t in zip(kids, texts, strict=True):
                 kid.__dict__["text"] = t  # what Program.text prints (print_texts)
             pool.replace_many(slot_of.tolist(), kids, (first + last).tolist(),
