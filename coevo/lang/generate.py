@@ -7,6 +7,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+import numba as nb
 import numpy as np
 
 from coevo import limits
@@ -61,7 +62,22 @@ class GeneratorConfig:
 
 def random_tree(rng: np.random.Generator, depth: int, full: bool,
                 cfg: GeneratorConfig) -> Program:
-    """One tree of at most ``depth`` levels, by Koza's *full* or *grow* method."""
+    """One tree of at most ``depth`` levels, by Koza's *full* or *grow* method: nodes in
+    prefix order, each argument slot drawn as it is reached (depth first), a function
+    slot's arguments pushed in reverse order. Drawn by a compiled twin of
+    :func:`random_tree_python` (the same draws from ``rng``, the same tree; tested)."""
+    fn_ops, fn_arity, terms, cap = _tables(cfg, depth)
+    out = (np.empty(cap, np.int8), np.empty(cap, np.int32), np.empty(cap, np.float64))
+    n = _random_tree(rng, depth, full, fn_ops, fn_arity, terms, out)
+    if n < 0:
+        raise RuntimeError(f"a tree of depth {depth} outgrew its {cap} nodes")
+    return Program(out[0][:n], out[1][:n], out[2][:n])
+
+
+def random_tree_python(rng: np.random.Generator, depth: int, full: bool,
+                       cfg: GeneratorConfig) -> Program:
+    """:func:`random_tree` by its definition, in Python (the reference the tests hold the
+    compiled one to)."""
     fn_ops = [oc.BY_NAME[f] for f in cfg.functions]
     terms = np.asarray(cfg.terminals, dtype=np.float64)
     n_f, n_t = len(fn_ops), len(terms)
@@ -87,6 +103,61 @@ def random_tree(rng: np.random.Generator, depth: int, full: bool,
             value.append(0.0)
             stack.extend([d + 1] * n)
     return Program(ops, arity, value)
+
+
+_TABLES: dict[tuple[GeneratorConfig, int], tuple] = {}
+
+
+def _tables(cfg: GeneratorConfig, depth: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, int]:
+    """The functions' opcodes and arities, the terminals, and the nodes of the largest
+    tree of ``depth`` levels (the full one)."""
+    t = _TABLES.get((cfg, depth))
+    if t is None:
+        ops = [oc.BY_NAME[f] for f in cfg.functions]
+        arity = [cfg.arity_of(o) for o in ops]
+        a = max(arity, default=0)
+        cap = sum(a ** k for k in range(depth)) if a > 1 else depth
+        t = _TABLES[(cfg, depth)] = (np.asarray(ops, dtype=np.int8),
+                                     np.asarray(arity, dtype=np.int32),
+                                     np.asarray(cfg.terminals, dtype=np.float64), cap)
+    return t
+
+
+@nb.njit(cache=True)
+def _random_tree(rng, depth, full, fn_ops, fn_arity, terms, out):
+    """:func:`random_tree_python`'s draws and nodes into ``out`` (op, arity, value);
+    returns the node count (-1 if ``out`` is too small)."""
+    o_op, o_ar, o_val = out
+    n_f, n_t = fn_ops.shape[0], terms.shape[0]
+    stack = np.empty(o_op.shape[0] + 1, np.int64)
+    stack[0] = 1
+    sp = 1
+    m = 0
+    while sp > 0:
+        sp -= 1
+        d = stack[sp]
+        if m >= o_op.shape[0]:
+            return -1
+        leaf = d >= depth or n_f == 0
+        if not leaf and not full and d > 1:
+            leaf = rng.integers(0, n_f + n_t) >= n_f
+        if leaf:
+            o_op[m] = oc.CONST
+            o_ar[m] = 0
+            o_val[m] = terms[rng.integers(0, n_t)]
+        else:
+            f = rng.integers(0, n_f)
+            k = fn_arity[f]
+            o_op[m] = fn_ops[f]
+            o_ar[m] = k
+            o_val[m] = 0.0
+            if sp + k > stack.shape[0]:
+                return -1
+            for _ in range(k):
+                stack[sp] = d + 1
+                sp += 1
+        m += 1
+    return m
 
 
 def random_program(rng: np.random.Generator, cfg: GeneratorConfig = GeneratorConfig(),

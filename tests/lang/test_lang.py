@@ -10,7 +10,13 @@ from hypothesis import strategies as st
 
 import coevo
 from coevo.lang import opcodes as oc
-from coevo.lang.generate import GeneratorConfig, ramped_programs, random_program
+from coevo.lang.generate import (
+    GeneratorConfig,
+    ramped_programs,
+    random_program,
+    random_tree,
+    random_tree_python,
+)
 from coevo.lang.program import Program, ProgramError, ProgramSyntaxError, format_number, parse
 
 
@@ -210,3 +216,18 @@ def test_every_committed_champion_file_reads_back():
         assert parse(text) == parse(body), f  # what stripping the comment lines gave
         if text.startswith(";;"):
             assert str(parse(text)) == body.strip(), f  # a champion file: one printed line
+
+
+@settings(max_examples=200, deadline=None)
+@given(seed=st.integers(0, 2**32 - 1), depth=st.integers(1, 7), full=st.booleans(),
+       arity=st.integers(1, 3),
+       functions=st.sampled_from([tuple(oc.NAMES[f] for f in oc.FUNCTIONS),
+                                  ("+", "turn", "look-for-obstacle"), ("abs",), ("iflte",)]))
+def test_compiled_random_tree_is_the_python_one(seed, depth, full, arity, functions):
+    """The compiled generator draws what the Python definition draws, in the same order:
+    the same tree and the generator left in the same state."""
+    cfg = GeneratorConfig(functions=functions, variadic_arity=arity, max_depth=max(depth, 2))
+    a, b = np.random.default_rng(seed), np.random.default_rng(seed)
+    p, q = random_tree(a, depth, full, cfg), random_tree_python(b, depth, full, cfg)
+    assert p.text == q.text
+    assert a.bit_generator.state == b.bit_generator.state
