@@ -39,7 +39,9 @@ _PUSH, _ADD, _SUB, _MUL, _DIV, _ABS = oc.PUSH, oc.ADD, oc.SUB, oc.MUL, oc.DIV, o
 _TURN, _LOOK, _JNLE, _JMP = oc.TURN, oc.LOOK, oc.JNLE, oc.JMP
 _R2 = RADIUS * RADIUS
 _PAD = 16  # doubles: 128 bytes
-_BLOCK = 16  # tasks dealt to a worker at a time
+_BLOCK = 2  # tasks dealt to a worker at a time: the host-parasite run's critter batches
+# (250 trials of 5 to 300 steps) then end 2.6 % after an even split would, against 6.9 %
+# with blocks of 16 (estimated from a 20-epoch run's steps times program lengths)
 
 
 #: The shared heading vector (coevo.world.geometry), compiled from the same source.
