@@ -128,9 +128,12 @@ _OPEN, _CLOSE, _SPACE = 40, 41, 32
 
 
 @nb.njit(**_JIT)
-def print_program(op, arity, bits, name_buf, name_off, const_index, const_buf, const_off, out):
+def print_program(op, arity, bits, name_buf, name_off, const_keys, const_slot, const_buf,
+                  const_off, out):
     """The Lisp text of a prefix program as ASCII into ``out``; returns its length, or
-    ``-1 - i`` when the constant at node ``i`` (by its bits) is not in ``const_index``.
+    ``-1 - i`` when the constant at node ``i`` (by its bits) is not in ``const_keys``
+    (sorted bits; ``const_slot[j]``: the text slot of ``const_keys[j]``; sorted arrays, not
+    a typed dict, whose methods Numba compiles afresh in every process).
 
     The same tokens as the Python printer: one per node, ``(name`` for a function (``(name)``
     without arguments), the constant's text for a literal, the closing parentheses glued to
@@ -148,9 +151,10 @@ def print_program(op, arity, bits, name_buf, name_off, const_index, const_buf, c
         k = arity[i]
         if o == oc.CONST:
             b = bits[i]
-            if b not in const_index:
+            j = np.searchsorted(const_keys, b)
+            if j == const_keys.shape[0] or const_keys[j] != b:
                 return -1 - i
-            j = const_index[b]
+            j = const_slot[j]
             for c in range(const_off[j], const_off[j + 1]):
                 out[m] = const_buf[c]
                 m += 1
@@ -178,19 +182,19 @@ def print_program(op, arity, bits, name_buf, name_off, const_index, const_buf, c
 
 
 @nb.njit(**_JIT)
-def print_many(op, arity, bits, off, name_buf, name_off, const_index, const_buf, const_off,
-               out, out_off, start):
+def print_many(op, arity, bits, off, name_buf, name_off, const_keys, const_slot, const_buf,
+               const_off, out, out_off, start):
     """:func:`print_program` of programs ``start, start + 1, ...`` (program ``p``: nodes
     ``off[p]:off[p + 1]``) one after another into ``out``, program ``p``'s text at
     ``out[out_off[p]:out_off[p + 1]]`` (``out_off[start]`` set by the caller). Returns
     ``(p, i)``: the number of programs when all are printed, else the program whose
-    constant at node ``i`` (its own index) is not in ``const_index`` yet."""
+    constant at node ``i`` (its own index) is not in ``const_keys`` yet."""
     n = off.shape[0] - 1
     for p in range(start, n):
         a = off[p]
         b = off[p + 1]
-        m = print_program(op[a:b], arity[a:b], bits[a:b], name_buf, name_off, const_index,
-                          const_buf, const_off, out[out_off[p]:])
+        m = print_program(op[a:b], arity[a:b], bits[a:b], name_buf, name_off, const_keys,
+                          const_slot, const_buf, const_off, out[out_off[p]:])
         if m < 0:
             return p, -1 - m
         out_off[p + 1] = out_off[p] + m

@@ -13,7 +13,6 @@ import math
 import re
 from functools import cached_property
 
-import numba
 import numpy as np
 
 from coevo.lang import kernels
@@ -255,7 +254,8 @@ class Printer:
         self.name_off = np.zeros(len(names) + 1, dtype=np.int64)
         np.cumsum([len(b) for b in names], out=self.name_off[1:])
         self.name_buf = np.frombuffer(b"".join(names), dtype=np.uint8).copy()
-        self.index = numba.typed.Dict.empty(numba.types.int64, numba.types.int64)
+        self.keys = np.zeros(0, dtype=np.int64)  # the literals' bits, sorted
+        self.slots = np.zeros(0, dtype=np.int64)  # each one's text slot
         self.const_buf = np.zeros(1024, dtype=np.uint8)
         self.const_off = np.zeros(65, dtype=np.int64)
         self.count = 0
@@ -273,7 +273,9 @@ class Printer:
         start = int(self.const_off[self.count])
         self.const_buf[start:end] = np.frombuffer(tok, dtype=np.uint8)
         self.const_off[self.count + 1] = end
-        self.index[bits] = self.count
+        j = int(np.searchsorted(self.keys, bits))
+        self.keys = np.insert(self.keys, j, bits)
+        self.slots = np.insert(self.slots, j, self.count)
         self.count += 1
 
     def text(self, op: np.ndarray, arity: np.ndarray, value: np.ndarray) -> str:
@@ -283,7 +285,8 @@ class Printer:
         bits = value.view(np.int64)
         while True:
             m = kernels.print_program(op, arity, bits, self.name_buf, self.name_off,
-                                      self.index, self.const_buf, self.const_off, self.out)
+                                      self.keys, self.slots, self.const_buf, self.const_off,
+                                      self.out)
             if m >= 0:
                 return self.out[:m].tobytes().decode("ascii")
             i = -1 - m
@@ -302,7 +305,7 @@ class Printer:
         start = 0
         while True:
             p, i = kernels.print_many(op, arity, bits, off, self.name_buf, self.name_off,
-                                      self.index, self.const_buf, self.const_off, out,
+                                      self.keys, self.slots, self.const_buf, self.const_off, out,
                                       out_off, start)
             if p == n:
                 break
