@@ -28,9 +28,12 @@ comparable on a shared machine):
 
 ``late_speedup``: the last quarter of bilat-pool-1's programs timed on the engine with its
 brute-force path (``simulate_batch(..., brute=True)``, where the engine has one) over its
-default path. An engine without that flag has no "old" path to compare with in the same
-run: then ``late_speedup`` is 1.0 (the engine against itself) and the per-quarter
-throughput above is the figure to read.
+default path. ``brute=True`` is the engine as it was before its speed-ups: the plain
+bytecode ``Program.code`` (no constant folding, no static branch selection, no
+superinstructions: the same interpreter running only the original opcodes), no grid, no
+look reuse; both bytecodes are prepared before the clock. An engine without that flag has
+no "old" path to compare with in the same run: then ``late_speedup`` is 1.0 (the engine
+against itself) and the per-quarter throughput above is the figure to read.
 
 Last line: ``pool1_s=... pool1_trials_s=... coevo_s=... coevo_trials_s=... late_speedup=...
 ratio_vs_deap=... segs132_vs_segs20=...``.
@@ -85,6 +88,7 @@ def prepared(texts) -> list:
     progs = [coevo.parse(t) for t in texts]
     for p in progs:
         p.run_code  # noqa: B018 - the engine's bytecode before the clock
+        p.code  # noqa: B018 - and the plain one (what brute=True runs)
     return progs
 
 

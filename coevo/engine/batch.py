@@ -144,10 +144,13 @@ def simulate(prog: Program | str, segments, start=None, step_limit: int = STEP_L
     ``start`` ``(x, y, heading)``; a Course's first start is the default.
 
     ``cells`` counts the coverage cells of side ``cell`` visited by the trail, laid from
-    ``origin`` (default :func:`coverage_origin`). ``brute`` runs the plain brute force (every
-    segment for every ray and collision test, no look reuse): the same results, slower; it
-    is kept for the tests and the benchmark. Courses of fewer than ``grid_from`` segments
-    skip the broad phase's grid, which costs more than it saves there (0 forces it).
+    ``origin`` (default :func:`coverage_origin`). ``brute`` runs the engine as it was before
+    its speed-ups: the plain bytecode :attr:`Program.code` (no folding, no superinstructions:
+    the same interpreter running only the original opcodes), every segment for every ray
+    and collision test (no grid), no look reuse. The same results, bit for bit, slower; it
+    is kept for the tests and the benchmark (``late_speedup``). Courses of fewer than
+    ``grid_from`` segments skip the broad phase's grid, which costs more than it saves
+    there (0 forces it).
 
     Moving and blinking segments (dynamics.md): ``motion`` ``(n, 8)`` (columns
     :data:`coevo.world.course.MOTION_COLUMNS`), by default a Course's own. Noise:
@@ -169,7 +172,7 @@ def simulate(prog: Program | str, segments, start=None, step_limit: int = STEP_L
     steps = _check_step_limit(step_limit)
     cell = _check_cell(cell)
     ox, oy = _check_origin(origin) or coverage_origin(segs)
-    cop, cia, cfa = prog.run_code
+    cop, cia, cfa = prog.code if brute else prog.run_code
     trail = np.empty((steps + 1, 3), dtype=np.float64)
     stack = np.empty(len(cop) + 1, dtype=np.float64)
     grid = ne.build_broadphase(segs, np.array([0, len(segs)], dtype=np.int64))
@@ -230,13 +233,18 @@ class BatchResult:
         return int(self.steps.sum() + (self.cause != 0).sum())
 
 
-def pack_programs(programs: Sequence[Program]) -> tuple[np.ndarray, ...]:
-    """Concatenate bytecode; returns ``(op, iarg, farg, offsets, max_len)``."""
+def pack_programs(programs: Sequence[Program], plain: bool = False) -> tuple[np.ndarray, ...]:
+    """Concatenate bytecode; returns ``(op, iarg, farg, offsets, max_len)``: the engine's
+    bytecode (:attr:`Program.run_code`), or with ``plain`` the plain one
+    (:attr:`Program.code`, what ``brute=True`` runs)."""
     if not programs:
         return (np.zeros(0, np.int32), np.zeros(0, np.int32), np.zeros(0, np.float64),
                 np.zeros(1, np.int64), 0)
-    prepare_code(programs)
-    codes = [p.run_code for p in programs]
+    if plain:
+        codes = [p.code for p in programs]
+    else:
+        prepare_code(programs)
+        codes = [p.run_code for p in programs]
     lens = np.fromiter((c[0].shape[0] for c in codes), np.int64, len(codes))
     off = np.zeros(len(codes) + 1, dtype=np.int64)
     np.cumsum(lens, out=off[1:])
@@ -293,11 +301,13 @@ def run_tasks(progs: Sequence[Program], seg_list: Sequence[np.ndarray],
               mot_list: Sequence[np.ndarray | None], t_prog: np.ndarray, t_course: np.ndarray,
               t_pose: np.ndarray, t_origin: np.ndarray, t_key: np.ndarray | None, steps: int,
               cell: float, grid_from: int, reuse: bool, sig_s: float, sig_m: float,
-              seed: np.uint64, threads: int | None) -> tuple[np.ndarray, ...]:
+              seed: np.uint64, threads: int | None,
+              plain: bool = False) -> tuple[np.ndarray, ...]:
     """The compiled task runners on checked inputs (what :func:`simulate_batch` does after
     its checks): task ``i`` runs ``progs[t_prog[i]]`` on course ``seg_list[t_course[i]]``
     (moving by ``mot_list``) from ``t_pose[i]``, coverage from ``t_origin[i]``, keyed by
-    ``t_key[i]`` when noisy. Returns the output arrays ``(steps, cause, sum_abs_turn,
+    ``t_key[i]`` when noisy; ``plain``: the programs' plain bytecode (:func:`pack_programs`).
+    Returns the output arrays ``(steps, cause, sum_abs_turn,
     sum_turn, left, right, cells)``."""
     n_tasks = len(t_prog)
     outs = (np.zeros(n_tasks, np.int64), np.zeros(n_tasks, np.int8),
@@ -306,7 +316,7 @@ def run_tasks(progs: Sequence[Program], seg_list: Sequence[np.ndarray],
             np.zeros(n_tasks, np.int64))
     if not n_tasks:
         return outs
-    cop, cia, cfa, code_off, max_code = pack_programs(progs)
+    cop, cia, cfa, code_off, max_code = pack_programs(progs, plain)
     segs, seg_off = pack_segments(seg_list)
     max_segs = int(np.diff(seg_off).max())
     # no course has the grid's size: the trials never read it (same results)
@@ -361,7 +371,8 @@ def simulate_batch(programs: Sequence[Program | str], cases, *, pairs=None,
     ``cells`` counts coverage cells of side ``cell`` from ``origin`` (one corner for every
     case), by default each case's :func:`coverage_origin`. The broad phase of each distinct
     segments array is built once here and shared by all its trials; ``brute`` runs the
-    plain brute force instead (same results); ``grid_from`` as in :func:`simulate`.
+    engine as it was before its speed-ups instead (plain bytecode, no grid, no look reuse:
+    see :func:`simulate`; same results); ``grid_from`` as in :func:`simulate`.
 
     A case on a Course with ``motion`` has moving or blinking segments. With noise (as in
     :func:`simulate`) the trial of program ``p`` on case ``c`` is keyed by ``(seed,
@@ -418,6 +429,7 @@ def simulate_batch(programs: Sequence[Program | str], cases, *, pairs=None,
         t_key = np.c_[np.asarray(pk, np.uint64)[t_prog], np.asarray(ck, np.uint64)[t_case]]
     outs = run_tasks(progs, seg_list, mot_list, t_prog, case_course[t_case],
                      case_pose[t_case], case_origin[t_case], t_key, steps, cell,
-                     _grid_from(brute, grid_from), not brute, sig_s, sig_m, seed_w, threads)
+                     _grid_from(brute, grid_from), not brute, sig_s, sig_m, seed_w, threads,
+                     plain=brute)
     return BatchResult(*(o.reshape(shape) for o in outs[:6]), step_limit=steps,
                        cells=outs[6].reshape(shape))

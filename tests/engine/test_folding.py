@@ -99,3 +99,23 @@ def test_folding_every_arity_and_odd_value():
             want = kernels.fold_pure_by_bytecode(p.op, p.arity, p.value, p.size)
             for g, w in zip(got, want, strict=True):
                 assert np.array_equal(g.view(np.uint8), w.view(np.uint8)), t
+
+
+def test_brute_force_runs_the_plain_bytecode_and_matches():
+    """``brute=True`` is the engine as it was: the plain bytecode (``Program.code``, never
+    the engine's ``run_code``), no grid, no look reuse; the same trials, bit for bit."""
+    rng = np.random.default_rng(5)
+    cfg = GeneratorConfig(terminals=ODD, max_depth=7, max_size=300)
+    course = coevo.course("bilateral")
+    texts = [str(random_program(rng, cfg)) for _ in range(40)]
+    fresh = [coevo.parse(t) for t in texts]
+    brute = coevo.simulate_batch(fresh, course, brute=True, threads=1)
+    assert all("code" in p.__dict__ and "run_code" not in p.__dict__ for p in fresh)
+    one = coevo.parse(texts[0])
+    coevo.simulate(one, course, brute=True)
+    assert "run_code" not in one.__dict__
+    fast = coevo.simulate_batch([coevo.parse(t) for t in texts], course, threads=1)
+    for f in ("steps", "cause", "sum_abs_turn", "sum_turn", "left", "right", "cells"):
+        a, b = getattr(brute, f), getattr(fast, f)
+        assert a.dtype == b.dtype and np.array_equal(a.view(np.uint8), b.view(np.uint8)), f
+    assert sum(len(p.run_code[0]) for p in fresh) < sum(len(p.code[0]) for p in fresh)
