@@ -37,6 +37,11 @@ _JIT = {"cache": True, "nogil": True, "error_model": "numpy"}
 
 _PUSH, _ADD, _SUB, _MUL, _DIV, _ABS = oc.PUSH, oc.ADD, oc.SUB, oc.MUL, oc.DIV, oc.ABS
 _TURN, _LOOK, _JNLE, _JMP = oc.TURN, oc.LOOK, oc.JNLE, oc.JMP
+_LOOKC, _TURNC, _JNLEC, _CJNLE, _LOOKCJ, _PUSHJ = (oc.LOOKC, oc.TURNC, oc.JNLEC, oc.CJNLE,
+                                                    oc.LOOKCJ, oc.PUSHJ)
+_ADD2, _SUB2, _MUL2, _NEG = oc.ADD2, oc.SUB2, oc.MUL2, oc.NEG
+_ADDC, _CADD, _SUBC, _CSUB, _MULC, _CMUL, _DIVC, _CDIV = (oc.ADDC, oc.CADD, oc.SUBC, oc.CSUB,
+                                                          oc.MULC, oc.CMUL, oc.DIVC, oc.CDIV)
 _R2 = RADIUS * RADIUS
 _PAD = 16  # doubles: 128 bytes
 _BLOCK = 16  # tasks dealt to a worker at a time
@@ -578,8 +583,11 @@ def run_trial(cop, cia, cfa, c0: int, c1: int, segs, s0: int, s1: int, c: int, g
             if o == _PUSH:
                 stack[sp] = cfa[pc]
                 sp += 1
-            elif o == _LOOK:
-                a = stack[sp - 1]
+            elif o == _LOOK or o == _LOOKC or o == _LOOKCJ:
+                if o == _LOOK:
+                    a = stack[sp - 1]
+                else:
+                    a = cfa[pc]
                 if not math.isfinite(a):
                     err = True
                     break
@@ -613,9 +621,46 @@ def run_trial(cop, cia, cfa, c0: int, c1: int, segs, s0: int, s1: int, c: int, g
                     v = v + sig_s * gauss(seed, k1, k2, k3, np.uint64(t), np.uint64(nlook))
                     v = min(max(v, 0.0), 1.0)
                     nlook += 1
+                if o == _LOOKCJ:  # (iflte (look c) c2 ...): the value is compared, not kept
+                    if not (v <= cfa[pc + 1]):
+                        pc = c0 + cia[pc]
+                    else:
+                        pc += 2
+                    continue
+                if o == _LOOKC:
+                    sp += 1
                 stack[sp - 1] = v
-            elif o == _TURN:
-                a = stack[sp - 1]
+            elif o == _JNLEC:
+                sp -= 1
+                if not (stack[sp] <= cfa[pc]):
+                    pc = c0 + cia[pc]
+                    continue
+            elif o == _JMP:
+                pc = c0 + cia[pc]
+                continue
+            elif o == _PUSHJ:
+                stack[sp] = cfa[pc]
+                sp += 1
+                pc = c0 + cia[pc]
+                continue
+            elif o == _JNLE:
+                b = stack[sp - 1]
+                a = stack[sp - 2]
+                sp -= 2
+                if not (a <= b):
+                    pc = c0 + cia[pc]
+                    continue
+            elif o == _CJNLE:
+                sp -= 1
+                if not (cfa[pc] <= stack[sp]):
+                    pc = c0 + cia[pc]
+                    continue
+            elif o == _TURN or o == _TURNC:
+                if o == _TURN:
+                    a = stack[sp - 1]
+                else:
+                    a = cfa[pc]
+                    sp += 1
                 if not math.isfinite(a):
                     err = True
                     break
@@ -623,6 +668,40 @@ def run_trial(cop, cia, cfa, c0: int, c1: int, segs, s0: int, s1: int, c: int, g
                 h += cl
                 net += cl
                 stack[sp - 1] = cl
+            elif o == _ADD2:
+                sp -= 1
+                stack[sp - 1] = stack[sp - 1] + stack[sp]
+            elif o == _SUB2:
+                sp -= 1
+                stack[sp - 1] = stack[sp - 1] - stack[sp]
+            elif o == _MUL2:
+                sp -= 1
+                stack[sp - 1] = stack[sp - 1] * stack[sp]
+            elif o == _ADDC:
+                stack[sp - 1] = stack[sp - 1] + cfa[pc]
+            elif o == _CADD:
+                stack[sp - 1] = cfa[pc] + stack[sp - 1]
+            elif o == _SUBC:
+                stack[sp - 1] = stack[sp - 1] - cfa[pc]
+            elif o == _CSUB:
+                stack[sp - 1] = cfa[pc] - stack[sp - 1]
+            elif o == _MULC:
+                stack[sp - 1] = stack[sp - 1] * cfa[pc]
+            elif o == _CMUL:
+                stack[sp - 1] = cfa[pc] * stack[sp - 1]
+            elif o == _DIVC:
+                if cfa[pc] == 0.0:
+                    stack[sp - 1] = 1.0
+                else:
+                    stack[sp - 1] = stack[sp - 1] / cfa[pc]
+            elif o == _CDIV:
+                b = stack[sp - 1]
+                if b == 0.0:
+                    stack[sp - 1] = 1.0
+                else:
+                    stack[sp - 1] = cfa[pc] / b
+            elif o == _NEG:
+                stack[sp - 1] = -stack[sp - 1]
             elif o == _ADD:
                 k = cia[pc]
                 if k == 0:
@@ -667,16 +746,6 @@ def run_trial(cop, cia, cfa, c0: int, c1: int, segs, s0: int, s1: int, c: int, g
                     stack[sp - 1] = stack[sp - 1] / b
             elif o == _ABS:
                 stack[sp - 1] = abs(stack[sp - 1])
-            elif o == _JNLE:
-                b = stack[sp - 1]
-                a = stack[sp - 2]
-                sp -= 2
-                if not (a <= b):
-                    pc = c0 + cia[pc]
-                    continue
-            elif o == _JMP:
-                pc = c0 + cia[pc]
-                continue
             pc += 1
         if err:
             cause = ERROR

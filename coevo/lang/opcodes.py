@@ -39,6 +39,32 @@ PUSH = 0
 JNLE = 9  # pop b, a; jump to target unless a <= b
 JMP = 10
 
+# Superinstructions: only in the engine's bytecode (``kernels.run_bytecode``), never in
+# ``Program.code``. ``c`` is the instruction's constant (its ``farg``), ``t`` its target
+# (``iarg``), ``top`` the value on top of the stack; each computes what the plain
+# instructions it replaces compute, with the same operations in the same order.
+LOOKC = 11  # push look(c)            (PUSH c; LOOK)
+TURNC = 12  # push turn(c)            (PUSH c; TURN)
+JNLEC = 13  # pop a; to t unless a <= c   (PUSH c; JNLE)
+CJNLE = 14  # pop b; to t unless c <= b   (PUSH c before b's code; JNLE)
+ADD2 = 15  # pop b; top = top + b    (ADD with 2 arguments)
+SUB2 = 16  # pop b; top = top - b
+MUL2 = 17  # pop b; top = top * b
+ADDC = 18  # top = top + c           (PUSH c; ADD 2)
+CADD = 19  # top = c + top           (PUSH c before the other argument's code; ADD 2)
+SUBC = 20  # top = top - c
+CSUB = 21  # top = c - top
+MULC = 22  # top = top * c
+CMUL = 23  # top = c * top
+DIVC = 24  # top = 1.0 if c == 0.0 else top / c
+CDIV = 25  # top = 1.0 if top == 0.0 else c / top
+NEG = 26  # top = -top               (SUB with 1 argument)
+PUSHJ = 27  # push c; to t            (PUSH c; JMP: a constant then-branch)
+LOOKCJ = 28  # pop nothing; look(c) to t unless look(c) <= c2 (LOOKC c; JNLEC c2), c2 the
+#             next slot's farg (that slot is never run)
+#: Opcodes of the plain bytecode (``Program.code``): what ``brute=True`` runs.
+PLAIN = (PUSH, ADD, SUB, MUL, DIV, ABS, TURN, LOOK, JNLE, JMP)
+
 #: The paper's terminal set, the constants of the random generator.
 TERMINALS: tuple[float, ...] = (0.0, 0.01, 0.1, 0.5, 2.0)
 #: The paper's function set.

@@ -79,7 +79,8 @@ def test_folded_constants_are_the_interpreters_values(seed):
         assert np.array_equal(g_op, f_op) and np.array_equal(g_val.view(np.int64),
                                                              f_val.view(np.int64))
         impure = np.isin(p.op, [oc.LOOK, oc.TURN]).sum()
-        assert np.isin(f_op, [oc.LOOK, oc.TURN]).sum() == impure
+        # static branch selection drops the branches never taken, looks and turns included
+        assert np.isin(f_op, [oc.LOOK, oc.TURN]).sum() <= impure
         if not impure:  # a pure program folds to one constant: its value
             assert len(f_op) == 1
             cop, cia, cfa = p.code
