@@ -7,7 +7,9 @@ the course's size and ``reuse=False``). Looks repeated within a step reuse their
 A trial also counts the coverage cells its trail visits, without storing the trail.
 
 Compiled once (``cache=True``) for all programs: a program is data (its bytecode), never
-compiled code. No ``fastmath`` anywhere: the trajectories decide fitness, and reassociated
+compiled code. The interpreter runs both bytecodes: the plain one (``Program.code``, the
+original opcodes: what ``brute=True`` runs) and the engine's (``Program.run_code``: folded,
+static branches selected, superinstructions; ``coevo.lang.kernels.run_bytecode``). No ``fastmath`` anywhere: the trajectories decide fitness, and reassociated
 floating point would change them. ``error_model="numpy"`` drops Python's division checks
 (the ray cast divides by a determinant that may be zero; the result is then masked).
 """
@@ -530,7 +532,11 @@ def run_trial(cop, cia, cfa, c0: int, c1: int, segs, s0: int, s1: int, c: int, g
               moving: bool, sig_s: float, sig_m: float, seed, k1, k2, k3):
     """One trial: ``steps`` evaluations of the bytecode ``cop/cia/cfa[c0:c1]`` on
     ``segs[s0:s1]`` (course ``c`` of ``grid``, from :func:`build_broadphase`) from
-    ``(x, y, h)``.
+    ``(x, y, h)``. The bytecode is the plain one (``Program.code``) or the engine's, with
+    the superinstructions of :mod:`coevo.lang.opcodes` (``Program.run_code``); each of
+    those does the floating-point operations of the plain instructions it stands for, in
+    their order, and checks the arguments of looks and turns alike (a non-finite one ends
+    the trial with ``error``), so both give the same trials, bit for bit.
 
     On a course of at least ``grid_from`` segments rays and collision tests go through the
     broad phase; with ``reuse``, a look in a direction (``heading + argument``, the same
@@ -583,11 +589,8 @@ def run_trial(cop, cia, cfa, c0: int, c1: int, segs, s0: int, s1: int, c: int, g
             if o == _PUSH:
                 stack[sp] = cfa[pc]
                 sp += 1
-            elif o == _LOOK or o == _LOOKC or o == _LOOKCJ:
-                if o == _LOOK:
-                    a = stack[sp - 1]
-                else:
-                    a = cfa[pc]
+            elif o == _LOOK or o == _LOOKC or o == _LOOKCJ:  # noqa: SIM109
+                a = stack[sp - 1] if o == _LOOK else cfa[pc]
                 if not math.isfinite(a):
                     err = True
                     break
@@ -655,7 +658,7 @@ def run_trial(cop, cia, cfa, c0: int, c1: int, segs, s0: int, s1: int, c: int, g
                 if not (cfa[pc] <= stack[sp]):
                     pc = c0 + cia[pc]
                     continue
-            elif o == _TURN or o == _TURNC:
+            elif o == _TURN or o == _TURNC:  # noqa: SIM109
                 if o == _TURN:
                     a = stack[sp - 1]
                 else:

@@ -190,9 +190,13 @@ class Program:
 
     @cached_property
     def run_code(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """The bytecode the engine runs: :attr:`code` of the program with every subtree
-        that neither looks nor turns folded into the constant the interpreter computes for
-        it (``kernels.fold_pure``): the same trials, bit for bit, in fewer instructions."""
+        """The bytecode the engine runs: the program with every subtree that neither looks
+        nor turns folded into the constant the interpreter computes for it and every
+        ``iflte`` whose comparison is such a subtree replaced by the branch it always takes
+        (``kernels.fold_pure``), compiled with superinstructions (``kernels.compile_run``:
+        constants as immediate operands, two-argument arithmetic, fused look-and-branch):
+        the same trials as :attr:`code`, bit for bit, in fewer instructions (``brute=True``
+        runs :attr:`code`)."""
         return self._keep_size(kernels.run_bytecode(self.op, self.arity, self.value))
 
     @cached_property
