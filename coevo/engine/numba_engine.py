@@ -9,8 +9,9 @@ A trial also counts the coverage cells its trail visits, without storing the tra
 Compiled once (``cache=True``) for all programs: a program is data (its bytecode), never
 compiled code. The interpreter runs both bytecodes: the plain one (``Program.code``, the
 original opcodes: what ``brute=True`` runs) and the engine's (``Program.run_code``: folded,
-static branches selected, superinstructions; ``coevo.lang.kernels.run_bytecode``). No ``fastmath`` anywhere: the trajectories decide fitness, and reassociated
-floating point would change them. ``error_model="numpy"`` drops Python's division checks
+static branches selected, superinstructions; ``coevo.lang.kernels.run_bytecode``).
+No ``fastmath`` anywhere: the trajectories decide fitness, and reassociated floating point
+would change them. ``error_model="numpy"`` drops Python's division checks
 (the ray cast divides by a determinant that may be zero; the result is then masked).
 """
 
