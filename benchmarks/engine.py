@@ -171,6 +171,7 @@ def main(argv=None) -> int:
     t0 = time.perf_counter()
     for p in programs:
         p.run_code  # noqa: B018  (the engine's bytecode, cached on the Program)
+        p.code  # noqa: B018  (and the plain one, what brute=True runs)
     t_bytecode = time.perf_counter() - t0
     trees = [deap_peer.program_to_tree(p) for p in programs]
     t0 = time.perf_counter()
