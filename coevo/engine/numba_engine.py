@@ -578,7 +578,22 @@ def run_trial(cop, cia, cfa, c0: int, c1: int, segs, s0: int, s1: int, c: int, g
     kx[0] = np.floor((x - ox) / cell)
     ky[0] = np.floor((y - oy) / cell)
     nk = 1
+    # with reuse, the heading vectors of the last step's looks (rows 2-4: direction, x, y;
+    # rows 0-1: this step's) and of its move: a critter that did not turn looks and moves
+    # in the same directions again (the same doubles: heading_vector's same bits)
+    hv = np.empty((5, _LOOK_CACHE if reuse else 0), np.float64)
+    npv = 0
+    nl = 0
+    mh = np.nan
+    mdx = 0.0
+    mdy = 0.0
     for t in range(steps):
+        if reuse:
+            for j in range(nl):
+                hv[2, j] = lk_t[j]
+                hv[3, j] = hv[0, j]
+                hv[4, j] = hv[1, j]
+            npv = nl
         net = 0.0
         sp = 0
         pc = c0
@@ -607,7 +622,16 @@ def run_trial(cop, cia, cfa, c0: int, c1: int, segs, s0: int, s1: int, c: int, g
                             found = True
                             break
                 if not found:
-                    dx, dy = heading_vector(theta)
+                    known = False
+                    if reuse:  # a direction of the last step: its heading vector again
+                        for j in range(npv):
+                            if hv[2, j] == theta:
+                                dx = hv[3, j]
+                                dy = hv[4, j]
+                                known = True
+                                break
+                    if not known:
+                        dx, dy = heading_vector(theta)
                     if moving:
                         d = ray_distance_on(cur, on, n_s, x, y, dx, dy)
                     elif use_grid:
@@ -620,6 +644,8 @@ def run_trial(cop, cia, cfa, c0: int, c1: int, segs, s0: int, s1: int, c: int, g
                     if reuse and nl < _LOOK_CACHE:
                         lk_t[nl] = theta
                         lk_v[nl] = v
+                        hv[0, nl] = dx
+                        hv[1, nl] = dy
                         nl += 1
                 if sig_s > 0.0:
                     v = v + sig_s * gauss(seed, k1, k2, k3, np.uint64(t), np.uint64(nlook))
@@ -761,7 +787,14 @@ def run_trial(cop, cia, cfa, c0: int, c1: int, segs, s0: int, s1: int, c: int, g
         if abs(net) > WHIPLASH:
             cause = WHIPLASH_DEATH
             break
-        dx, dy = heading_vector(h)
+        if reuse and h == mh:
+            dx = mdx
+            dy = mdy
+        else:
+            dx, dy = heading_vector(h)
+            mh = h
+            mdx = dx
+            mdy = dy
         x += STEP_LENGTH * dx
         y += STEP_LENGTH * dy
         if moving:
