@@ -542,8 +542,11 @@ def run_trial(cop, cia, cfa, c0: int, c1: int, segs, s0: int, s1: int, c: int, g
     On a course of at least ``grid_from`` segments rays and collision tests go through the
     broad phase; with ``reuse``, a look in a direction (``heading + argument``, the same
     double) already looked in during the step takes that look's value (the critter has not
-    moved, so it is the same ray). Both leave every result bit for bit as the brute force
-    gives it (``grid_from`` above the course's size, ``reuse=False``).
+    moved, so it is the same ray), and a look or move in a direction of the last step's
+    looks or move takes that heading vector (a critter that did not turn looks the same
+    ways again; the same double gives the same vector). Both leave every result bit for
+    bit as the brute force gives it (``grid_from`` above the course's size,
+    ``reuse=False``).
 
     Returns ``(survived steps, cause, sum |net turn|, sum net turn, left, right, cells)``,
     ``cells`` the number of distinct coverage cells ``(floor((x - ox) / cell),
