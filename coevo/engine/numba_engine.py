@@ -7,8 +7,11 @@ the course's size and ``reuse=False``). Looks repeated within a step reuse their
 A trial also counts the coverage cells its trail visits, without storing the trail.
 
 Compiled once (``cache=True``) for all programs: a program is data (its bytecode), never
-compiled code. No ``fastmath`` anywhere: the trajectories decide fitness, and reassociated
-floating point would change them. ``error_model="numpy"`` drops Python's division checks
+compiled code. The interpreter runs both bytecodes: the plain one (``Program.code``, the
+original opcodes: what ``brute=True`` runs) and the engine's (``Program.run_code``: folded,
+static branches selected, superinstructions; ``coevo.lang.kernels.run_bytecode``).
+No ``fastmath`` anywhere: the trajectories decide fitness, and reassociated floating point
+would change them. ``error_model="numpy"`` drops Python's division checks
 (the ray cast divides by a determinant that may be zero; the result is then masked).
 """
 
@@ -37,6 +40,11 @@ _JIT = {"cache": True, "nogil": True, "error_model": "numpy"}
 
 _PUSH, _ADD, _SUB, _MUL, _DIV, _ABS = oc.PUSH, oc.ADD, oc.SUB, oc.MUL, oc.DIV, oc.ABS
 _TURN, _LOOK, _JNLE, _JMP = oc.TURN, oc.LOOK, oc.JNLE, oc.JMP
+_LOOKC, _TURNC, _JNLEC, _CJNLE, _LOOKCJ, _PUSHJ = (oc.LOOKC, oc.TURNC, oc.JNLEC, oc.CJNLE,
+                                                    oc.LOOKCJ, oc.PUSHJ)
+_ADD2, _SUB2, _MUL2, _NEG = oc.ADD2, oc.SUB2, oc.MUL2, oc.NEG
+_ADDC, _CADD, _SUBC, _CSUB, _MULC, _CMUL, _DIVC, _CDIV = (oc.ADDC, oc.CADD, oc.SUBC, oc.CSUB,
+                                                          oc.MULC, oc.CMUL, oc.DIVC, oc.CDIV)
 _R2 = RADIUS * RADIUS
 _PAD = 16  # doubles: 128 bytes
 _BLOCK = 2  # tasks dealt to a worker at a time: the host-parasite run's critter batches
@@ -527,13 +535,20 @@ def run_trial(cop, cia, cfa, c0: int, c1: int, segs, s0: int, s1: int, c: int, g
               moving: bool, sig_s: float, sig_m: float, seed, k1, k2, k3):
     """One trial: ``steps`` evaluations of the bytecode ``cop/cia/cfa[c0:c1]`` on
     ``segs[s0:s1]`` (course ``c`` of ``grid``, from :func:`build_broadphase`) from
-    ``(x, y, h)``.
+    ``(x, y, h)``. The bytecode is the plain one (``Program.code``) or the engine's, with
+    the superinstructions of :mod:`coevo.lang.opcodes` (``Program.run_code``); each of
+    those does the floating-point operations of the plain instructions it stands for, in
+    their order, and checks the arguments of looks and turns alike (a non-finite one ends
+    the trial with ``error``), so both give the same trials, bit for bit.
 
     On a course of at least ``grid_from`` segments rays and collision tests go through the
     broad phase; with ``reuse``, a look in a direction (``heading + argument``, the same
     double) already looked in during the step takes that look's value (the critter has not
-    moved, so it is the same ray). Both leave every result bit for bit as the brute force
-    gives it (``grid_from`` above the course's size, ``reuse=False``).
+    moved, so it is the same ray), and a look or move in a direction of the last step's
+    looks or move takes that heading vector (a critter that did not turn looks the same
+    ways again; the same double gives the same vector). Both leave every result bit for
+    bit as the brute force gives it (``grid_from`` above the course's size,
+    ``reuse=False``).
 
     Returns ``(survived steps, cause, sum |net turn|, sum net turn, left, right, cells)``,
     ``cells`` the number of distinct coverage cells ``(floor((x - ox) / cell),
@@ -568,7 +583,22 @@ def run_trial(cop, cia, cfa, c0: int, c1: int, segs, s0: int, s1: int, c: int, g
     kx[0] = np.floor((x - ox) / cell)
     ky[0] = np.floor((y - oy) / cell)
     nk = 1
+    # with reuse, the heading vectors of the last step's looks (rows 2-4: direction, x, y;
+    # rows 0-1: this step's) and of its move: a critter that did not turn looks and moves
+    # in the same directions again (the same doubles: heading_vector's same bits)
+    hv = np.empty((5, _LOOK_CACHE if reuse else 0), np.float64)
+    npv = 0
+    nl = 0
+    mh = np.nan
+    mdx = 0.0
+    mdy = 0.0
     for t in range(steps):
+        if reuse:
+            for j in range(nl):
+                hv[2, j] = lk_t[j]
+                hv[3, j] = hv[0, j]
+                hv[4, j] = hv[1, j]
+            npv = nl
         net = 0.0
         sp = 0
         pc = c0
@@ -580,8 +610,8 @@ def run_trial(cop, cia, cfa, c0: int, c1: int, segs, s0: int, s1: int, c: int, g
             if o == _PUSH:
                 stack[sp] = cfa[pc]
                 sp += 1
-            elif o == _LOOK:
-                a = stack[sp - 1]
+            elif o == _LOOK or o == _LOOKC or o == _LOOKCJ:  # noqa: SIM109
+                a = stack[sp - 1] if o == _LOOK else cfa[pc]
                 if not math.isfinite(a):
                     err = True
                     break
@@ -597,7 +627,16 @@ def run_trial(cop, cia, cfa, c0: int, c1: int, segs, s0: int, s1: int, c: int, g
                             found = True
                             break
                 if not found:
-                    dx, dy = heading_vector(theta)
+                    known = False
+                    if reuse:  # a direction of the last step: its heading vector again
+                        for j in range(npv):
+                            if hv[2, j] == theta:
+                                dx = hv[3, j]
+                                dy = hv[4, j]
+                                known = True
+                                break
+                    if not known:
+                        dx, dy = heading_vector(theta)
                     if moving:
                         d = ray_distance_on(cur, on, n_s, x, y, dx, dy)
                     elif use_grid:
@@ -610,14 +649,53 @@ def run_trial(cop, cia, cfa, c0: int, c1: int, segs, s0: int, s1: int, c: int, g
                     if reuse and nl < _LOOK_CACHE:
                         lk_t[nl] = theta
                         lk_v[nl] = v
+                        hv[0, nl] = dx
+                        hv[1, nl] = dy
                         nl += 1
                 if sig_s > 0.0:
                     v = v + sig_s * gauss(seed, k1, k2, k3, np.uint64(t), np.uint64(nlook))
                     v = min(max(v, 0.0), 1.0)
                     nlook += 1
+                if o == _LOOKCJ:  # (iflte (look c) c2 ...): the value is compared, not kept
+                    if not (v <= cfa[pc + 1]):
+                        pc = c0 + cia[pc]
+                    else:
+                        pc += 2
+                    continue
+                if o == _LOOKC:
+                    sp += 1
                 stack[sp - 1] = v
-            elif o == _TURN:
-                a = stack[sp - 1]
+            elif o == _JNLEC:
+                sp -= 1
+                if not (stack[sp] <= cfa[pc]):
+                    pc = c0 + cia[pc]
+                    continue
+            elif o == _JMP:
+                pc = c0 + cia[pc]
+                continue
+            elif o == _PUSHJ:
+                stack[sp] = cfa[pc]
+                sp += 1
+                pc = c0 + cia[pc]
+                continue
+            elif o == _JNLE:
+                b = stack[sp - 1]
+                a = stack[sp - 2]
+                sp -= 2
+                if not (a <= b):
+                    pc = c0 + cia[pc]
+                    continue
+            elif o == _CJNLE:
+                sp -= 1
+                if not (cfa[pc] <= stack[sp]):
+                    pc = c0 + cia[pc]
+                    continue
+            elif o == _TURN or o == _TURNC:  # noqa: SIM109
+                if o == _TURN:
+                    a = stack[sp - 1]
+                else:
+                    a = cfa[pc]
+                    sp += 1
                 if not math.isfinite(a):
                     err = True
                     break
@@ -625,6 +703,40 @@ def run_trial(cop, cia, cfa, c0: int, c1: int, segs, s0: int, s1: int, c: int, g
                 h += cl
                 net += cl
                 stack[sp - 1] = cl
+            elif o == _ADD2:
+                sp -= 1
+                stack[sp - 1] = stack[sp - 1] + stack[sp]
+            elif o == _SUB2:
+                sp -= 1
+                stack[sp - 1] = stack[sp - 1] - stack[sp]
+            elif o == _MUL2:
+                sp -= 1
+                stack[sp - 1] = stack[sp - 1] * stack[sp]
+            elif o == _ADDC:
+                stack[sp - 1] = stack[sp - 1] + cfa[pc]
+            elif o == _CADD:
+                stack[sp - 1] = cfa[pc] + stack[sp - 1]
+            elif o == _SUBC:
+                stack[sp - 1] = stack[sp - 1] - cfa[pc]
+            elif o == _CSUB:
+                stack[sp - 1] = cfa[pc] - stack[sp - 1]
+            elif o == _MULC:
+                stack[sp - 1] = stack[sp - 1] * cfa[pc]
+            elif o == _CMUL:
+                stack[sp - 1] = cfa[pc] * stack[sp - 1]
+            elif o == _DIVC:
+                if cfa[pc] == 0.0:
+                    stack[sp - 1] = 1.0
+                else:
+                    stack[sp - 1] = stack[sp - 1] / cfa[pc]
+            elif o == _CDIV:
+                b = stack[sp - 1]
+                if b == 0.0:
+                    stack[sp - 1] = 1.0
+                else:
+                    stack[sp - 1] = cfa[pc] / b
+            elif o == _NEG:
+                stack[sp - 1] = -stack[sp - 1]
             elif o == _ADD:
                 k = cia[pc]
                 if k == 0:
@@ -669,16 +781,6 @@ def run_trial(cop, cia, cfa, c0: int, c1: int, segs, s0: int, s1: int, c: int, g
                     stack[sp - 1] = stack[sp - 1] / b
             elif o == _ABS:
                 stack[sp - 1] = abs(stack[sp - 1])
-            elif o == _JNLE:
-                b = stack[sp - 1]
-                a = stack[sp - 2]
-                sp -= 2
-                if not (a <= b):
-                    pc = c0 + cia[pc]
-                    continue
-            elif o == _JMP:
-                pc = c0 + cia[pc]
-                continue
             pc += 1
         if err:
             cause = ERROR
@@ -690,7 +792,14 @@ def run_trial(cop, cia, cfa, c0: int, c1: int, segs, s0: int, s1: int, c: int, g
         if abs(net) > WHIPLASH:
             cause = WHIPLASH_DEATH
             break
-        dx, dy = heading_vector(h)
+        if reuse and h == mh:
+            dx = mdx
+            dy = mdy
+        else:
+            dx, dy = heading_vector(h)
+            mh = h
+            mdx = dx
+            mdy = dy
         x += STEP_LENGTH * dx
         y += STEP_LENGTH * dy
         if moving:
