@@ -12,9 +12,13 @@ Layouts (``Layout``, ``LayoutConfig``, ``check_layout``) and ``read_table`` load
 so ``import coevo`` does not pull in pandas.
 """
 
-from coevo.engine import CAUSES, BatchResult, Trial, simulate, simulate_batch
-from coevo.lang import Program, ProgramError, ProgramSyntaxError, parse
-from coevo.world import Course, CourseError, course, load_course
+from coevo import _jitcache
+
+_jitcache.configure()  # before any compiled function is defined (see coevo/_jitcache.py)
+
+from coevo.engine import CAUSES, BatchResult, Trial, simulate, simulate_batch  # noqa: E402
+from coevo.lang import Program, ProgramError, ProgramSyntaxError, parse  # noqa: E402
+from coevo.world import Course, CourseError, course, load_course  # noqa: E402
 
 __version__ = "0.1.0"
 
