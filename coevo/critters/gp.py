@@ -106,9 +106,7 @@ class Births:
     def programs(self) -> list[Program]:
         if self._programs is None:
             op, ar, val, off = self.code
-            b = off.tolist()
-            self._programs = [Program.trusted(op[b[k]:b[k + 1]], ar[b[k]:b[k + 1]],
-                                              val[b[k]:b[k + 1]]) for k in range(len(b) - 1)]
+            self._programs = Program.many(op, ar, val, off)
         return self._programs
 
     @property
@@ -285,12 +283,8 @@ class SteadyStateGP:
             k_op, k_ar, k_val = o_op[sel], o_ar[sel], o_val[sel]
             for a in (k_op, k_ar, k_val):
                 a.setflags(write=False)
-            b = k_off.tolist()
-            kids = [Program.trusted(k_op[b[i]:b[i + 1]], k_ar[b[i]:b[i + 1]],
-                                    k_val[b[i]:b[i + 1]]) for i in range(len(last))]
-            texts = print_texts(k_op, k_ar, k_val, k_off)
-            for kid, t in zip(kids, texts, strict=True):
-                kid.__dict__["text"] = t  # what Program.text prints (print_texts)
+            texts = print_texts(k_op, k_ar, k_val, k_off)  # what Program.text prints
+            kids = Program.many(k_op, k_ar, k_val, k_off, texts)
             pool.replace_many(slot_of.tolist(), kids, (first + last).tolist(),
                               fit[last].tolist(), texts)
             for s_, k in zip(slot_of.tolist(), last.tolist(), strict=True):

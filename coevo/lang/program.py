@@ -98,6 +98,27 @@ class Program:
             self.__dict__["size"] = size
         return self
 
+    @classmethod
+    def many(cls, op: np.ndarray, arity: np.ndarray, value: np.ndarray, off: np.ndarray,
+             texts: list[str] | None = None) -> list[Program]:
+        """:meth:`trusted` programs ``p`` of nodes ``off[p]:off[p + 1]`` of three read-only
+        arrays stored back to back (views, not copies), with their :attr:`text` when
+        ``texts`` gives it; one loop, for the thousands of children a compiled call makes."""
+        for a in (op, arity, value):
+            if a.flags.writeable:
+                raise ValueError("Program.many takes read-only arrays (its programs share them)")
+        b = off.tolist()
+        new = cls.__new__
+        out = []
+        for k in range(len(b) - 1):
+            x, y = b[k], b[k + 1]
+            p = new(cls)
+            p.op, p.arity, p.value = op[x:y], arity[x:y], value[x:y]
+            if texts is not None:
+                p.__dict__["text"] = texts[k]
+            out.append(p)
+        return out
+
     # -- construction -----------------------------------------------------------------
     def _validate(self) -> None:
         problem, i, need = kernels.check_program(self.op, self.arity, self.value,

@@ -231,3 +231,19 @@ def test_compiled_random_tree_is_the_python_one(seed, depth, full, arity, functi
     p, q = random_tree(a, depth, full, cfg), random_tree_python(b, depth, full, cfg)
     assert p.text == q.text
     assert a.bit_generator.state == b.bit_generator.state
+
+
+def test_program_many_makes_the_programs_of_arrays_stored_back_to_back():
+    texts = ["(turn (look-for-obstacle 0.1))", "(+ 0.5 (abs -2))", "0.01"]
+    progs = [parse(t) for t in texts]
+    off = np.cumsum([0] + [len(p) for p in progs])
+    arrays = [np.concatenate([getattr(p, a) for p in progs]) for a in ("op", "arity", "value")]
+    for a in arrays:
+        a.setflags(write=False)
+    made = Program.many(*arrays, off)
+    assert [p.text for p in made] == texts  # printed from the arrays
+    assert all(np.shares_memory(m.op, arrays[0]) for m in made)
+    given = Program.many(*arrays, off, texts=["a", "b", "c"])
+    assert [p.text for p in given] == ["a", "b", "c"]  # the texts given are taken
+    with pytest.raises(ValueError, match="read-only"):
+        Program.many(np.array(arrays[0]), *arrays[1:], off)
