@@ -5,34 +5,16 @@ interpreter computes for its subtree."""
 from __future__ import annotations
 
 import numpy as np
+from engine.test_superinstructions import run_codes as run
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import coevo
-from coevo.engine import numba_engine as ne
 from coevo.lang import kernels
 from coevo.lang import opcodes as oc
 from coevo.lang.generate import GeneratorConfig, random_program
 
 ODD = (0.0, -0.0, 0.01, 2.0, -3.5, 1e-300, 123456789.0, 2.0 ** 60, 1 / 3, 1e300, -1e300)
-
-
-def run(codes, segs, start, steps=300):
-    """Every bytecode of ``codes`` on one course from ``start``, the engine's serial
-    runner (grid and look reuse as in a run)."""
-    off = np.zeros(len(codes) + 1, np.int64)
-    np.cumsum([len(c[0]) for c in codes], out=off[1:])
-    cop, cia, cfa = (np.concatenate([c[i] for c in codes]) for i in range(3))
-    n = len(codes)
-    outs = (np.zeros(n, np.int64), np.zeros(n, np.int8), np.zeros(n), np.zeros(n),
-            np.zeros(n, np.int64), np.zeros(n, np.int64), np.zeros(n, np.int64))
-    seg_off = np.array([0, len(segs)], np.int64)
-    grid = ne.build_broadphase(segs, seg_off)
-    ne.run_tasks_serial(cop, cia, cfa, off, segs, seg_off, grid, np.arange(n),
-                        np.zeros(n, np.int64), np.tile(start, (n, 1)),
-                        np.zeros((n, 2)), steps, int(np.diff(off).max()), len(segs),
-                        ne.GRID_FROM, True, 1.0, outs, ne.static_dyn(1))
-    return outs
 
 
 @settings(max_examples=25, deadline=None)
