@@ -38,13 +38,21 @@ RUNS: dict[str, list[str]] = {
 
 def run_all(tree: Path, out: Path, only: list[str]) -> dict[str, float]:
     """Run each workload with the ``coevo`` of ``tree`` into ``out/<name>``; wall seconds."""
+    tree, out = Path(tree).resolve(), Path(out).resolve()
     env = dict(os.environ, PYTHONPATH=str(tree))
+    # run from the tree itself: ``python -m`` puts the working folder first on sys.path,
+    # ahead of PYTHONPATH (from this checkout every run imported this checkout's coevo)
+    where = subprocess.run([sys.executable, "-c", "import coevo; print(coevo.__file__)"],
+                           cwd=tree, env=env, check=True, capture_output=True,
+                           text=True).stdout.strip()
+    if not Path(where).resolve().is_relative_to(Path(tree).resolve()):
+        raise SystemExit(f"{tree}: the subprocess imports coevo from {where}, not from the tree")
     times = {}
     for name in only:
         dest = out / name
         t0 = time.perf_counter()
         subprocess.run([sys.executable, "-m", "coevo", "run", *RUNS[name], "--out", str(dest),
-                        "--force"], cwd=HERE, env=env, check=True,
+                        "--force"], cwd=tree, env=env, check=True,
                        stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
         times[name] = time.perf_counter() - t0
     return times
