@@ -118,10 +118,12 @@ class Births:
     def texts(self, printer: Printer | None = None) -> list[str]:
         """The programs' texts; ``printer``: the :class:`Printer` to print code with (one
         per thread: a printer is not shared between threads)."""
-        if self.code is None:
-            return [p.text for p in self._programs]
+        printer = printer or Printer()
+        if self.code is None:  # printed already where bred (their key), else by ``printer``
+            return [p.__dict__.get("text") or printer.text(p.op, p.arity, p.value)
+                    for p in self._programs]
         op, ar, val, off = self.code
-        return (printer or Printer()).texts(op, ar, val, off)
+        return printer.texts(op, ar, val, off)
 
 
 class SteadyStateGP:

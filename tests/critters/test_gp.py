@@ -199,3 +199,19 @@ def test_same_seed_same_run_and_state_round_trip():
 def test_gp_config_errors(kw, match):
     with pytest.raises(ValueError, match=match):
         GPConfig(**{"pool_size": 40, **kw})
+
+
+def test_births_texts_never_use_the_shared_printer():
+    """A run's writer thread prints a batch's programs with its own printer: a program whose
+    text was never asked for is printed by that printer, not by ``Program.text``'s."""
+    from coevo.critters.gp import Births
+    from coevo.lang.program import Printer
+
+    progs = [coevo.parse("(turn (look-for-obstacle 0.1))"), coevo.parse("(+ 0.5 2)")]
+    fresh = [coevo.Program(p.op, p.arity, p.value) for p in progs]  # no text cached yet
+    n = len(fresh)
+    z = np.zeros((n, 1))
+    b = Births(np.arange(n), np.full((n, 2), -1), fresh, z, z, z, z, np.zeros(n),
+               np.ones(n, bool), np.full(n, -1), 0)
+    assert b.texts(Printer()) == [p.text for p in progs]
+    assert all("text" not in p.__dict__ for p in fresh)
