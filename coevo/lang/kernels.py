@@ -620,22 +620,13 @@ def compile_run(op, arity, value, size):
             cfa[m] = value[i]
             m += 1
             done = True
-        elif o == oc.LOOK or o == oc.TURN:
-            if s == 0 and op[i + 1] == oc.CONST:
+        elif o == oc.LOOK or o == oc.TURN or o == oc.ABS:  # one argument
+            if s == 0 and o != oc.ABS and op[i + 1] == oc.CONST:
                 cop[m] = oc.LOOKC if o == oc.LOOK else oc.TURNC
                 cfa[m] = value[i + 1]
                 m += 1
                 done = True
             elif s == 0:
-                f_state[top] = 1
-                child = i + 1
-            else:
-                cop[m] = o
-                cia[m] = 1
-                m += 1
-                done = True
-        elif o == oc.ABS:
-            if s == 0:
                 f_state[top] = 1
                 child = i + 1
             else:
