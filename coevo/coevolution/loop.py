@@ -20,11 +20,12 @@ import numpy as np
 
 from coevo.coevolution.config import CoevolveConfig
 from coevo.coevolution.encounters import ROLES, ColumnRows, Encounters
+from coevo.coevolution.records import MEAN, MIN, OTHER, Records, mean_rows
 from coevo.coevolution.sampling import Sampler, shared_sample
 from coevo.critters.species import CritterSpecies
 from coevo.layouts.species import LayoutSpecies
 from coevo.pools import kernels
-from coevo.pools.aggregators import AGGREGATORS, agg_min, aggregate_1d
+from coevo.pools.aggregators import AGGREGATORS, agg_mean, agg_min, aggregate_1d
 from coevo.pools.pool import Pool
 from coevo.pools.selection import REPLACEMENT
 from coevo.pools.species import Species
@@ -60,41 +61,69 @@ def _distinct(opps: list[list[tuple[int, object]]]):
 @dataclass
 class Side:
     """One pool of the arms race: its species and rules, and every member's recorded
-    encounters as ``(opponent id, score)``."""
+    encounters ``(opponent id, score)`` (:class:`~coevo.coevolution.records.Records`, by
+    slot)."""
 
     species: Species
     cfg: object  # the pool's configuration (selection, replacement, sampling, sizes)
     pool: Pool
     sampler: Sampler
-    records: list[list[tuple[int, float]]] = field(default_factory=list)
-    values: list[list[float]] = field(default_factory=list)  # the records' scores alone
+    store: Records = field(default_factory=Records)
     slot_of: dict[int, int] = field(default_factory=dict)
     hof: list[dict] = field(default_factory=list)  # epoch, id, fitness
     hof_genomes: list = field(default_factory=list)
     next_id: int = 0
     births: int = 0
+    #: slot by id (-1: not in the pool), what ``slot_of`` holds, as an array
+    slot_by_id: np.ndarray = field(default_factory=lambda: np.full(16, -1, np.int64))
 
     @property
     def name(self) -> str:
         return self.species.name
 
+    @property
+    def records(self) -> list[list[tuple[int, float]]]:
+        """Every slot's record as ``(opponent id, score)`` pairs (a copy)."""
+        return [self.store.record(slot) for slot in range(len(self.store))]
+
+    @records.setter
+    def records(self, records: list[list[tuple[int, float]]]) -> None:
+        self.store = Records()
+        for rec in records:
+            self.store.append(rec)
+
     def scores(self, slot: int) -> np.ndarray:
-        return np.asarray(self.values[slot], dtype=np.float64)
+        return np.array(self.store.row(slot), dtype=np.float64)
+
+    def _place(self, ident: int, slot: int) -> None:
+        self.slot_of[ident] = slot
+        if ident >= len(self.slot_by_id):
+            grown = np.full(max(2 * len(self.slot_by_id), ident + 1), -1, np.int64)
+            grown[:len(self.slot_by_id)] = self.slot_by_id
+            self.slot_by_id = grown
+        self.slot_by_id[ident] = slot
+
+    def slots(self, idents: list[int]) -> np.ndarray:
+        """The slots of the members ``idents``, -1 for those no longer in the pool."""
+        ids = np.asarray(idents, dtype=np.int64)
+        out = np.full(len(ids), -1, np.int64)
+        known = ids < len(self.slot_by_id)
+        out[known] = self.slot_by_id[ids[known]]
+        return out
 
     def add(self, genome, ident: int, record: list[tuple[int, float]], fitness: float) -> None:
         self.pool.add(genome, ident, fitness)
-        self.records.append(list(record))
-        self.values.append([v for _, v in record])
-        self.slot_of[ident] = len(self.pool) - 1
+        self.store.append(record)
+        self._place(ident, len(self.pool) - 1)
 
     def replace(self, slot: int, genome, ident: int, record: list[tuple[int, float]],
                 fitness: float) -> int:
         old = self.pool.ids[slot]
         del self.slot_of[old]
+        self.slot_by_id[old] = -1
         self.pool.replace(slot, genome, ident, fitness)
-        self.records[slot] = list(record)
-        self.values[slot] = [v for _, v in record]
-        self.slot_of[ident] = slot
+        self.store.set(slot, record)
+        self._place(ident, slot)
         return old
 
 
@@ -167,29 +196,19 @@ class Coevolution:
         self._credit_all(side, [ident], [opponent], [float(score)])
 
     def _credit_all(self, side: Side, idents: list[int], opponents: list[int],
-                    scores: list[float]) -> None:
+                    scores) -> None:
         """Record encounters ``(opponent, score)`` on the members ``idents`` still in the
         pool, in order, then set each credited member's fitness once: the aggregate of its
         whole record, what crediting one at a time leaves (no fitness of this side is read
         in between: the batch reads and changes only the other side's)."""
-        slot_of, records, values = side.slot_of, side.records, side.values
-        fitness = side.pool.fitness
-        running = self._agg[side.name] is agg_min
-        touched: dict[int, float] = {}
-        for ident, opponent, v in zip(idents, opponents, scores, strict=True):
-            slot = slot_of.get(ident)
-            if slot is None:
-                continue
-            records[slot].append((opponent, v))
-            values[slot].append(v)
-            if running:  # a running min is the min, exactly
-                touched[slot] = min(touched.get(slot, float(fitness[slot])), v)
-            else:
-                touched[slot] = 0.0
         agg = self._agg[side.name]
-        for slot, low in touched.items():
-            side.pool.set_fitness(slot, low if running else
-                                  aggregate_1d(agg, np.asarray(values[slot], dtype=np.float64)))
+        mode = MEAN if agg is agg_mean else MIN if agg is agg_min else OTHER
+        touched, new = side.store.credit(side.slots(idents), opponents, scores,
+                                         side.pool.fitness, mode)
+        if mode == OTHER:
+            new = np.array([aggregate_1d(agg, side.store.row(slot))
+                            for slot in touched.tolist()], dtype=np.float64)
+        side.pool.set_fitness_many(touched, new)
 
     @staticmethod
     def shared_fitness(side: Side) -> np.ndarray:
@@ -311,8 +330,8 @@ class Coevolution:
         scores, survived = self._play(log, members, pairs, me.name)
         k = self.cfg.encounters
         opp_ids = [oid for row in opps for oid, _ in row]  # newborn by newborn
-        met = np.repeat(np.asarray(ids, dtype=np.int64), k).tolist()
-        theirs, mine = scores[:, 1 - r].tolist(), scores[:, r]
+        met = np.repeat(np.asarray(ids, dtype=np.int64), k)
+        theirs, mine = scores[:, 1 - r], scores[:, r]
         sharing = me.cfg.fitness_sharing
         # the opponents are credited before any insertion: inserting reads and changes only
         # this side's fitness, so the order between the two does not matter
@@ -320,8 +339,11 @@ class Coevolution:
         shared = self.shared_fitness(me) if sharing else None
         mcc = getattr(me.cfg, "minimal_criterion", False)
         mine_list = mine.tolist()
-        fits = np.array([self._fitness_of(me, mine[i * k:(i + 1) * k]) for i in range(n)],
-                        dtype=np.float64)
+        if self._agg[me.name] is agg_mean and k:  # the same bits, one compiled call
+            fits = mean_rows(np.ascontiguousarray(mine.reshape(n, k)))
+        else:
+            fits = np.array([self._fitness_of(me, mine[i * k:(i + 1) * k])
+                             for i in range(n)], dtype=np.float64)
         take = np.ones(n, dtype=np.bool_)
         if mcc:  # a newborn that all its critters survived, or none, is not inserted
             lived = survived.reshape(n, k)
@@ -410,7 +432,7 @@ class Coevolution:
                 "median": float(np.median(f)), "mean": float(f.mean()),
                 "diversity": fitness_entropy(f), "champion_id": int(pool.ids[best]),
                 "births": side.births,
-                "mean_encounters": float(np.mean([len(r) for r in side.records])),
+                "mean_encounters": float(np.mean(side.store.n)),
                 **side.species.stats(pool.genomes),
                 "rejections": int(sum(log.rejections[side.name].values()))})
 
@@ -444,13 +466,11 @@ class Coevolution:
             st = state["sides"][side.name]
             dec = side.species.decode
             side.pool = Pool(key=side.pool.key)
-            side.records, side.values, side.slot_of = [], [], {}
+            side.store, side.slot_of = Records(), {}
+            side.slot_by_id = np.full(16, -1, np.int64)
             for g, i, f, rec in zip(st["genomes"], st["ids"], st["fitness"], st["records"],
                                     strict=True):
-                side.pool.add(dec(g), int(i), float(f))
-                side.records.append([(int(o), float(s)) for o, s in rec])
-                side.values.append([float(s) for _, s in rec])
-                side.slot_of[int(i)] = len(side.pool) - 1
+                side.add(dec(g), int(i), [(int(o), float(s)) for o, s in rec], float(f))
             side.hof = [dict(h) for h in st["hof"]]
             side.hof_genomes = [dec(g) for g in st["hof_genomes"]]
             side.next_id, side.births = int(st["next_id"]), int(st["births"])

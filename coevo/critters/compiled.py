@@ -55,6 +55,24 @@ def hash_rows(ops, ars, bits, lens, out):
 
 
 @nb.njit(**_JIT)
+def put_rows(ops, ars, vals, lens, hashes, hashed, slots, op, ar, val, off):
+    """Program ``k`` (nodes ``off[k]:off[k + 1]`` of ``op, ar, val``) into row
+    ``slots[k]`` of a program store, its hash too when the store keeps them."""
+    bits = val.view(np.int64)
+    for k in range(slots.shape[0]):
+        s = slots[k]
+        a = off[k]
+        m = off[k + 1] - a
+        for i in range(m):
+            ops[s, i] = op[a + i]
+            ars[s, i] = ar[a + i]
+            vals[s, i] = val[a + i]
+        lens[s] = m
+        if hashed:
+            hashes[s] = program_hash(op[a:a + m], ar[a:a + m], bits[a:a + m], m)
+
+
+@nb.njit(**_JIT)
 def _same(op, ar, bits, n, s_op, s_ar, s_bits, m):
     """Whether the two programs print the same text: equal opcodes, arities and constants'
     bits."""

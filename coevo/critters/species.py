@@ -69,9 +69,18 @@ class ProgramStore:
         if len(genomes) != self.lens.shape[0] or self.ops.shape[1] < min_width or any(
                 len(genomes[s]) > self.ops.shape[1] for s in changed):
             self._rebuild(genomes, min_width)
-        else:
+        elif len(changed) == 1:
             for s in changed:
                 self._put(s, genomes[s])
+        elif changed:  # one compiled call for the lot
+            slots = np.fromiter(changed, np.int64, len(changed))
+            progs = [genomes[s] for s in slots.tolist()]
+            off = np.zeros(len(progs) + 1, np.int64)
+            np.cumsum([len(g) for g in progs], out=off[1:])
+            compiled.put_rows(self.ops, self.ars, self.vals, self.lens, self.hashes,
+                              self._hashed, slots, np.concatenate([g.op for g in progs]),
+                              np.concatenate([g.arity for g in progs]),
+                              np.concatenate([g.value for g in progs]), off)
         changed.clear()
 
 

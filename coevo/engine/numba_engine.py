@@ -21,6 +21,8 @@ import math
 
 import numba as nb
 import numpy as np
+from numba.core import cgutils, types
+from numba.extending import intrinsic
 
 from coevo.engine.trial import (
     COLLISION,
@@ -47,9 +49,7 @@ _ADDC, _CADD, _SUBC, _CSUB, _MULC, _CMUL, _DIVC, _CDIV = (oc.ADDC, oc.CADD, oc.S
                                                           oc.MULC, oc.CMUL, oc.DIVC, oc.CDIV)
 _R2 = RADIUS * RADIUS
 _PAD = 16  # doubles: 128 bytes
-_BLOCK = 2  # tasks dealt to a worker at a time: the host-parasite run's critter batches
-# (250 trials of 5 to 300 steps) then end 2.6 % after an even split would, against 6.9 %
-# with blocks of 16 (estimated from a 20-epoch run's steps times program lengths)
+_BLOCK = 1  # tasks a worker takes at a time (from a shared counter: see _run_range)
 
 
 #: The shared heading vector (coevo.world.geometry), compiled from the same source.
@@ -833,10 +833,33 @@ def run_trial(cop, cia, cfa, c0: int, c1: int, segs, s0: int, s1: int, c: int, g
     return n, cause, sabs, ssig, left, right, cells
 
 
+@intrinsic
+def _fetch_add(typingctx, arr, idx, val):
+    """``arr[idx] += val`` as one atomic read-modify-write; returns the value before.
+    (LLVM's ``atomicrmw``: Numba has no atomics on the CPU.)"""
+    if not (isinstance(arr, types.Array) and arr.dtype == types.int64
+            and isinstance(idx, types.Integer) and isinstance(val, types.Integer)):
+        return None
+    sig = types.int64(arr, idx, val)
+
+    def codegen(context, builder, sig, args):
+        aryty = sig.args[0]
+        ary = context.make_array(aryty)(context, builder, args[0])
+        ptr = cgutils.get_item_pointer(context, builder, aryty, ary, [args[1]])
+        v = context.cast(builder, args[2], sig.args[2], types.int64)
+        return builder.atomic_rmw("add", ptr, v, "seq_cst")
+
+    return sig, codegen
+
+
 @nb.njit(**_JIT)
-def _run_range(w, stride, cop, cia, cfa, code_off, segs, seg_off, grid, t_prog, t_course,
-               t_pose, t_origin, steps, max_code, max_segs, grid_from, reuse, cell, outs,
-               dyn):
+def _run_range(w, stride, deal, cop, cia, cfa, code_off, segs, seg_off, grid, t_prog,
+               t_course, t_pose, t_origin, steps, max_code, max_segs, grid_from, reuse, cell,
+               outs, dyn):
+    """Worker ``w`` of ``stride``: with ``deal`` empty, the blocks ``w, w + stride, ...``;
+    else the next block not yet taken, from the shared counter ``deal[_PAD]``, until none
+    is left (so a worker that drew short trials, or had its core taken by another thread,
+    takes more). Which worker runs a task never changes its result."""
     # Padded on both sides: two workers' stacks must not share a cache line (false sharing
     # on every push halved the parallel speed-up when they did).
     o_steps, o_cause, o_sabs, o_ssig, o_left, o_right, o_cells = outs
@@ -848,7 +871,10 @@ def _run_range(w, stride, cop, cia, cfa, code_off, segs, seg_off, grid, t_prog, 
     trail = np.empty((1, 3), dtype=np.float64)
     scratch = new_scratch(max_segs + 2 * _PAD, steps)
     n_tasks = t_prog.shape[0]
-    for b0 in range(w * _BLOCK, n_tasks, stride * _BLOCK):
+    shared = deal.shape[0] > 0
+    b = _fetch_add(deal, _PAD, 1) if shared else w
+    while b * _BLOCK < n_tasks:
+        b0 = b * _BLOCK
         for i in range(b0, min(b0 + _BLOCK, n_tasks)):
             p = t_prog[i]
             c = t_course[i]
@@ -868,6 +894,7 @@ def _run_range(w, stride, cop, cia, cfa, code_off, segs, seg_off, grid, t_prog, 
             o_left[i] = left
             o_right[i] = right
             o_cells[i] = cells
+        b = _fetch_add(deal, _PAD, 1) if shared else b + stride
 
 
 @nb.njit(**_JIT)
@@ -875,21 +902,24 @@ def run_tasks_serial(cop, cia, cfa, code_off, segs, seg_off, grid, t_prog, t_cou
                      t_origin, steps, max_code, max_segs, grid_from, reuse, cell, outs, dyn):
     """Every task on the calling thread. ``dyn`` is ``(motion, course moving, task keys,
     sensor sigma, motor sigma, seed)`` (see :func:`run_trial`, :func:`static_dyn`)."""
-    _run_range(0, 1, cop, cia, cfa, code_off, segs, seg_off, grid, t_prog, t_course, t_pose,
-               t_origin, steps, max_code, max_segs, grid_from, reuse, cell, outs, dyn)
+    _run_range(0, 1, np.zeros(0, np.int64), cop, cia, cfa, code_off, segs, seg_off, grid,
+               t_prog, t_course, t_pose, t_origin, steps, max_code, max_segs, grid_from, reuse,
+               cell, outs, dyn)
 
 
 @nb.njit(parallel=True, **_JIT)
 def run_tasks_parallel(cop, cia, cfa, code_off, segs, seg_off, grid, t_prog, t_course, t_pose,
                        t_origin, steps, max_code, max_segs, grid_from, reuse, cell, outs, dyn,
                        workers):
-    """Tasks dealt round-robin to ``workers`` threads (trials differ in length by 300x; a
-    round-robin deal balances them where contiguous chunks would not). Each task writes only
-    its own output slots, so results do not depend on the thread count."""
+    """Tasks dealt to ``workers`` threads a block at a time, each taking the next block
+    when it is free (trials differ in length by 300x, and a run's other threads may take a
+    core for a while: a fixed deal would wait for the slowest worker). Each task writes only
+    its own output slots, so results do not depend on the thread count or the deal."""
+    deal = np.zeros(2 * _PAD + 1, np.int64)  # the counter alone on its cache line
     for w in nb.prange(workers):
-        _run_range(w, workers, cop, cia, cfa, code_off, segs, seg_off, grid, t_prog, t_course,
-                   t_pose, t_origin, steps, max_code, max_segs, grid_from, reuse, cell, outs,
-                   dyn)
+        _run_range(w, workers, deal, cop, cia, cfa, code_off, segs, seg_off, grid, t_prog,
+                   t_course, t_pose, t_origin, steps, max_code, max_segs, grid_from, reuse,
+                   cell, outs, dyn)
 
 
 def static_dyn(n_courses: int):

@@ -89,6 +89,10 @@ class Pool(Generic[G]):
     def set_fitness(self, slot: int, fitness: float) -> None:
         self._fitness[slot] = float(fitness)
 
+    def set_fitness_many(self, slots: np.ndarray, fitness: np.ndarray) -> None:
+        """``set_fitness(slots[i], fitness[i])`` for every ``i`` (distinct slots)."""
+        self._fitness[np.asarray(slots, dtype=np.int64)] = np.asarray(fitness, np.float64)
+
     def best(self) -> int:
         """Slot of the fittest (the earliest-born among equals)."""
         f = self.fitness

@@ -1,0 +1,223 @@
+"""Every member's recorded encounters, ``(opponent id, score)`` in the order met, held in
+two arrays by slot, so that crediting a batch of encounters and re-aggregating the credited
+members is one compiled call, not a Python loop over lists (issue 9).
+
+A member's fitness is the aggregate of its whole record. The compiled mean is NumPy's own
+pairwise sum (``np.add.reduce`` of a contiguous float64 row: eight running sums over blocks
+of at most 128, halved above that) divided by the length, so it gives the bits that
+``aggregate_1d`` gives (tested against it); the min is the running min the loop always used
+(a min of the new scores and the old minimum is the minimum). Any other aggregate is
+recomputed by its registered function over the member's row.
+"""
+
+from __future__ import annotations
+
+import numba as nb
+import numpy as np
+
+_JIT = {"cache": True, "nogil": True}
+
+#: What :meth:`Records.credit` computes in the compiled call.
+MEAN, MIN, OTHER = 0, 1, 2
+
+
+@nb.njit(**_JIT)
+def _block_sum(a: np.ndarray, lo: int, n: int) -> float:
+    """NumPy's pairwise sum of ``a[lo:lo + n]`` for ``n <= 128``: one loop below 8, else
+    eight running sums combined as a tree, then the rest one by one."""
+    if n < 8:
+        res = -0.0
+        for i in range(n):
+            res += a[lo + i]
+        return res
+    r0 = a[lo]
+    r1 = a[lo + 1]
+    r2 = a[lo + 2]
+    r3 = a[lo + 3]
+    r4 = a[lo + 4]
+    r5 = a[lo + 5]
+    r6 = a[lo + 6]
+    r7 = a[lo + 7]
+    i = 8
+    stop = n - n % 8
+    while i < stop:
+        r0 += a[lo + i]
+        r1 += a[lo + i + 1]
+        r2 += a[lo + i + 2]
+        r3 += a[lo + i + 3]
+        r4 += a[lo + i + 4]
+        r5 += a[lo + i + 5]
+        r6 += a[lo + i + 6]
+        r7 += a[lo + i + 7]
+        i += 8
+    res = ((r0 + r1) + (r2 + r3)) + ((r4 + r5) + (r6 + r7))
+    while i < n:
+        res += a[lo + i]
+        i += 1
+    return res
+
+
+@nb.njit(**_JIT)
+def pairwise_sum(a: np.ndarray, lo: int, n: int) -> float:
+    """``np.add.reduce(a[lo:lo + n])`` for ``n >= 1``, the same operations in the same
+    order (NumPy's pairwise summation: above 128, the sum of the two halves, the first
+    a multiple of 8), added to the identity +0.0 (so that a sum of -0.0 is +0.0, as NumPy's). The halving runs on an explicit stack: Numba's cache does not load
+    a function that calls itself safely (a cached recursive version crashed)."""
+    if n <= 128:
+        return 0.0 + _block_sum(a, lo, n)  # the reduction starts from its identity, +0.0
+    f_lo = np.empty(64, np.int64)
+    f_n = np.empty(64, np.int64)
+    f_phase = np.empty(64, np.int64)
+    vals = np.empty(64, np.float64)
+    top = 0
+    nv = 0
+    f_lo[0], f_n[0], f_phase[0] = lo, n, 0
+    while top >= 0:
+        lo_t, n_t, ph = f_lo[top], f_n[top], f_phase[top]
+        if n_t <= 128:
+            vals[nv] = _block_sum(a, lo_t, n_t)
+            nv += 1
+            top -= 1
+            continue
+        n2 = n_t // 2
+        n2 -= n2 % 8
+        if ph == 0:  # the first half
+            f_phase[top] = 1
+            top += 1
+            f_lo[top], f_n[top], f_phase[top] = lo_t, n2, 0
+        elif ph == 1:  # then the second
+            f_phase[top] = 2
+            top += 1
+            f_lo[top], f_n[top], f_phase[top] = lo_t + n2, n_t - n2, 0
+        else:  # both done: first + second
+            nv -= 1
+            vals[nv - 1] = vals[nv - 1] + vals[nv]
+            top -= 1
+    return 0.0 + vals[0]
+
+
+@nb.njit(**_JIT)
+def _row_sum(row: np.ndarray, n: int) -> float:
+    return pairwise_sum(row, 0, n)
+
+
+@nb.njit(**_JIT)
+def mean_rows(scores: np.ndarray) -> np.ndarray:
+    """Per row of a C-contiguous ``(n, k)`` float64 array (``k >= 1``), what
+    ``aggregate_1d(agg_mean, row)`` gives."""
+    n, k = scores.shape
+    out = np.empty(n, np.float64)
+    for i in range(n):
+        out[i] = _row_sum(scores[i], k) / k
+    return out
+
+
+@nb.njit(**_JIT)
+def _credit(opp, val, count, slots, opponents, scores, fitness, mode, touched, new):
+    """Append ``(opponents[j], scores[j])`` to the record of ``slots[j]`` (skipping -1),
+    in order; return how many distinct slots were credited, listed in ``touched`` in first
+    credited order, with their new fitness in ``new`` (MEAN, MIN; OTHER: not computed)."""
+    m = 0
+    at = np.full(count.shape[0], -1, np.int64)
+    for j in range(slots.shape[0]):
+        s = slots[j]
+        if s < 0:
+            continue
+        c = count[s]
+        opp[s, c] = opponents[j]
+        val[s, c] = scores[j]
+        count[s] = c + 1
+        t = at[s]
+        if t < 0:
+            t = at[s] = m
+            touched[m] = s
+            new[m] = fitness[s]
+            m += 1
+        if mode == MIN and scores[j] < new[t]:
+            new[t] = scores[j]
+    if mode == MEAN:
+        for t in range(m):
+            s = touched[t]
+            new[t] = _row_sum(val[s], count[s]) / count[s]
+    return m
+
+
+class Records:
+    """The records of a pool's slots: ``opponents[slot, :n[slot]]`` and
+    ``scores[slot, :n[slot]]``, each row growing as the member is met."""
+
+    def __init__(self, width: int = 16):
+        self.opponents = np.zeros((16, width), np.int64)
+        self.scores = np.zeros((16, width), np.float64)
+        self._n = np.zeros(16, np.int64)
+        self.size = 0
+
+    def __len__(self) -> int:
+        return self.size
+
+    @property
+    def n(self) -> np.ndarray:
+        """Each slot's record length."""
+        return self._n[:self.size]
+
+    def _fit(self, rows: int, width: int) -> None:
+        """Room for ``rows`` slots of ``width`` scores each (doubling, so growth is rare)."""
+        h, w = self.scores.shape
+        if rows <= h and width <= w:
+            return
+        h2, w2 = h, w
+        while h2 < rows:
+            h2 *= 2
+        while w2 < width:
+            w2 *= 2
+        opp = np.zeros((h2, w2), np.int64)
+        val = np.zeros((h2, w2), np.float64)
+        opp[:h, :w] = self.opponents
+        val[:h, :w] = self.scores
+        n = np.zeros(h2, np.int64)
+        n[:h] = self._n
+        self.opponents, self.scores, self._n = opp, val, n
+
+    def append(self, record: list[tuple[int, float]]) -> None:
+        """A new slot after the last, holding ``record``."""
+        self._fit(self.size + 1, len(record))
+        self.size += 1
+        self.set(self.size - 1, record)
+
+    def set(self, slot: int, record: list[tuple[int, float]]) -> None:
+        """Slot ``slot`` now holds ``record`` alone (a newborn's first encounters)."""
+        k = len(record)
+        self._fit(self.size, k)
+        if k:
+            self.opponents[slot, :k] = [o for o, _ in record]
+            self.scores[slot, :k] = [v for _, v in record]
+        self._n[slot] = k
+
+    def record(self, slot: int) -> list[tuple[int, float]]:
+        k = int(self._n[slot])
+        return list(zip(self.opponents[slot, :k].tolist(), self.scores[slot, :k].tolist(),
+                        strict=True))
+
+    def row(self, slot: int) -> np.ndarray:
+        """The slot's scores, a contiguous read-only view (until the next change)."""
+        view = self.scores[slot, :int(self._n[slot])]
+        view.flags.writeable = False
+        return view
+
+    def credit(self, slots: np.ndarray, opponents: np.ndarray, scores: np.ndarray,
+               fitness: np.ndarray, mode: int) -> tuple[np.ndarray, np.ndarray]:
+        """Append the encounters (``slots[j]`` -1: the member has left, nothing is kept) and
+        return the credited slots, first credited first, with their new fitness (for
+        ``OTHER``, their old one: the caller recomputes)."""
+        slots = np.ascontiguousarray(slots, dtype=np.int64)
+        live = slots[slots >= 0]
+        if len(live):
+            need = np.bincount(live, minlength=self.size) + self.n
+            self._fit(self.size, int(need.max()))
+        touched = np.empty(len(slots), np.int64)
+        new = np.empty(len(slots), np.float64)
+        m = _credit(self.opponents, self.scores, self._n, slots,
+                    np.ascontiguousarray(opponents, dtype=np.int64),
+                    np.ascontiguousarray(scores, dtype=np.float64),
+                    np.ascontiguousarray(fitness, dtype=np.float64), mode, touched, new)
+        return touched[:m], new[:m]
