@@ -61,8 +61,9 @@ def _block_sum(a: np.ndarray, lo: int, n: int) -> float:
 def pairwise_sum(a: np.ndarray, lo: int, n: int) -> float:
     """``np.add.reduce(a[lo:lo + n])`` for ``n >= 1``, the same operations in the same
     order (NumPy's pairwise summation: above 128, the sum of the two halves, the first
-    a multiple of 8), added to the identity +0.0 (so that a sum of -0.0 is +0.0, as NumPy's). The halving runs on an explicit stack: Numba's cache does not load
-    a function that calls itself safely (a cached recursive version crashed)."""
+    a multiple of 8), added to the identity +0.0 (so that a sum of -0.0 is +0.0, as
+    NumPy's). The halving runs on an explicit stack: Numba's cache does not load a function
+    that calls itself safely (a cached recursive version crashed with a segfault)."""
     if n <= 128:
         return 0.0 + _block_sum(a, lo, n)  # the reduction starts from its identity, +0.0
     f_lo = np.empty(64, np.int64)

@@ -57,8 +57,9 @@ def test_credit_gives_each_member_the_aggregate_of_its_whole_record(name):
     slots = 23
     store = Records(width=2)  # small, so that it grows
     lists = []
-    for s in range(slots):
-        rec = [(int(rng.integers(100)), float(rng.random())) for _ in range(int(rng.integers(1, 4)))]
+    for _ in range(slots):
+        rec = [(int(rng.integers(100)), float(rng.random()))
+               for _ in range(int(rng.integers(1, 4)))]
         store.append(rec)
         lists.append(list(rec))
     fitness = np.array([aggregate_1d(agg, np.asarray([v for _, v in r])) for r in lists])
