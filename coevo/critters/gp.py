@@ -126,6 +126,26 @@ class Births:
         return printer.texts(op, ar, val, off)
 
 
+class GPSnapshot:
+    """A :meth:`SteadyStateGP.state` whose programs ``slots`` are still arrays (``rows``:
+    ``(op, arity, value, offsets)``, copies)."""
+
+    def __init__(self, state: dict, slots: list[int], rows: tuple | None):
+        self._state, self._slots, self._rows = state, slots, rows
+
+    def state(self, printer: Printer | None = None) -> dict:
+        """The state, every program as its text (printed by ``printer``, default the
+        calling thread's shared one: a printer belongs to one thread)."""
+        if self._rows is not None:
+            texts = (printer.texts(*self._rows) if printer is not None
+                     else print_texts(*self._rows))
+            programs = self._state["programs"]
+            for s_, t in zip(self._slots, texts, strict=True):
+                programs[s_] = t
+            self._rows = None
+        return self._state
+
+
 class SteadyStateGP:
     """One steady-state GP run over fixed fitness cases; ``step()`` does one batch."""
 
@@ -141,7 +161,10 @@ class SteadyStateGP:
         self.rng_init = np.random.default_rng(init_ss)
         self.rng_breed = np.random.default_rng(breed_ss)
         self.rng_replace = np.random.default_rng(replace_ss)
-        self.pool: Pool[Program] = Pool(key=self.species.key)
+        self._pool: Pool[Program] = Pool(key=self.species.key)
+        #: slots whose genome and key the compiled loop changed but the pool does not hold
+        #: yet (their programs are the program store's rows): see :attr:`pool`
+        self._stale: set[int] = set()
         self.case_score: list[np.ndarray] = []  # per slot
         self.born = 0
         self._aggregate = AGGREGATORS[cfg.aggregate]
@@ -159,6 +182,66 @@ class SteadyStateGP:
     @property
     def done(self) -> bool:
         return self.born >= self.cfg.individuals
+
+    @property
+    def pool(self) -> Pool[Program]:
+        """The pool, every slot's genome and key up to date. The compiled loop leaves the
+        slots it filled as rows of the program store only (their ids and fitness are
+        set at once): they become Programs, printed, when the pool is read."""
+        if self._stale:
+            self._settle()
+        return self._pool
+
+    @pool.setter
+    def pool(self, pool: Pool[Program]) -> None:
+        self._pool, self._stale = pool, set()
+
+    @property
+    def fitness(self) -> np.ndarray:
+        """The pool's fitness by slot (a live read-only view), without settling the pool."""
+        return self._pool.fitness
+
+    def _settle(self) -> None:
+        slots = sorted(self._stale)
+        self._stale = set()
+        op, ar, val, off = self._rows(slots)
+        for a in (op, ar, val):
+            a.setflags(write=False)
+        texts = print_texts(op, ar, val, off)  # what Program.text prints
+        pool = self._pool
+        pool.replace_many(slots, Program.many(op, ar, val, off, texts),
+                          [pool.ids[s_] for s_ in slots], pool.fitness[slots].tolist(), texts)
+        pool.changed.difference_update(slots)  # the store holds them already
+
+    def _rows(self, slots: list[int]) -> tuple[np.ndarray, ...]:
+        """The program store's rows ``slots``, back to back (copies)."""
+        store = self._pool._program_store
+        lens = store.lens[slots]
+        off = np.zeros(len(slots) + 1, np.int64)
+        np.cumsum(lens, out=off[1:])
+        rows = np.repeat(slots, lens)
+        cols = np.arange(off[-1]) - np.repeat(off[:-1], lens)
+        return store.ops[rows, cols], store.ars[rows, cols], store.vals[rows, cols], off
+
+    def member_sizes(self) -> np.ndarray:
+        """Every slot's program size (nodes), without settling the pool."""
+        if self._stale:
+            return self._pool._program_store.lens[:len(self._pool)].copy()
+        return np.fromiter((len(g) for g in self._pool.genomes), np.int64, len(self._pool))
+
+    def best_slot(self) -> int:
+        """:meth:`Pool.best` without settling the pool (it reads fitness and ids only)."""
+        return self._pool.best()
+
+    def member_id(self, slot: int) -> int:
+        return int(self._pool.ids[slot])
+
+    def member_text(self, slot: int) -> str:
+        """Slot ``slot``'s program text, without settling the pool."""
+        if slot not in self._stale:
+            return self._pool.keys[slot]
+        op, ar, val, off = self._rows([slot])
+        return print_texts(op, ar, val, off)[0]
 
     def _evaluate(self, programs: list[Program], first_id: int):
         """Every program on every case (the cases packed once: one offspring at a time is
@@ -237,7 +320,7 @@ class SteadyStateGP:
                                   "tries: the pool has converged")
 
     def _births_compiled(self, n: int) -> Births:
-        c, v, pool = self.cfg, self.cfg.variation, self.pool
+        c, v, pool = self.cfg, self.cfg.variation, self._pool
         store = _store(pool, v.max_size)
         fitness = np.array(pool.fitness, dtype=np.float64)
         ids = np.asarray(pool.ids, dtype=np.int64)
@@ -272,25 +355,19 @@ class SteadyStateGP:
             a.setflags(write=False)  # the children's arrays: their Programs take views
         first = self.born
         # the pool as the births left it: the last child inserted in each slot (one after
-        # another, each insertion replaces the slot's occupant, so the others are gone)
+        # another, each insertion replaces the slot's occupant, so the others are gone);
+        # its program is the store's row (the loop wrote it), made a Program when read
         ins = np.flatnonzero(inserted)
         if ins.size:
             rev = ins[::-1]
             slot_of, where = np.unique(slots[rev], return_index=True)
             last = rev[where]
-            lens = off[last + 1] - off[last]
-            k_off = np.zeros(len(last) + 1, np.int64)
-            np.cumsum(lens, out=k_off[1:])
-            sel = np.repeat(off[last] - k_off[:-1], lens) + np.arange(k_off[-1])
-            k_op, k_ar, k_val = o_op[sel], o_ar[sel], o_val[sel]
-            for a in (k_op, k_ar, k_val):
-                a.setflags(write=False)
-            texts = print_texts(k_op, k_ar, k_val, k_off)  # what Program.text prints
-            kids = Program.many(k_op, k_ar, k_val, k_off, texts)
-            pool.replace_many(slot_of.tolist(), kids, (first + last).tolist(),
-                              fit[last].tolist(), texts)
+            pool.set_fitness_many(slot_of, fit[last])
+            pool_ids = pool.ids
             for s_, k in zip(slot_of.tolist(), last.tolist(), strict=True):
+                pool_ids[s_] = first + k
                 self.case_score[s_] = score[k]
+            self._stale.update(slot_of.tolist())
         pool.changed.clear()  # the compiled loop wrote the store's rows itself
         self.born += made
         if made < n:  # birth ``made`` failed: raise now, or at the next call (as step does)
@@ -316,15 +393,23 @@ class SteadyStateGP:
     # -- state, for checkpoints ------------------------------------------------------
     def state(self) -> dict:
         """Everything needed to continue this run exactly (JSON-serialisable)."""
-        return {
+        return self.snapshot().state()
+
+    def snapshot(self) -> GPSnapshot:
+        """:meth:`state` as it is now, with the programs the pool does not hold as
+        Programs yet left as copies of their arrays: :meth:`GPSnapshot.state` prints them,
+        in any thread (with that thread's printer), while this run goes on."""
+        pool = self._pool
+        slots = sorted(self._stale)
+        return GPSnapshot({
             "born": self.born,
-            "programs": list(self.pool.keys),
-            "ids": list(self.pool.ids),
-            "fitness": self.pool.fitness.tolist(),
+            "programs": list(pool.keys),
+            "ids": list(pool.ids),
+            "fitness": pool.fitness.tolist(),
             "case_score": [c.tolist() for c in self.case_score],
             "rng": [r.bit_generator.state for r in
                     (self.rng_init, self.rng_breed, self.rng_replace)],
-        }
+        }, slots, self._rows(slots) if slots else None)
 
     def load_state(self, state: dict) -> None:
         self.born = int(state["born"])

@@ -186,14 +186,15 @@ class EvolveRun:
         return BIRTHS.frame(cols, len(self.cases))
 
     def _summary_row(self) -> dict:
-        pool = self.gp.pool
-        f = pool.fitness
-        best = pool.best()
+        gp = self.gp  # read without settling its pool (see SteadyStateGP.pool)
+        f = gp.fitness
+        best = gp.best_slot()
+        sizes = gp.member_sizes()
         return {"individuals": self.gp.born, "best_fitness": float(f[best]),
                 "mean_fitness": float(f.mean()), "median_fitness": float(np.median(f)),
-                "best_id": int(pool.ids[best]), "best_size": len(pool.genomes[best]),
-                "mean_size": float(np.mean([len(g) for g in pool.genomes])),
-                "best_program": pool.keys[best],
+                "best_id": int(gp.member_id(best)), "best_size": int(sizes[best]),
+                "mean_size": float(np.mean(sizes)),
+                "best_program": gp.member_text(best),
                 **{f"best_case{k}_score": float(v)
                    for k, v in enumerate(self.gp.case_score[best])}}
 
@@ -204,9 +205,8 @@ class EvolveRun:
         self._parts += 1
         summary = list(self.summary)
         n_cases = len(self.cases)
-        pool = self.gp.pool
-        best = pool.keys[pool.best()] + "\n"
-        state = {"gp": self.gp.state(), "summary": summary,
+        best = self.gp.member_text(self.gp.best_slot()) + "\n"
+        state = {"gp": self.gp.snapshot(), "summary": summary,
                  "critter_steps": self.critter_steps, "elapsed": self.elapsed,
                  "next_summary": self._next_summary, "births_parts": self._parts}
         folder = self.folder
@@ -215,6 +215,7 @@ class EvolveRun:
             write_parquet(part, self._births_frame(batches))
             write_parquet(folder.table("summary"), SUMMARY.frame(summary, n_cases))
             write_text(folder.best, best)
+            state["gp"] = state["gp"].state(self._printer)  # the programs printed here
             write_checkpoint(folder.checkpoint, state)
 
         self._writer.submit(write)  # in order, atomically, the checkpoint last
@@ -245,7 +246,7 @@ class EvolveRun:
                     self._next_summary += self.cfg.summary_every
                 self._flush()
             if progress is not None:
-                f = self.gp.pool.fitness
+                f = self.gp.fitness
                 progress({"done": self.gp.born, "total": self.cfg.individuals,
                           "best": float(f.max()), "mean": float(f.mean()),
                           "steps_per_s": self.critter_steps / max(self.elapsed, 1e-9)})

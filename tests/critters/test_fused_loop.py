@@ -287,3 +287,31 @@ def test_large_size_limits_go_batch_by_batch():
     assert len(b.step_many().ids) == 1
     a.step()
     assert a.pool.keys == b.pool.keys
+
+
+def test_the_pool_the_compiled_loop_leaves_unsettled_reads_the_same():
+    """Between compiled calls the pool's new members are store rows only: the summary's
+    reads (best, sizes, texts) and the checkpoint state printed by another printer are
+    what the one-at-a-time run's pool gives, at every call, and reading them settles
+    nothing (the run goes on to the same end)."""
+    from coevo.critters.gp import GPConfig
+    from coevo.lang.program import Printer
+
+    cfg = GPConfig(pool_size=60, individuals=460, batch_size=1,
+                   variation=VariationConfig(max_size=80),
+                   generator=GeneratorConfig(max_size=30))
+    a, b = _gp_pair(cfg, 11)
+    printer = Printer()
+    while not b.done:
+        b.step_many(100)
+        while a.born < b.born:
+            a.step()
+        assert b._stale  # left as rows
+        best = b.best_slot()
+        assert best == a.pool.best() and b.member_id(best) == a.pool.ids[best]
+        assert b.member_text(best) == a.pool.keys[best]
+        assert b.member_sizes().tolist() == [len(g) for g in a.pool.genomes]
+        assert b.snapshot().state(printer) == a.state()
+        assert b._stale  # still: nothing above settled the pool
+    assert b.pool.keys == a.pool.keys and not b._stale
+    assert [g.text for g in b.pool.genomes] == a.pool.keys
