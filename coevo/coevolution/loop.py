@@ -116,8 +116,8 @@ class Side:
         self.store.append(record)
         self._place(ident, len(self.pool) - 1)
 
-    def replace(self, slot: int, genome, ident: int, record: list[tuple[int, float]],
-                fitness: float) -> int:
+    def replace(self, slot: int, genome, ident: int, record, fitness: float) -> int:
+        """Put a newborn in ``slot``; ``record``: see :meth:`Records.set`."""
         old = self.pool.ids[slot]
         del self.slot_of[old]
         self.slot_by_id[old] = -1
@@ -338,7 +338,6 @@ class Coevolution:
         self._credit_all(other, opp_ids, met, theirs)
         shared = self.shared_fitness(me) if sharing else None
         mcc = getattr(me.cfg, "minimal_criterion", False)
-        mine_list = mine.tolist()
         if self._agg[me.name] is agg_mean and k:  # the same bits, one compiled call
             fits = mean_rows(np.ascontiguousarray(mine.reshape(n, k)))
         else:
@@ -351,9 +350,9 @@ class Coevolution:
         slots = self._slots(me, fits, take, shared)
         replaced = []
         first_birth = me.births
+        opp_arr = np.asarray(opp_ids, dtype=np.int64)
         for i in range(n):
-            record = list(zip(opp_ids[i * k:(i + 1) * k], mine_list[i * k:(i + 1) * k],
-                              strict=True))
+            record = (opp_arr[i * k:(i + 1) * k], mine[i * k:(i + 1) * k])
             fit = float(fits[i])
             if not take[i]:
                 log.rejections[me.name]["minimal_criterion"] += 1
@@ -385,7 +384,8 @@ class Coevolution:
         """Insert a newborn in ``slot`` (default: drawn now by the replacement rule), count
         its birth; returns the id of the member it replaced (the caller logs the row)."""
         if fit is None:
-            fit = self._fitness(side, record)
+            fit = self._fitness(side, record if isinstance(record, list)
+                                else list(zip(*(a.tolist() for a in record), strict=True)))
         if slot is None:
             slot = REPLACEMENT[side.cfg.replacement](
                 self.rng["replace"], side.pool.fitness if selection is None else selection,

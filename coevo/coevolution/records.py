@@ -185,13 +185,20 @@ class Records:
         self.size += 1
         self.set(self.size - 1, record)
 
-    def set(self, slot: int, record: list[tuple[int, float]]) -> None:
-        """Slot ``slot`` now holds ``record`` alone (a newborn's first encounters)."""
-        k = len(record)
+    def set(self, slot: int, record) -> None:
+        """Slot ``slot`` now holds ``record`` alone (a newborn's first encounters): a list
+        of ``(opponent id, score)`` pairs, or a tuple ``(opponent ids, scores)`` of two
+        equal-length arrays."""
+        if isinstance(record, tuple):
+            opponents, scores = record
+            k = len(scores)
+        else:
+            k = len(record)
+            opponents, scores = [o for o, _ in record], [v for _, v in record]
         self._fit(self.size, k)
         if k:
-            self.opponents[slot, :k] = [o for o, _ in record]
-            self.scores[slot, :k] = [v for _, v in record]
+            self.opponents[slot, :k] = opponents
+            self.scores[slot, :k] = scores
         self._n[slot] = k
 
     def record(self, slot: int) -> list[tuple[int, float]]:
