@@ -53,6 +53,7 @@ from __future__ import annotations
 
 import functools
 import math
+import sys
 from dataclasses import dataclass
 
 import numba as nb
@@ -106,6 +107,12 @@ class _Geometry:
     free_box: shapely.Polygon      # arena shrunk by the body radius
     centre_box: shapely.Polygon    # arena shrunk by body radius + turning radius
     candidates: np.ndarray     # (n, 2) grid of candidate circle centres inside centre_box
+    free_area: float = 0.0     # free_box.area
+    centre_empty: bool = True  # centre_box.is_empty
+    # the static rules' compiled call (_static_rules): points (starts, escape centres,
+    # candidates) and parameters, packed once per configuration
+    pts: np.ndarray | None = None
+    prm: np.ndarray | None = None
 
 
 @functools.lru_cache(maxsize=32)
@@ -119,13 +126,23 @@ def _geometry(cfg: LayoutConfig) -> _Geometry:
     cand = np.ascontiguousarray(np.c_[gx.ravel(), gy.ravel()])
     free_box = shapely.box(x0 + RADIUS, y0 + RADIUS, x1 - RADIUS, y1 - RADIUS)
     shapely.prepare(free_box)
+    centre_box = (shapely.box(x0 + c, y0 + c, x1 - c, y1 - c)
+                  if x1 - x0 >= 2 * c and y1 - y0 >= 2 * c else shapely.Polygon())
+    lo, hi, starts = np.array([x0, y0]), np.array([x1, y1]), cfg.start_xy
+    # as _escape_ok: the escape centres' clearance from the walls depends on cfg alone
+    need = RADIUS + R
+    esc = escape_centres(cfg).reshape(-1, 2)
+    esc_walls = np.minimum(esc - lo, hi - esc).min(axis=1) >= need
+    pts = np.ascontiguousarray(np.vstack([starts, esc, cand]), dtype=np.float64)
+    prm = np.array([x0, y0, x1, y1, cfg.min_segments, cfg.max_segments, cfg.min_length,
+                    cfg.max_length, cfg.max_material, cfg.start_clearance, need,
+                    RADIUS + R + 1e-9, float(cfg.escape_circle), len(starts), len(esc),
+                    len(cand), *esc_walls.astype(np.float64)], dtype=np.float64)
     return _Geometry(
         radius=R, r_free=RADIUS * INFLATE, r_centre=c * INFLATE,
-        lo=np.array([x0, y0]), hi=np.array([x1, y1]), starts=cfg.start_xy,
-        free_box=free_box,
-        centre_box=(shapely.box(x0 + c, y0 + c, x1 - c, y1 - c)
-                    if x1 - x0 >= 2 * c and y1 - y0 >= 2 * c else shapely.Polygon()),
-        candidates=cand)
+        lo=lo, hi=hi, starts=starts, free_box=free_box, centre_box=centre_box,
+        candidates=cand, free_area=free_box.area, centre_empty=bool(centre_box.is_empty),
+        pts=pts, prm=prm)
 
 
 def point_segment_distance(points: np.ndarray, segments: np.ndarray) -> np.ndarray:
@@ -194,8 +211,11 @@ def _simple_holes(blocked, g: _Geometry) -> bool:
     its boundary: then the free space (the box minus them) is connected."""
     if blocked is None:
         return True
-    return bool((shapely.get_num_interior_rings(shapely.get_parts(blocked)) == 0).all()
-                and shapely.contains_properly(g.free_box, blocked))
+    if not shapely.lib.contains_properly(g.free_box, blocked):
+        return False
+    if isinstance(blocked, shapely.Polygon):
+        return bool(shapely.lib.get_num_interior_rings(blocked) == 0)
+    return bool((shapely.get_num_interior_rings(shapely.get_parts(blocked)) == 0).all())
 
 
 def _components(layout: Layout, g: _Geometry, starts: np.ndarray, blocked=None):
@@ -386,47 +406,277 @@ def _size_rules(s: np.ndarray, cfg: LayoutConfig) -> str | None:
     return None
 
 
+@nb.njit(cache=True, nogil=True)
+def _pairwise_leaf(a: np.ndarray, lo: int, n: int) -> float:
+    """numpy's pairwise summation of ``a[lo:lo + n]`` for ``n <= 128`` (one block)."""
+    if n < 8:
+        res = -0.0
+        for i in range(n):
+            res += a[lo + i]
+        return res
+    r0, r1, r2, r3 = a[lo], a[lo + 1], a[lo + 2], a[lo + 3]
+    r4, r5, r6, r7 = a[lo + 4], a[lo + 5], a[lo + 6], a[lo + 7]
+    i = 8
+    while i < n - n % 8:
+        r0 += a[lo + i]
+        r1 += a[lo + i + 1]
+        r2 += a[lo + i + 2]
+        r3 += a[lo + i + 3]
+        r4 += a[lo + i + 4]
+        r5 += a[lo + i + 5]
+        r6 += a[lo + i + 6]
+        r7 += a[lo + i + 7]
+        i += 8
+    res = ((r0 + r1) + (r2 + r3)) + ((r4 + r5) + (r6 + r7))
+    while i < n:
+        res += a[lo + i]
+        i += 1
+    return res
+
+
+@nb.njit(cache=True, nogil=True)
+def _pairwise_sum(a: np.ndarray) -> float:
+    """``a.sum()`` as numpy computes it for a contiguous 1-d float64 array: its pairwise
+    summation (blocks of at most 128, halves rounded down to a multiple of 8, added in
+    that tree), here without recursion (a cached recursive function crashes numba)."""
+    n = a.shape[0]
+    if n <= 128:  # numpy adds the sum to the reduction's initial value 0.0
+        return 0.0 + _pairwise_leaf(a, 0, n)
+    st_lo = np.empty(64, np.int64)     # the frames of the recursion: first index,
+    st_n = np.empty(64, np.int64)      # length,
+    st_state = np.empty(64, np.int64)  # 1: left half pending, 2: right half pending,
+    st_left = np.empty(64, np.float64)  # the left half's sum
+    top = 0
+    st_lo[0], st_n[0] = 0, n
+    while True:
+        m = st_n[top]
+        if m > 128:  # split, the left half first
+            half = m // 2
+            half -= half % 8
+            st_state[top] = 1
+            st_lo[top + 1], st_n[top + 1] = st_lo[top], half
+            top += 1
+            continue
+        v = _pairwise_leaf(a, st_lo[top], m)
+        while True:  # pass v up to the parent frames
+            if top == 0:
+                return 0.0 + v
+            top -= 1
+            if st_state[top] == 1:
+                st_left[top] = v
+                st_state[top] = 2
+                half = st_n[top] // 2
+                half -= half % 8
+                st_lo[top + 1], st_n[top + 1] = st_lo[top] + half, st_n[top] - half
+                top += 1
+                break
+            v = st_left[top] + v
+
+
+@nb.njit(cache=True, nogil=True)
+def _static_rules(s: np.ndarray, pts: np.ndarray, prm: np.ndarray):
+    """The cheap rules of a static layout in one call: ``(code, xy, wkb)`` with ``code`` the
+    index in REASONS of the first failing one of outside_arena, segment_count,
+    segment_length, material, start_clearance and start_circle, or -1 if they all hold; then
+    ``xy`` are the clear candidate centres (:func:`_clear_candidates`, ``(n, 2)``) and
+    ``wkb`` the segments' MultiLineString in WKB (:func:`_multilines`), else both empty.
+
+    ``pts`` and ``prm`` are packed by :func:`_geometry`. Each rule is the numpy one's
+    operations, in its order (lengths by ``hypot``, their sum by numpy's pairwise
+    summation, clearances by :func:`_min_distance`), compared as numpy compares them.
+    """
+    none = np.empty((0, 2), np.float64)
+    nowkb = np.empty(0, np.uint8)
+    x0, y0, x1, y1 = prm[0], prm[1], prm[2], prm[3]
+    k = s.shape[0]
+    for j in range(k):
+        for c in range(4):
+            v = s[j, c]
+            if c % 2 == 0:
+                ok = np.isfinite(v) and v >= x0 and v <= x1
+            else:
+                ok = np.isfinite(v) and v >= y0 and v <= y1
+            if not ok:
+                return 0, none, nowkb
+    if not (prm[4] <= k and k <= prm[5]):
+        return 1, none, nowkb
+    lengths = np.empty(k, np.float64)
+    for j in range(k):
+        lengths[j] = np.hypot(s[j, 2] - s[j, 0], s[j, 3] - s[j, 1])
+    for j in range(k):
+        if lengths[j] < prm[6] or lengths[j] > prm[7]:
+            return 2, none, nowkb
+    if _pairwise_sum(lengths) > prm[8]:
+        return 3, none, nowkb
+    ns, ne, nc = int(prm[13]), int(prm[14]), int(prm[15])
+    if k:
+        d = _min_distance(pts[0:ns], s, np.empty(ns, np.float64))
+        nan = False
+        m = np.inf
+        for i in range(ns):  # numpy's min: NaN if any
+            if np.isnan(d[i]):
+                nan = True
+            elif d[i] < m:
+                m = d[i]
+        if not nan and m < prm[9]:
+            return 4, none, nowkb
+    if prm[12] != 0.0:
+        need = prm[10]
+        clear = np.empty(ne, np.bool_)
+        for i in range(ne):
+            clear[i] = prm[16 + i] != 0.0
+        if k:
+            d = _min_distance(pts[ns:ns + ne], s, np.empty(ne, np.float64))
+            for i in range(ne):
+                clear[i] = clear[i] and d[i] >= need
+        for i in range(ne // 2):
+            if not (clear[2 * i] or clear[2 * i + 1]):
+                return 5, none, nowkb
+    cand = pts[ns + ne:ns + ne + nc]
+    if nc and k:
+        d = _min_distance(cand, s, np.empty(nc, np.float64))
+        n = 0
+        for i in range(nc):
+            if d[i] >= prm[11]:
+                n += 1
+        xy = np.empty((n, 2), np.float64)
+        n = 0
+        for i in range(nc):
+            if d[i] >= prm[11]:
+                xy[n, 0] = cand[i, 0]
+                xy[n, 1] = cand[i, 1]
+                n += 1
+    else:
+        xy = cand.copy()
+    return -1, xy, _wkb_multilines(s) if k else nowkb
+
+
+#: WKB byte order flag of this machine (1: little endian), with which _wkb_multilines writes
+_WKB_ORDER = 1 if sys.byteorder == "little" else 0
+
+
+@nb.njit(cache=True, nogil=True)
+def _wkb_multilines(s: np.ndarray) -> np.ndarray:
+    """The WKB of ``shapely.multilinestrings(s.reshape(-1, 2, 2))`` (2D), native byte order."""
+    k = s.shape[0]
+    out = np.empty(9 + 41 * k, np.uint8)
+    u = np.empty(1, np.uint32)
+    ub = u.view(np.uint8)
+    f = np.empty(4, np.float64)
+    fb = f.view(np.uint8)
+    out[0] = _WKB_ORDER
+    u[0] = 5  # MultiLineString
+    out[1:5] = ub
+    u[0] = k
+    out[5:9] = ub
+    u[0] = 2  # LineString, and its 2 points
+    for j in range(k):
+        o = 9 + 41 * j
+        out[o] = _WKB_ORDER
+        out[o + 1:o + 5] = ub
+        out[o + 5:o + 9] = ub
+        for c in range(4):
+            f[c] = s[j, c]
+        out[o + 9:o + 41] = fb
+    return out
+
+
+_lib = shapely.lib
+_QUAD = np.intc(QUAD_SEGS)
+_ROUND = np.intc(shapely.BufferCapStyle.get_value("round"))
+_JOIN = np.intc(shapely.BufferJoinStyle.get_value("round"))
+_MITRE = 5.0
+_TWO_SIDED = np.bool_(False)
+_WKB_RAISE = np.uint8(shapely.io.DecodingErrorOptions.get_value("raise"))
+
+
+def _multilines(s: np.ndarray, wkb: np.ndarray | None = None):
+    """``shapely.multilinestrings(s.reshape(-1, 2, 2))`` (at least one segment), read from
+    its WKB (``wkb``, else :func:`_wkb_multilines`): the same geometry (tested), cheaper."""
+    obj = np.empty((), dtype=object)
+    obj[()] = (_wkb_multilines(s) if wkb is None else wkb).tobytes()
+    return _lib.from_wkb(obj, _WKB_RAISE)
+
+
+def _buffer(lines, radius: float):
+    """``shapely.buffer(lines, radius, quad_segs=QUAD_SEGS)`` (round caps and joins)."""
+    return _lib.buffer(lines, radius, _QUAD, _ROUND, _JOIN, _MITRE, _TWO_SIDED)
+
+
 def check_layout(layout: Layout, cfg: LayoutConfig) -> str | None:
     """None if ``layout`` is valid under ``cfg``, else the first failing reason of REASONS
-    (for a moving layout, at every time of a trial: see the module's note)."""
+    (for a moving layout, at every time of a trial: see the module's note).
+
+    The static path: the cheap rules in one compiled call (:func:`_static_rules`), then the
+    Shapely rules as :func:`_blocked`, :func:`_simple_holes`, :func:`_components` and
+    :func:`_circle_centre` decide them: the same Shapely operations on the same geometry,
+    each made once and through ``shapely.lib`` (``tests/layouts/test_validity_fast.py``
+    holds the plain composition of those functions as the reference)."""
     g = _geometry(cfg)
     if layout.motion is not None:
         return _check_moving(layout, cfg, g)
     s = layout.segments
-    ends = s.reshape(-1, 2)
-    if not (np.isfinite(ends).all() and (ends >= g.lo).all() and (ends <= g.hi).all()):
-        return "outside_arena"
-    reason = _size_rules(s, cfg)
-    if reason is not None:
-        return reason
-    if len(s) and min_distance(g.starts, s).min() < cfg.start_clearance:
-        return "start_clearance"
-    if cfg.escape_circle and not _escape_ok(layout, cfg, g):
-        return "start_circle"
-    blocked = _blocked(layout, g)
+    code, cand, wkb = _static_rules(s, g.pts, g.prm)
+    if code >= 0:
+        return REASONS[code]
+    lib = _lib
+    starts = g.starts
+    if len(s):
+        lines = _multilines(s, wkb)
+        blocked = _buffer(lines, g.r_free)
+    else:
+        lines = blocked = None
     if _simple_holes(blocked, g):
         # the free space is connected: one area, and any clear centre will do
-        if blocked is not None and shapely.contains_xy(blocked, g.starts[:, 0],
-                                                       g.starts[:, 1]).any():
-            return "free_area"
-        area = g.free_box.area - (0.0 if blocked is None else shapely.area(blocked))
+        if blocked is not None:
+            lib.prepare(blocked)  # as shapely.contains_xy does
+            inside = lib.contains_xy(blocked, starts[:, 0], starts[:, 1])
+            if inside[inside.argmax()]:
+                return "free_area"
+        area = g.free_area - (0.0 if blocked is None else lib.area(blocked))
         if area < cfg.min_free_area:
             return "free_area"
-        if len(_clear_candidates(layout, g)):
+        if len(cand):
             return None
-        if g.centre_box.is_empty or (
-                layout.count and shapely.covered_by(
-                    g.centre_box,
-                    shapely.buffer(_lines(layout), g.r_centre, quad_segs=QUAD_SEGS))):
+        if g.centre_empty or (
+                lines is not None and lib.covered_by(g.centre_box, _buffer(lines, g.r_centre))):
             return "turning_circle"
         return None
-    parts, which = _components(layout, g, g.starts, blocked)
-    if (which < 0).any():
+    free = g.free_box if blocked is None else lib.difference(g.free_box, blocked)
+    if isinstance(free, shapely.Polygon):  # its one part (get_parts would copy it)
+        parts = np.empty(1, dtype=object)
+        parts[0] = free
+    else:
+        parts = shapely.get_parts(free)
+    parts = parts[~lib.is_empty(parts)]
+    if not len(parts):
         return "free_area"
-    areas = shapely.area(parts)
-    if (areas[which] < cfg.min_free_area).any():
-        return "free_area"
-    for w in np.unique(which):
-        if _circle_centre(layout, g, parts[w]) is None:
+    lib.prepare(parts)
+    which = []
+    for x, y in starts.tolist():
+        hit = lib.intersects_xy(parts, x, y)
+        w = int(hit.argmax())  # the first part holding the start, if any
+        if not hit[w]:
+            return "free_area"
+        which.append(w)
+    for a in lib.area(parts[which]).tolist():
+        if a < cfg.min_free_area:
+            return "free_area"
+    centres = None
+    cx, cy = cand[:, 0], cand[:, 1]
+    for w in sorted(set(which)):
+        part = parts[w]
+        if len(cand):
+            inside = lib.intersects_xy(part, cx, cy)
+            if inside[inside.argmax()]:
+                continue
+        if g.centre_empty:
+            return "turning_circle"
+        if centres is None:
+            centres = (g.centre_box if lines is None else
+                       lib.difference(g.centre_box, _buffer(lines, g.r_centre)))
+        if not lib.intersects(part, centres):
+            return "turning_circle"
+        if lib.is_empty(lib.point_on_surface(lib.intersection(part, centres))):
             return "turning_circle"
     return None

@@ -1,0 +1,222 @@
+"""check_layout's static path (one compiled call for the cheap rules, Shapely through
+``shapely.lib``, each geometry built once) against the plain implementation it replaced,
+``tests/validity_ref.py`` (a frozen copy): the same verdict on every layout and config."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from collections import Counter
+
+import numpy as np
+import pytest
+import shapely
+import validity_ref as ref
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from coevo.layouts import validity
+from coevo.layouts.genome import Layout, LayoutConfig
+from coevo.layouts.operators import random_layout, vary
+from coevo.layouts.validity import REASONS, check_layout
+
+CFG = LayoutConfig()
+#: configurations that bring out every reason on the layouts of CFG's arena
+CONFIGS = [
+    CFG,
+    LayoutConfig(escape_circle=False),
+    LayoutConfig(starts=((20.0, 20.0, 0.0), (5.0, 5.0, 0.1), (35.0, 35.0, 0.6)),
+                 start_clearance=0.6, min_free_area=1300.0),
+    LayoutConfig(starts=((20.0, 20.0, 0.3),), start_clearance=0.6, min_free_area=5.0,
+                 escape_circle=False, min_segments=0),
+    LayoutConfig(starts=((3.0, 3.0, 0.0), (37.0, 20.0, 0.5)), start_clearance=1.0,
+                 min_free_area=600.0, min_length=1e-12, max_length=30.0, max_material=120.0),
+]
+#: small arenas (walls near everything) and degenerate bounds, for the random segments
+SMALL = [
+    LayoutConfig(arena=(0.0, 0.0, 8.0, 8.0), starts=((2.0, 2.0, 0.1),), min_segments=0,
+                 min_length=1e-12, max_length=12.0, max_material=60.0, start_clearance=0.6,
+                 min_free_area=3.0, escape_circle=False),
+    LayoutConfig(arena=(0.0, 0.0, 8.0, 8.0), starts=((4.0, 4.0, 0.0), (1.0, 7.0, 0.5)),
+                 min_segments=0, min_length=1e-12, max_length=12.0, max_material=60.0,
+                 start_clearance=0.5, min_free_area=2.0),
+    LayoutConfig(arena=(0.0, 0.0, 4.0, 5.0), starts=((1.0, 1.0, 0.0),), min_segments=0,
+                 min_length=1e-12, start_clearance=0.5, min_free_area=1.0, escape_circle=False),
+    LayoutConfig(arena=(-3.0, 1.0, 13.0, 11.0), starts=((5.0, 6.0, 0.25),), min_segments=1,
+                 min_length=1e-12, max_length=20.0, max_material=40.0, start_clearance=0.75,
+                 min_free_area=20.0),
+]
+
+
+def box_around(cx, cy, a, b, gap=None):
+    """As in test_layouts: a closed rectangle about (cx, cy), ``gap`` (side, width) cut."""
+    x0, x1, y0, y1 = cx - a, cx + a, cy - b, cy + b
+    sides = [[x0, y0, x1, y0], [x1, y0, x1, y1], [x1, y1, x0, y1], [x0, y1, x0, y0]]
+    if gap is None:
+        return sides
+    i, w = gap
+    sx, sy, ex, ey = sides.pop(i)
+    f = 0.5 - 0.5 * w / math.hypot(ex - sx, ey - sy)
+    ux, uy = (ex - sx), (ey - sy)
+    sides.append([sx, sy, sx + f * ux, sy + f * uy])
+    sides.append([ex - f * ux, ey - f * uy, ex, ey])
+    return sides
+
+
+def agree(layouts, cfg) -> Counter:
+    got = [check_layout(lay, cfg) for lay in layouts]
+    want = [ref.check_layout(lay, cfg) for lay in layouts]
+    bad = [(i, g, w) for i, (g, w) in enumerate(zip(got, want, strict=True)) if g != w]
+    assert not bad, bad[:10]
+    return Counter(want)
+
+
+def offspring(seed: int, n: int) -> list[Layout]:
+    """``n`` offspring (valid or not) of random valid parents, some varied hard, and traps."""
+    rng = np.random.default_rng(seed)
+    hard = dataclasses.replace(CFG, p_add=0.9, p_delete=0.9, sigma_move=4.0,
+                               p_move_segment=0.9, p_rotate_segment=0.9)
+    parents = [random_layout(rng, CFG)[0] for _ in range(12)]
+    out = []
+    for i in range(n):
+        a, b = rng.integers(len(parents), size=2)
+        out.append(vary(rng, parents[a], parents[b], hard if i % 2 else CFG))
+    for _ in range(n // 4):  # walled in about a start, in pieces
+        cx, cy = (20.0, 20.0) if rng.random() < 0.5 else (20.0, 4.0)
+        a, b = rng.uniform(0.6, 5.0, 2)
+        gap = None if rng.random() < 0.4 else (int(rng.integers(4)), rng.uniform(0.3, 2.0))
+        segs = np.array(box_around(cx, cy, a, b, gap))
+        segs = np.clip(segs + rng.normal(0, 0.05, segs.shape) * (rng.random() < 0.5), 0, 40)
+        out.append(Layout(segs))
+    return out
+
+
+def test_offspring_and_traps_agree_with_the_reference_on_every_reason():
+    seen = Counter()
+    lays = offspring(3, 600)
+    for cfg in CONFIGS:
+        seen += agree(lays, cfg)
+    assert set(seen) == {None, *REASONS}, seen
+
+
+def test_the_components_path_agrees_with_the_reference(monkeypatch):
+    """With the connected-space shortcut off in both, every layout takes the general path."""
+    lays = offspring(5, 150)
+    monkeypatch.setattr(validity, "_simple_holes", lambda blocked, g: False)
+    monkeypatch.setattr(ref, "_simple_holes", lambda blocked, g: False)
+    seen = Counter()
+    for cfg in CONFIGS:
+        seen += agree(lays, cfg)
+    assert seen["free_area"] and seen["turning_circle"] and seen[None]
+
+
+def _specials(cfg: LayoutConfig, axis: int) -> list[float]:
+    """Coordinates where the rules change their minds: the walls and the free box's edges,
+    the starts and their clearance and circle bounds, the centre box's edges."""
+    lo, hi = cfg.arena[axis], cfg.arena[axis + 2]
+    c = 0.5 + validity.turning_radius()
+    out = [lo, hi, lo + 0.5, hi - 0.5, lo + c, hi - c, lo + 1.0, hi - 1.0,
+           np.nextafter(lo, -np.inf), np.nextafter(hi, np.inf)]
+    for s in cfg.starts:
+        v = s[axis]
+        out += [v, v + cfg.start_clearance, v - cfg.start_clearance, v + c, v - c,
+                v + 2 * c, v - 2 * c, v + 0.5, v - 0.5]
+    return out
+
+
+@st.composite
+def coords(draw, cfg: LayoutConfig, axis: int):
+    lo, hi = cfg.arena[axis], cfg.arena[axis + 2]
+    return draw(st.one_of(
+        st.sampled_from(_specials(cfg, axis)),
+        st.floats(lo, hi),
+        st.integers(int(2 * lo), int(2 * hi)).map(lambda v: v / 2),
+        st.floats(lo - 1.0, hi + 1.0)))
+
+
+@st.composite
+def segment_rows(draw, cfg: LayoutConfig | None = None, most: int = 10):
+    """Segments about ``cfg``'s arena and starts: on the walls and bounds, tiny, axis-aligned,
+    short or anything (drawn from the SMALL configs when ``cfg`` is None)."""
+    if cfg is None:
+        cfg = draw(st.sampled_from(SMALL))
+    k = draw(st.integers(0, most))
+    kinds = ["free", "near", "near", "axis", "short"]
+    if draw(st.integers(0, 3)) == 0:  # degenerate ones, in a quarter of the examples
+        kinds += ["zero", "tiny"]
+    reach = cfg.max_length / 1.5
+    rows = []
+    for _ in range(k):
+        x1, y1 = draw(coords(cfg, 0)), draw(coords(cfg, 1))
+        kind = draw(st.sampled_from(kinds))
+        if kind == "zero":  # refused by min_length (> 0), before any geometry
+            x2, y2 = x1, y1
+        elif kind == "tiny":  # nearly a point, long enough for the SMALL configs
+            x2, y2 = x1 + draw(st.sampled_from([1e-9, 0.0, -1e-6])), y1 + 1e-9
+        elif kind == "axis":
+            x2, y2 = ((draw(coords(cfg, 0)), y1) if draw(st.booleans())
+                      else (x1, draw(coords(cfg, 1))))
+        elif kind == "short":
+            x2, y2 = x1 + draw(st.floats(-1.5, 1.5)), y1 + draw(st.floats(-1.5, 1.5))
+        elif kind == "near":
+            x2, y2 = x1 + draw(st.floats(-reach, reach)), y1 + draw(st.floats(-reach, reach))
+        else:
+            x2, y2 = draw(coords(cfg, 0)), draw(coords(cfg, 1))
+        rows.append([x1, y1, x2, y2])
+    segs = np.array(rows, dtype=np.float64).reshape(-1, 4)
+    if draw(st.integers(0, 4)):  # mostly inside the arena (on its walls included)
+        x0, y0, x1, y1 = cfg.arena
+        segs = np.clip(segs, [x0, y0, x0, y0], [x1, y1, x1, y1])
+    return segs
+
+
+@st.composite
+def config_and_segments(draw):
+    cfg = draw(st.sampled_from(SMALL + CONFIGS))
+    return cfg, draw(segment_rows(cfg, 4 if cfg.arena == (0.0, 0.0, 4.0, 5.0) else 8))
+
+
+@settings(max_examples=600, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(config_and_segments())
+def test_random_segments_near_walls_and_starts_agree(case):
+    cfg, segs = case
+    lay = Layout(segs)
+    assert check_layout(lay, cfg) == ref.check_layout(lay, cfg)
+
+
+@settings(max_examples=100, deadline=None)
+@given(segment_rows(), st.sampled_from(SMALL), st.integers(0, 55),
+       st.sampled_from([math.nan, math.inf, -math.inf]))
+def test_non_finite_coordinates_are_outside_in_both(segs, cfg, where, bad):
+    """A Layout refuses them; forced in anyway, both say outside_arena."""
+    segs = np.vstack([segs, [[1.0, 1.0, 2.0, 2.0]]])
+    segs.reshape(-1)[where % segs.size] = bad
+    lay = Layout(np.zeros((1, 4)))
+    segs.setflags(write=False)
+    object.__setattr__(lay, "segments", segs)
+    assert check_layout(lay, cfg) == ref.check_layout(lay, cfg) == "outside_arena"
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.integers(0, 2**32 - 1), st.integers(0, 1100))
+def test_pairwise_sum_is_numpys_sum_bit_for_bit(seed, n):
+    rng = np.random.default_rng(seed)
+    a = rng.uniform(0, 10, n) * 10.0 ** rng.integers(-6, 6, n)
+    got, want = validity._pairwise_sum(a), a.sum()
+    assert np.float64(got).view(np.int64) == np.float64(want).view(np.int64)
+
+
+@settings(max_examples=100, deadline=None)
+@given(segment_rows().filter(len))
+def test_the_wkb_lines_are_shapelys_multilinestrings(segs):
+    want = shapely.multilinestrings(segs.reshape(-1, 2, 2))
+    got = validity._multilines(segs)
+    assert got.wkb == want.wkb
+    assert shapely.get_coordinates(got).tobytes() == shapely.get_coordinates(want).tobytes()
+    assert shapely.get_coordinate_dimension(got) == 2
+
+
+@pytest.mark.parametrize("cfg", CONFIGS + SMALL)
+def test_an_empty_layout_agrees(cfg):
+    lay = Layout(np.zeros((0, 4)))
+    assert check_layout(lay, cfg) == ref.check_layout(lay, cfg)
