@@ -133,7 +133,10 @@ def _geometry(cfg: LayoutConfig) -> _Geometry:
     need = RADIUS + R
     esc = escape_centres(cfg).reshape(-1, 2)
     esc_walls = np.minimum(esc - lo, hi - esc).min(axis=1) >= need
-    pts = np.ascontiguousarray(np.vstack([starts, esc, cand]), dtype=np.float64)
+    # the candidates nearest the first start first: check_layout looks for any clear one in
+    # a start's part, by the first few before the rest (the order changes no verdict)
+    near = cand[np.argsort(np.hypot(*(cand - starts[0]).T), kind="stable")]
+    pts = np.ascontiguousarray(np.vstack([starts, esc, near]), dtype=np.float64)
     prm = np.array([x0, y0, x1, y1, cfg.min_segments, cfg.max_segments, cfg.min_length,
                     cfg.max_length, cfg.max_material, cfg.start_clearance, need,
                     RADIUS + R + 1e-9, float(cfg.escape_circle), len(starts), len(esc),
@@ -603,6 +606,23 @@ def _buffer(lines, radius: float):
     return _lib.buffer(lines, radius, _QUAD, _ROUND, _JOIN, _MITRE, _TWO_SIDED)
 
 
+def _any_inside(part, xy: np.ndarray) -> bool:
+    """``shapely.intersects_xy(part, xy[:, 0], xy[:, 1]).any()`` (``part`` prepared), the
+    first few points (the nearest the start, see _geometry) before the rest."""
+    for lo, hi in ((0, _FIRST), (_FIRST, len(xy))):
+        if lo < hi:
+            inside = _lib.intersects_xy(part, xy[lo:hi, 0], xy[lo:hi, 1])
+            if inside[inside.argmax()]:
+                return True
+    return False
+
+
+#: how many candidate centres _any_inside tries first
+_FIRST = 8
+#: the last configuration check_layout saw and its _geometry (the lru_cache hashes cfg)
+_last_geometry: tuple = (None, None)
+
+
 def check_layout(layout: Layout, cfg: LayoutConfig) -> str | None:
     """None if ``layout`` is valid under ``cfg``, else the first failing reason of REASONS
     (for a moving layout, at every time of a trial: see the module's note).
@@ -612,7 +632,11 @@ def check_layout(layout: Layout, cfg: LayoutConfig) -> str | None:
     :func:`_circle_centre` decide them: the same Shapely operations on the same geometry,
     each made once and through ``shapely.lib`` (``tests/layouts/test_validity_fast.py``
     holds the plain composition of those functions as the reference)."""
-    g = _geometry(cfg)
+    global _last_geometry
+    last, g = _last_geometry
+    if last is not cfg:
+        g = _geometry(cfg)
+        _last_geometry = (cfg, g)
     if layout.motion is not None:
         return _check_moving(layout, cfg, g)
     s = layout.segments
@@ -644,13 +668,15 @@ def check_layout(layout: Layout, cfg: LayoutConfig) -> str | None:
         return None
     free = g.free_box if blocked is None else lib.difference(g.free_box, blocked)
     if isinstance(free, shapely.Polygon):  # its one part (get_parts would copy it)
+        if lib.is_empty(free):
+            return "free_area"
         parts = np.empty(1, dtype=object)
         parts[0] = free
     else:
         parts = shapely.get_parts(free)
-    parts = parts[~lib.is_empty(parts)]
-    if not len(parts):
-        return "free_area"
+        parts = parts[~lib.is_empty(parts)]
+        if not len(parts):
+            return "free_area"
     lib.prepare(parts)
     which = []
     for x, y in starts.tolist():
@@ -663,13 +689,10 @@ def check_layout(layout: Layout, cfg: LayoutConfig) -> str | None:
         if a < cfg.min_free_area:
             return "free_area"
     centres = None
-    cx, cy = cand[:, 0], cand[:, 1]
     for w in sorted(set(which)):
         part = parts[w]
-        if len(cand):
-            inside = lib.intersects_xy(part, cx, cy)
-            if inside[inside.argmax()]:
-                continue
+        if len(cand) and _any_inside(part, cand):
+            continue
         if g.centre_empty:
             return "turning_circle"
         if centres is None:
