@@ -46,7 +46,10 @@ of the shrunk arena's boundary, the free space is connected, its area is the box
 theirs, and no difference or component is computed; a circle centre is first looked for
 among a coarse grid of candidates whose clearance is computed exactly (numpy), and only
 when none is clear, in the exact region of centres (a second buffer). Otherwise the free
-space is computed, split into parts, and the start located in them.
+space is computed, split into parts, and the start located in them. For a static layout the
+cheap rules (and the candidates' clearances, the nearest the start first, stopping at the
+first few clear ones) are one compiled call, :func:`_static_rules`, with the numpy rules'
+operations; the Shapely calls are those of the functions above, each made once.
 """
 
 from __future__ import annotations
@@ -476,13 +479,64 @@ def _pairwise_sum(a: np.ndarray) -> float:
             v = st_left[top] + v
 
 
+#: how many clear candidate centres check_layout tries first (the nearest the first start)
+_FIRST = 8
+
+
+@nb.njit(cache=True, nogil=True)
+def _is_clear(px: float, py: float, segments: np.ndarray, need: float) -> bool:
+    """``_min_distance`` of the point ``>= need``: the same operations per pair, stopping as
+    soon as the outcome is known (the running minimum only falls; NaN first stays NaN)."""
+    best = np.inf
+    for j in range(segments.shape[0]):
+        ax = segments[j, 0]
+        ay = segments[j, 1]
+        dx = segments[j, 2] - ax
+        dy = segments[j, 3] - ay
+        dd = dx * dx + dy * dy
+        apx = px - ax
+        apy = py - ay
+        t = (apx * dx + apy * dy) / dd if dd > 0 else 0.0
+        if t < 0.0:
+            t = 0.0
+        elif t > 1.0:
+            t = 1.0
+        d = np.hypot(apx - t * dx, apy - t * dy)
+        if d < best or j == 0:
+            best = d
+        if not best >= need:  # below, or NaN: so it stays
+            return False
+    return best >= need
+
+
+@nb.njit(cache=True, nogil=True)
+def _scan_candidates(s: np.ndarray, pts: np.ndarray, prm: np.ndarray, i0: int, most: int):
+    """``(xy, i1)``: the clear candidates (:func:`_clear_candidates`'s rule) among the
+    packed ones from index ``i0``, up to ``most`` of them, and the index after the last
+    one looked at (the number of candidates when all were)."""
+    ns, ne, nc = int(prm[13]), int(prm[14]), int(prm[15])
+    cand = pts[ns + ne:ns + ne + nc]
+    k = s.shape[0]
+    xy = np.empty((min(most, nc - i0) if i0 < nc else 0, 2), np.float64)
+    n = 0
+    i = i0
+    while i < nc and n < most:
+        if k == 0 or _is_clear(cand[i, 0], cand[i, 1], s, prm[11]):
+            xy[n, 0] = cand[i, 0]
+            xy[n, 1] = cand[i, 1]
+            n += 1
+        i += 1
+    return xy[:n].copy(), i
+
+
 @nb.njit(cache=True, nogil=True)
 def _static_rules(s: np.ndarray, pts: np.ndarray, prm: np.ndarray):
-    """The cheap rules of a static layout in one call: ``(code, xy, wkb)`` with ``code`` the
-    index in REASONS of the first failing one of outside_arena, segment_count,
+    """The cheap rules of a static layout in one call: ``(code, xy, i1, wkb)`` with ``code``
+    the index in REASONS of the first failing one of outside_arena, segment_count,
     segment_length, material, start_clearance and start_circle, or -1 if they all hold; then
-    ``xy`` are the clear candidate centres (:func:`_clear_candidates`, ``(n, 2)``) and
-    ``wkb`` the segments' MultiLineString in WKB (:func:`_multilines`), else both empty.
+    ``xy, i1`` are the first ``_FIRST`` clear candidate centres (:func:`_scan_candidates`:
+    the rest, if needed, from ``i1`` on) and ``wkb`` the segments' MultiLineString in WKB
+    (:func:`_multilines`), else all empty.
 
     ``pts`` and ``prm`` are packed by :func:`_geometry`. Each rule is the numpy one's
     operations, in its order (lengths by ``hypot``, their sum by numpy's pairwise
@@ -500,18 +554,18 @@ def _static_rules(s: np.ndarray, pts: np.ndarray, prm: np.ndarray):
             else:
                 ok = np.isfinite(v) and v >= y0 and v <= y1
             if not ok:
-                return 0, none, nowkb
+                return 0, none, 0, nowkb
     if not (prm[4] <= k and k <= prm[5]):
-        return 1, none, nowkb
+        return 1, none, 0, nowkb
     lengths = np.empty(k, np.float64)
     for j in range(k):
         lengths[j] = np.hypot(s[j, 2] - s[j, 0], s[j, 3] - s[j, 1])
     for j in range(k):
         if lengths[j] < prm[6] or lengths[j] > prm[7]:
-            return 2, none, nowkb
+            return 2, none, 0, nowkb
     if _pairwise_sum(lengths) > prm[8]:
-        return 3, none, nowkb
-    ns, ne, nc = int(prm[13]), int(prm[14]), int(prm[15])
+        return 3, none, 0, nowkb
+    ns, ne = int(prm[13]), int(prm[14])
     if k:
         d = _min_distance(pts[0:ns], s, np.empty(ns, np.float64))
         nan = False
@@ -522,7 +576,7 @@ def _static_rules(s: np.ndarray, pts: np.ndarray, prm: np.ndarray):
             elif d[i] < m:
                 m = d[i]
         if not nan and m < prm[9]:
-            return 4, none, nowkb
+            return 4, none, 0, nowkb
     if prm[12] != 0.0:
         need = prm[10]
         clear = np.empty(ne, np.bool_)
@@ -534,24 +588,9 @@ def _static_rules(s: np.ndarray, pts: np.ndarray, prm: np.ndarray):
                 clear[i] = clear[i] and d[i] >= need
         for i in range(ne // 2):
             if not (clear[2 * i] or clear[2 * i + 1]):
-                return 5, none, nowkb
-    cand = pts[ns + ne:ns + ne + nc]
-    if nc and k:
-        d = _min_distance(cand, s, np.empty(nc, np.float64))
-        n = 0
-        for i in range(nc):
-            if d[i] >= prm[11]:
-                n += 1
-        xy = np.empty((n, 2), np.float64)
-        n = 0
-        for i in range(nc):
-            if d[i] >= prm[11]:
-                xy[n, 0] = cand[i, 0]
-                xy[n, 1] = cand[i, 1]
-                n += 1
-    else:
-        xy = cand.copy()
-    return -1, xy, _wkb_multilines(s) if k else nowkb
+                return 5, none, 0, nowkb
+    xy, i1 = _scan_candidates(s, pts, prm, 0, _FIRST)
+    return -1, xy, i1, _wkb_multilines(s) if k else nowkb
 
 
 #: WKB byte order flag of this machine (1: little endian), with which _wkb_multilines writes
@@ -607,18 +646,11 @@ def _buffer(lines, radius: float):
 
 
 def _any_inside(part, xy: np.ndarray) -> bool:
-    """``shapely.intersects_xy(part, xy[:, 0], xy[:, 1]).any()`` (``part`` prepared), the
-    first few points (the nearest the start, see _geometry) before the rest."""
-    for lo, hi in ((0, _FIRST), (_FIRST, len(xy))):
-        if lo < hi:
-            inside = _lib.intersects_xy(part, xy[lo:hi, 0], xy[lo:hi, 1])
-            if inside[inside.argmax()]:
-                return True
-    return False
+    """``shapely.intersects_xy(part, xy[:, 0], xy[:, 1]).any()`` (``part`` prepared)."""
+    inside = _lib.intersects_xy(part, xy[:, 0], xy[:, 1])
+    return bool(inside[inside.argmax()]) if len(inside) else False
 
 
-#: how many candidate centres _any_inside tries first
-_FIRST = 8
 #: the last configuration check_layout saw and its _geometry (the lru_cache hashes cfg)
 _last_geometry: tuple = (None, None)
 
@@ -640,7 +672,7 @@ def check_layout(layout: Layout, cfg: LayoutConfig) -> str | None:
     if layout.motion is not None:
         return _check_moving(layout, cfg, g)
     s = layout.segments
-    code, cand, wkb = _static_rules(s, g.pts, g.prm)
+    code, cand, i1, wkb = _static_rules(s, g.pts, g.prm)
     if code >= 0:
         return REASONS[code]
     lib = _lib
@@ -688,10 +720,14 @@ def check_layout(layout: Layout, cfg: LayoutConfig) -> str | None:
     for a in lib.area(parts[which]).tolist():
         if a < cfg.min_free_area:
             return "free_area"
-    centres = None
+    centres = rest = None
     for w in sorted(set(which)):
         part = parts[w]
-        if len(cand) and _any_inside(part, cand):
+        if _any_inside(part, cand):
+            continue
+        if rest is None:
+            rest = _scan_candidates(s, g.pts, g.prm, i1, len(g.candidates))[0]
+        if _any_inside(part, rest):
             continue
         if g.centre_empty:
             return "turning_circle"

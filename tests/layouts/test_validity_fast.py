@@ -220,3 +220,21 @@ def test_the_wkb_lines_are_shapelys_multilinestrings(segs):
 def test_an_empty_layout_agrees(cfg):
     lay = Layout(np.zeros((0, 4)))
     assert check_layout(lay, cfg) == ref.check_layout(lay, cfg)
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.integers(0, 2**32 - 1), st.sampled_from([1.0, 1e155, 1e200]))
+def test_the_early_exit_clearance_is_min_distance_compared(seed, scale):
+    """_is_clear stops at the first pair that decides; the verdict is min_distance's, NaN
+    (overflowing squares) included."""
+    rng = np.random.default_rng(seed)
+    n, k = int(rng.integers(1, 30)), int(rng.integers(1, 12))
+    pts = rng.uniform(-5, 45, (n, 2)) * (scale if rng.random() < 0.5 else 1.0)
+    segs = rng.uniform(0, 40, (k, 4)) * scale
+    if rng.random() < 0.3:
+        segs[0, 2:4] = segs[0, 0:2]
+        pts[0] = segs[-1, 0:2]
+    need = float(rng.choice([0.0, 2.098, 5.0, 1e150, np.median(pts)]))
+    want = validity.min_distance(pts, segs) >= need
+    got = [validity._is_clear(x, y, segs, need) for x, y in pts]
+    assert got == want.tolist()
