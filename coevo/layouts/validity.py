@@ -56,7 +56,6 @@ from __future__ import annotations
 
 import functools
 import math
-import sys
 from dataclasses import dataclass
 
 import numba as nb
@@ -167,29 +166,33 @@ def point_segment_distance(points: np.ndarray, segments: np.ndarray) -> np.ndarr
 
 
 @nb.njit(cache=True, nogil=True)
+def _point_distance(px: float, py: float, segments: np.ndarray) -> float:
+    """The least distance from ``(px, py)`` to the segments, as ``point_segment_distance``
+    computes each (NaN if the first is, as numpy's ``min`` would not say otherwise)."""
+    best = np.inf
+    for j in range(segments.shape[0]):
+        ax = segments[j, 0]
+        ay = segments[j, 1]
+        dx = segments[j, 2] - ax
+        dy = segments[j, 3] - ay
+        dd = dx * dx + dy * dy
+        apx = px - ax
+        apy = py - ay
+        t = (apx * dx + apy * dy) / dd if dd > 0 else 0.0
+        if t < 0.0:
+            t = 0.0
+        elif t > 1.0:
+            t = 1.0
+        d = np.hypot(apx - t * dx, apy - t * dy)
+        if d < best or j == 0:
+            best = d
+    return best
+
+
+@nb.njit(cache=True, nogil=True)
 def _min_distance(points: np.ndarray, segments: np.ndarray, out: np.ndarray) -> np.ndarray:
-    n, k = points.shape[0], segments.shape[0]
-    for i in range(n):
-        px = points[i, 0]
-        py = points[i, 1]
-        best = np.inf
-        for j in range(k):
-            ax = segments[j, 0]
-            ay = segments[j, 1]
-            dx = segments[j, 2] - ax
-            dy = segments[j, 3] - ay
-            dd = dx * dx + dy * dy
-            apx = px - ax
-            apy = py - ay
-            t = (apx * dx + apy * dy) / dd if dd > 0 else 0.0
-            if t < 0.0:
-                t = 0.0
-            elif t > 1.0:
-                t = 1.0
-            d = np.hypot(apx - t * dx, apy - t * dy)
-            if d < best or j == 0:
-                best = d
-        out[i] = best
+    for i in range(points.shape[0]):
+        out[i] = _point_distance(points[i, 0], points[i, 1], segments)
     return out
 
 
@@ -442,41 +445,19 @@ def _pairwise_leaf(a: np.ndarray, lo: int, n: int) -> float:
 
 @nb.njit(cache=True, nogil=True)
 def _pairwise_sum(a: np.ndarray) -> float:
-    """``a.sum()`` as numpy computes it for a contiguous 1-d float64 array: its pairwise
-    summation (blocks of at most 128, halves rounded down to a multiple of 8, added in
-    that tree), here without recursion (a cached recursive function crashes numba)."""
-    n = a.shape[0]
-    if n <= 128:  # numpy adds the sum to the reduction's initial value 0.0
-        return 0.0 + _pairwise_leaf(a, 0, n)
-    st_lo = np.empty(64, np.int64)     # the frames of the recursion: first index,
-    st_n = np.empty(64, np.int64)      # length,
-    st_state = np.empty(64, np.int64)  # 1: left half pending, 2: right half pending,
-    st_left = np.empty(64, np.float64)  # the left half's sum
-    top = 0
-    st_lo[0], st_n[0] = 0, n
-    while True:
-        m = st_n[top]
-        if m > 128:  # split, the left half first
-            half = m // 2
-            half -= half % 8
-            st_state[top] = 1
-            st_lo[top + 1], st_n[top + 1] = st_lo[top], half
-            top += 1
-            continue
-        v = _pairwise_leaf(a, st_lo[top], m)
-        while True:  # pass v up to the parent frames
-            if top == 0:
-                return 0.0 + v
-            top -= 1
-            if st_state[top] == 1:
-                st_left[top] = v
-                st_state[top] = 2
-                half = st_n[top] // 2
-                half -= half % 8
-                st_lo[top + 1], st_n[top + 1] = st_lo[top] + half, st_n[top] - half
-                top += 1
-                break
-            v = st_left[top] + v
+    """``a.sum()`` as numpy computes it for a contiguous 1-d float64 array of at most 128
+    (numpy's pairwise summation is then one block, added to the reduction's initial 0.0)."""
+    return 0.0 + _pairwise_leaf(a, 0, a.shape[0])
+
+
+def _material(s: np.ndarray) -> float:
+    """The segments' total length as :func:`_size_rules` computes it, for _static_rules
+    when there are more than 128 (numpy's pairwise summation then splits; NaN when there
+    are fewer: _static_rules sums them itself)."""
+    if len(s) <= 128:
+        return math.nan
+    with np.errstate(all="ignore"):  # the value only counts for finite coordinates
+        return float(np.hypot(s[:, 2] - s[:, 0], s[:, 3] - s[:, 1]).sum())
 
 
 #: how many clear candidate centres check_layout tries first (the nearest the first start)
@@ -530,20 +511,19 @@ def _scan_candidates(s: np.ndarray, pts: np.ndarray, prm: np.ndarray, i0: int, m
 
 
 @nb.njit(cache=True, nogil=True)
-def _static_rules(s: np.ndarray, pts: np.ndarray, prm: np.ndarray):
-    """The cheap rules of a static layout in one call: ``(code, xy, i1, wkb)`` with ``code``
+def _static_rules(s: np.ndarray, pts: np.ndarray, prm: np.ndarray, material: float):
+    """The cheap rules of a static layout in one call: ``(code, xy, i1)`` with ``code``
     the index in REASONS of the first failing one of outside_arena, segment_count,
     segment_length, material, start_clearance and start_circle, or -1 if they all hold; then
     ``xy, i1`` are the first ``_FIRST`` clear candidate centres (:func:`_scan_candidates`:
-    the rest, if needed, from ``i1`` on) and ``wkb`` the segments' MultiLineString in WKB
-    (:func:`_multilines`), else all empty.
+    the rest, if needed, from ``i1`` on), else none.
 
-    ``pts`` and ``prm`` are packed by :func:`_geometry`. Each rule is the numpy one's
-    operations, in its order (lengths by ``hypot``, their sum by numpy's pairwise
-    summation, clearances by :func:`_min_distance`), compared as numpy compares them.
+    ``pts`` and ``prm`` are packed by :func:`_geometry`; ``material`` is :func:`_material`.
+    Each rule is the numpy one's operations, in its order (lengths by ``hypot``, their sum
+    by numpy's pairwise summation, clearances by :func:`_min_distance`), compared as numpy
+    compares them.
     """
     none = np.empty((0, 2), np.float64)
-    nowkb = np.empty(0, np.uint8)
     x0, y0, x1, y1 = prm[0], prm[1], prm[2], prm[3]
     k = s.shape[0]
     for j in range(k):
@@ -554,73 +534,41 @@ def _static_rules(s: np.ndarray, pts: np.ndarray, prm: np.ndarray):
             else:
                 ok = np.isfinite(v) and v >= y0 and v <= y1
             if not ok:
-                return 0, none, 0, nowkb
+                return 0, none, 0
     if not (prm[4] <= k and k <= prm[5]):
-        return 1, none, 0, nowkb
+        return 1, none, 0
     lengths = np.empty(k, np.float64)
     for j in range(k):
         lengths[j] = np.hypot(s[j, 2] - s[j, 0], s[j, 3] - s[j, 1])
     for j in range(k):
         if lengths[j] < prm[6] or lengths[j] > prm[7]:
-            return 2, none, 0, nowkb
-    if _pairwise_sum(lengths) > prm[8]:
-        return 3, none, 0, nowkb
+            return 2, none, 0
+    if (_pairwise_sum(lengths) if k <= 128 else material) > prm[8]:
+        return 3, none, 0
     ns, ne = int(prm[13]), int(prm[14])
     if k:
-        d = _min_distance(pts[0:ns], s, np.empty(ns, np.float64))
         nan = False
         m = np.inf
         for i in range(ns):  # numpy's min: NaN if any
-            if np.isnan(d[i]):
+            d = _point_distance(pts[i, 0], pts[i, 1], s)
+            if np.isnan(d):
                 nan = True
-            elif d[i] < m:
-                m = d[i]
+            elif d < m:
+                m = d
         if not nan and m < prm[9]:
-            return 4, none, 0, nowkb
+            return 4, none, 0
     if prm[12] != 0.0:
         need = prm[10]
-        clear = np.empty(ne, np.bool_)
-        for i in range(ne):
-            clear[i] = prm[16 + i] != 0.0
-        if k:
-            d = _min_distance(pts[ns:ns + ne], s, np.empty(ne, np.float64))
-            for i in range(ne):
-                clear[i] = clear[i] and d[i] >= need
         for i in range(ne // 2):
-            if not (clear[2 * i] or clear[2 * i + 1]):
-                return 5, none, 0, nowkb
+            ok = False
+            for e in (ns + 2 * i, ns + 2 * i + 1):  # to one side or the other
+                if prm[16 + e - ns] != 0.0 and (
+                        k == 0 or _point_distance(pts[e, 0], pts[e, 1], s) >= need):
+                    ok = True
+            if not ok:
+                return 5, none, 0
     xy, i1 = _scan_candidates(s, pts, prm, 0, _FIRST)
-    return -1, xy, i1, _wkb_multilines(s) if k else nowkb
-
-
-#: WKB byte order flag of this machine (1: little endian), with which _wkb_multilines writes
-_WKB_ORDER = 1 if sys.byteorder == "little" else 0
-
-
-@nb.njit(cache=True, nogil=True)
-def _wkb_multilines(s: np.ndarray) -> np.ndarray:
-    """The WKB of ``shapely.multilinestrings(s.reshape(-1, 2, 2))`` (2D), native byte order."""
-    k = s.shape[0]
-    out = np.empty(9 + 41 * k, np.uint8)
-    u = np.empty(1, np.uint32)
-    ub = u.view(np.uint8)
-    f = np.empty(4, np.float64)
-    fb = f.view(np.uint8)
-    out[0] = _WKB_ORDER
-    u[0] = 5  # MultiLineString
-    out[1:5] = ub
-    u[0] = k
-    out[5:9] = ub
-    u[0] = 2  # LineString, and its 2 points
-    for j in range(k):
-        o = 9 + 41 * j
-        out[o] = _WKB_ORDER
-        out[o + 1:o + 5] = ub
-        out[o + 5:o + 9] = ub
-        for c in range(4):
-            f[c] = s[j, c]
-        out[o + 9:o + 41] = fb
-    return out
+    return -1, xy, i1
 
 
 _lib = shapely.lib
@@ -632,12 +580,21 @@ _TWO_SIDED = np.bool_(False)
 _WKB_RAISE = np.uint8(shapely.io.DecodingErrorOptions.get_value("raise"))
 
 
-def _multilines(s: np.ndarray, wkb: np.ndarray | None = None):
+#: a LineString of two 2D points in WKB (little endian), as a record
+_WKB_LINE = np.dtype([("order", "u1"), ("type", "<u4"), ("n", "<u4"), ("xy", "<f8", (4,))])
+
+
+def _multilines(s: np.ndarray):
     """``shapely.multilinestrings(s.reshape(-1, 2, 2))`` (at least one segment), read from
-    its WKB (``wkb``, else :func:`_wkb_multilines`): the same geometry (tested), cheaper."""
-    obj = np.empty((), dtype=object)
-    obj[()] = (_wkb_multilines(s) if wkb is None else wkb).tobytes()
-    return _lib.from_wkb(obj, _WKB_RAISE)
+    its WKB, written with numpy: the same geometry (tested), at half the cost."""
+    rec = np.empty(len(s), _WKB_LINE)
+    rec["order"] = 1
+    rec["type"] = 2
+    rec["n"] = 2
+    rec["xy"] = s
+    wkb = np.empty((), dtype=object)
+    wkb[()] = b"\x01\x05\x00\x00\x00" + len(s).to_bytes(4, "little") + rec.tobytes()
+    return _lib.from_wkb(wkb, _WKB_RAISE)
 
 
 def _buffer(lines, radius: float):
@@ -672,13 +629,13 @@ def check_layout(layout: Layout, cfg: LayoutConfig) -> str | None:
     if layout.motion is not None:
         return _check_moving(layout, cfg, g)
     s = layout.segments
-    code, cand, i1, wkb = _static_rules(s, g.pts, g.prm)
+    code, cand, i1 = _static_rules(s, g.pts, g.prm, _material(s))
     if code >= 0:
         return REASONS[code]
     lib = _lib
     starts = g.starts
     if len(s):
-        lines = _multilines(s, wkb)
+        lines = _multilines(s)
         blocked = _buffer(lines, g.r_free)
     else:
         lines = blocked = None

@@ -198,7 +198,7 @@ def test_non_finite_coordinates_are_outside_in_both(segs, cfg, where, bad):
 
 
 @settings(max_examples=200, deadline=None)
-@given(st.integers(0, 2**32 - 1), st.integers(0, 1100))
+@given(st.integers(0, 2**32 - 1), st.integers(0, 128))
 def test_pairwise_sum_is_numpys_sum_bit_for_bit(seed, n):
     rng = np.random.default_rng(seed)
     a = rng.uniform(0, 10, n) * 10.0 ** rng.integers(-6, 6, n)
@@ -238,3 +238,26 @@ def test_the_early_exit_clearance_is_min_distance_compared(seed, scale):
     want = validity.min_distance(pts, segs) >= need
     got = [validity._is_clear(x, y, segs, need) for x, y in pts]
     assert got == want.tolist()
+
+
+@pytest.mark.parametrize("k", [7, 8, 9, 17, 128, 129, 150, 257])
+def test_the_material_bound_to_the_last_bit(k):
+    """The material at exactly the bound passes, a bit less fails, in both; beyond 128
+    segments the sum is numpy's own (_material)."""
+    rng = np.random.default_rng(k)
+    x = rng.uniform(1.0, 39.0, k)
+    y0 = rng.uniform(10.0, 30.0, k)
+    segs = np.c_[x, y0, x + rng.uniform(-0.3, 0.3, k), y0 + rng.uniform(0.1, 0.4, k)]
+    segs = np.clip(segs, 0.0, 40.0)
+    total = np.hypot(segs[:, 2] - segs[:, 0], segs[:, 3] - segs[:, 1]).sum()
+    lay = Layout(segs)
+    for bound, want in ((total, None), (np.nextafter(total, 0.0), "material")):
+        cfg = LayoutConfig(max_segments=300, min_length=0.05, max_length=12.0,
+                           max_material=float(bound), start_clearance=0.5,
+                           min_free_area=1.0, escape_circle=False)
+        got = check_layout(lay, cfg)
+        assert got == ref.check_layout(lay, cfg)
+        if want == "material":
+            assert got == "material"
+        else:
+            assert got != "material"
