@@ -46,7 +46,10 @@ of the shrunk arena's boundary, the free space is connected, its area is the box
 theirs, and no difference or component is computed; a circle centre is first looked for
 among a coarse grid of candidates whose clearance is computed exactly (numpy), and only
 when none is clear, in the exact region of centres (a second buffer). Otherwise the free
-space is computed, split into parts, and the start located in them.
+space is computed, split into parts, and the start located in them. For a static layout the
+cheap rules (and the candidates' clearances, the nearest the start first, stopping at the
+first few clear ones) are one compiled call, :func:`_static_rules`, with the numpy rules'
+operations; the Shapely calls are those of the functions above, each made once.
 """
 
 from __future__ import annotations
@@ -106,6 +109,12 @@ class _Geometry:
     free_box: shapely.Polygon      # arena shrunk by the body radius
     centre_box: shapely.Polygon    # arena shrunk by body radius + turning radius
     candidates: np.ndarray     # (n, 2) grid of candidate circle centres inside centre_box
+    free_area: float = 0.0     # free_box.area
+    centre_empty: bool = True  # centre_box.is_empty
+    # the static rules' compiled call (_static_rules): points (starts, escape centres,
+    # candidates) and parameters, packed once per configuration
+    pts: np.ndarray | None = None
+    prm: np.ndarray | None = None
 
 
 @functools.lru_cache(maxsize=32)
@@ -119,13 +128,26 @@ def _geometry(cfg: LayoutConfig) -> _Geometry:
     cand = np.ascontiguousarray(np.c_[gx.ravel(), gy.ravel()])
     free_box = shapely.box(x0 + RADIUS, y0 + RADIUS, x1 - RADIUS, y1 - RADIUS)
     shapely.prepare(free_box)
+    centre_box = (shapely.box(x0 + c, y0 + c, x1 - c, y1 - c)
+                  if x1 - x0 >= 2 * c and y1 - y0 >= 2 * c else shapely.Polygon())
+    lo, hi, starts = np.array([x0, y0]), np.array([x1, y1]), cfg.start_xy
+    # as _escape_ok: the escape centres' clearance from the walls depends on cfg alone
+    need = RADIUS + R
+    esc = escape_centres(cfg).reshape(-1, 2)
+    esc_walls = np.minimum(esc - lo, hi - esc).min(axis=1) >= need
+    # the candidates nearest the first start first: check_layout looks for any clear one in
+    # a start's part, by the first few before the rest (the order changes no verdict)
+    near = cand[np.argsort(np.hypot(*(cand - starts[0]).T), kind="stable")]
+    pts = np.ascontiguousarray(np.vstack([starts, esc, near]), dtype=np.float64)
+    prm = np.array([x0, y0, x1, y1, cfg.min_segments, cfg.max_segments, cfg.min_length,
+                    cfg.max_length, cfg.max_material, cfg.start_clearance, need,
+                    RADIUS + R + 1e-9, float(cfg.escape_circle), len(starts), len(esc),
+                    len(cand), *esc_walls.astype(np.float64)], dtype=np.float64)
     return _Geometry(
         radius=R, r_free=RADIUS * INFLATE, r_centre=c * INFLATE,
-        lo=np.array([x0, y0]), hi=np.array([x1, y1]), starts=cfg.start_xy,
-        free_box=free_box,
-        centre_box=(shapely.box(x0 + c, y0 + c, x1 - c, y1 - c)
-                    if x1 - x0 >= 2 * c and y1 - y0 >= 2 * c else shapely.Polygon()),
-        candidates=cand)
+        lo=lo, hi=hi, starts=starts, free_box=free_box, centre_box=centre_box,
+        candidates=cand, free_area=free_box.area, centre_empty=bool(centre_box.is_empty),
+        pts=pts, prm=prm)
 
 
 def point_segment_distance(points: np.ndarray, segments: np.ndarray) -> np.ndarray:
@@ -144,29 +166,33 @@ def point_segment_distance(points: np.ndarray, segments: np.ndarray) -> np.ndarr
 
 
 @nb.njit(cache=True, nogil=True)
+def _point_distance(px: float, py: float, segments: np.ndarray) -> float:
+    """The least distance from ``(px, py)`` to the segments, as ``point_segment_distance``
+    computes each (NaN if the first is, as numpy's ``min`` would not say otherwise)."""
+    best = np.inf
+    for j in range(segments.shape[0]):
+        ax = segments[j, 0]
+        ay = segments[j, 1]
+        dx = segments[j, 2] - ax
+        dy = segments[j, 3] - ay
+        dd = dx * dx + dy * dy
+        apx = px - ax
+        apy = py - ay
+        t = (apx * dx + apy * dy) / dd if dd > 0 else 0.0
+        if t < 0.0:
+            t = 0.0
+        elif t > 1.0:
+            t = 1.0
+        d = np.hypot(apx - t * dx, apy - t * dy)
+        if d < best or j == 0:
+            best = d
+    return best
+
+
+@nb.njit(cache=True, nogil=True)
 def _min_distance(points: np.ndarray, segments: np.ndarray, out: np.ndarray) -> np.ndarray:
-    n, k = points.shape[0], segments.shape[0]
-    for i in range(n):
-        px = points[i, 0]
-        py = points[i, 1]
-        best = np.inf
-        for j in range(k):
-            ax = segments[j, 0]
-            ay = segments[j, 1]
-            dx = segments[j, 2] - ax
-            dy = segments[j, 3] - ay
-            dd = dx * dx + dy * dy
-            apx = px - ax
-            apy = py - ay
-            t = (apx * dx + apy * dy) / dd if dd > 0 else 0.0
-            if t < 0.0:
-                t = 0.0
-            elif t > 1.0:
-                t = 1.0
-            d = np.hypot(apx - t * dx, apy - t * dy)
-            if d < best or j == 0:
-                best = d
-        out[i] = best
+    for i in range(points.shape[0]):
+        out[i] = _point_distance(points[i, 0], points[i, 1], segments)
     return out
 
 
@@ -194,8 +220,11 @@ def _simple_holes(blocked, g: _Geometry) -> bool:
     its boundary: then the free space (the box minus them) is connected."""
     if blocked is None:
         return True
-    return bool((shapely.get_num_interior_rings(shapely.get_parts(blocked)) == 0).all()
-                and shapely.contains_properly(g.free_box, blocked))
+    if not shapely.lib.contains_properly(g.free_box, blocked):
+        return False
+    if isinstance(blocked, shapely.Polygon):
+        return bool(shapely.lib.get_num_interior_rings(blocked) == 0)
+    return bool((shapely.get_num_interior_rings(shapely.get_parts(blocked)) == 0).all())
 
 
 def _components(layout: Layout, g: _Geometry, starts: np.ndarray, blocked=None):
@@ -386,47 +415,284 @@ def _size_rules(s: np.ndarray, cfg: LayoutConfig) -> str | None:
     return None
 
 
+@nb.njit(cache=True, nogil=True)
+def _pairwise_leaf(a: np.ndarray, lo: int, n: int) -> float:
+    """numpy's pairwise summation of ``a[lo:lo + n]`` for ``n <= 128`` (one block)."""
+    if n < 8:
+        res = -0.0
+        for i in range(n):
+            res += a[lo + i]
+        return res
+    r0, r1, r2, r3 = a[lo], a[lo + 1], a[lo + 2], a[lo + 3]
+    r4, r5, r6, r7 = a[lo + 4], a[lo + 5], a[lo + 6], a[lo + 7]
+    i = 8
+    while i < n - n % 8:
+        r0 += a[lo + i]
+        r1 += a[lo + i + 1]
+        r2 += a[lo + i + 2]
+        r3 += a[lo + i + 3]
+        r4 += a[lo + i + 4]
+        r5 += a[lo + i + 5]
+        r6 += a[lo + i + 6]
+        r7 += a[lo + i + 7]
+        i += 8
+    res = ((r0 + r1) + (r2 + r3)) + ((r4 + r5) + (r6 + r7))
+    while i < n:
+        res += a[lo + i]
+        i += 1
+    return res
+
+
+@nb.njit(cache=True, nogil=True)
+def _pairwise_sum(a: np.ndarray) -> float:
+    """``a.sum()`` as numpy computes it for a contiguous 1-d float64 array of at most 128
+    (numpy's pairwise summation is then one block, added to the reduction's initial 0.0)."""
+    return 0.0 + _pairwise_leaf(a, 0, a.shape[0])
+
+
+def _material(s: np.ndarray) -> float:
+    """The segments' total length as :func:`_size_rules` computes it, for _static_rules
+    when there are more than 128 (numpy's pairwise summation then splits; NaN when there
+    are fewer: _static_rules sums them itself)."""
+    if len(s) <= 128:
+        return math.nan
+    with np.errstate(all="ignore"):  # the value only counts for finite coordinates
+        return float(np.hypot(s[:, 2] - s[:, 0], s[:, 3] - s[:, 1]).sum())
+
+
+#: how many clear candidate centres check_layout tries first (the nearest the first start)
+_FIRST = 8
+
+
+@nb.njit(cache=True, nogil=True)
+def _is_clear(px: float, py: float, segments: np.ndarray, need: float) -> bool:
+    """``_min_distance`` of the point ``>= need``: the same operations per pair, stopping as
+    soon as the outcome is known (the running minimum only falls; NaN first stays NaN)."""
+    best = np.inf
+    for j in range(segments.shape[0]):
+        ax = segments[j, 0]
+        ay = segments[j, 1]
+        dx = segments[j, 2] - ax
+        dy = segments[j, 3] - ay
+        dd = dx * dx + dy * dy
+        apx = px - ax
+        apy = py - ay
+        t = (apx * dx + apy * dy) / dd if dd > 0 else 0.0
+        if t < 0.0:
+            t = 0.0
+        elif t > 1.0:
+            t = 1.0
+        d = np.hypot(apx - t * dx, apy - t * dy)
+        if d < best or j == 0:
+            best = d
+        if not best >= need:  # below, or NaN: so it stays
+            return False
+    return best >= need
+
+
+@nb.njit(cache=True, nogil=True)
+def _scan_candidates(s: np.ndarray, pts: np.ndarray, prm: np.ndarray, i0: int, most: int):
+    """``(xy, i1)``: the clear candidates (:func:`_clear_candidates`'s rule) among the
+    packed ones from index ``i0``, up to ``most`` of them, and the index after the last
+    one looked at (the number of candidates when all were)."""
+    ns, ne, nc = int(prm[13]), int(prm[14]), int(prm[15])
+    cand = pts[ns + ne:ns + ne + nc]
+    k = s.shape[0]
+    xy = np.empty((min(most, nc - i0) if i0 < nc else 0, 2), np.float64)
+    n = 0
+    i = i0
+    while i < nc and n < most:
+        if k == 0 or _is_clear(cand[i, 0], cand[i, 1], s, prm[11]):
+            xy[n, 0] = cand[i, 0]
+            xy[n, 1] = cand[i, 1]
+            n += 1
+        i += 1
+    return xy[:n].copy(), i
+
+
+@nb.njit(cache=True, nogil=True)
+def _static_rules(s: np.ndarray, pts: np.ndarray, prm: np.ndarray, material: float):
+    """The cheap rules of a static layout in one call: ``(code, xy, i1)`` with ``code``
+    the index in REASONS of the first failing one of outside_arena, segment_count,
+    segment_length, material, start_clearance and start_circle, or -1 if they all hold; then
+    ``xy, i1`` are the first ``_FIRST`` clear candidate centres (:func:`_scan_candidates`:
+    the rest, if needed, from ``i1`` on), else none.
+
+    ``pts`` and ``prm`` are packed by :func:`_geometry`; ``material`` is :func:`_material`.
+    Each rule is the numpy one's operations, in its order (lengths by ``hypot``, their sum
+    by numpy's pairwise summation, clearances by :func:`_min_distance`), compared as numpy
+    compares them.
+    """
+    none = np.empty((0, 2), np.float64)
+    x0, y0, x1, y1 = prm[0], prm[1], prm[2], prm[3]
+    k = s.shape[0]
+    for j in range(k):
+        for c in range(4):
+            v = s[j, c]
+            if c % 2 == 0:
+                ok = np.isfinite(v) and v >= x0 and v <= x1
+            else:
+                ok = np.isfinite(v) and v >= y0 and v <= y1
+            if not ok:
+                return 0, none, 0
+    if not (prm[4] <= k and k <= prm[5]):
+        return 1, none, 0
+    lengths = np.empty(k, np.float64)
+    for j in range(k):
+        lengths[j] = np.hypot(s[j, 2] - s[j, 0], s[j, 3] - s[j, 1])
+    for j in range(k):
+        if lengths[j] < prm[6] or lengths[j] > prm[7]:
+            return 2, none, 0
+    if (_pairwise_sum(lengths) if k <= 128 else material) > prm[8]:
+        return 3, none, 0
+    ns, ne = int(prm[13]), int(prm[14])
+    if k:
+        nan = False
+        m = np.inf
+        for i in range(ns):  # numpy's min: NaN if any
+            d = _point_distance(pts[i, 0], pts[i, 1], s)
+            if np.isnan(d):
+                nan = True
+            elif d < m:
+                m = d
+        if not nan and m < prm[9]:
+            return 4, none, 0
+    if prm[12] != 0.0:
+        need = prm[10]
+        for i in range(ne // 2):
+            ok = False
+            for e in (ns + 2 * i, ns + 2 * i + 1):  # to one side or the other
+                if prm[16 + e - ns] != 0.0 and (
+                        k == 0 or _point_distance(pts[e, 0], pts[e, 1], s) >= need):
+                    ok = True
+            if not ok:
+                return 5, none, 0
+    xy, i1 = _scan_candidates(s, pts, prm, 0, _FIRST)
+    return -1, xy, i1
+
+
+_lib = shapely.lib
+_QUAD = np.intc(QUAD_SEGS)
+_ROUND = np.intc(shapely.BufferCapStyle.get_value("round"))
+_JOIN = np.intc(shapely.BufferJoinStyle.get_value("round"))
+_MITRE = 5.0
+_TWO_SIDED = np.bool_(False)
+_WKB_RAISE = np.uint8(shapely.io.DecodingErrorOptions.get_value("raise"))
+
+
+#: a LineString of two 2D points in WKB (little endian), as a record
+_WKB_LINE = np.dtype([("order", "u1"), ("type", "<u4"), ("n", "<u4"), ("xy", "<f8", (4,))])
+
+
+def _multilines(s: np.ndarray):
+    """``shapely.multilinestrings(s.reshape(-1, 2, 2))`` (at least one segment), read from
+    its WKB, written with numpy: the same geometry (tested), at half the cost."""
+    rec = np.empty(len(s), _WKB_LINE)
+    rec["order"] = 1
+    rec["type"] = 2
+    rec["n"] = 2
+    rec["xy"] = s
+    wkb = np.empty((), dtype=object)
+    wkb[()] = b"\x01\x05\x00\x00\x00" + len(s).to_bytes(4, "little") + rec.tobytes()
+    return _lib.from_wkb(wkb, _WKB_RAISE)
+
+
+def _buffer(lines, radius: float):
+    """``shapely.buffer(lines, radius, quad_segs=QUAD_SEGS)`` (round caps and joins)."""
+    return _lib.buffer(lines, radius, _QUAD, _ROUND, _JOIN, _MITRE, _TWO_SIDED)
+
+
+def _any_inside(part, xy: np.ndarray) -> bool:
+    """``shapely.intersects_xy(part, xy[:, 0], xy[:, 1]).any()`` (``part`` prepared)."""
+    inside = _lib.intersects_xy(part, xy[:, 0], xy[:, 1])
+    return bool(inside[inside.argmax()]) if len(inside) else False
+
+
+#: the last configuration check_layout saw and its _geometry (the lru_cache hashes cfg)
+_last_geometry: tuple = (None, None)
+
+
 def check_layout(layout: Layout, cfg: LayoutConfig) -> str | None:
     """None if ``layout`` is valid under ``cfg``, else the first failing reason of REASONS
-    (for a moving layout, at every time of a trial: see the module's note)."""
-    g = _geometry(cfg)
+    (for a moving layout, at every time of a trial: see the module's note).
+
+    The static path: the cheap rules in one compiled call (:func:`_static_rules`), then the
+    Shapely rules as :func:`_blocked`, :func:`_simple_holes`, :func:`_components` and
+    :func:`_circle_centre` decide them: the same Shapely operations on the same geometry,
+    each made once and through ``shapely.lib`` (``tests/layouts/test_validity_fast.py``
+    holds the plain composition of those functions as the reference)."""
+    global _last_geometry
+    last, g = _last_geometry
+    if last is not cfg:
+        g = _geometry(cfg)
+        _last_geometry = (cfg, g)
     if layout.motion is not None:
         return _check_moving(layout, cfg, g)
     s = layout.segments
-    ends = s.reshape(-1, 2)
-    if not (np.isfinite(ends).all() and (ends >= g.lo).all() and (ends <= g.hi).all()):
-        return "outside_arena"
-    reason = _size_rules(s, cfg)
-    if reason is not None:
-        return reason
-    if len(s) and min_distance(g.starts, s).min() < cfg.start_clearance:
-        return "start_clearance"
-    if cfg.escape_circle and not _escape_ok(layout, cfg, g):
-        return "start_circle"
-    blocked = _blocked(layout, g)
+    code, cand, i1 = _static_rules(s, g.pts, g.prm, _material(s))
+    if code >= 0:
+        return REASONS[code]
+    lib = _lib
+    starts = g.starts
+    if len(s):
+        lines = _multilines(s)
+        blocked = _buffer(lines, g.r_free)
+    else:
+        lines = blocked = None
     if _simple_holes(blocked, g):
         # the free space is connected: one area, and any clear centre will do
-        if blocked is not None and shapely.contains_xy(blocked, g.starts[:, 0],
-                                                       g.starts[:, 1]).any():
-            return "free_area"
-        area = g.free_box.area - (0.0 if blocked is None else shapely.area(blocked))
+        if blocked is not None:
+            lib.prepare(blocked)  # as shapely.contains_xy does
+            inside = lib.contains_xy(blocked, starts[:, 0], starts[:, 1])
+            if inside[inside.argmax()]:
+                return "free_area"
+        area = g.free_area - (0.0 if blocked is None else lib.area(blocked))
         if area < cfg.min_free_area:
             return "free_area"
-        if len(_clear_candidates(layout, g)):
+        if len(cand):
             return None
-        if g.centre_box.is_empty or (
-                layout.count and shapely.covered_by(
-                    g.centre_box,
-                    shapely.buffer(_lines(layout), g.r_centre, quad_segs=QUAD_SEGS))):
+        if g.centre_empty or (
+                lines is not None and lib.covered_by(g.centre_box, _buffer(lines, g.r_centre))):
             return "turning_circle"
         return None
-    parts, which = _components(layout, g, g.starts, blocked)
-    if (which < 0).any():
-        return "free_area"
-    areas = shapely.area(parts)
-    if (areas[which] < cfg.min_free_area).any():
-        return "free_area"
-    for w in np.unique(which):
-        if _circle_centre(layout, g, parts[w]) is None:
+    free = g.free_box if blocked is None else lib.difference(g.free_box, blocked)
+    if isinstance(free, shapely.Polygon):  # its one part (get_parts would copy it)
+        if lib.is_empty(free):
+            return "free_area"
+        parts = np.empty(1, dtype=object)
+        parts[0] = free
+    else:
+        parts = shapely.get_parts(free)
+        parts = parts[~lib.is_empty(parts)]
+        if not len(parts):
+            return "free_area"
+    lib.prepare(parts)
+    which = []
+    for x, y in starts.tolist():
+        hit = lib.intersects_xy(parts, x, y)
+        w = int(hit.argmax())  # the first part holding the start, if any
+        if not hit[w]:
+            return "free_area"
+        which.append(w)
+    for a in lib.area(parts[which]).tolist():
+        if a < cfg.min_free_area:
+            return "free_area"
+    centres = rest = None
+    for w in sorted(set(which)):
+        part = parts[w]
+        if _any_inside(part, cand):
+            continue
+        if rest is None:
+            rest = _scan_candidates(s, g.pts, g.prm, i1, len(g.candidates))[0]
+        if _any_inside(part, rest):
+            continue
+        if g.centre_empty:
+            return "turning_circle"
+        if centres is None:
+            centres = (g.centre_box if lines is None else
+                       lib.difference(g.centre_box, _buffer(lines, g.r_centre)))
+        if not lib.intersects(part, centres):
+            return "turning_circle"
+        if lib.is_empty(lib.point_on_surface(lib.intersection(part, centres))):
             return "turning_circle"
     return None
