@@ -13,8 +13,10 @@ exactly.
 
 from __future__ import annotations
 
+import base64
 from collections import Counter
 from dataclasses import dataclass, field
+from itertools import chain
 
 import numpy as np
 
@@ -449,11 +451,20 @@ class Coevolution:
 
     # -- checkpoints -------------------------------------------------------------------
     def state(self) -> dict:
+        """Everything needed to continue exactly, as JSON-ready data: :meth:`pack` of
+        :meth:`snapshot`."""
+        return self.pack(self.snapshot())
+
+    def snapshot(self) -> dict:
+        """The state as it is now, cheaply (the main thread's part of a checkpoint): the
+        records as flat copies of their arrays (:meth:`Records.flat`), nothing encoded;
+        :meth:`pack` (the writer thread's part) turns it into the checkpoint's JSON-ready
+        data. Nothing in it changes as the run goes on."""
         def side_state(side: Side) -> dict:
             enc = side.species.encode
             return {"genomes": [enc(g) for g in side.pool.genomes], "ids": list(side.pool.ids),
-                    "fitness": side.pool.fitness.tolist(),
-                    "records": [list(rec) for rec in side.records],  # tuples: arrays
+                    "fitness": side.pool.fitness.copy(),
+                    "records": side.store.flat(),  # copies
                     "hof": [dict(h) for h in side.hof],  # a snapshot: the hall grows
                     "hof_genomes": [enc(g) for g in side.hof_genomes],
                     "next_id": side.next_id, "births": side.births}
@@ -461,16 +472,34 @@ class Coevolution:
                 "sides": {side.name: side_state(side) for side in self.sides},
                 "rng": {k: r.bit_generator.state for k, r in self.rng.items()}}
 
+    @staticmethod
+    def pack(snapshot: dict) -> dict:
+        """A :meth:`snapshot` as the checkpoint's JSON-ready data: each side's fitness and
+        records as exact little-endian arrays in base64 (:func:`pack_records`), not nested
+        lists of decimal floats (which cost most of a checkpoint's encoding)."""
+        sides = {}
+        for name, st in snapshot["sides"].items():
+            st = dict(st)
+            st["fitness"] = pack_array(st["fitness"], "<f8")
+            st["records"] = pack_flat(*st["records"])
+            sides[name] = st
+        return {**snapshot, "sides": sides}
+
     def load_state(self, state: dict) -> None:
+        """Continue from :meth:`state` (the packed form, or the nested lists of records and
+        fitness a checkpoint of an earlier version holds)."""
         for side in self.sides:
             st = state["sides"][side.name]
             dec = side.species.decode
             side.pool = Pool(key=side.pool.key)
+            fitness = st["fitness"]
+            fitness = (unpack_array(fitness, "<f8").tolist() if isinstance(fitness, str)
+                       else [float(f) for f in fitness])
+            records, _ = unpack_records(st["records"])
             side.store, side.slot_of = Records(), {}
             side.slot_by_id = np.full(16, -1, np.int64)
-            for g, i, f, rec in zip(st["genomes"], st["ids"], st["fitness"], st["records"],
-                                    strict=True):
-                side.add(dec(g), int(i), [(int(o), float(s)) for o, s in rec], float(f))
+            for g, i, f, rec in zip(st["genomes"], st["ids"], fitness, records, strict=True):
+                side.add(dec(g), int(i), rec, f)
             side.hof = [dict(h) for h in st["hof"]]
             side.hof_genomes = [dec(g) for g in st["hof_genomes"]]
             side.next_id, side.births = int(st["next_id"]), int(st["births"])
@@ -479,3 +508,50 @@ class Coevolution:
         for k, r in self.rng.items():
             r.bit_generator.state = state["rng"][k]
         self.encounters.forget()
+
+
+def pack_array(a, dtype: str) -> str:
+    """``a`` as ``dtype`` (little-endian, e.g. ``"<f8"``), its bytes in base64: exact."""
+    return base64.b64encode(np.ascontiguousarray(a, dtype=dtype).tobytes()).decode("ascii")
+
+
+def unpack_array(text: str, dtype: str) -> np.ndarray:
+    """The array :func:`pack_array` packed as ``dtype`` (read-only)."""
+    return np.frombuffer(base64.b64decode(text, validate=True), dtype=dtype)
+
+
+def pack_flat(lengths, opponents, scores) -> dict:
+    """Members' records, one after another (``lengths``: each member's), as
+    ``{"lengths", "opponents", "scores"}``: int64, int64 and float64 (:func:`pack_array`)."""
+    return {"lengths": pack_array(lengths, "<i8"), "opponents": pack_array(opponents, "<i8"),
+            "scores": pack_array(scores, "<f8")}
+
+
+def pack_records(records: list[list[tuple[int, float]]]) -> dict:
+    """:func:`pack_flat` of members' records given as lists of ``(opponent id, score)``."""
+    lengths = np.fromiter(map(len, records), dtype=np.int64, count=len(records))
+    flat = list(chain.from_iterable(records))
+    opponents, scores = zip(*flat, strict=True) if flat else ((), ())
+    return pack_flat(lengths, np.array(opponents, dtype=np.int64),
+                     np.array(scores, dtype=np.float64))
+
+
+def unpack_records(data) -> tuple[list[list[tuple[int, float]]], list[list[float]]]:
+    """The records and their scores alone, from :func:`pack_records`'s form or from a list
+    per member of ``[opponent, score]`` pairs (the checkpoint of an earlier version)."""
+    if not isinstance(data, dict):
+        records = [[(int(o), float(s)) for o, s in rec] for rec in data]
+        return records, [[s for _, s in rec] for rec in records]
+    lengths = unpack_array(data["lengths"], "<i8")
+    opponents = unpack_array(data["opponents"], "<i8").tolist()
+    scores = unpack_array(data["scores"], "<f8").tolist()
+    if len(opponents) != len(scores) or int(lengths.sum()) != len(scores) \
+            or (lengths < 0).any():
+        raise ValueError(f"records: {len(opponents)} opponents, {len(scores)} scores and "
+                         f"lengths summing to {int(lengths.sum())} do not agree")
+    ends = np.cumsum(lengths).tolist()
+    starts = [0, *ends[:-1]] if ends else []
+    values = [scores[a:b] for a, b in zip(starts, ends, strict=True)]
+    records = [list(zip(opponents[a:b], v, strict=True))
+               for a, b, v in zip(starts, ends, values, strict=True)]
+    return records, values

@@ -199,6 +199,13 @@ class Records:
         return list(zip(self.opponents[slot, :k].tolist(), self.scores[slot, :k].tolist(),
                         strict=True))
 
+    def flat(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Copies of every slot's record length, and of the opponents and scores of all
+        records one after another (slot by slot, each in the order met)."""
+        n = self.n.copy()
+        mask = np.arange(self.scores.shape[1]) < n[:, None]
+        return n, self.opponents[:self.size][mask], self.scores[:self.size][mask]
+
     def row(self, slot: int) -> np.ndarray:
         """The slot's scores, a contiguous read-only view (until the next change)."""
         view = self.scores[slot, :int(self._n[slot])]

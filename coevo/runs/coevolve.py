@@ -94,8 +94,8 @@ class CoevolveRun:
             suffix, text = side.species.champion_file(genome, ident, e, self.cfg.experiment)
             champions.append((self.folder.champions / f"{side.name}-epoch{e:04d}.{suffix}",
                               text))
-        state = {"loop": self.loop.state(), "critter_steps": self.critter_steps,
-                 "elapsed": self.elapsed}
+        snapshot = self.loop.snapshot()  # cheap, here; packed (encoded) by the writer
+        critter_steps, elapsed = self.critter_steps, self.elapsed
         checkpoint = self.folder.checkpoint
 
         def write() -> None:
@@ -103,7 +103,8 @@ class CoevolveRun:
                 write_part(out, tab, e, rows)
             for path, text in champions:
                 write_text(path, text)
-            write_checkpoint(checkpoint, state)
+            write_checkpoint(checkpoint, {"loop": Coevolution.pack(snapshot),
+                                          "critter_steps": critter_steps, "elapsed": elapsed})
 
         self._writer.submit(write)
 
