@@ -9,8 +9,11 @@ holds ``{k}`` is repeated per fitness case, ``k = 0, 1, ...``.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import lru_cache
 
+import numpy as np
 import pandas as pd
+import pyarrow as pa
 
 
 class SchemaError(ValueError):
@@ -72,6 +75,28 @@ class Table:
                                   f"{df[c].dtype}, declared {t}")
         return df
 
+    def arrow(self, data: list[dict] | dict | pd.DataFrame, n_cases: int = 0) -> pa.Table:
+        """``data`` as the Arrow table ``frame(data).to_parquet`` writes (the same schema,
+        pandas metadata included, and values), built straight from the columns where they
+        are plainly of the declared types (numpy arrays of the declared dtype, lists or
+        object arrays of one kind of scalar), and through :meth:`frame` otherwise (a
+        DataFrame, rows with differing keys, a column of mixed or unexpected types, no
+        rows but columns): so the same SchemaError for the same rows."""
+        cols = _columns(data)
+        if cols is not None and not cols:  # no rows, no columns: the declared empty table
+            return _schema(self, n_cases).empty_table()
+        want = self.dtypes(n_cases)
+        if cols is not None:
+            missing = [c for c in want if c not in cols]
+            extra = [c for c in cols if c not in want]
+            if missing or extra:
+                raise SchemaError(f"table {self.kind}/{self.name}: missing columns "
+                                  f"{missing}, undeclared columns {extra}")
+            arrays = _arrays(cols, want)
+            if arrays is not None:
+                return pa.Table.from_arrays(arrays, schema=_schema(self, n_cases))
+        return pa.Table.from_pandas(self.frame(data, n_cases), preserve_index=False)
+
     def check(self, df: pd.DataFrame, n_cases: int = 0) -> None:
         """SchemaError unless ``df`` has exactly the declared columns, in order, typed."""
         if list(df.columns) != self.names(n_cases):
@@ -88,6 +113,70 @@ def _matches(series: pd.Series, dtype: str) -> bool:
         textual = series.dtype == object or isinstance(series.dtype, pd.StringDtype)
         return textual and all(isinstance(v, str) for v in series.head(50))
     return str(series.dtype) == dtype
+
+
+@lru_cache(maxsize=64)
+def _schema(table: Table, n_cases: int) -> pa.Schema:
+    """The Arrow schema (with its pandas metadata) of ``table``'s frames, as ``to_parquet``
+    makes it: the same for any rows of the declared dtypes (a test holds it so)."""
+    return pa.Schema.from_pandas(table.frame([], n_cases), preserve_index=False)
+
+
+_ARROW = {"int64": pa.int64(), "float64": pa.float64(), "bool": pa.bool_(),
+          "str": pa.large_string()}
+#: what ``pandas.api.types.infer_dtype`` says of a list or object array that pandas turns
+#: into a column of the declared dtype (anything else goes through Table.frame)
+_INFERRED = {"int64": ("integer",), "float64": ("floating", "mixed-integer-float"),
+             "bool": ("boolean",), "str": ("string",)}
+
+
+def _columns(data) -> dict | None:
+    """``data``'s columns by name, in the order a DataFrame of it has them; None when
+    Table.frame must decide (a DataFrame, rows with differing keys, columns of differing
+    lengths, no rows but columns)."""
+    if isinstance(data, dict):
+        lengths = {len(v) if isinstance(v, (list, np.ndarray)) else -1 for v in data.values()}
+        if not data or (len(lengths) == 1 and min(lengths) > 0):
+            return data
+        return None
+    if isinstance(data, list):
+        if not data:
+            return {}
+        if not all(type(r) is dict for r in data):
+            return None
+        keys = list(data[0])
+        if any(len(r) != len(keys) or r.keys() != data[0].keys() for r in data):
+            return None
+        return {k: [r[k] for r in data] for k in keys}
+    return None
+
+
+def _arrays(cols: dict, want: dict[str, str]) -> list[pa.Array] | None:
+    """The Arrow arrays of ``cols`` in declared order, or None unless each column is
+    plainly of its declared type (then Table.frame decides, and raises)."""
+    out = []
+    for c, t in want.items():
+        v = cols[c]
+        if isinstance(v, np.ndarray):
+            if v.ndim != 1:
+                return None
+            if t != "str":
+                if str(v.dtype) != t:
+                    return None
+                out.append(pa.array(v, type=_ARROW[t], from_pandas=True))
+                continue
+            if v.dtype != object:
+                return None
+        if pd.api.types.infer_dtype(v, skipna=False) not in _INFERRED[t]:
+            return None
+        if t != "str":
+            try:
+                v = np.asarray(v, dtype=t)
+            except (OverflowError, ValueError, TypeError):  # an int beyond int64
+                return None
+        # from_pandas: NaN as null, as Table.from_pandas (what to_parquet calls) has it
+        out.append(pa.array(v, type=_ARROW[t], from_pandas=True))
+    return out
 
 
 def _cols(*spec: tuple[str, str, str]) -> tuple[Column, ...]:

@@ -21,7 +21,7 @@ from coevo.runs.kinds import RUN_KINDS
 from coevo.runs.memory import BASELINE
 from coevo.runs.replay import format_replay, noise_note, read_program, replay
 from coevo.runs.schema import table
-from coevo.runs.tables import drop_parts_after, part_path
+from coevo.runs.tables import drop_parts_after, part_path, write_rows
 from coevo.world.course import Course, CourseError, check_pose, course
 
 BIRTHS = table("evolve", "births")
@@ -159,10 +159,11 @@ class EvolveRun:
             self._parts = int(state["births_parts"])
             drop_parts_after(self.folder.path, "births", self._parts - 1)
 
-    def _births_frame(self, batches: list[Births]) -> pd.DataFrame:
-        """The births table rows of several batches, built in one go (a DataFrame per
-        batch of one cost more than the whole evolution), by the writer's thread: the
-        compiled loop's children are printed here, with the writer's own printer."""
+    def _births_columns(self, batches: list[Births]) -> dict:
+        """The births table rows of several batches as columns, built in one go (a
+        DataFrame per batch of one cost more than the whole evolution), by the writer's
+        thread: the compiled loop's children are printed here, with the writer's own
+        printer."""
         def cat(f):
             return np.concatenate([f(b) for b in batches])
 
@@ -183,7 +184,7 @@ class EvolveRun:
         cols["fitness"] = cat(lambda b: b.fitness)
         cols["inserted"] = cat(lambda b: b.inserted)
         cols["replaced"] = cat(lambda b: b.replaced).astype(np.int64)
-        return BIRTHS.frame(cols, len(self.cases))
+        return cols
 
     def _summary_row(self) -> dict:
         gp = self.gp  # read without settling its pool (see SteadyStateGP.pool)
@@ -212,8 +213,8 @@ class EvolveRun:
         folder = self.folder
 
         def write() -> None:  # snapshots: nothing here changes after this flush
-            write_parquet(part, self._births_frame(batches))
-            write_parquet(folder.table("summary"), SUMMARY.frame(summary, n_cases))
+            write_rows(part, BIRTHS, self._births_columns(batches), n_cases)
+            write_rows(folder.table("summary"), SUMMARY, summary, n_cases)
             write_text(folder.best, best)
             state["gp"] = state["gp"].state(self._printer)  # the programs printed here
             write_checkpoint(folder.checkpoint, state)

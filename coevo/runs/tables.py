@@ -11,8 +11,9 @@ from __future__ import annotations
 from pathlib import Path
 
 import pandas as pd
+import pyarrow.parquet as pq
 
-from coevo.runs.io import write_parquet
+from coevo.runs.io import atomic_write
 from coevo.runs.schema import Table
 
 
@@ -20,8 +21,19 @@ def part_path(run_dir: Path, name: str, index: int) -> Path:
     return Path(run_dir) / f"{name}.parquet" / f"part-{index:05d}.parquet"
 
 
-def write_part(run_dir: Path, table: Table, index: int, rows: list[dict] | pd.DataFrame) -> None:
-    write_parquet(part_path(run_dir, table.name, index), table.frame(rows))
+def write_rows(path: str | Path, table: Table, rows: list[dict] | dict | pd.DataFrame,
+               n_cases: int = 0) -> None:
+    """Write ``rows`` (row dicts, columns or a frame) as ``table`` atomically: the file
+    ``write_parquet(path, table.frame(rows, n_cases))`` writes, built without the frame
+    where the columns allow (:meth:`Table.arrow`; SchemaError as ``frame``)."""
+    data = table.arrow(rows, n_cases)
+    # what DataFrame.to_parquet passes (pandas' default compression)
+    atomic_write(Path(path), lambda f: pq.write_table(data, f, compression="snappy"))
+
+
+def write_part(run_dir: Path, table: Table, index: int, rows: list[dict] | dict | pd.DataFrame
+               ) -> None:
+    write_rows(part_path(run_dir, table.name, index), table, rows)
 
 
 def parts(run_dir: Path, name: str) -> list[Path]:
