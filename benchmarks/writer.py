@@ -5,10 +5,13 @@
 
 Runs ``hosts-parasites-mean`` (seed 21) for ``--epochs`` epochs with ``write_part`` and
 ``write_checkpoint`` of :mod:`coevo.runs.coevolve` wrapped to keep their arguments, then
-times (``timeit``, best of ``--repeat``) what the writer does with the last epoch's
-arguments: the four table parts and the checkpoint, into a temporary folder; and, on the
-main thread, ``Coevolution.state()``. Run it with ``PYTHONPATH`` set to another tree to
-time that tree (each tree's own ``state()`` and writers).
+times (best of ``--repeat``: wall, and the thread's CPU) what the writer does with the last
+epoch's arguments: the four table parts, the packing of the checkpoint's snapshot (trees with
+``Coevolution.snapshot``) and the checkpoint, into a temporary folder; and the main
+thread's part of the checkpoint (``snapshot()``, or ``state()`` in a tree without it).
+Run it with ``PYTHONPATH`` set to another tree (and from that tree) to time that tree: each
+tree's own ``state()`` and writers. The ``--wall`` runs start after the timed run, which
+warms Numba's cache.
 """
 
 from __future__ import annotations
@@ -17,7 +20,6 @@ import argparse
 import sys
 import tempfile
 import time
-import timeit
 from pathlib import Path
 
 
@@ -53,20 +55,38 @@ def main(argv=None) -> None:
         last = kept["parts"][-4:]
         state = kept["checkpoint"]
         out = Path(tmp) / "timed"
-        res = {}
+        wall: dict[str, float] = {}
+        cpu: dict[str, float] = {}
+
+        def best(name, f) -> None:  # best of a.repeat: wall seconds, this thread's CPU
+            w, c = [], []
+            for _ in range(a.repeat):
+                t0, c0 = time.perf_counter(), time.thread_time()
+                f()
+                w.append(time.perf_counter() - t0)
+                c.append(time.thread_time() - c0)
+            wall[name], cpu[name] = min(w), min(c)
+
         for tab, e, rows in last:
-            res[tab.name] = min(timeit.repeat(lambda t=tab, e=e, r=rows: real_part(out, t, e, r),
-                                              number=1, repeat=a.repeat))
-        res["parts"] = sum(res[t.name] for t, _, _ in last)
+            best(tab.name, lambda t=tab, e=e, r=rows: real_part(out, t, e, r))
         path = out / "checkpoint" / "state.json"
-        res["checkpoint"] = min(timeit.repeat(lambda: real_ck(path, state), number=1,
-                                              repeat=a.repeat))
-        res["writer"] = res["parts"] + res["checkpoint"]
-        res["state_main"] = min(timeit.repeat(run.loop.state, number=1, repeat=a.repeat))
-        res["checkpoint_bytes"] = path.stat().st_size
+        loop = run.loop
+        if hasattr(loop, "snapshot"):  # the main thread snapshots, the writer packs
+            snap = loop.snapshot()
+            best("pack", lambda: loop.pack(snap))
+            main_part = loop.snapshot
+        else:  # the main thread calls state(), the writer encodes it
+            wall["pack"] = cpu["pack"] = 0.0
+            main_part = loop.state
+        best("checkpoint", lambda: real_ck(path, state))
+        for d in (wall, cpu):
+            d["parts"] = sum(d[t.name] for t, _, _ in last)
+            d["writer"] = d["parts"] + d["pack"] + d["checkpoint"]
+        best("main_thread_state", main_part)
         cv.write_part, cv.write_checkpoint = real_part, real_ck
-        print(" ".join(f"{k}={v * 1e3:.2f}ms" if isinstance(v, float) else f"{k}={v}"
-                       for k, v in res.items()))
+        for label, d in (("wall", wall), ("cpu", cpu)):
+            print(label, " ".join(f"{k}={v * 1e3:.2f}ms" for k, v in d.items()))
+        print(f"checkpoint_bytes={path.stat().st_size}")
         for i in range(a.wall):
             kind, cfg = load_experiment("hosts-parasites-mean", 21, ["epochs=20"])
             t0 = time.perf_counter()
