@@ -140,3 +140,20 @@ def test_a_run_folder_checkpointed_by_a_previous_version_resumes(tmp_path):
     for t in TABLES:
         pd.testing.assert_frame_equal(read_table(whole, t), read_table(part, t),
                                       check_exact=True)
+
+
+def test_records_flat_is_every_record_in_slot_order():
+    from coevo.coevolution.records import Records
+
+    store = Records(width=2)
+    recs = [[(1, 0.5), (2, 0.25), (3, 1.0)], [], [(4, -0.0)]]
+    for r in recs:
+        store.append(r)
+    store.set(1, [(9, 0.75)])
+    n, opp, val = store.flat()
+    want = [recs[0], [(9, 0.75)], recs[2]]
+    assert n.tolist() == [3, 1, 1]
+    assert list(zip(opp.tolist(), val.tolist(), strict=True)) == [p for r in want for p in r]
+    opp[0] = 99  # a copy
+    assert store.record(0) == recs[0]
+    assert Records().flat()[0].tolist() == []
