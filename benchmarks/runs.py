@@ -5,7 +5,10 @@
     python benchmarks/runs.py --quick    # a smoke run of every part (a few seconds)
 
 Parts, each timed in this one process (ratios only; the clocks of another run are not
-comparable on a shared machine):
+comparable on a shared machine). Each whole run and its trials alone are timed one after
+the other ``--repeat`` times (default 3) and the best of each is reported, with every pair:
+on this virtual machine the same trials took from 3.1 to 4.9 s within an hour, and a single
+pair taken minutes apart measured the host as much as the code.
 
 1. ``bilat-pool-1`` (seed 21, batch 1): the run through the library (``new_run(...).run()``,
    no progress bar), then every program of its births table re-run alone through
@@ -96,19 +99,33 @@ def work(res) -> int:
     return int(res.critter_steps)
 
 
-def pool1(individuals: int) -> dict:
+def best_of(repeat: int, run, trials) -> tuple[float, float, list]:
+    """The run and its trials alone, timed one after the other ``repeat`` times: the best
+    of each (a shared machine only ever adds time), and every pair."""
+    pairs = [(run(), trials()) for _ in range(repeat)]
+    return min(w for w, _ in pairs), min(t for _, t in pairs), pairs
+
+
+def pool1(individuals: int, repeat: int = 1) -> dict:
     timed_run("bilat-pool-1", 3, ["individuals=1100"])  # warm-up
-    wall, out = timed_run("bilat-pool-1", 21, [f"individuals={individuals}"])
+    sets = [f"individuals={individuals}"]
+    wall, out = timed_run("bilat-pool-1", 21, sets)
     births = read_table(out, "births")
     progs = prepared(births["program"])
     cases = coevo.course("bilateral")
     cfg_start = (12.0, 2.0, 0.25)
     case = [(cases.segments, cfg_start)]
-    t0 = time.perf_counter()
     res = coevo.simulate_batch(progs, case, threads=1)
-    trials = time.perf_counter() - t0
     if not np.array_equal(res.steps[:, 0], births["case0_steps"].to_numpy()):
         raise SystemExit("pool1: the re-run's steps differ from the births table")
+
+    def alone() -> float:
+        t0 = time.perf_counter()
+        coevo.simulate_batch(progs, case, threads=1)
+        return time.perf_counter() - t0
+
+    wall, trials, pairs = best_of(repeat, lambda: timed_run("bilat-pool-1", 21, sets)[0],
+                                  alone)
     quarters = []
     q = len(progs) // 4
     for k in range(4):
@@ -130,13 +147,13 @@ def pool1(individuals: int) -> dict:
             raise SystemExit("pool1: brute force and the default path differ")
         late_speedup = tb / tf
     return {"wall": wall, "trials": trials, "quarters": quarters, "late": late_speedup,
-            "critter_steps": work(res)}
+            "critter_steps": work(res), "pairs": pairs}
 
 
-def coevolve(sets: list[str]) -> dict:
+def coevolve(sets: list[str], repeat: int = 1) -> dict:
     timed_run("hosts-parasites-mean", 3,
               ["epochs=1", "critters.pool_size=100", "layouts.pool_size=20"])  # warm-up
-    wall, out = timed_run("hosts-parasites-mean", 21, sets)
+    _, out = timed_run("hosts-parasites-mean", 21, sets)
     births = read_table(out, "births")
     enc = read_table(out, "encounters")
     crit = births[births["pool"] == "critter"].set_index("id")["genome"]
@@ -160,12 +177,18 @@ def coevolve(sets: list[str]) -> dict:
             cases.append((walled[lid], (x, y, h)))
         t_case[t] = case_of[key]
     pairs = np.column_stack([[prog_of[int(c)] for c in enc["critter_id"]], t_case])
-    t0 = time.perf_counter()
     res = coevo.simulate_batch(progs, cases, pairs=pairs)
-    trials = time.perf_counter() - t0
     if not np.array_equal(res.steps, enc["steps"].to_numpy()):
         raise SystemExit("coevolve: the re-run's steps differ from the encounters table")
-    return {"wall": wall, "trials": trials, "encounters": len(enc)}
+
+    def alone() -> float:
+        t0 = time.perf_counter()
+        coevo.simulate_batch(progs, cases, pairs=pairs)
+        return time.perf_counter() - t0
+
+    wall, trials, timings = best_of(
+        repeat, lambda: timed_run("hosts-parasites-mean", 21, sets)[0], alone)
+    return {"wall": wall, "trials": trials, "encounters": len(enc), "pairs": timings}
 
 
 # -- the steady-state loop, DEAP-style against coevo's ------------------------------------
@@ -264,20 +287,30 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--coevolve-set", action="append", default=[], metavar="KEY=VALUE",
                     help="an override for the host-parasite run (repeatable), e.g. the "
                     "zero-sum race of before: virulence=1.0 and 'score=\"paper\"'")
+    ap.add_argument("--repeat", type=int, default=3, metavar="N",
+                    help="time each whole run and its trials alone N times, one after the "
+                    "other, and report the best of each (default 3; 1 with --quick)")
     args = ap.parse_args(argv)
     q = args.quick
-    p1 = pool1(1500 if q else 40000)
+    rep = 1 if q else max(1, args.repeat)
+    p1 = pool1(1500 if q else 40000, rep)
     print(f"bilat-pool-1: run {p1['wall']:.2f} s, its trials alone {p1['trials']:.2f} s "
           f"(one thread, {p1['critter_steps']:,} critter-steps): trials "
           f"{p1['trials'] / p1['wall']:.0%} of the run (target {TARGET_POOL1:.0%})")
+    if rep > 1:
+        print("  best of " + str(rep) + " (run s, trials s): "
+              + ", ".join(f"({w:.2f}, {t:.2f})" for w, t in p1["pairs"]))
     for k, (size, rate, dt) in enumerate(p1["quarters"]):
         print(f"  quarter {k + 1}: mean size {size:5.1f}, {rate / 1e6:.2f} M critter-steps/s "
               f"({dt:.2f} s)")
     co = coevolve((["epochs=1", "critters.pool_size=100", "layouts.pool_size=20"] if q
-                   else ["epochs=20"]) + args.coevolve_set)
+                   else ["epochs=20"]) + args.coevolve_set, rep)
     print(f"hosts-parasites-mean: run {co['wall']:.2f} s, its {co['encounters']:,} encounters "
           f"alone {co['trials']:.2f} s (all cores): trials {co['trials'] / co['wall']:.0%} "
           f"of the run (target {TARGET_COEVO:.0%})")
+    if rep > 1:
+        print("  best of " + str(rep) + " (run s, trials s): "
+              + ", ".join(f"({w:.2f}, {t:.2f})" for w, t in co["pairs"]))
     ss = steady_state(100 if q else 1000, 40 if q else 2000)
     ratio = ss["deap_per"] / ss["coevo_per"]
     print(f"steady-state loop per birth: coevo {ss['coevo_per'] * 1e3:.3f} ms, DEAP-style "

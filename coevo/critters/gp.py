@@ -126,23 +126,36 @@ class Births:
         return printer.texts(op, ar, val, off)
 
 
-class GPSnapshot:
-    """A :meth:`SteadyStateGP.state` whose programs ``slots`` are still arrays (``rows``:
-    ``(op, arity, value, offsets)``, copies)."""
+def gather_rows(store: tuple[np.ndarray, ...], slots: list[int]) -> tuple[np.ndarray, ...]:
+    """Rows ``slots`` of a program store's ``(ops, ars, vals, lens)``, back to back:
+    ``(op, arity, value, offsets)`` (copies)."""
+    ops, ars, vals, all_lens = store
+    lens = all_lens[slots]
+    off = np.zeros(len(slots) + 1, np.int64)
+    np.cumsum(lens, out=off[1:])
+    rows = np.repeat(slots, lens)
+    cols = np.arange(off[-1]) - np.repeat(off[:-1], lens)
+    return ops[rows, cols], ars[rows, cols], vals[rows, cols], off
 
-    def __init__(self, state: dict, slots: list[int], rows: tuple | None):
-        self._state, self._slots, self._rows = state, slots, rows
+
+class GPSnapshot:
+    """A :meth:`SteadyStateGP.state` whose programs ``slots`` are still rows of a copy of
+    the program store (``store``: ``(ops, ars, vals, lens)``; copying the whole arrays is
+    cheaper in the run's thread than gathering the rows)."""
+
+    def __init__(self, state: dict, slots: list[int], store: tuple | None):
+        self._state, self._slots, self._store = state, slots, store
 
     def state(self, printer: Printer | None = None) -> dict:
         """The state, every program as its text (printed by ``printer``, default the
         calling thread's shared one: a printer belongs to one thread)."""
-        if self._rows is not None:
-            texts = (printer.texts(*self._rows) if printer is not None
-                     else print_texts(*self._rows))
+        if self._store is not None:
+            rows = gather_rows(self._store, self._slots)
+            texts = printer.texts(*rows) if printer is not None else print_texts(*rows)
             programs = self._state["programs"]
             for s_, t in zip(self._slots, texts, strict=True):
                 programs[s_] = t
-            self._rows = None
+            self._store = None
         return self._state
 
 
@@ -216,12 +229,7 @@ class SteadyStateGP:
     def _rows(self, slots: list[int]) -> tuple[np.ndarray, ...]:
         """The program store's rows ``slots``, back to back (copies)."""
         store = self._pool._program_store
-        lens = store.lens[slots]
-        off = np.zeros(len(slots) + 1, np.int64)
-        np.cumsum(lens, out=off[1:])
-        rows = np.repeat(slots, lens)
-        cols = np.arange(off[-1]) - np.repeat(off[:-1], lens)
-        return store.ops[rows, cols], store.ars[rows, cols], store.vals[rows, cols], off
+        return gather_rows((store.ops, store.ars, store.vals, store.lens), slots)
 
     def member_sizes(self) -> np.ndarray:
         """Every slot's program size (nodes), without settling the pool."""
@@ -292,11 +300,11 @@ class SteadyStateGP:
         aggregate, and selection and replacement rules with compiled twins."""
         c = self.cfg
         return (c.batch_size == 1 and not c.variation.mutation_rate > 0.0
-                and c.variation.max_size * max(len(self.pool), 1) <= _STORE_NODES
+                and c.variation.max_size * max(len(self._pool), 1) <= _STORE_NODES
                 and self.n_cases == 1 and c.score == "paper"
                 and c.aggregate in ("mean", "min", "max", "median")
                 and self._replace_code is not None
-                and c.selection in kernels.SELECT_CODES and len(self.pool) > 0)
+                and c.selection in kernels.SELECT_CODES and len(self._pool) > 0)
 
     def step_many(self, limit: int | None = None) -> Births:
         """Up to ``limit`` births (default: the rest of the run) as :meth:`step` would make
@@ -401,6 +409,7 @@ class SteadyStateGP:
         in any thread (with that thread's printer), while this run goes on."""
         pool = self._pool
         slots = sorted(self._stale)
+        store = getattr(pool, "_program_store", None)
         return GPSnapshot({
             "born": self.born,
             "programs": list(pool.keys),
@@ -409,7 +418,8 @@ class SteadyStateGP:
             "case_score": [c.tolist() for c in self.case_score],
             "rng": [r.bit_generator.state for r in
                     (self.rng_init, self.rng_breed, self.rng_replace)],
-        }, slots, self._rows(slots) if slots else None)
+        }, slots, (store.ops.copy(), store.ars.copy(), store.vals.copy(), store.lens.copy())
+            if slots else None)
 
     def load_state(self, state: dict) -> None:
         self.born = int(state["born"])
