@@ -16,7 +16,10 @@ from coevo.limits import MAX_STEP_LIMIT
 from coevo.world.course import Course, CourseError, check_motion, check_pose, check_segments
 from coevo.world.draws import M64
 
-_SERIAL_BELOW = 32  # tasks
+#: batches of fewer tasks run on the calling thread. With tasks taken from a shared counter
+#: (numba_engine._run_range) the host-parasite run's layout batches of 25 trials gain from
+#: both cores: 0.77-0.83 s serial against 0.5-0.6 s more of parallel work, in a 20-epoch run
+_SERIAL_BELOW = 8  # tasks
 
 
 def as_program(prog: Program | str) -> Program:
