@@ -120,7 +120,7 @@ def compile_code(op, arity, value, size):
             cia[m] = k
             m += 1
         top -= 1
-    return cop[:m].copy(), cia[:m].copy(), cfa[:m].copy()
+    return cop[:m], cia[:m], cfa[:m]
 
 
 # -- printing ------------------------------------------------------------------------------
@@ -493,7 +493,7 @@ def _folded(op, arity, value, size, pure, val, sel):
             f_val[m] = value[i]
             i += 1
             m += 1
-    return f_op[:m].copy(), f_ar[:m].copy(), f_val[:m].copy()
+    return f_op[:m], f_ar[:m], f_val[:m]
 
 
 @nb.njit(**_JIT)
@@ -776,7 +776,7 @@ def compile_run(op, arity, value, size):
             while t < m and cop[t] == oc.JMP:
                 t = cia[t]
             cia[p] = t
-    return cop[:m].copy(), cia[:m].copy(), cfa[:m].copy()
+    return cop[:m], cia[:m], cfa[:m]
 
 
 @nb.njit(**_JIT)
