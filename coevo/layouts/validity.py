@@ -64,6 +64,7 @@ import shapely
 
 from coevo.engine.trial import RADIUS, STEP_LENGTH, TURN_LIMIT
 from coevo.layouts.genome import Layout, LayoutConfig
+from coevo.pools.pairwise import pairwise_sum
 
 REASONS = ("outside_arena", "segment_count", "segment_length", "material", "start_clearance",
            "start_circle", "free_area", "turning_circle")
@@ -166,24 +167,31 @@ def point_segment_distance(points: np.ndarray, segments: np.ndarray) -> np.ndarr
 
 
 @nb.njit(cache=True, nogil=True)
+def _segment_distance(px: float, py: float, segments: np.ndarray, j: int) -> float:
+    """The distance from ``(px, py)`` to segment ``j``, as ``point_segment_distance``
+    computes it."""
+    ax = segments[j, 0]
+    ay = segments[j, 1]
+    dx = segments[j, 2] - ax
+    dy = segments[j, 3] - ay
+    dd = dx * dx + dy * dy
+    apx = px - ax
+    apy = py - ay
+    t = (apx * dx + apy * dy) / dd if dd > 0 else 0.0
+    if t < 0.0:
+        t = 0.0
+    elif t > 1.0:
+        t = 1.0
+    return np.hypot(apx - t * dx, apy - t * dy)
+
+
+@nb.njit(cache=True, nogil=True)
 def _point_distance(px: float, py: float, segments: np.ndarray) -> float:
     """The least distance from ``(px, py)`` to the segments, as ``point_segment_distance``
     computes each (NaN if the first is, as numpy's ``min`` would not say otherwise)."""
     best = np.inf
     for j in range(segments.shape[0]):
-        ax = segments[j, 0]
-        ay = segments[j, 1]
-        dx = segments[j, 2] - ax
-        dy = segments[j, 3] - ay
-        dd = dx * dx + dy * dy
-        apx = px - ax
-        apy = py - ay
-        t = (apx * dx + apy * dy) / dd if dd > 0 else 0.0
-        if t < 0.0:
-            t = 0.0
-        elif t > 1.0:
-            t = 1.0
-        d = np.hypot(apx - t * dx, apy - t * dy)
+        d = _segment_distance(px, py, segments, j)
         if d < best or j == 0:
             best = d
     return best
@@ -415,41 +423,6 @@ def _size_rules(s: np.ndarray, cfg: LayoutConfig) -> str | None:
     return None
 
 
-@nb.njit(cache=True, nogil=True)
-def _pairwise_leaf(a: np.ndarray, lo: int, n: int) -> float:
-    """numpy's pairwise summation of ``a[lo:lo + n]`` for ``n <= 128`` (one block)."""
-    if n < 8:
-        res = -0.0
-        for i in range(n):
-            res += a[lo + i]
-        return res
-    r0, r1, r2, r3 = a[lo], a[lo + 1], a[lo + 2], a[lo + 3]
-    r4, r5, r6, r7 = a[lo + 4], a[lo + 5], a[lo + 6], a[lo + 7]
-    i = 8
-    while i < n - n % 8:
-        r0 += a[lo + i]
-        r1 += a[lo + i + 1]
-        r2 += a[lo + i + 2]
-        r3 += a[lo + i + 3]
-        r4 += a[lo + i + 4]
-        r5 += a[lo + i + 5]
-        r6 += a[lo + i + 6]
-        r7 += a[lo + i + 7]
-        i += 8
-    res = ((r0 + r1) + (r2 + r3)) + ((r4 + r5) + (r6 + r7))
-    while i < n:
-        res += a[lo + i]
-        i += 1
-    return res
-
-
-@nb.njit(cache=True, nogil=True)
-def _pairwise_sum(a: np.ndarray) -> float:
-    """``a.sum()`` as numpy computes it for a contiguous 1-d float64 array of at most 128
-    (numpy's pairwise summation is then one block, added to the reduction's initial 0.0)."""
-    return 0.0 + _pairwise_leaf(a, 0, a.shape[0])
-
-
 def _material(s: np.ndarray) -> float:
     """The segments' total length as :func:`_size_rules` computes it, for _static_rules
     when there are more than 128 (numpy's pairwise summation then splits; NaN when there
@@ -470,19 +443,7 @@ def _is_clear(px: float, py: float, segments: np.ndarray, need: float) -> bool:
     soon as the outcome is known (the running minimum only falls; NaN first stays NaN)."""
     best = np.inf
     for j in range(segments.shape[0]):
-        ax = segments[j, 0]
-        ay = segments[j, 1]
-        dx = segments[j, 2] - ax
-        dy = segments[j, 3] - ay
-        dd = dx * dx + dy * dy
-        apx = px - ax
-        apy = py - ay
-        t = (apx * dx + apy * dy) / dd if dd > 0 else 0.0
-        if t < 0.0:
-            t = 0.0
-        elif t > 1.0:
-            t = 1.0
-        d = np.hypot(apx - t * dx, apy - t * dy)
+        d = _segment_distance(px, py, segments, j)
         if d < best or j == 0:
             best = d
         if not best >= need:  # below, or NaN: so it stays
@@ -543,7 +504,7 @@ def _static_rules(s: np.ndarray, pts: np.ndarray, prm: np.ndarray, material: flo
     for j in range(k):
         if lengths[j] < prm[6] or lengths[j] > prm[7]:
             return 2, none, 0
-    if (_pairwise_sum(lengths) if k <= 128 else material) > prm[8]:
+    if (pairwise_sum(lengths, 0, k) if k <= 128 else material) > prm[8]:
         return 3, none, 0
     ns, ne = int(prm[13]), int(prm[14])
     if k:

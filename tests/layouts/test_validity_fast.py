@@ -19,6 +19,7 @@ from coevo.layouts import validity
 from coevo.layouts.genome import Layout, LayoutConfig
 from coevo.layouts.operators import random_layout, vary
 from coevo.layouts.validity import REASONS, check_layout
+from coevo.pools.pairwise import pairwise_sum
 
 CFG = LayoutConfig()
 #: configurations that bring out every reason on the layouts of CFG's arena
@@ -202,7 +203,7 @@ def test_non_finite_coordinates_are_outside_in_both(segs, cfg, where, bad):
 def test_pairwise_sum_is_numpys_sum_bit_for_bit(seed, n):
     rng = np.random.default_rng(seed)
     a = rng.uniform(0, 10, n) * 10.0 ** rng.integers(-6, 6, n)
-    got, want = validity._pairwise_sum(a), a.sum()
+    got, want = pairwise_sum(a, 0, len(a)), a.sum()
     assert np.float64(got).view(np.int64) == np.float64(want).view(np.int64)
 
 
