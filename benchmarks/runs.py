@@ -29,9 +29,9 @@ pair taken minutes apart measured the host as much as the code.
 4. Random programs on seeded random clutter of 20 and of 132 segments (walls included),
    one thread: seconds per critter-step, ``segs132_vs_segs20`` their ratio.
 
-``late_speedup``: the last quarter of bilat-pool-1's programs timed on the engine with its
-brute-force path (``simulate_batch(..., brute=True)``, where the engine has one) over its
-default path. ``brute=True`` is the engine as it was before its speed-ups: the plain
+``late_speedup``: the last quarter of bilat-pool-1's programs timed (best of ``--repeat``,
+in turns) on the engine with its brute-force path (``simulate_batch(..., brute=True)``,
+where the engine has one) over its default path. ``brute=True`` is the engine as it was before its speed-ups: the plain
 bytecode ``Program.code`` (no constant folding, no static branch selection, no
 superinstructions: the same interpreter running only the original opcodes), no grid, no
 look reuse; both bytecodes are prepared before the clock. An engine without that flag has
@@ -137,12 +137,14 @@ def pool1(individuals: int, repeat: int = 1) -> dict:
     late = progs[3 * q:]
     late_speedup = 1.0
     if HAS_BRUTE:
-        t0 = time.perf_counter()
-        rb = coevo.simulate_batch(late, case, threads=1, brute=True)
-        tb = time.perf_counter() - t0
-        t0 = time.perf_counter()
-        rf = coevo.simulate_batch(late, case, threads=1)
-        tf = time.perf_counter() - t0
+        tb = tf = np.inf
+        for _ in range(repeat):  # the best of each, taken in turns
+            t0 = time.perf_counter()
+            rb = coevo.simulate_batch(late, case, threads=1, brute=True)
+            tb = min(tb, time.perf_counter() - t0)
+            t0 = time.perf_counter()
+            rf = coevo.simulate_batch(late, case, threads=1)
+            tf = min(tf, time.perf_counter() - t0)
         if not np.array_equal(rb.steps, rf.steps):
             raise SystemExit("pool1: brute force and the default path differ")
         late_speedup = tb / tf
