@@ -32,8 +32,9 @@ pair taken minutes apart measured the host as much as the code.
 ``late_speedup``: the last quarter of bilat-pool-1's programs timed (best of ``--repeat``,
 in turns) on the engine with its brute-force path (``simulate_batch(..., brute=True)``,
 where the engine has one) over its default path. ``brute=True`` is the engine as it was
-before its speed-ups: the plain bytecode ``Program.code`` (no constant folding, no static branch selection, no
-superinstructions: the same interpreter running only the original opcodes), no grid, no
+before its speed-ups: the plain bytecode ``Program.code`` (no constant folding, no static
+branch selection, no superinstructions: the same interpreter running only the original
+opcodes), no grid, no
 look reuse; both bytecodes are prepared before the clock. An engine without that flag has
 no "old" path to compare with in the same run: then ``late_speedup`` is 1.0 (the engine
 against itself) and the per-quarter throughput above is the figure to read.
