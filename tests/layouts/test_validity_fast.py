@@ -14,6 +14,7 @@ import shapely
 import validity_ref as ref
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
+from layout_shapes import box_around
 
 from coevo.layouts import validity
 from coevo.layouts.genome import Layout, LayoutConfig
@@ -47,21 +48,6 @@ SMALL = [
                  min_length=1e-12, max_length=20.0, max_material=40.0, start_clearance=0.75,
                  min_free_area=20.0),
 ]
-
-
-def box_around(cx, cy, a, b, gap=None):
-    """As in test_layouts: a closed rectangle about (cx, cy), ``gap`` (side, width) cut."""
-    x0, x1, y0, y1 = cx - a, cx + a, cy - b, cy + b
-    sides = [[x0, y0, x1, y0], [x1, y0, x1, y1], [x1, y1, x0, y1], [x0, y1, x0, y0]]
-    if gap is None:
-        return sides
-    i, w = gap
-    sx, sy, ex, ey = sides.pop(i)
-    f = 0.5 - 0.5 * w / math.hypot(ex - sx, ey - sy)
-    ux, uy = (ex - sx), (ey - sy)
-    sides.append([sx, sy, sx + f * ux, sy + f * uy])
-    sides.append([ex - f * ux, ey - f * uy, ex, ey])
-    return sides
 
 
 def agree(layouts, cfg) -> Counter:
