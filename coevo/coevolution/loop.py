@@ -193,10 +193,6 @@ class Coevolution:
         log.critter_steps += work
         return scores, survived
 
-    def _credit(self, side: Side, ident: int, opponent: int, score: float) -> None:
-        """Record an encounter on an opponent, if it is still in its pool."""
-        self._credit_all(side, [ident], [opponent], [float(score)])
-
     def _credit_all(self, side: Side, idents: list[int], opponents: list[int],
                     scores) -> None:
         """Record encounters ``(opponent, score)`` on the members ``idents`` still in the
