@@ -338,11 +338,15 @@ def run_tasks(progs: Sequence[Program], seg_list: Sequence[np.ndarray],
         ne.run_tasks_serial(*args)
     else:
         prev = nb.get_num_threads()
-        nb.set_num_threads(min(workers, nb.config.NUMBA_NUM_THREADS))
-        try:
-            ne.run_tasks_parallel(*args, nb.get_num_threads())
-        finally:
-            nb.set_num_threads(prev)
+        want = min(workers, nb.config.NUMBA_NUM_THREADS)
+        if want == prev:  # the usual case: no thread count to set and restore
+            ne.run_tasks_parallel(*args, want)
+        else:
+            nb.set_num_threads(want)
+            try:
+                ne.run_tasks_parallel(*args, want)
+            finally:
+                nb.set_num_threads(prev)
     return outs
 
 

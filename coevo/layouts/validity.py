@@ -50,6 +50,27 @@ space is computed, split into parts, and the start located in them. For a static
 cheap rules (and the candidates' clearances, the nearest the start first, stopping at the
 first few clear ones) are one compiled call, :func:`_static_rules`, with the numpy rules'
 operations; the Shapely calls are those of the functions above, each made once.
+
+Sure acceptance (:func:`_surely_valid`, compiled): Shapely stays the authority, and a
+layout that passed the cheap rules with a clear candidate centre skips the buffers only
+when bounds prove that Shapely would accept it. Each buffer polygon lies inside its
+segment's stadium of radius ``r = 0.5 * INFLATE`` (its vertices are on the circles), so:
+
+* every start is inside the free box and farther than ``r`` from every segment, so no
+  buffer holds it;
+* take the buffers and the outside of the free box as the nodes of a graph, joined when
+  they may meet (segments within ``2 r``; a segment within ``r`` of a side): if each
+  buffer reaches at most one side and the graph is a forest, the union of the outside and
+  the buffers has no loop (its pieces are convex and meet in convex pieces, no three
+  together), so by Alexander duality the free space is connected: the start's part is all
+  of it, and it holds the clear candidate centres;
+* its area is at least the free box's less the stadiums' (``2 r L + pi r^2`` each).
+
+Every bound must hold by ``SURE_MARGIN`` (1e-7; areas by 1e-6 of the box's), far above
+GEOS's rounding, so a near-touch counts as a touch. Anything else (a loop of segments, a
+corner cut, a segment from wall to wall, a pocket against a wall) goes to Shapely. Tests
+hold the verdicts to the frozen reference on random, near-miss and trap layouts; in the
+default host-parasite run 99 % of the valid offspring are taken this way.
 """
 
 from __future__ import annotations
@@ -116,6 +137,8 @@ class _Geometry:
     # candidates) and parameters, packed once per configuration
     pts: np.ndarray | None = None
     prm: np.ndarray | None = None
+    # what _surely_valid reads: the buffer radius, the free box, its area, min_free_area
+    acc: np.ndarray | None = None
 
 
 @functools.lru_cache(maxsize=32)
@@ -148,7 +171,9 @@ def _geometry(cfg: LayoutConfig) -> _Geometry:
         radius=R, r_free=RADIUS * INFLATE, r_centre=c * INFLATE,
         lo=lo, hi=hi, starts=starts, free_box=free_box, centre_box=centre_box,
         candidates=cand, free_area=free_box.area, centre_empty=bool(centre_box.is_empty),
-        pts=pts, prm=prm)
+        pts=pts, prm=prm,
+        acc=np.array([RADIUS * INFLATE, x0 + RADIUS, y0 + RADIUS, x1 - RADIUS, y1 - RADIUS,
+                      free_box.area, cfg.min_free_area], dtype=np.float64))
 
 
 def point_segment_distance(points: np.ndarray, segments: np.ndarray) -> np.ndarray:
@@ -532,6 +557,87 @@ def _static_rules(s: np.ndarray, pts: np.ndarray, prm: np.ndarray, material: flo
     return -1, xy, i1
 
 
+#: the margin (body lengths) by which _surely_valid's bounds must hold: far above the
+#: rounding of GEOS's coordinates (1e-14 of an arena of 40) and of the distances here
+SURE_MARGIN = 1e-7
+
+
+@nb.njit(cache=True, nogil=True)
+def _orient(ax: float, ay: float, bx: float, by: float, cx: float, cy: float) -> float:
+    return (bx - ax) * (cy - ay) - (by - ay) * (cx - ax)
+
+
+@nb.njit(cache=True, nogil=True)
+def _segments_distance(s: np.ndarray, i: int, j: int) -> float:
+    """The distance between segments ``i`` and ``j``: 0 when they cross, else the least
+    of the four endpoint-to-segment distances (a near-miss the crossing test gets wrong
+    either way has an endpoint near the other segment, so a small distance)."""
+    ax, ay, bx, by = s[i, 0], s[i, 1], s[i, 2], s[i, 3]
+    cx, cy, dx, dy = s[j, 0], s[j, 1], s[j, 2], s[j, 3]
+    d1 = _orient(ax, ay, bx, by, cx, cy)
+    d2 = _orient(ax, ay, bx, by, dx, dy)
+    d3 = _orient(cx, cy, dx, dy, ax, ay)
+    d4 = _orient(cx, cy, dx, dy, bx, by)
+    if d1 * d2 < 0.0 and d3 * d4 < 0.0:
+        return 0.0
+    return min(min(_segment_distance(ax, ay, s, j), _segment_distance(bx, by, s, j)),
+               min(_segment_distance(cx, cy, s, i), _segment_distance(dx, dy, s, i)))
+
+
+@nb.njit(cache=True, nogil=True)
+def _root(parent: np.ndarray, i: int) -> int:
+    while parent[i] != i:
+        i = parent[i]
+    return i
+
+
+@nb.njit(cache=True, nogil=True)
+def _surely_valid(s: np.ndarray, starts: np.ndarray, acc: np.ndarray, m: float) -> bool:
+    """True only when the Shapely rules (``free_area``, ``turning_circle``) surely accept a
+    static layout that passed :func:`_static_rules` with a clear candidate centre: a
+    sufficient condition, by bounds that hold with margin ``m`` (module note, "Sure
+    acceptance"). False says nothing: Shapely then decides."""
+    k = s.shape[0]
+    r, fx0, fy0, fx1, fy1 = acc[0], acc[1], acc[2], acc[3], acc[4]
+    if k == 0:
+        return False
+    for i in range(starts.shape[0]):
+        sx, sy = starts[i, 0], starts[i, 1]
+        if not (fx0 + m < sx < fx1 - m and fy0 + m < sy < fy1 - m):
+            return False
+        for j in range(k):
+            if not _segment_distance(sx, sy, s, j) > r + m:
+                return False
+    # the buffers and the outside of the free box as a graph (node k: the outside); a
+    # forest, each buffer reaching at most one side, means the free space is connected
+    parent = np.arange(k + 1)
+    blocked = 0.0
+    for i in range(k):
+        xa, xb = min(s[i, 0], s[i, 2]), max(s[i, 0], s[i, 2])
+        ya, yb = min(s[i, 1], s[i, 3]), max(s[i, 1], s[i, 3])
+        sides = ((xa - r <= fx0 + m) + (xb + r >= fx1 - m) + (ya - r <= fy0 + m)
+                 + (yb + r >= fy1 - m))
+        if sides > 1:
+            return False
+        if sides == 1:
+            a, b = _root(parent, i), _root(parent, k)
+            if a == b:
+                return False
+            parent[a] = b
+        length = np.hypot(s[i, 2] - s[i, 0], s[i, 3] - s[i, 1])
+        if not length > 0.0:
+            return False
+        blocked += 2.0 * r * length + np.pi * r * r  # the stadium's area, >= its polygon's
+    for i in range(k):
+        for j in range(i + 1, k):
+            if not _segments_distance(s, i, j) > 2.0 * r + m:
+                a, b = _root(parent, i), _root(parent, j)
+                if a == b:
+                    return False
+                parent[a] = b
+    return acc[5] - blocked >= acc[6] + 1e-6 * max(1.0, acc[5])
+
+
 _lib = shapely.lib
 _QUAD = np.intc(QUAD_SEGS)
 _ROUND = np.intc(shapely.BufferCapStyle.get_value("round"))
@@ -569,6 +675,9 @@ def _any_inside(part, xy: np.ndarray) -> bool:
     return bool(inside[inside.argmax()]) if len(inside) else False
 
 
+#: whether check_layout takes _surely_valid's word (the tests turn it off to compare)
+_SURE = True
+
 #: the last configuration check_layout saw and its _geometry (the lru_cache hashes cfg)
 _last_geometry: tuple = (None, None)
 
@@ -593,6 +702,8 @@ def check_layout(layout: Layout, cfg: LayoutConfig) -> str | None:
     code, cand, i1 = _static_rules(s, g.pts, g.prm, _material(s))
     if code >= 0:
         return REASONS[code]
+    if _SURE and len(cand) and _surely_valid(s, g.starts, g.acc, SURE_MARGIN):
+        return None  # what the Shapely rules below would say (module note)
     lib = _lib
     starts = g.starts
     if len(s):

@@ -248,3 +248,122 @@ def test_the_material_bound_to_the_last_bit(k):
             assert got == "material"
         else:
             assert got != "material"
+
+
+# -- sure acceptance (validity._surely_valid) --------------------------------------------
+def shapely_says(lay: Layout, cfg: LayoutConfig):
+    """check_layout's verdict with the sure acceptance off: the Shapely rules decide."""
+    validity._SURE = False
+    try:
+        return check_layout(lay, cfg)
+    finally:
+        validity._SURE = True
+
+
+def taken_as_sure(lay: Layout, cfg: LayoutConfig) -> bool:
+    """Whether check_layout accepts ``lay`` on _surely_valid's word, without Shapely."""
+    if lay.motion is not None:
+        return False
+    g = validity._geometry(cfg)
+    s = lay.segments
+    code, cand, _ = validity._static_rules(s, g.pts, g.prm, validity._material(s))
+    return bool(code < 0 and len(cand)
+                and validity._surely_valid(s, g.starts, g.acc, validity.SURE_MARGIN))
+
+
+@st.composite
+def near_misses(draw):
+    """Buffers a hair from touching each other or the free box's side (within 1e-3 to
+    1e-12 of it, on either side), in chains and loops, about the first start."""
+    cfg = draw(st.sampled_from(CONFIGS[:2] + SMALL[3:]))
+    g = validity._geometry(cfg)
+    r = g.r_free
+    x0, y0, x1, y1 = cfg.arena
+    eps = st.sampled_from([0.0, 1e-12, -1e-12, 1e-9, -1e-9, 1e-7, -1e-7, 2e-7, 1e-5, 1e-3])
+    rows = []
+    sx, sy = cfg.starts[0][:2]
+    cx, cy = sx + draw(st.floats(-6, 6)), sy + draw(st.floats(2.5, 9))
+    for _ in range(draw(st.integers(1, 6))):
+        kind = draw(st.sampled_from(["wall", "pair", "free"]))
+        L = draw(st.floats(1.0, 6.0))
+        a = draw(st.floats(0, math.pi))
+        dx, dy = 0.5 * L * math.cos(a), 0.5 * L * math.sin(a)
+        if kind == "wall":  # its end just inside or outside the free box's reach
+            side = draw(st.integers(0, 3))
+            px = [x0 + 0.5 + r, x1 - 0.5 - r][side % 2]
+            py = [y0 + 0.5 + r, y1 - 0.5 - r][side % 2]
+            e = draw(eps)
+            if side < 2:
+                x, y = px + (e if side == 0 else -e), cy + draw(st.floats(-8, 8))
+                rows.append([x, y, x + (2 * dx if side == 0 else -2 * dx), y + 2 * dy])
+            else:
+                x, y = cx + draw(st.floats(-8, 8)), py + (e if side == 2 else -e)
+                rows.append([x, y, x + 2 * dx, y + (2 * dy if side == 2 else -2 * dy)])
+        elif kind == "pair" and rows:  # parallel to the last one, 2 r (+ a hair) away
+            bx1, by1, bx2, by2 = rows[-1]
+            ux, uy = bx2 - bx1, by2 - by1
+            n = math.hypot(ux, uy) or 1.0
+            off = 2 * r + draw(eps)
+            ox, oy = -uy / n * off, ux / n * off
+            t = draw(st.floats(-0.5, 0.5))
+            rows.append([bx1 + ox + t * ux, by1 + oy + t * uy, bx2 + ox + t * ux,
+                         by2 + oy + t * uy])
+        else:
+            x, y = cx + draw(st.floats(-10, 10)), cy + draw(st.floats(-10, 10))
+            rows.append([x - dx, y - dy, x + dx, y + dy])
+    segs = np.clip(np.array(rows, dtype=np.float64), [x0, y0, x0, y0], [x1, y1, x1, y1])
+    return cfg, segs
+
+
+@settings(max_examples=500, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(st.one_of(config_and_segments(), near_misses()))
+def test_sure_acceptance_accepts_only_what_shapely_accepts(case):
+    cfg, segs = case
+    lay = Layout(segs)
+    want = ref.check_layout(lay, cfg)
+    assert shapely_says(lay, cfg) == want
+    assert check_layout(lay, cfg) == want
+    if taken_as_sure(lay, cfg):
+        assert want is None
+
+
+@pytest.mark.parametrize("name", ["walled_in", "corner_cut", "wall_to_wall", "wall_pocket",
+                                  "loop_of_three"])
+def test_layouts_that_may_split_the_free_space_go_to_shapely(name):
+    """Each of these can cut a region off (or does): never taken on the bound's word."""
+    sx, sy = 20.0, 4.0
+    lays = {
+        "walled_in": box_around(sx, sy + 1.0, 2.5, 2.5),
+        "corner_cut": [[0.0, 6.0, 6.0, 0.0]],
+        "wall_to_wall": [[0.0, 30.0, 40.0, 30.0]],
+        "wall_pocket": [[0.2, 10.0, 6.0, 14.0], [0.2, 18.0, 6.0, 14.0]],
+        "loop_of_three": [[10.0, 10.0, 16.0, 10.0], [16.0, 10.0, 13.0, 15.0],
+                          [13.0, 15.0, 10.0, 10.0]],
+    }
+    cfg = dataclasses.replace(CFG, max_material=200.0, max_length=60.0, min_free_area=100.0)
+    lay = Layout(np.array(lays[name], dtype=np.float64))
+    assert not taken_as_sure(lay, cfg)
+    assert check_layout(lay, cfg) == ref.check_layout(lay, cfg)
+
+
+def test_the_area_bound_is_the_stadiums_and_stops_at_min_free_area():
+    """One segment in the open: sure while the free box less its stadium (radius r_free)
+    keeps min_free_area, not once it would not; Shapely agrees on both sides."""
+    g = validity._geometry(CFG)
+    lay = Layout(np.array([[14.0, 20.0, 24.0, 20.0]]))
+    stadium = 2 * g.r_free * 10.0 + math.pi * g.r_free ** 2
+    room = g.free_area - stadium
+    yes = dataclasses.replace(CFG, min_free_area=room - 1e-2)  # the margin: 1.5e-3
+    no = dataclasses.replace(CFG, min_free_area=room)
+    assert taken_as_sure(lay, yes) and check_layout(lay, yes) is None
+    assert ref.check_layout(lay, yes) is None
+    assert not taken_as_sure(lay, no)
+    assert check_layout(lay, no) == ref.check_layout(lay, no)
+
+
+def test_most_valid_offspring_are_taken_without_shapely():
+    """What the bound is for: the valid offspring of a run mostly skip the buffers."""
+    lays = offspring(11, 300)
+    valid = [lay for lay in lays if shapely_says(lay, CFG) is None]
+    sure = [lay for lay in valid if taken_as_sure(lay, CFG)]
+    assert len(valid) > 100 and len(sure) > 0.6 * len(valid), (len(valid), len(sure))
