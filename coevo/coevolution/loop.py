@@ -60,6 +60,25 @@ def _distinct(opps: list[list[tuple[int, object]]]):
     return unique, which
 
 
+def _distinct_slots(pool: Pool, picks: np.ndarray, r: int):
+    """:func:`_distinct` of opponents given as pool slots ``picks`` ``(n, k)`` (a slot is
+    one id while the batch plays): the distinct ``(id, genome)`` in first-met order, the
+    pairs ``(n * k, 2)`` (column ``r``: the newborn, the other: the opponent's index) and
+    the opponents' ids, newborn by newborn."""
+    n, k = picks.shape
+    flat = picks.ravel()
+    slots, first, inverse = np.unique(flat, return_index=True, return_inverse=True)
+    order = np.argsort(first, kind="stable")  # first met first
+    rank = np.empty(len(order), np.int64)
+    rank[order] = np.arange(len(order))
+    ids, genomes = pool.ids, pool.genomes
+    distinct = [(ids[s], genomes[s]) for s in slots[order].tolist()]
+    pairs = np.empty((n * k, 2), dtype=np.int64)
+    pairs[:, r] = np.repeat(np.arange(n, dtype=np.int64), k)
+    pairs[:, 1 - r] = rank[inverse.reshape(-1)]
+    return distinct, pairs, [ids[s] for s in flat.tolist()]
+
+
 @dataclass
 class Side:
     """One pool of the arms race: its species and rules, and every member's recorded
@@ -308,6 +327,20 @@ class Coevolution:
                         else (other.hof[i]["id"], other.hof_genomes[i]) for where, i in picks])
         return out * n if me.cfg.batch_opponents else out
 
+    def _opponent_slots(self, r: int, n: int) -> np.ndarray | None:
+        """:meth:`_opponents` as an ``(n, k)`` array of the other pool's slots, when the
+        rule draws pool members alone (``uniform``: the same draws); None otherwise,
+        having drawn nothing."""
+        me, other = self.sides[r], self.sides[1 - r]
+        if me.sampler.shared:
+            return None
+        rows = 1 if me.cfg.batch_opponents else n
+        picks = me.sampler.draw_slots(self.rng["opponents"], other.pool.fitness,
+                                      self.cfg.encounters, rows)
+        if picks is not None and me.cfg.batch_opponents:
+            picks = np.repeat(picks, n, axis=0)
+        return picks
+
     def _batch(self, log: EpochLog, r: int, n: int) -> None:
         """Breed ``n`` newborns of side ``r``, play them against their opponents, credit
         both sides, insert the newborns."""
@@ -317,17 +350,21 @@ class Coevolution:
         log.rejections[me.name].update(rej)
         ids = list(range(me.next_id, me.next_id + n))
         me.next_id += n
-        opps = self._opponents(r, n)
-        distinct, which = _distinct(opps)
+        k = self.cfg.encounters
+        picks = self._opponent_slots(r, n)
+        if picks is None:
+            opps = self._opponents(r, n)
+            distinct, which = _distinct(opps)
+            pairs = np.empty((len(which), 2), dtype=np.int64)
+            if which:
+                w = np.asarray(which, dtype=np.int64)
+                pairs[:, r], pairs[:, 1 - r] = w[:, 0], w[:, 1]
+            opp_ids = [oid for row in opps for oid, _ in row]  # newborn by newborn
+        else:  # the same opponents, pairs and order, from the slots drawn
+            distinct, pairs, opp_ids = _distinct_slots(other.pool, picks, r)
         members: list = [None, None]
         members[r], members[1 - r] = list(zip(ids, kids, strict=True)), distinct
-        pairs = np.empty((len(which), 2), dtype=np.int64)
-        if which:
-            w = np.asarray(which, dtype=np.int64)
-            pairs[:, r], pairs[:, 1 - r] = w[:, 0], w[:, 1]
         scores, survived = self._play(log, members, pairs, me.name)
-        k = self.cfg.encounters
-        opp_ids = [oid for row in opps for oid, _ in row]  # newborn by newborn
         met = np.repeat(np.asarray(ids, dtype=np.int64), k)
         theirs, mine = scores[:, 1 - r], scores[:, r]
         sharing = me.cfg.fitness_sharing
@@ -399,16 +436,22 @@ class Coevolution:
         birth number ``first_birth``; ``fitness`` is the aggregate of each newborn's own
         first encounters (it changes later, as opponents meet it: see the encounters)."""
         n = len(ids)
-        desc = [side.species.describe(g) for g in genomes]
+        many = getattr(side.species, "describe_many", None)
+        if many is not None:  # the same columns, without a dict per genome
+            text, size, material = many(genomes)
+        else:
+            desc = [side.species.describe(g) for g in genomes]
+            text, size, material = ([d["genome"] for d in desc], [d["size"] for d in desc],
+                                    [d["material"] for d in desc])
         par = np.asarray(parents, dtype=np.int64).reshape(n, 2)
         return {"pool": np.full(n, side.name, dtype=object),
                 "id": np.asarray(ids, dtype=np.int64),
                 "epoch": np.full(n, epoch, dtype=np.int64),
                 "birth": np.arange(first_birth, first_birth + n, dtype=np.int64),
                 "parent_a": par[:, 0].copy(), "parent_b": par[:, 1].copy(),
-                "genome": np.array([d["genome"] for d in desc], dtype=object),
-                "size": np.array([d["size"] for d in desc], dtype=np.int64),
-                "material": np.array([d["material"] for d in desc], dtype=np.float64),
+                "genome": np.array(text, dtype=object),
+                "size": np.array(size, dtype=np.int64),
+                "material": np.array(material, dtype=np.float64),
                 "encounters": np.asarray(encounters, dtype=np.int64),
                 "fitness": np.asarray(fitness, dtype=np.float64),
                 "replaced": np.asarray(replaced, dtype=np.int64)}

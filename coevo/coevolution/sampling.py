@@ -109,6 +109,14 @@ class Sampler:
         self.rules = [] if self.shared else [SAMPLING[n] for n in self.names]
         self.size = size
 
+    def draw_slots(self, rng: np.random.Generator, fitness: np.ndarray, k: int,
+                   rows: int) -> np.ndarray | None:
+        """:meth:`draw_rows` as an ``(rows, k)`` array of pool slots, for the ``uniform``
+        rule alone (the same draws); None for the other rules (nothing drawn)."""
+        if self.names == ("uniform",) and len(fitness):
+            return kernels.uniform_rows(rng, len(fitness), k, rows)
+        return None
+
     def draw_rows(self, rng: np.random.Generator, fitness: np.ndarray, hof_size: int,
                   k: int, rows: int) -> list[list[tuple[str, int]]]:
         """``rows`` calls of :meth:`draw`, one after another; the ``uniform`` rule alone in

@@ -186,6 +186,11 @@ class CritterSpecies:
     def describe(self, genome: Program) -> dict:
         return {"genome": genome.text, "size": len(genome), "material": float("nan")}
 
+    def describe_many(self, genomes: list[Program]) -> tuple[list, list, np.ndarray]:
+        """:meth:`describe` of each, as columns (genome, size, material)."""
+        return ([g.text for g in genomes], [len(g) for g in genomes],
+                np.full(len(genomes), np.nan))
+
     def stats(self, genomes: list[Program]) -> dict[str, float]:
         return {"mean_size": float(np.mean([len(g) for g in genomes])),
                 "mean_material": float("nan")}

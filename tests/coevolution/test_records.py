@@ -87,3 +87,26 @@ def test_credit_gives_each_member_the_aggregate_of_its_whole_record(name):
         assert store.record(s) == lists[s]
         want = aggregate_1d(agg, np.asarray([v for _, v in lists[s]], dtype=np.float64))
         assert same(fitness[s], want), (s, fitness[s], want)
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.integers(1, 12), st.integers(1, 6), st.integers(1, 30), st.integers(0, 1),
+       st.integers(0, 2**32 - 1))
+def test_opponents_as_slots_are_the_opponents_as_pairs(n, k, size, r, seed):
+    """_distinct_slots gives what _distinct gives of the same opponents as (id, genome)
+    rows: the distinct ones in first-met order, the pairs, and the ids newborn by newborn."""
+    from coevo.coevolution.loop import _distinct, _distinct_slots
+    from coevo.pools.pool import Pool
+
+    rng = np.random.default_rng(seed)
+    pool = Pool(key=str)
+    for i, ident in enumerate(rng.permutation(1000)[:size].tolist()):
+        pool.add(f"g{ident}", ident, float(i))
+    picks = rng.integers(0, size, (n, k))
+    rows = [[(pool.ids[s], pool.genomes[s]) for s in row] for row in picks.tolist()]
+    want_distinct, which = _distinct(rows)
+    distinct, pairs, opp_ids = _distinct_slots(pool, picks, r)
+    assert distinct == want_distinct
+    w = np.asarray(which, dtype=np.int64)
+    assert np.array_equal(pairs[:, r], w[:, 0]) and np.array_equal(pairs[:, 1 - r], w[:, 1])
+    assert opp_ids == [oid for row in rows for oid, _ in row]
