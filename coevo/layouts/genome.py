@@ -15,6 +15,7 @@ from pathlib import Path
 import numpy as np
 
 from coevo import limits
+from coevo.layouts import compiled
 from coevo.world.course import (
     Course,
     CourseError,
@@ -197,13 +198,20 @@ class LayoutConfig:
         return np.asarray([s[:2] for s in self.starts], dtype=np.float64)
 
 
-def _canonical(segments: np.ndarray) -> list[tuple[float, float, float, float]]:
-    """Each segment with its lexicographically smaller endpoint first, -0.0 as 0.0, sorted."""
-    out = []
-    for x1, y1, x2, y2 in (segments + 0.0).tolist():
-        out.append((x1, y1, x2, y2) if (x1, y1) <= (x2, y2) else (x2, y2, x1, y1))
-    out.sort()
-    return out
+#: above this many rows a key sorts with NumPy's lexsort (the compiled insertion sort is
+#: for the few rows of a bred layout)
+_SMALL_SORT = 64
+
+
+def _canonical_key(rows: np.ndarray) -> str:
+    """``rows`` (a segment in columns 0..3, then anything that travels with it) in canonical
+    form (:func:`coevo.layouts.compiled.canonical`), as a str of its bytes (latin-1, one
+    character per byte: a hashable str, as the pools' keys are)."""
+    small = len(rows) <= _SMALL_SORT
+    out = compiled.canonical(rows, small)
+    if not small:
+        out = out[np.lexsort(out.T[::-1])]
+    return out.tobytes().decode("latin-1")
 
 
 @dataclass(frozen=True, eq=False)
@@ -227,8 +235,8 @@ class Layout:
         arr = np.array(self.segments, dtype=np.float64, copy=True)
         if arr.size == 0:
             arr = arr.reshape(0, 4)
+        # our own copy, C-contiguous (check_segments makes one of a strided copy)
         segs = check_segments(arr, "layout")
-        segs = np.array(segs, dtype=np.float64, order="C", copy=True)
         segs.setflags(write=False)
         object.__setattr__(self, "segments", segs)
         if self.motion is not None:
@@ -236,6 +244,20 @@ class Layout:
             if mot.size == 0:
                 mot = mot.reshape(0, 8)
             object.__setattr__(self, "motion", check_motion(mot, len(segs), "layout"))
+
+    @classmethod
+    def _checked(cls, segments: np.ndarray) -> Layout:
+        """A static layout without starts that takes ``segments`` as it is: for the
+        breeding code, whose arrays are already ``(k, 4)`` float64, C-contiguous, finite,
+        at most ``MAX_SEGMENTS`` rows and its own (made read-only here, not copied).
+        ``Layout(...)`` checks and copies twice, which cost more than the breeding."""
+        lay = object.__new__(cls)
+        segments.setflags(write=False)
+        object.__setattr__(lay, "segments", segments)
+        object.__setattr__(lay, "starts", None)
+        object.__setattr__(lay, "motion", None)
+        object.__setattr__(lay, "_walls", {})
+        return lay
 
     @property
     def count(self) -> int:
@@ -253,16 +275,20 @@ class Layout:
 
     @property
     def key(self) -> str:
-        """Canonical text: endpoints ordered, segments sorted, floats by ``repr``."""
+        """The identity of the layout (computed once): equal for equal segment sets, in any
+        order and direction (-0.0 as 0.0), a moving layout's motion rows travelling with
+        their segments; a static and a moving layout never share one, unless both are
+        empty. The bytes of the canonical rows as a str (not for reading): comparing
+        float64 bits of finite values is comparing the values, at a fraction of the cost
+        of printing them."""
         k = self.__dict__.get("_key")
         if k is None:
-            if self.motion is None:
-                k = ";".join(",".join(repr(v) for v in s) for s in _canonical(self.segments))
-            else:  # each segment's motion travels with it (the same for either endpoint order)
-                rows = sorted(
-                    (*_canonical(self.segments[i:i + 1])[0], *(self.motion[i] + 0.0).tolist())
-                    for i in range(self.count))
-                k = ";".join(",".join(repr(v) for v in r) for r in rows)
+            if self.count == 0:
+                k = ""
+            elif self.motion is None:
+                k = _canonical_key(self.segments)
+            else:  # the tag keeps 3 moving rows' bytes from 9 static ones'
+                k = "m" + _canonical_key(np.hstack([self.segments, self.motion]))
             object.__setattr__(self, "_key", k)
         return k
 

@@ -22,34 +22,51 @@ from collections import Counter
 
 import numpy as np
 
+from coevo import limits
+from coevo.layouts import compiled
 from coevo.layouts.genome import Layout, LayoutConfig
 from coevo.layouts.validity import check_layout
 from coevo.limits import TriesExhaustedError
 
-_SEGMENT_TRIES = 1000
+_SEGMENT_TRIES = compiled.SEGMENT_TRIES
+
+
+def params(cfg: LayoutConfig) -> np.ndarray:
+    """The compiled kernels' view of ``cfg`` (``compiled.N_PARAMS`` floats), made once per
+    configuration object: building it costs more than a whole compiled offspring."""
+    hit = _PARAMS.get(id(cfg))
+    if hit is not None and hit[0] is cfg:
+        return hit[1]
+    p = np.empty(compiled.N_PARAMS, dtype=np.float64)
+    p[[compiled.P_CROSS, compiled.P_END, compiled.P_SEG, compiled.P_ROT, compiled.P_ADD,
+       compiled.P_DEL]] = (cfg.p_crossover, cfg.p_move_endpoint, cfg.p_move_segment,
+                           cfg.p_rotate_segment, cfg.p_add, cfg.p_delete)
+    p[[compiled.SIGMA_MOVE, compiled.SIGMA_ROT]] = cfg.sigma_move, cfg.sigma_rotate
+    p[[compiled.X0, compiled.Y0, compiled.X1, compiled.Y1]] = cfg.arena
+    p[[compiled.MIN_LEN, compiled.MAX_LEN]] = cfg.min_length, cfg.max_length
+    p.setflags(write=False)
+    if len(_PARAMS) >= 64:  # configurations come and go in tests and sweeps: stay small
+        _PARAMS.clear()
+    _PARAMS[id(cfg)] = (cfg, p)  # the entry holds cfg, so its id is not reused meanwhile
+    return p
+
+
+_PARAMS: dict[int, tuple[LayoutConfig, np.ndarray]] = {}
+
+
+def _no_segment(cfg: LayoutConfig) -> TriesExhaustedError:
+    return TriesExhaustedError(f"no segment of length in [{cfg.min_length}, {cfg.max_length}] "
+                               f"fits the arena {cfg.arena} in {_SEGMENT_TRIES} draws")
 
 
 def random_segment(rng: np.random.Generator, cfg: LayoutConfig) -> np.ndarray:
     """One segment inside the arena: length uniform in ``[min_length, max_length]``,
-    direction uniform, midpoint uniform over the places where it fits."""
-    x0, y0, x1, y1 = cfg.arena
-    for _ in range(_SEGMENT_TRIES):
-        length = rng.uniform(cfg.min_length, cfg.max_length)
-        theta = rng.uniform(0.0, math.pi)
-        hx = 0.5 * length * math.cos(theta)
-        hy = 0.5 * length * math.sin(theta)
-        ax, ay = abs(hx), abs(hy)
-        if x1 - x0 < 2 * ax or y1 - y0 < 2 * ay:
-            continue
-        mx = rng.uniform(x0 + ax, x1 - ax)
-        my = rng.uniform(y0 + ay, y1 - ay)
-        seg = np.array([mx - hx, my - hy, mx + hx, my + hy])
-        # rounding may put an end a hair outside the arena: clamp that hair only
-        seg[0::2] = np.clip(seg[0::2], x0, x1)
-        seg[1::2] = np.clip(seg[1::2], y0, y1)
-        return seg
-    raise TriesExhaustedError(f"no segment of length in [{cfg.min_length}, {cfg.max_length}] fits "
-                       f"the arena {cfg.arena} in {_SEGMENT_TRIES} draws")
+    direction uniform, midpoint uniform over the places where it fits (compiled:
+    :func:`coevo.layouts.compiled.random_segment`)."""
+    seg = np.empty(4, dtype=np.float64)
+    if not compiled.random_segment(rng, params(cfg), seg):
+        raise _no_segment(cfg)
+    return seg
 
 
 def random_motion(rng: np.random.Generator, cfg: LayoutConfig) -> np.ndarray:
@@ -91,8 +108,10 @@ def random_layout(rng: np.random.Generator, cfg: LayoutConfig) -> tuple[Layout, 
             segs = np.array([r[0] for r in rows]).reshape(-1, 4)
             layout = _with_motion(segs, np.array([r[1] for r in rows]).reshape(-1, 8))
         else:
-            segs = np.array([random_segment(rng, cfg) for _ in range(k)]).reshape(-1, 4)
-            layout = Layout(segs)
+            segs, ok = compiled.random_segments(rng, params(cfg), k)
+            if not ok:
+                raise _no_segment(cfg)
+            layout = Layout._checked(segs)
         reason = check_layout(layout, cfg)
         if reason is None:
             return layout, rejected
@@ -132,18 +151,19 @@ def _rotate(rng: np.random.Generator, seg: np.ndarray, cfg: LayoutConfig) -> Non
         seg[j:j + 2] = mid + (ca * dx - sa * dy, sa * dx + ca * dy)
 
 
-def _crossover(rng: np.random.Generator, mother: np.ndarray, father: np.ndarray,
-               cfg: LayoutConfig) -> np.ndarray:
-    x0, y0, x1, y1 = cfg.arena
-    theta = rng.uniform(0.0, 2.0 * math.pi)
+def _split(mother: np.ndarray, father: np.ndarray, theta: float, cx: float,
+           cy: float) -> np.ndarray:
+    """The crossover's split by NumPy, from its draws: the mother's rows on the line's
+    side ``mid @ n <= c``, then the father's on the other (the compiled split's fallback)."""
     n = np.array([math.cos(theta), math.sin(theta)])
-    c = np.array([rng.uniform(x0, x1), rng.uniform(y0, y1)]) @ n
+    c = np.array([cx, cy]) @ n
 
     def side(s: np.ndarray) -> np.ndarray:
         mid = 0.5 * (s[:, 0:2] + s[:, 2:4])
         return mid @ n <= c
 
-    return np.vstack([mother[side(mother)], father[~side(father)]]).reshape(-1, 4)
+    return np.ascontiguousarray(
+        np.vstack([mother[side(mother)], father[~side(father)]]).reshape(-1, 4))
 
 
 def vary(rng: np.random.Generator, mother: Layout, father: Layout,
@@ -155,29 +175,25 @@ def vary(rng: np.random.Generator, mother: Layout, father: Layout,
     offspring may be invalid (the caller checks it) but its coordinates are finite; it may
     also equal a parent when no operator changed anything.
 
-    With moving layouts (``cfg.moving``) each segment's motion travels with it (crossover,
-    moves, rotations and deletions), an added segment draws its own (:func:`random_motion`),
-    and last, with probability ``p_mutate_motion``, one segment's motion is redrawn.
+    Static layouts take one compiled call (:func:`coevo.layouts.compiled.vary_static`, the
+    draws and float bits of the NumPy code it replaced). With moving layouts
+    (``cfg.moving``) each segment's motion travels with it (crossover, moves, rotations and
+    deletions), an added segment draws its own (:func:`random_motion`), and last, with
+    probability ``p_mutate_motion``, one segment's motion is redrawn.
     """
     if cfg.moving or mother.motion is not None or father.motion is not None:
         return _vary_moving(rng, mother, father, cfg)
-    segs = np.array(mother.segments, dtype=np.float64)
-    if rng.random() < cfg.p_crossover:
-        segs = _crossover(rng, segs, np.asarray(father.segments, dtype=np.float64), cfg)
-    if rng.random() < cfg.p_move_endpoint and len(segs):
-        i = int(rng.integers(len(segs)))
-        j = 2 * int(rng.integers(2))
-        segs[i, j:j + 2] += rng.normal(0.0, cfg.sigma_move, 2)
-    if rng.random() < cfg.p_move_segment and len(segs):
-        i = int(rng.integers(len(segs)))
-        segs[i] += np.tile(rng.normal(0.0, cfg.sigma_move, 2), 2)
-    if rng.random() < cfg.p_rotate_segment and len(segs):
-        _rotate(rng, segs[int(rng.integers(len(segs)))], cfg)
-    if rng.random() < cfg.p_add:
-        segs = np.vstack([segs, random_segment(rng, cfg)])
-    if rng.random() < cfg.p_delete and len(segs):
-        segs = np.delete(segs, int(rng.integers(len(segs))), axis=0)
-    return Layout(segs)
+    p = params(cfg)
+    segs, status, theta, cx, cy = compiled.vary_static(rng, mother.segments, father.segments,
+                                                       p, compiled.MARGIN)
+    if status == compiled.CROSSOVER_IN_NUMPY:
+        segs, status = compiled.mutate(
+            rng, _split(mother.segments, father.segments, theta, cx, cy), p)
+    if status == compiled.NO_SEGMENT:
+        raise _no_segment(cfg)
+    if status == compiled.NOT_FINITE or len(segs) > limits.MAX_SEGMENTS:
+        return Layout(segs)  # raises, with the message of a layout given by hand
+    return Layout._checked(segs)
 
 
 def _motion_or_zeros(lay: Layout) -> np.ndarray:

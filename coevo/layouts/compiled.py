@@ -1,0 +1,250 @@
+"""Compiled static-layout variation and canonical keys, drawing exactly what the NumPy code
+drew (``tests/layout_ops_ref.py``, a frozen copy, is the definition they are tested against).
+
+One :func:`vary_static` call replaces a dozen NumPy calls on arrays of a few rows; each
+operation is written as NumPy evaluated it, so the offspring's float64 bits and the
+generator's state after the call are the old ones:
+
+* draws go through Numba's ``Generator`` methods (``random``, ``uniform``, ``normal``,
+  ``integers(0, n)``), which advance the same bit generator as NumPy's, by the same
+  formulas (``low + (high - low) * u``, ``loc + scale * z``), in the old order;
+* ``math.cos``/``math.sin`` are the C library's, as in CPython; no fastmath, so LLVM
+  neither fuses a multiply and an add nor reorders a sum;
+* ``np.clip`` is ``lo if x < lo else x``, then ``hi if hi < x else x`` (NumPy's rule,
+  down to the sign of a zero);
+* the crossover's side test ``mid @ n <= c`` went through BLAS (a dot product that may
+  fuse a multiply-add, by CPU): it is decided here only when the midpoint is farther from
+  the line than any evaluation order of the two two-term dot products could move it
+  (``_MARGIN``); otherwise :func:`vary_static` stops after the crossover's draws and the
+  caller splits the parents with NumPy itself (:data:`CROSSOVER_IN_NUMPY`).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numba as nb
+import numpy as np
+
+_JIT = {"cache": True, "nogil": True}
+
+#: statuses of :func:`vary_static` and :func:`mutate`
+DONE, CROSSOVER_IN_NUMPY, NO_SEGMENT, NOT_FINITE = 0, 1, 2, 3
+
+#: draws of :func:`random_segment` before it gives up (the old ``_SEGMENT_TRIES``)
+SEGMENT_TRIES = 1000
+
+#: relative margin of the compiled side test: a two-term dot product evaluated in any order,
+#: fused or not, is within 2u(1 + 2u) of its exact value (u = 2**-53) times the sum of the
+#: terms' magnitudes; two of them (row and threshold) against the same bound for the plain
+#: evaluation here is 4u: 2**-50 (8u) leaves a factor of two for the margin's own rounding
+MARGIN = 2.0 ** -50
+
+# the parameter vector (:func:`params` in coevo.layouts.operators): indices
+P_CROSS, P_END, P_SEG, P_ROT, P_ADD, P_DEL = 0, 1, 2, 3, 4, 5
+SIGMA_MOVE, SIGMA_ROT, X0, Y0, X1, Y1, MIN_LEN, MAX_LEN = 6, 7, 8, 9, 10, 11, 12, 13
+N_PARAMS = 14
+
+
+@nb.njit(**_JIT)
+def _uniform(rng, low, high):
+    """``rng.uniform(low, high)`` with NumPy's refusals (same messages, before any draw)."""
+    r = high - low
+    if not math.isfinite(r):
+        raise OverflowError("high - low range exceeds valid bounds")
+    if r < 0:
+        raise ValueError("high - low < 0")
+    return rng.uniform(low, high)
+
+
+@nb.njit(**_JIT)
+def _clip(x, lo, hi):
+    """NumPy's ``clip`` of one float64 (the sign of a zero included)."""
+    if x < lo:
+        x = lo
+    if hi < x:
+        x = hi
+    return x
+
+
+@nb.njit(**_JIT)
+def random_segment(rng, p, out):
+    """The old ``random_segment`` into ``out[0:4]``; False after SEGMENT_TRIES misfits."""
+    x0, y0, x1, y1 = p[X0], p[Y0], p[X1], p[Y1]
+    for _ in range(SEGMENT_TRIES):
+        length = _uniform(rng, p[MIN_LEN], p[MAX_LEN])
+        theta = _uniform(rng, 0.0, math.pi)
+        hx = 0.5 * length * math.cos(theta)
+        hy = 0.5 * length * math.sin(theta)
+        ax, ay = abs(hx), abs(hy)
+        if x1 - x0 < 2.0 * ax or y1 - y0 < 2.0 * ay:
+            continue
+        mx = _uniform(rng, x0 + ax, x1 - ax)
+        my = _uniform(rng, y0 + ay, y1 - ay)
+        out[0] = _clip(mx - hx, x0, x1)
+        out[1] = _clip(my - hy, y0, y1)
+        out[2] = _clip(mx + hx, x0, x1)
+        out[3] = _clip(my + hy, y0, y1)
+        return True
+    return False
+
+
+@nb.njit(**_JIT)
+def random_segments(rng, p, k):
+    """``k`` segments of :func:`random_segment` in a ``(k, 4)`` array, and whether all fit."""
+    out = np.empty((k, 4), dtype=np.float64)
+    for i in range(k):
+        if not random_segment(rng, p, out[i]):
+            return out, False
+    return out, True
+
+
+@nb.njit(**_JIT)
+def _sides(segs, nx, ny, c, c_size, margin, want):
+    """Which rows have their midpoint's side (``mid @ n <= c``) equal to ``want``, and
+    whether every row was farther from the line than the margin (else NumPy must decide:
+    its BLAS dot product may round differently). ``c_size`` is the threshold's term sum."""
+    keep = np.empty(segs.shape[0], dtype=np.bool_)
+    for r in range(segs.shape[0]):
+        mx = 0.5 * (segs[r, 0] + segs[r, 2])
+        my = 0.5 * (segs[r, 1] + segs[r, 3])
+        tx = mx * nx
+        ty = my * ny
+        diff = (tx + ty) - c
+        if not abs(diff) > margin * (abs(tx) + abs(ty) + c_size) + 1e-300:
+            return keep, False
+        keep[r] = (diff < 0.0) == want
+    return keep, True
+
+
+@nb.njit(**_JIT)
+def _crossover(rng, mother, father, p, margin):
+    """The old ``_crossover``: its draws (returned) and, when every midpoint is clear of
+    the line by the margin, the offspring's rows (``ok``); else NumPy must split."""
+    theta = _uniform(rng, 0.0, 2.0 * math.pi)
+    cx = _uniform(rng, p[X0], p[X1])
+    cy = _uniform(rng, p[Y0], p[Y1])
+    nx = math.cos(theta)
+    ny = math.sin(theta)
+    ux = cx * nx
+    uy = cy * ny
+    c = ux + uy
+    c_size = abs(ux) + abs(uy)
+    km, ok_m = _sides(mother, nx, ny, c, c_size, margin, True)
+    kf, ok_f = _sides(father, nx, ny, c, c_size, margin, False)
+    if not (ok_m and ok_f):
+        return np.empty((0, 4), dtype=np.float64), False, theta, cx, cy
+    out = np.empty((int(km.sum()) + int(kf.sum()), 4), dtype=np.float64)
+    w = 0
+    for r in range(mother.shape[0]):
+        if km[r]:
+            out[w] = mother[r]
+            w += 1
+    for r in range(father.shape[0]):
+        if kf[r]:
+            out[w] = father[r]
+            w += 1
+    return out, True, theta, cx, cy
+
+
+@nb.njit(**_JIT)
+def _finite(segs):
+    return bool(np.isfinite(segs).all())
+
+
+@nb.njit(**_JIT)
+def mutate(rng, segs, p):
+    """The old ``vary`` after its crossover, on ``segs`` (changed in place, or replaced
+    by the add and delete): the offspring and DONE, NO_SEGMENT (the added segment did not
+    fit) or NOT_FINITE (a coordinate overflowed: the caller's Layout raises)."""
+    n = segs.shape[0]
+    if rng.random() < p[P_END] and n:
+        i = rng.integers(0, n)
+        j = 2 * rng.integers(0, 2)
+        d0 = rng.normal(0.0, p[SIGMA_MOVE])
+        d1 = rng.normal(0.0, p[SIGMA_MOVE])
+        segs[i, j] += d0
+        segs[i, j + 1] += d1
+    if rng.random() < p[P_SEG] and n:
+        i = rng.integers(0, n)
+        d0 = rng.normal(0.0, p[SIGMA_MOVE])
+        d1 = rng.normal(0.0, p[SIGMA_MOVE])
+        segs[i, 0] += d0
+        segs[i, 1] += d1
+        segs[i, 2] += d0
+        segs[i, 3] += d1
+    if rng.random() < p[P_ROT] and n:
+        i = rng.integers(0, n)
+        a = 2.0 * math.pi * rng.normal(0.0, p[SIGMA_ROT])
+        ca = math.cos(a)
+        sa = math.sin(a)
+        mx = 0.5 * (segs[i, 0] + segs[i, 2])
+        my = 0.5 * (segs[i, 1] + segs[i, 3])
+        for j in (0, 2):
+            dx = segs[i, j] - mx
+            dy = segs[i, j + 1] - my
+            segs[i, j] = mx + (ca * dx - sa * dy)
+            segs[i, j + 1] = my + (sa * dx + ca * dy)
+    if rng.random() < p[P_ADD]:
+        grown = np.empty((n + 1, 4), dtype=np.float64)
+        grown[:n] = segs
+        if not random_segment(rng, p, grown[n]):
+            return grown, NO_SEGMENT
+        segs = grown
+        n += 1
+    if rng.random() < p[P_DEL] and n:
+        i = rng.integers(0, n)
+        kept = np.empty((n - 1, 4), dtype=np.float64)
+        kept[:i] = segs[:i]
+        kept[i:] = segs[i + 1:]
+        segs = kept
+    return segs, DONE if _finite(segs) else NOT_FINITE
+
+
+@nb.njit(**_JIT)
+def vary_static(rng, mother, father, p, margin):
+    """The old static ``vary`` on segment arrays: ``(offspring, status, theta, cx, cy)``.
+
+    With CROSSOVER_IN_NUMPY it stopped after the crossover's draws (``theta``, ``cx``,
+    ``cy``): the caller splits the parents with NumPy and calls :func:`mutate`."""
+    segs = np.empty((mother.shape[0], 4), dtype=np.float64)
+    segs[:] = mother
+    if rng.random() < p[P_CROSS]:
+        segs, ok, theta, cx, cy = _crossover(rng, mother, father, p, margin)
+        if not ok:
+            return segs, CROSSOVER_IN_NUMPY, theta, cx, cy
+    segs, status = mutate(rng, segs, p)
+    return segs, status, 0.0, 0.0, 0.0
+
+
+@nb.njit(**_JIT)
+def _row_less(a, b):
+    for c in range(a.shape[0]):
+        if a[c] != b[c]:
+            return a[c] < b[c]
+    return False
+
+
+@nb.njit(**_JIT)
+def canonical(rows, sort):
+    """A copy of ``rows`` (``(k, w)``, a segment in columns 0..3) with -0.0 as 0.0, each
+    segment's lexicographically smaller endpoint first and, with ``sort``, the rows in
+    lexicographic order (insertion sort: for the few rows of a bred layout)."""
+    k, w = rows.shape
+    out = np.empty((k, w), dtype=np.float64)
+    for r in range(k):
+        for c in range(w):
+            out[r, c] = rows[r, c] + 0.0
+        x1, y1, x2, y2 = out[r, 0], out[r, 1], out[r, 2], out[r, 3]
+        if x1 > x2 or (x1 == x2 and y1 > y2):
+            out[r, 0], out[r, 1], out[r, 2], out[r, 3] = x2, y2, x1, y1
+    if sort:
+        tmp = np.empty(w, dtype=np.float64)
+        for r in range(1, k):
+            tmp[:] = out[r]
+            q = r
+            while q > 0 and _row_less(tmp, out[q - 1]):
+                out[q] = out[q - 1]
+                q -= 1
+            out[q] = tmp
+    return out
