@@ -5,16 +5,18 @@
 draw for draw and bit for bit. Not to be edited (it is the old behaviour).
 
 ``vary`` here returns the offspring's segments (the array the old code built its Layout
-from) and covers static layouts only; ``key`` takes a Layout.
+from) and, like ``random_layout``, covers static layouts only; ``key`` takes a Layout.
 """
 
 from __future__ import annotations
 
 import math
+from collections import Counter
 
 import numpy as np
 
 from coevo.layouts.genome import Layout, LayoutConfig
+from coevo.layouts.validity import check_layout
 from coevo.limits import TriesExhaustedError
 
 _SEGMENT_TRIES = 1000
@@ -41,6 +43,22 @@ def random_segment(rng: np.random.Generator, cfg: LayoutConfig) -> np.ndarray:
         return seg
     raise TriesExhaustedError(f"no segment of length in [{cfg.min_length}, {cfg.max_length}] fits "
                        f"the arena {cfg.arena} in {_SEGMENT_TRIES} draws")
+
+
+def random_layout(rng: np.random.Generator, cfg: LayoutConfig) -> tuple[Layout, Counter]:
+    """The old ``random_layout``'s static path."""
+    assert not cfg.moving
+    rejected: Counter = Counter()
+    for _ in range(cfg.max_tries):
+        k = int(rng.integers(cfg.min_segments, cfg.max_segments + 1))
+        segs = np.array([random_segment(rng, cfg) for _ in range(k)]).reshape(-1, 4)
+        layout = Layout(segs)
+        reason = check_layout(layout, cfg)
+        if reason is None:
+            return layout, rejected
+        rejected[reason] += 1
+    raise TriesExhaustedError(f"no valid random layout in {cfg.max_tries} draws "
+                       f"(rejections: {dict(rejected)}); relax the [layouts] bounds")
 
 
 def _rotate(rng: np.random.Generator, seg: np.ndarray, cfg: LayoutConfig) -> None:

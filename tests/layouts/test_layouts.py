@@ -243,7 +243,8 @@ def test_key_canonical():
     a = Layout([[1, 2, 3, 4], [10, 10, 5, 5], [0.1, 7, 0.1, 2]])
     b = Layout([[0.1, 2, 0.1, 7], [3, 4, 1, 2], [5, 5, 10, 10]])
     assert a.key == b.key
-    assert a.key == "0.1,2.0,0.1,7.0;1.0,2.0,3.0,4.0;5.0,5.0,10.0,10.0"
+    canon = np.array([[0.1, 2, 0.1, 7], [1, 2, 3, 4], [5, 5, 10, 10]])
+    assert a.key == canon.tobytes().decode("latin-1")  # the canonical rows' bytes
     assert Layout([[-0.0, 1, 2, 3]]).key == Layout([[0.0, 1, 2, 3]]).key
     assert Layout([[1, 2, 3, 4.000000000000001]]).key != Layout([[1, 2, 3, 4]]).key
     assert a.count == 3
