@@ -21,10 +21,13 @@ generator's state after the call are the old ones:
 
 from __future__ import annotations
 
+import ctypes
 import math
 
 import numba as nb
 import numpy as np
+from numba.core import cgutils, types
+from numba.extending import intrinsic
 
 _JIT = {"cache": True, "nogil": True}
 
@@ -44,6 +47,64 @@ MARGIN = 2.0 ** -50
 P_CROSS, P_END, P_SEG, P_ROT, P_ADD, P_DEL = 0, 1, 2, 3, 4, 5
 SIGMA_MOVE, SIGMA_ROT, X0, Y0, X1, Y1, MIN_LEN, MAX_LEN = 6, 7, 8, 9, 10, 11, 12, 13
 N_PARAMS = 14
+
+
+def pointers(rng: np.random.Generator) -> tuple[int, int, int, int, int]:
+    """What Numba reads from ``rng`` to unbox it (its bit generator's ``ctypes`` interface:
+    state address, state, ``next_uint64``, ``next_uint32``, ``next_double``), read once per
+    generator: Numba reads it on every call (three ``ctypes.cast``, a Python ``typeof``:
+    some 17 us here, five times this module's whole offspring). The caller keeps ``rng``
+    alive while a kernel runs on these."""
+    bg = rng.bit_generator
+    hit = _POINTERS.get(id(bg))
+    if hit is not None and hit[0] is bg:
+        return hit[1]
+    c = bg.ctypes
+
+    def address(fn) -> int:
+        return int(ctypes.cast(fn, ctypes.c_void_p).value)
+
+    out = (int(c.state_address), int(c.state.value), address(c.next_uint64),
+           address(c.next_uint32), address(c.next_double))
+    if len(_POINTERS) >= 64:  # generators come and go in tests: stay small
+        _POINTERS.clear()
+    _POINTERS[id(bg)] = (bg, out)  # the entry holds bg: its id is not reused meanwhile
+    return out
+
+
+_POINTERS: dict[int, tuple[object, tuple[int, int, int, int, int]]] = {}
+
+
+@intrinsic
+def _generator(typingctx, ptrs):
+    """A Numba ``Generator`` on :func:`pointers`, built as Numba's unboxing builds one
+    (``numba.core.boxing.unbox_numpy_random_generator``) but with no Python object behind
+    it (a null parent and meminfo: nothing to box back or release)."""
+    if not (isinstance(ptrs, types.UniTuple) and ptrs.count == 5
+            and isinstance(ptrs.dtype, types.Integer)):
+        return None
+    gen_type = types.NumPyRandomGeneratorType("numpy_random_generator")
+    bit_type = types.NumPyRandomBitGeneratorType("bit_generator")
+
+    def codegen(context, builder, signature, args):
+        vals = cgutils.unpack_tuple(builder, args[0])
+        uintp = context.get_value_type(types.uintp)
+        bg = cgutils.create_struct_proxy(bit_type)(context, builder)
+        bg.parent = cgutils.get_null_value(context.get_value_type(types.pyobject))
+        bg.state_address = builder.bitcast(vals[0], uintp)
+        bg.state = builder.bitcast(vals[1], uintp)
+        bg.fnptr_next_uint64 = builder.bitcast(vals[2], uintp)
+        bg.fnptr_next_uint32 = builder.bitcast(vals[3], uintp)
+        bg.fnptr_next_double = builder.bitcast(vals[4], uintp)
+        bg.bit_generator = cgutils.get_null_value(uintp)
+        gen = cgutils.create_struct_proxy(gen_type)(context, builder)
+        gen.bit_generator = bg._getvalue()
+        gen.meminfo = cgutils.get_null_value(
+            context.get_value_type(types.MemInfoPointer(types.voidptr)))
+        gen.parent = cgutils.get_null_value(context.get_value_type(types.pyobject))
+        return gen._getvalue()
+
+    return gen_type(ptrs), codegen
 
 
 @nb.njit(**_JIT)
@@ -68,8 +129,14 @@ def _clip(x, lo, hi):
 
 
 @nb.njit(**_JIT)
-def random_segment(rng, p, out):
-    """The old ``random_segment`` into ``out[0:4]``; False after SEGMENT_TRIES misfits."""
+def random_segment(ptrs, p, out):
+    """The old ``random_segment`` into ``out[0:4]`` (``ptrs``: :func:`pointers`); False
+    after SEGMENT_TRIES misfits."""
+    return _random_segment(_generator(ptrs), p, out)
+
+
+@nb.njit(**_JIT)
+def _random_segment(rng, p, out):
     x0, y0, x1, y1 = p[X0], p[Y0], p[X1], p[Y1]
     for _ in range(SEGMENT_TRIES):
         length = _uniform(rng, p[MIN_LEN], p[MAX_LEN])
@@ -90,11 +157,12 @@ def random_segment(rng, p, out):
 
 
 @nb.njit(**_JIT)
-def random_segments(rng, p, k):
+def random_segments(ptrs, p, k):
     """``k`` segments of :func:`random_segment` in a ``(k, 4)`` array, and whether all fit."""
+    rng = _generator(ptrs)
     out = np.empty((k, 4), dtype=np.float64)
     for i in range(k):
-        if not random_segment(rng, p, out[i]):
+        if not _random_segment(rng, p, out[i]):
             return out, False
     return out, True
 
@@ -153,10 +221,15 @@ def _finite(segs):
 
 
 @nb.njit(**_JIT)
-def mutate(rng, segs, p):
+def mutate(ptrs, segs, p):
     """The old ``vary`` after its crossover, on ``segs`` (changed in place, or replaced
     by the add and delete): the offspring and DONE, NO_SEGMENT (the added segment did not
     fit) or NOT_FINITE (a coordinate overflowed: the caller's Layout raises)."""
+    return _mutate(_generator(ptrs), segs, p)
+
+
+@nb.njit(**_JIT)
+def _mutate(rng, segs, p):
     n = segs.shape[0]
     if rng.random() < p[P_END] and n:
         i = rng.integers(0, n)
@@ -188,7 +261,7 @@ def mutate(rng, segs, p):
     if rng.random() < p[P_ADD]:
         grown = np.empty((n + 1, 4), dtype=np.float64)
         grown[:n] = segs
-        if not random_segment(rng, p, grown[n]):
+        if not _random_segment(rng, p, grown[n]):
             return grown, NO_SEGMENT
         segs = grown
         n += 1
@@ -202,18 +275,19 @@ def mutate(rng, segs, p):
 
 
 @nb.njit(**_JIT)
-def vary_static(rng, mother, father, p, margin):
+def vary_static(ptrs, mother, father, p, margin):
     """The old static ``vary`` on segment arrays: ``(offspring, status, theta, cx, cy)``.
 
     With CROSSOVER_IN_NUMPY it stopped after the crossover's draws (``theta``, ``cx``,
     ``cy``): the caller splits the parents with NumPy and calls :func:`mutate`."""
+    rng = _generator(ptrs)
     segs = np.empty((mother.shape[0], 4), dtype=np.float64)
     segs[:] = mother
     if rng.random() < p[P_CROSS]:
         segs, ok, theta, cx, cy = _crossover(rng, mother, father, p, margin)
         if not ok:
             return segs, CROSSOVER_IN_NUMPY, theta, cx, cy
-    segs, status = mutate(rng, segs, p)
+    segs, status = _mutate(rng, segs, p)
     return segs, status, 0.0, 0.0, 0.0
 
 

@@ -253,10 +253,8 @@ class Layout:
         ``Layout(...)`` checks and copies twice, which cost more than the breeding."""
         lay = object.__new__(cls)
         segments.setflags(write=False)
-        object.__setattr__(lay, "segments", segments)
-        object.__setattr__(lay, "starts", None)
-        object.__setattr__(lay, "motion", None)
-        object.__setattr__(lay, "_walls", {})
+        # the fields __init__ would set (frozen: through __dict__, as object.__setattr__ does)
+        lay.__dict__.update(segments=segments, starts=None, motion=None, _walls={})
         return lay
 
     @property

@@ -64,7 +64,7 @@ def random_segment(rng: np.random.Generator, cfg: LayoutConfig) -> np.ndarray:
     direction uniform, midpoint uniform over the places where it fits (compiled:
     :func:`coevo.layouts.compiled.random_segment`)."""
     seg = np.empty(4, dtype=np.float64)
-    if not compiled.random_segment(rng, params(cfg), seg):
+    if not compiled.random_segment(compiled.pointers(rng), params(cfg), seg):
         raise _no_segment(cfg)
     return seg
 
@@ -108,7 +108,7 @@ def random_layout(rng: np.random.Generator, cfg: LayoutConfig) -> tuple[Layout, 
             segs = np.array([r[0] for r in rows]).reshape(-1, 4)
             layout = _with_motion(segs, np.array([r[1] for r in rows]).reshape(-1, 8))
         else:
-            segs, ok = compiled.random_segments(rng, params(cfg), k)
+            segs, ok = compiled.random_segments(compiled.pointers(rng), params(cfg), k)
             if not ok:
                 raise _no_segment(cfg)
             layout = Layout._checked(segs)
@@ -183,12 +183,12 @@ def vary(rng: np.random.Generator, mother: Layout, father: Layout,
     """
     if cfg.moving or mother.motion is not None or father.motion is not None:
         return _vary_moving(rng, mother, father, cfg)
-    p = params(cfg)
-    segs, status, theta, cx, cy = compiled.vary_static(rng, mother.segments, father.segments,
+    p, ptrs = params(cfg), compiled.pointers(rng)
+    segs, status, theta, cx, cy = compiled.vary_static(ptrs, mother.segments, father.segments,
                                                        p, compiled.MARGIN)
     if status == compiled.CROSSOVER_IN_NUMPY:
         segs, status = compiled.mutate(
-            rng, _split(mother.segments, father.segments, theta, cx, cy), p)
+            ptrs, _split(mother.segments, father.segments, theta, cx, cy), p)
     if status == compiled.NO_SEGMENT:
         raise _no_segment(cfg)
     if status == compiled.NOT_FINITE or len(segs) > limits.MAX_SEGMENTS:

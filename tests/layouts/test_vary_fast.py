@@ -73,16 +73,23 @@ def layouts(draw, cfg: LayoutConfig, max_size: int = 9) -> Layout:
     return Layout(np.array(rows, dtype=np.float64).reshape(-1, 4))
 
 
+def _plain(state):
+    """A bit generator's state, comparable with ``==`` (some hold arrays)."""
+    if isinstance(state, dict):
+        return {k: _plain(v) for k, v in state.items()}
+    return state.tolist() if isinstance(state, np.ndarray) else state
+
+
 def outcome(fn, rng: np.random.Generator):
     """What ``fn(rng)`` gave (its array's bits, or its error) and the generator's state."""
     try:
         out = fn(rng)
     except (TriesExhaustedError, ValueError, OverflowError) as e:
-        return ("error", type(e), str(e)), rng.bit_generator.state
+        return ("error", type(e), str(e)), _plain(rng.bit_generator.state)
     arr = out.segments if isinstance(out, Layout) else out
     assert arr.dtype == np.float64
     return ("ok", arr.shape, np.ascontiguousarray(arr).view(np.int64).tobytes()), \
-        rng.bit_generator.state
+        _plain(rng.bit_generator.state)
 
 
 def same_vary(seed: int, mother: Layout, father: Layout, cfg: LayoutConfig) -> None:
@@ -276,3 +283,23 @@ def test_key_corner_cases_match_the_reference():
     for a in lays:
         for b in lays:
             assert (a.key == b.key) == (ref.key(a) == ref.key(b)), (a.segments, b.segments)
+
+
+@pytest.mark.parametrize("bits", [np.random.PCG64, np.random.MT19937, np.random.Philox,
+                                  np.random.SFC64, np.random.PCG64DXSM])
+def test_any_bit_generator_and_a_reset_state_draw_as_the_reference(bits):
+    """The kernels draw through the bit generator's pointers (read once per generator):
+    every NumPy bit generator, and the same generator after its state was set back."""
+    cfg = dataclasses.replace(BASES[0], p_add=0.7, p_delete=0.3)
+    lay_rng = np.random.default_rng(4)
+    a, b = random_layout(lay_rng, cfg)[0], random_layout(lay_rng, cfg)[0]
+    old, new = np.random.Generator(bits(9)), np.random.Generator(bits(9))
+    start = new.bit_generator.state
+    for _ in range(2):
+        new.bit_generator.state = start
+        old.bit_generator.state = start
+        for _ in range(30):
+            want = outcome(lambda r: ref.vary(r, a, b, cfg), old)
+            assert outcome(lambda r: vary(r, a, b, cfg), new) == want
+        assert outcome(lambda r: ref.random_layout(r, cfg)[0], old) == \
+            outcome(lambda r: random_layout(r, cfg)[0], new)
