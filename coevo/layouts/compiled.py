@@ -7,7 +7,10 @@ generator's state after the call are the old ones:
 
 * draws go through Numba's ``Generator`` methods (``random``, ``uniform``, ``normal``,
   ``integers(0, n)``), which advance the same bit generator as NumPy's, by the same
-  formulas (``low + (high - low) * u``, ``loc + scale * z``), in the old order;
+  formulas (``low + (high - low) * u``, ``loc + scale * z``), in the old order; the
+  kernels take the generator as its bit generator's pointers (:func:`pointers`, read once
+  per generator) and rebuild Numba's ``Generator`` from them (:func:`_generator`), as
+  Numba's own unboxing of a Generator argument costs more than the whole offspring;
 * ``math.cos``/``math.sin`` are the C library's, as in CPython; no fastmath, so LLVM
   neither fuses a multiply and an add nor reorders a sum;
 * ``np.clip`` is ``lo if x < lo else x``, then ``hi if hi < x else x`` (NumPy's rule,
@@ -15,7 +18,7 @@ generator's state after the call are the old ones:
 * the crossover's side test ``mid @ n <= c`` went through BLAS (a dot product that may
   fuse a multiply-add, by CPU): it is decided here only when the midpoint is farther from
   the line than any evaluation order of the two two-term dot products could move it
-  (``_MARGIN``); otherwise :func:`vary_static` stops after the crossover's draws and the
+  (:data:`MARGIN`); otherwise :func:`vary_static` stops after the crossover's draws and the
   caller splits the parents with NumPy itself (:data:`CROSSOVER_IN_NUMPY`).
 """
 

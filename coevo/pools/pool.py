@@ -1,6 +1,7 @@
 """A steady-state pool of unique individuals, generic over the genome.
 
-Uniqueness is by a canonical key (a program's printed form, a layout's rounded segments).
+Uniqueness is by a canonical key (a program's printed form, the bytes of a layout's canonical
+segments).
 """
 
 from __future__ import annotations
