@@ -126,13 +126,13 @@ def breed_unique(rng: np.random.Generator, pool: Pool[Program], n: int, select, 
             raise TriesExhaustedError(f"no new unique offspring within {max_tries} tries: "
                                       "the pool has converged")
         texts = print_texts(op, ar, val, off)
-        bounds = off.tolist()
-        for k in range(n):
-            a, b = bounds[k], bounds[k + 1]
-            kid = Program.trusted(op[a:b].copy(), ar[a:b].copy(), val[a:b].copy())
-            kid.__dict__["text"] = texts[k]
-            kids.append(kid)
-        return kids, par
+        # one copy of the children's nodes (the buffers are sized for the longest), whose
+        # views the children take: as Program.trusted of each one's own copy
+        end = int(off[n])
+        op, ar, val = op[:end].copy(), ar[:end].copy(), val[:end].copy()
+        for a in (op, ar, val):
+            a.setflags(write=False)
+        return Program.many(op, ar, val, off, texts), par
     for k in range(n):
         for _ in range(max_tries):
             if code is None:
