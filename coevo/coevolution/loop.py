@@ -25,6 +25,7 @@ from coevo.coevolution.encounters import ROLES, ColumnRows, Encounters
 from coevo.coevolution.records import MEAN, MIN, OTHER, Records, mean_rows
 from coevo.coevolution.sampling import Sampler, shared_sample
 from coevo.critters.species import CritterSpecies
+from coevo.fastrng import pointers
 from coevo.layouts.species import LayoutSpecies
 from coevo.pools import kernels
 from coevo.pools.aggregators import AGGREGATORS, agg_mean, agg_min, aggregate_1d
@@ -409,9 +410,10 @@ class Coevolution:
         if code is None:
             return None
         sel = side.pool.fitness if selection is None else selection
-        return kernels.replace_slots(self.rng["replace"], np.array(sel, dtype=np.float64),
-                                     side.cfg.replacement_size, code, fits, take,
-                                     selection is None)
+        return kernels.replace_slots_at(pointers(self.rng["replace"]),
+                                        np.array(sel, dtype=np.float64),
+                                        side.cfg.replacement_size, code, fits, take,
+                                        selection is None)
 
     def _insert(self, log: EpochLog, side: Side, genome, ident: int, parents, record,
                 selection: np.ndarray | None = None, fit: float | None = None,

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from coevo.fastrng import pointers
 from coevo.pools import kernels
 from coevo.registry import Registry
 
@@ -114,7 +115,7 @@ class Sampler:
         """:meth:`draw_rows` as an ``(rows, k)`` array of pool slots, for the ``uniform``
         rule alone (the same draws); None for the other rules (nothing drawn)."""
         if self.names == ("uniform",) and len(fitness):
-            return kernels.uniform_rows(rng, len(fitness), k, rows)
+            return kernels.uniform_rows_at(pointers(rng), len(fitness), k, rows)
         return None
 
     def draw_rows(self, rng: np.random.Generator, fitness: np.ndarray, hof_size: int,
@@ -122,7 +123,7 @@ class Sampler:
         """``rows`` calls of :meth:`draw`, one after another; the ``uniform`` rule alone in
         one compiled call (``kernels.uniform_rows``: the same draws)."""
         if self.names == ("uniform",) and len(fitness):
-            picks = kernels.uniform_rows(rng, len(fitness), k, rows).tolist()
+            picks = kernels.uniform_rows_at(pointers(rng), len(fitness), k, rows).tolist()
             return [[("pool", j) for j in row] for row in picks]
         return [self.draw(rng, fitness, hof_size, k) for _ in range(rows)]
 

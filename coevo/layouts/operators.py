@@ -23,6 +23,7 @@ from collections import Counter
 import numpy as np
 
 from coevo import limits
+from coevo.fastrng import pointers
 from coevo.layouts import compiled
 from coevo.layouts.genome import Layout, LayoutConfig
 from coevo.layouts.validity import check_layout
@@ -64,7 +65,7 @@ def random_segment(rng: np.random.Generator, cfg: LayoutConfig) -> np.ndarray:
     direction uniform, midpoint uniform over the places where it fits (compiled:
     :func:`coevo.layouts.compiled.random_segment`)."""
     seg = np.empty(4, dtype=np.float64)
-    if not compiled.random_segment(compiled.pointers(rng), params(cfg), seg):
+    if not compiled.random_segment(pointers(rng), params(cfg), seg):
         raise _no_segment(cfg)
     return seg
 
@@ -108,7 +109,7 @@ def random_layout(rng: np.random.Generator, cfg: LayoutConfig) -> tuple[Layout, 
             segs = np.array([r[0] for r in rows]).reshape(-1, 4)
             layout = _with_motion(segs, np.array([r[1] for r in rows]).reshape(-1, 8))
         else:
-            segs, ok = compiled.random_segments(compiled.pointers(rng), params(cfg), k)
+            segs, ok = compiled.random_segments(pointers(rng), params(cfg), k)
             if not ok:
                 raise _no_segment(cfg)
             layout = Layout._checked(segs)
@@ -183,7 +184,7 @@ def vary(rng: np.random.Generator, mother: Layout, father: Layout,
     """
     if cfg.moving or mother.motion is not None or father.motion is not None:
         return _vary_moving(rng, mother, father, cfg)
-    p, ptrs = params(cfg), compiled.pointers(rng)
+    p, ptrs = params(cfg), pointers(rng)
     segs, status, theta, cx, cy = compiled.vary_static(ptrs, mother.segments, father.segments,
                                                        p, compiled.MARGIN)
     if status == compiled.CROSSOVER_IN_NUMPY:

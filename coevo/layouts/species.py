@@ -8,6 +8,7 @@ from collections import Counter
 
 import numpy as np
 
+from coevo.fastrng import pointers
 from coevo.layouts.genome import Layout, LayoutConfig
 from coevo.layouts.operators import breed_layout, random_layout, random_starts
 from coevo.pools import kernels
@@ -57,12 +58,13 @@ class LayoutSpecies:
         code = kernels.SELECT_CODES.get(self.pool_cfg.selection)
         if code is not None:
             pf = np.ascontiguousarray(pf, dtype=np.float64)
+            ptrs = pointers(rng)
         for i in range(n):
             if code is None:
                 a = self._select(rng, pf, tsize)
                 b = self._select(rng, pf, tsize)
             else:  # the same draws, one compiled call
-                a, b = kernels.select_pair(rng, pf, tsize, code)
+                a, b = kernels.select_pair_at(ptrs, pf, tsize, code)
             kid, rej = breed_layout(rng, pool.genomes[a], pool.genomes[b], self.genome,
                                     forbidden)
             rejections.update(rej)

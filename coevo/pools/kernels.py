@@ -14,6 +14,8 @@ import math
 import numba as nb
 import numpy as np
 
+from coevo.fastrng import generator
+
 _JIT = {"cache": True, "nogil": True}
 
 #: rule codes of the compiled rules, by the registered names
@@ -116,3 +118,22 @@ def uniform_rows(rng, n_pool, k, rows):
             out[r, m] = pick
             m += 1
     return out
+
+
+# -- the same, taking the generator as its pointers (coevo.fastrng: no unboxing per call) --
+@nb.njit(**_JIT)
+def select_pair_at(ptrs, fitness, size, code):
+    """:func:`select_pair` on ``generator(ptrs)``: the same draws."""
+    return select_pair(generator(ptrs), fitness, size, code)
+
+
+@nb.njit(**_JIT)
+def replace_slots_at(ptrs, fitness, size, code, fits, take, update):
+    """:func:`replace_slots` on ``generator(ptrs)``: the same draws."""
+    return replace_slots(generator(ptrs), fitness, size, code, fits, take, update)
+
+
+@nb.njit(**_JIT)
+def uniform_rows_at(ptrs, n_pool, k, rows):
+    """:func:`uniform_rows` on ``generator(ptrs)``: the same draws."""
+    return uniform_rows(generator(ptrs), n_pool, k, rows)
