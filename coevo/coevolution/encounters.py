@@ -84,15 +84,11 @@ class Encounters:
         ci, li = pairs[:, 0], pairs[:, 1]
         pid = np.fromiter((i for i, _ in programs), np.int64, len(programs))
         lid = np.fromiter((i for i, _ in layouts), np.int64, len(layouts))
-        seg_list, mot_list = [], []
-        origin = np.empty((len(layouts), 2), dtype=np.float64)
-        own = False
-        for k, (ident, lay) in enumerate(layouts):
-            segs, mot, org = self._course(ident, lay)
-            seg_list.append(segs)
-            mot_list.append(mot)
-            origin[k] = org
-            own = own or lay.starts is not None
+        courses = [self._course(ident, lay) for ident, lay in layouts]
+        seg_list = [c[0] for c in courses]
+        mot_list = [c[1] for c in courses]
+        origin = np.array([c[2] for c in courses], dtype=np.float64).reshape(-1, 2)
+        own = any(lay.starts is not None for _, lay in layouts)
         if own:
             pose = np.array([self._starts_of(layouts[j][1])[s]
                              for j, s in zip(li.tolist(), starts.tolist(), strict=True)],

@@ -138,6 +138,24 @@ class Side:
         self.store.append(record)
         self._place(ident, len(self.pool) - 1)
 
+    def replace_in_order(self, slots: np.ndarray, genomes: list, idents: list[int],
+                         opponents: np.ndarray, scores: np.ndarray,
+                         fitness: np.ndarray) -> list[int]:
+        """:meth:`replace` of newborn ``i`` in ``slots[i]`` with the record
+        ``(opponents[i], scores[i])`` (``(n, k)`` arrays), one after another; returns the
+        ids replaced (a newborn replaced by a later one of the batch among them)."""
+        pool, slot_of, olds = self.pool, self.slot_of, []
+        for slot, genome, ident, fit in zip(slots.tolist(), genomes, idents,
+                                            fitness.tolist(), strict=True):
+            old = pool.ids[slot]
+            del slot_of[old]
+            self.slot_by_id[old] = -1
+            pool.replace(slot, genome, ident, fit)
+            self._place(ident, slot)
+            olds.append(old)
+        self.store.set_rows(slots, opponents, scores)
+        return olds
+
     def replace(self, slot: int, genome, ident: int, record, fitness: float) -> int:
         """Put a newborn in ``slot``; ``record``: see :meth:`Records.set`."""
         old = self.pool.ids[slot]
@@ -387,7 +405,12 @@ class Coevolution:
         replaced = []
         first_birth = me.births
         opp_arr = np.asarray(opp_ids, dtype=np.int64)
-        for i in range(n):
+        in_order = slots is not None and bool(take.all())
+        if in_order:  # the loop below, in one call
+            replaced = me.replace_in_order(slots, kids, ids, opp_arr.reshape(n, k),
+                                           mine.reshape(n, k), fits)
+            me.births += n
+        for i in range(0 if in_order else n):
             record = (opp_arr[i * k:(i + 1) * k], mine[i * k:(i + 1) * k])
             fit = float(fits[i])
             if not take[i]:

@@ -127,6 +127,19 @@ class Records:
             self.scores[slot, :k] = scores
         self._n[slot] = k
 
+    def set_rows(self, slots: np.ndarray, opponents: np.ndarray, scores: np.ndarray) -> None:
+        """:meth:`set` of ``(opponents[i], scores[i])`` in ``slots[i]`` for each ``i`` in
+        order (``(n, k)`` arrays): a slot given twice holds its last row."""
+        slots = np.asarray(slots, dtype=np.int64)
+        k = scores.shape[1]
+        self._fit(self.size, k)
+        uniq, where = np.unique(slots[::-1], return_index=True)
+        last = len(slots) - 1 - where
+        if k:
+            self.opponents[uniq, :k] = opponents[last]
+            self.scores[uniq, :k] = scores[last]
+        self._n[uniq] = k
+
     def record(self, slot: int) -> list[tuple[int, float]]:
         k = int(self._n[slot])
         return list(zip(self.opponents[slot, :k].tolist(), self.scores[slot, :k].tolist(),

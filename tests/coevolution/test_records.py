@@ -110,3 +110,23 @@ def test_opponents_as_slots_are_the_opponents_as_pairs(n, k, size, r, seed):
     w = np.asarray(which, dtype=np.int64)
     assert np.array_equal(pairs[:, r], w[:, 0]) and np.array_equal(pairs[:, 1 - r], w[:, 1])
     assert opp_ids == [oid for row in rows for oid, _ in row]
+
+
+@settings(max_examples=100, deadline=None)
+@given(st.integers(1, 20), st.integers(0, 5), st.integers(2, 12), st.integers(0, 2**32 - 1))
+def test_set_rows_is_set_in_order(n, k, size, seed):
+    """Rows set at once leave what setting them one after another leaves (a slot given
+    twice: its last row)."""
+    rng = np.random.default_rng(seed)
+    a, b = Records(), Records()
+    for _ in range(size):
+        rec = [(int(o), float(v)) for o, v in zip(rng.integers(0, 99, 3), rng.random(3),
+                                                  strict=True)]
+        a.append(rec)
+        b.append(rec)
+    slots = rng.integers(0, size, n)
+    opp, val = rng.integers(0, 99, (n, k)), rng.random((n, k))
+    for i in range(n):
+        a.set(int(slots[i]), (opp[i], val[i]))
+    b.set_rows(slots, opp, val)
+    assert [a.record(s) for s in range(size)] == [b.record(s) for s in range(size)]
