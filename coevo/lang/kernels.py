@@ -780,11 +780,307 @@ def compile_run(op, arity, value, size):
 
 
 @nb.njit(**_JIT)
+def _fold_marks(op, arity, value, size, res, kop, val, sstack, pstack, vstack):
+    """:func:`subtree_sizes` and :func:`fold_pure`'s analysis in one right-to-left pass, the
+    folded program left in place rather than copied out: ``size`` the subtree sizes,
+    ``val[i]`` the value of a pure subtree (its folded constant), ``kop[i]`` the opcode node
+    ``i`` has after folding (CONST if pure), and ``res[i]`` the node that stands at ``i``'s
+    place in the folded program (``i`` itself, or for an ``iflte`` with a static branch
+    that is not pure, that branch's ``res``). The arithmetic is :func:`fold_pure`'s, in its
+    order; ``sstack``, ``pstack`` and ``vstack`` (``n + 1`` slots) hold the sizes,
+    purities and values of the subtrees to the right, top last."""
+    n = op.shape[0]
+    sp = 0
+    for i in range(n - 1, -1, -1):
+        o = op[i]
+        k = arity[i]
+        s = 1
+        for a in range(1, k + 1):
+            s += sstack[sp - a]
+        pure = True
+        r = i
+        if o == oc.LOOK or o == oc.TURN:
+            pure = False
+        elif o == oc.IFLTE:
+            if pstack[sp - 1] != 0 and pstack[sp - 2] != 0:
+                jc = i + 1 + sstack[sp - 1] + sstack[sp - 2]
+                if vstack[sp - 1] <= vstack[sp - 2]:
+                    pure = pstack[sp - 3] != 0
+                    if not pure:
+                        r = res[jc]
+                else:
+                    pure = pstack[sp - 4] != 0
+                    if not pure:
+                        r = res[jc + sstack[sp - 3]]
+            else:
+                pure = False
+        else:
+            for a in range(1, k + 1):
+                if pstack[sp - a] == 0:
+                    pure = False
+        # the arguments, first to last, are vstack[sp - 1], vstack[sp - 2], ...
+        v = 0.0
+        if not pure:
+            v = 0.0
+        elif o == oc.CONST:
+            v = value[i]
+        elif o == oc.ADD:
+            if k == 0:
+                v = 0.0
+            else:
+                v = vstack[sp - 1]
+                for a in range(2, k + 1):
+                    v += vstack[sp - a]
+        elif o == oc.SUB:
+            if k == 1:
+                v = -vstack[sp - 1]
+            else:
+                v = vstack[sp - 1]
+                for a in range(2, k + 1):
+                    v -= vstack[sp - a]
+        elif o == oc.MUL:
+            if k == 0:
+                v = 1.0
+            else:
+                v = vstack[sp - 1]
+                for a in range(2, k + 1):
+                    v *= vstack[sp - a]
+        elif o == oc.DIV:
+            b = vstack[sp - 2]
+            v = 1.0 if b == 0.0 else vstack[sp - 1] / b
+        elif o == oc.ABS:
+            v = abs(vstack[sp - 1])
+        elif o == oc.IFLTE:
+            v = vstack[sp - 3] if vstack[sp - 1] <= vstack[sp - 2] else vstack[sp - 4]
+        sp -= k
+        sstack[sp] = s
+        pstack[sp] = 1 if pure else 0
+        vstack[sp] = v
+        sp += 1
+        size[i] = s
+        res[i] = r
+        kop[i] = oc.CONST if pure else o
+        val[i] = v
+
+
+@nb.njit(**_JIT)
+def _compile_marked(arity, size, res, kop, val, cop, cia, cfa, f_node, f_state, f_next, f_a,
+                    f_b):
+    """:func:`compile_run` of the folded program :func:`_fold_marks` marked, read in place:
+    the same walk, with every node reached through ``res`` (a static branch stands for its
+    ``iflte``), its opcode ``kop`` and its constant ``val``; the children are found by the
+    original sizes. Writes the bytecode into ``cop``, ``cia``, ``cfa`` (``cia`` and ``cfa``
+    zeroed) and returns its length."""
+    top = 0
+    f_node[0], f_state[0], f_next[0], f_a[0], f_b[0] = res[0], 0, res[0] + 1, -1, -1
+    m = 0
+    while top >= 0:
+        i = f_node[top]
+        o = kop[i]
+        k = arity[i]
+        s = f_state[top]
+        child = -1
+        done = False
+        if o == oc.CONST:
+            cop[m] = oc.PUSH
+            cfa[m] = val[i]
+            m += 1
+            done = True
+        elif o == oc.LOOK or o == oc.TURN or o == oc.ABS:  # one argument
+            a = res[i + 1]
+            if s == 0 and o != oc.ABS and kop[a] == oc.CONST:
+                cop[m] = oc.LOOKC if o == oc.LOOK else oc.TURNC
+                cfa[m] = val[a]
+                m += 1
+                done = True
+            elif s == 0:
+                f_state[top] = 1
+                child = a
+            else:
+                cop[m] = o
+                cia[m] = 1
+                m += 1
+                done = True
+        elif o == oc.DIV:
+            a = i + 1
+            b = a + size[a]
+            a = res[a]
+            b = res[b]
+            if s == 0:
+                if kop[b] == oc.CONST:
+                    f_state[top] = 3
+                    child = a
+                elif kop[a] == oc.CONST:
+                    f_state[top] = 4
+                    child = b
+                else:
+                    f_state[top] = 1
+                    child = a
+            elif s == 1:
+                f_state[top] = 2
+                child = b
+            elif s == 2:
+                cop[m] = oc.DIV
+                cia[m] = 2
+                m += 1
+                done = True
+            else:
+                cop[m] = oc.DIVC if s == 3 else oc.CDIV
+                cfa[m] = val[b] if s == 3 else val[a]
+                m += 1
+                done = True
+        elif (o == oc.ADD or o == oc.SUB or o == oc.MUL) and k >= 1:
+            if k == 1:
+                if s == 0:
+                    f_state[top] = 1
+                    child = res[i + 1]
+                else:
+                    if o == oc.SUB:
+                        cop[m] = oc.NEG
+                        m += 1
+                    done = True
+            elif s == 0:
+                a = i + 1
+                b = a + size[a]
+                ra = res[a]
+                rb = res[b]
+                if kop[ra] == oc.CONST and kop[rb] != oc.CONST:
+                    f_a[top] = _C_FIRST[o]
+                    f_b[top] = ra
+                    f_state[top] = 2
+                    f_next[top] = b + size[b]
+                    child = rb
+                else:
+                    f_state[top] = 1
+                    f_next[top] = b
+                    child = ra
+            else:
+                if f_a[top] >= 0:  # the step of the child just compiled
+                    cop[m] = f_a[top]
+                    cfa[m] = val[f_b[top]] if f_b[top] >= 0 else 0.0
+                    m += 1
+                    f_a[top] = -1
+                while child < 0 and f_state[top] < k:
+                    ch = f_next[top]
+                    f_next[top] += size[ch]
+                    f_state[top] += 1
+                    ch = res[ch]
+                    if kop[ch] == oc.CONST:
+                        cop[m] = _C_LAST[o]
+                        cfa[m] = val[ch]
+                        m += 1
+                    else:
+                        f_a[top] = _TWO[o]
+                        f_b[top] = -1
+                        child = ch
+                done = child < 0
+        elif o == oc.IFLTE:
+            a = i + 1
+            b = a + size[a]
+            c = b + size[b]
+            d = c + size[c]
+            a = res[a]
+            b = res[b]
+            c = res[c]
+            d = res[d]
+            if s == 0:
+                if kop[a] == oc.LOOK and kop[res[a + 1]] == oc.CONST and kop[b] == oc.CONST:
+                    f_a[top] = m
+                    cop[m] = oc.LOOKCJ
+                    cfa[m] = val[res[a + 1]]
+                    cop[m + 1] = oc.JMP  # the slot of the second constant; never run
+                    cia[m + 1] = m + 2
+                    cfa[m + 1] = val[b]
+                    m += 2
+                    s = 5
+                elif kop[b] == oc.CONST and kop[a] != oc.CONST:
+                    f_state[top] = 3
+                    child = a
+                elif kop[a] == oc.CONST and kop[b] != oc.CONST:
+                    f_state[top] = 4
+                    child = b
+                else:
+                    f_state[top] = 1
+                    child = a
+            elif s == 1:
+                f_state[top] = 2
+                child = b
+            elif s == 10:
+                f_b[top] = m
+                cop[m] = oc.JMP
+                m += 1
+                cia[f_a[top]] = m
+                f_state[top] = 12
+                child = d
+            elif s == 12:
+                cia[f_b[top]] = m
+                done = True
+            if 2 <= s <= 4:  # both arguments compiled (or one, the other a constant)
+                f_a[top] = m
+                cop[m] = oc.JNLE if s == 2 else (oc.JNLEC if s == 3 else oc.CJNLE)
+                cfa[m] = 0.0 if s == 2 else (val[b] if s == 3 else val[a])
+                m += 1
+                s = 5
+            if s == 5:  # the comparison is compiled: the then-branch
+                if kop[c] == oc.CONST:  # PUSHJ: the then-branch and its jump in one
+                    f_b[top] = m
+                    cop[m] = oc.PUSHJ
+                    cfa[m] = val[c]
+                    m += 1
+                    cia[f_a[top]] = m
+                    f_state[top] = 12
+                    child = d
+                else:
+                    f_state[top] = 10
+                    child = c
+        else:  # + and * of no argument (folded before this, kept for completeness)
+            cop[m] = o
+            cia[m] = k
+            m += 1
+            done = True
+        if done:
+            top -= 1
+        elif child >= 0:
+            top += 1
+            f_node[top], f_state[top], f_next[top], f_a[top], f_b[top] = child, 0, child + 1, -1, -1
+    # thread jumps to unconditional jumps (never to a PUSHJ: it pushes)
+    for p in range(m):
+        q = cop[p]
+        if q == oc.JMP or q == oc.JNLE or q == oc.JNLEC or q == oc.CJNLE or q == oc.PUSHJ \
+                or q == oc.LOOKCJ:
+            t = cia[p]
+            while t < m and cop[t] == oc.JMP:
+                t = cia[t]
+            cia[p] = t
+    return m
+
+
+@nb.njit(**_JIT)
 def run_bytecode(op, arity, value):
     """``(size, cop, cia, cfa)``: the subtree sizes and the bytecode the engine runs: the
     program with its pure subtrees folded and its static branches selected
-    (:func:`fold_pure`), compiled with superinstructions (:func:`compile_run`)."""
-    size = subtree_sizes(arity)
-    f_op, f_ar, f_val = fold_pure(op, arity, value, size)
-    cop, cia, cfa = compile_run(f_op, f_ar, f_val, subtree_sizes(f_ar))
-    return size, cop, cia, cfa
+    (:func:`fold_pure`), compiled with superinstructions (:func:`compile_run`).
+
+    It runs once per offspring, so it is those steps fused: one right-to-left pass for the
+    sizes and the folding (:func:`_fold_marks`), then the compiler walking the folded
+    program in place (:func:`_compile_marked`), with the temporaries in two scratch
+    arrays; the result is the step-by-step pipeline's, bit for bit (the tests hold it to a
+    frozen copy of that pipeline)."""
+    n = op.shape[0]
+    size = np.empty(n, np.int32)
+    iw = np.empty(7 * n + 5, np.int32)  # integer scratch, sliced below
+    fw = np.empty(2 * n + 1, np.float64)
+    res = iw[:n]
+    kop = iw[n:2 * n]
+    sstack = iw[2 * n:3 * n + 1]
+    pstack = iw[3 * n + 1:4 * n + 2]
+    val = fw[:n]
+    _fold_marks(op, arity, value, size, res, kop, val, sstack, pstack, fw[n:])
+    # the compiler's frames reuse the stacks' slots (free again) and the rest
+    cop = np.empty(2 * n + 2, np.int32)
+    cia = np.zeros(2 * n + 2, np.int32)
+    cfa = np.zeros(2 * n + 2, np.float64)
+    m = _compile_marked(arity, size, res, kop, val, cop, cia, cfa, iw[2 * n:3 * n + 1],
+                        iw[3 * n + 1:4 * n + 2], iw[4 * n + 2:5 * n + 3],
+                        iw[5 * n + 3:6 * n + 4], iw[6 * n + 4:7 * n + 5])
+    return size, cop[:m], cia[:m], cfa[:m]
