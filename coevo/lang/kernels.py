@@ -790,77 +790,118 @@ def _fold_marks(op, arity, value, size, res, kop, val, sstack, pstack, vstack):
     order; ``sstack``, ``pstack`` and ``vstack`` (``n + 1`` slots) hold the sizes,
     purities and values of the subtrees to the right, top last."""
     n = op.shape[0]
-    sp = 0
+    sp = 0  # the stacks' slots: the subtrees to the right, the first argument on top
     for i in range(n - 1, -1, -1):
         o = op[i]
+        if o == oc.CONST:  # half the nodes: nothing to pop
+            v = value[i]
+            sstack[sp] = 1
+            pstack[sp] = 1
+            vstack[sp] = v
+            sp += 1
+            size[i] = 1
+            res[i] = i
+            kop[i] = oc.CONST
+            val[i] = v
+            continue
+        res[i] = i
+        if o == oc.LOOK or o == oc.TURN:
+            s = sstack[sp - 1] + 1
+            sstack[sp - 1] = s
+            pstack[sp - 1] = 0
+            size[i] = s
+            kop[i] = o
+            continue
+        if o == oc.ABS:
+            s = sstack[sp - 1] + 1
+            sstack[sp - 1] = s
+            size[i] = s
+            if pstack[sp - 1] != 0:
+                v = abs(vstack[sp - 1])
+                vstack[sp - 1] = v
+                val[i] = v
+                kop[i] = oc.CONST
+            else:
+                kop[i] = o
+            continue
+        if o == oc.DIV:
+            s = sstack[sp - 1] + sstack[sp - 2] + 1
+            sp -= 1
+            sstack[sp - 1] = s
+            size[i] = s
+            if pstack[sp] != 0 and pstack[sp - 1] != 0:
+                b = vstack[sp - 1]
+                v = 1.0 if b == 0.0 else vstack[sp] / b
+                vstack[sp - 1] = v
+                val[i] = v
+                kop[i] = oc.CONST
+            else:
+                pstack[sp - 1] = 0
+                kop[i] = o
+            continue
+        if o == oc.IFLTE:
+            s1 = sstack[sp - 1]
+            s = s1 + sstack[sp - 2] + sstack[sp - 3] + sstack[sp - 4] + 1
+            size[i] = s
+            pure = False
+            if pstack[sp - 1] != 0 and pstack[sp - 2] != 0:
+                jc = i + 1 + s1 + sstack[sp - 2]
+                if vstack[sp - 1] <= vstack[sp - 2]:  # the branch taken, and its value
+                    t = sp - 3
+                else:
+                    t = sp - 4
+                    jc += sstack[sp - 3]
+                pure = pstack[t] != 0
+                if pure:
+                    v = vstack[t]
+                    vstack[sp - 4] = v
+                    val[i] = v
+                else:
+                    res[i] = res[jc]
+            sp -= 3
+            sstack[sp - 1] = s
+            pstack[sp - 1] = 1 if pure else 0
+            kop[i] = oc.CONST if pure else o
+            continue
+        # + - * of any number of arguments, first to last vstack[sp - 1], vstack[sp - 2], ...
         k = arity[i]
         s = 1
+        pure = True
         for a in range(1, k + 1):
             s += sstack[sp - a]
-        pure = True
-        r = i
-        if o == oc.LOOK or o == oc.TURN:
-            pure = False
-        elif o == oc.IFLTE:
-            if pstack[sp - 1] != 0 and pstack[sp - 2] != 0:
-                jc = i + 1 + sstack[sp - 1] + sstack[sp - 2]
-                if vstack[sp - 1] <= vstack[sp - 2]:
-                    pure = pstack[sp - 3] != 0
-                    if not pure:
-                        r = res[jc]
-                else:
-                    pure = pstack[sp - 4] != 0
-                    if not pure:
-                        r = res[jc + sstack[sp - 3]]
-            else:
+            if pstack[sp - a] == 0:
                 pure = False
-        else:
-            for a in range(1, k + 1):
-                if pstack[sp - a] == 0:
-                    pure = False
-        # the arguments, first to last, are vstack[sp - 1], vstack[sp - 2], ...
         v = 0.0
-        if not pure:
-            v = 0.0
-        elif o == oc.CONST:
-            v = value[i]
-        elif o == oc.ADD:
-            if k == 0:
-                v = 0.0
+        if pure:
+            if o == oc.ADD:
+                if k == 0:
+                    v = 0.0
+                else:
+                    v = vstack[sp - 1]
+                    for a in range(2, k + 1):
+                        v += vstack[sp - a]
+            elif o == oc.SUB:
+                if k == 1:
+                    v = -vstack[sp - 1]
+                else:
+                    v = vstack[sp - 1]
+                    for a in range(2, k + 1):
+                        v -= vstack[sp - a]
             else:
-                v = vstack[sp - 1]
-                for a in range(2, k + 1):
-                    v += vstack[sp - a]
-        elif o == oc.SUB:
-            if k == 1:
-                v = -vstack[sp - 1]
-            else:
-                v = vstack[sp - 1]
-                for a in range(2, k + 1):
-                    v -= vstack[sp - a]
-        elif o == oc.MUL:
-            if k == 0:
-                v = 1.0
-            else:
-                v = vstack[sp - 1]
-                for a in range(2, k + 1):
-                    v *= vstack[sp - a]
-        elif o == oc.DIV:
-            b = vstack[sp - 2]
-            v = 1.0 if b == 0.0 else vstack[sp - 1] / b
-        elif o == oc.ABS:
-            v = abs(vstack[sp - 1])
-        elif o == oc.IFLTE:
-            v = vstack[sp - 3] if vstack[sp - 1] <= vstack[sp - 2] else vstack[sp - 4]
+                if k == 0:
+                    v = 1.0
+                else:
+                    v = vstack[sp - 1]
+                    for a in range(2, k + 1):
+                        v *= vstack[sp - a]
+            val[i] = v
         sp -= k
         sstack[sp] = s
         pstack[sp] = 1 if pure else 0
         vstack[sp] = v
         sp += 1
         size[i] = s
-        res[i] = r
         kop[i] = oc.CONST if pure else o
-        val[i] = v
 
 
 @nb.njit(**_JIT)
@@ -869,8 +910,9 @@ def _compile_marked(arity, size, res, kop, val, cop, cia, cfa, f_node, f_state, 
     """:func:`compile_run` of the folded program :func:`_fold_marks` marked, read in place:
     the same walk, with every node reached through ``res`` (a static branch stands for its
     ``iflte``), its opcode ``kop`` and its constant ``val``; the children are found by the
-    original sizes. Writes the bytecode into ``cop``, ``cia``, ``cfa`` (``cia`` and ``cfa``
-    zeroed) and returns its length."""
+    original sizes. Writes the bytecode into ``cop``, ``cia``, ``cfa`` and returns its
+    length; every slot it emits has all three written (an argument it has not is 0, as in
+    :func:`compile_run`'s zeroed arrays), so the arrays need no zeroing."""
     top = 0
     f_node[0], f_state[0], f_next[0], f_a[0], f_b[0] = res[0], 0, res[0] + 1, -1, -1
     m = 0
@@ -883,6 +925,7 @@ def _compile_marked(arity, size, res, kop, val, cop, cia, cfa, f_node, f_state, 
         done = False
         if o == oc.CONST:
             cop[m] = oc.PUSH
+            cia[m] = 0
             cfa[m] = val[i]
             m += 1
             done = True
@@ -890,6 +933,7 @@ def _compile_marked(arity, size, res, kop, val, cop, cia, cfa, f_node, f_state, 
             a = res[i + 1]
             if s == 0 and o != oc.ABS and kop[a] == oc.CONST:
                 cop[m] = oc.LOOKC if o == oc.LOOK else oc.TURNC
+                cia[m] = 0
                 cfa[m] = val[a]
                 m += 1
                 done = True
@@ -899,6 +943,7 @@ def _compile_marked(arity, size, res, kop, val, cop, cia, cfa, f_node, f_state, 
             else:
                 cop[m] = o
                 cia[m] = 1
+                cfa[m] = 0.0
                 m += 1
                 done = True
         elif o == oc.DIV:
@@ -922,10 +967,12 @@ def _compile_marked(arity, size, res, kop, val, cop, cia, cfa, f_node, f_state, 
             elif s == 2:
                 cop[m] = oc.DIV
                 cia[m] = 2
+                cfa[m] = 0.0
                 m += 1
                 done = True
             else:
                 cop[m] = oc.DIVC if s == 3 else oc.CDIV
+                cia[m] = 0
                 cfa[m] = val[b] if s == 3 else val[a]
                 m += 1
                 done = True
@@ -937,6 +984,8 @@ def _compile_marked(arity, size, res, kop, val, cop, cia, cfa, f_node, f_state, 
                 else:
                     if o == oc.SUB:
                         cop[m] = oc.NEG
+                        cia[m] = 0
+                        cfa[m] = 0.0
                         m += 1
                     done = True
             elif s == 0:
@@ -957,6 +1006,7 @@ def _compile_marked(arity, size, res, kop, val, cop, cia, cfa, f_node, f_state, 
             else:
                 if f_a[top] >= 0:  # the step of the child just compiled
                     cop[m] = f_a[top]
+                    cia[m] = 0
                     cfa[m] = val[f_b[top]] if f_b[top] >= 0 else 0.0
                     m += 1
                     f_a[top] = -1
@@ -967,6 +1017,7 @@ def _compile_marked(arity, size, res, kop, val, cop, cia, cfa, f_node, f_state, 
                     ch = res[ch]
                     if kop[ch] == oc.CONST:
                         cop[m] = _C_LAST[o]
+                        cia[m] = 0
                         cfa[m] = val[ch]
                         m += 1
                     else:
@@ -987,6 +1038,7 @@ def _compile_marked(arity, size, res, kop, val, cop, cia, cfa, f_node, f_state, 
                 if kop[a] == oc.LOOK and kop[res[a + 1]] == oc.CONST and kop[b] == oc.CONST:
                     f_a[top] = m
                     cop[m] = oc.LOOKCJ
+                    cia[m] = 0
                     cfa[m] = val[res[a + 1]]
                     cop[m + 1] = oc.JMP  # the slot of the second constant; never run
                     cia[m + 1] = m + 2
@@ -1008,6 +1060,8 @@ def _compile_marked(arity, size, res, kop, val, cop, cia, cfa, f_node, f_state, 
             elif s == 10:
                 f_b[top] = m
                 cop[m] = oc.JMP
+                cia[m] = 0
+                cfa[m] = 0.0
                 m += 1
                 cia[f_a[top]] = m
                 f_state[top] = 12
@@ -1018,6 +1072,7 @@ def _compile_marked(arity, size, res, kop, val, cop, cia, cfa, f_node, f_state, 
             if 2 <= s <= 4:  # both arguments compiled (or one, the other a constant)
                 f_a[top] = m
                 cop[m] = oc.JNLE if s == 2 else (oc.JNLEC if s == 3 else oc.CJNLE)
+                cia[m] = 0
                 cfa[m] = 0.0 if s == 2 else (val[b] if s == 3 else val[a])
                 m += 1
                 s = 5
@@ -1025,6 +1080,7 @@ def _compile_marked(arity, size, res, kop, val, cop, cia, cfa, f_node, f_state, 
                 if kop[c] == oc.CONST:  # PUSHJ: the then-branch and its jump in one
                     f_b[top] = m
                     cop[m] = oc.PUSHJ
+                    cia[m] = 0
                     cfa[m] = val[c]
                     m += 1
                     cia[f_a[top]] = m
@@ -1036,6 +1092,7 @@ def _compile_marked(arity, size, res, kop, val, cop, cia, cfa, f_node, f_state, 
         else:  # + and * of no argument (folded before this, kept for completeness)
             cop[m] = o
             cia[m] = k
+            cfa[m] = 0.0
             m += 1
             done = True
         if done:
@@ -1063,24 +1120,37 @@ def run_bytecode(op, arity, value):
 
     It runs once per offspring, so it is those steps fused: one right-to-left pass for the
     sizes and the folding (:func:`_fold_marks`), then the compiler walking the folded
-    program in place (:func:`_compile_marked`), with the temporaries in two scratch
-    arrays; the result is the step-by-step pipeline's, bit for bit (the tests hold it to a
-    frozen copy of that pipeline)."""
+    program in place (:func:`_compile_marked`). Allocations dominate at these sizes, so
+    there are two: one scratch array (float64, its tail viewed as int32) sliced into the
+    temporaries, and one for the four results, sliced likewise. The result is the
+    step-by-step pipeline's, bit for bit (the tests hold it to a frozen copy of it)."""
     n = op.shape[0]
-    size = np.empty(n, np.int32)
-    iw = np.empty(7 * n + 5, np.int32)  # integer scratch, sliced below
-    fw = np.empty(2 * n + 1, np.float64)
-    res = iw[:n]
-    kop = iw[n:2 * n]
-    sstack = iw[2 * n:3 * n + 1]
-    pstack = iw[3 * n + 1:4 * n + 2]
-    val = fw[:n]
-    _fold_marks(op, arity, value, size, res, kop, val, sstack, pstack, fw[n:])
-    # the compiler's frames reuse the stacks' slots (free again) and the rest
-    cop = np.empty(2 * n + 2, np.int32)
-    cia = np.zeros(2 * n + 2, np.int32)
-    cfa = np.zeros(2 * n + 2, np.float64)
-    m = _compile_marked(arity, size, res, kop, val, cop, cia, cfa, iw[2 * n:3 * n + 1],
-                        iw[3 * n + 1:4 * n + 2], iw[4 * n + 2:5 * n + 3],
-                        iw[5 * n + 3:6 * n + 4], iw[6 * n + 4:7 * n + 5])
-    return size, cop[:m], cia[:m], cfa[:m]
+    w = np.empty(10 * n + 8, np.float64)
+    val = w[:n]
+    vstack = w[n:2 * n + 1]
+    w_fa = w[2 * n + 1:4 * n + 3]
+    iw = w[4 * n + 3:].view(np.int32)  # 12 n + 10 slots
+    size = iw[:n]
+    res = iw[n:2 * n]
+    kop = iw[2 * n:3 * n]
+    q = 3 * n
+    r = n + 1  # a stack's or frame array's slots
+    _fold_marks(op, arity, value, size, res, kop, val, iw[q:q + r], iw[q + r:q + 2 * r],
+                vstack)
+    # the compiler's frames reuse the fold's stacks (free again)
+    w_op = iw[q + 5 * r:q + 5 * r + 2 * n + 2]
+    w_ia = iw[q + 5 * r + 2 * n + 2:q + 5 * r + 4 * n + 4]
+    m = _compile_marked(arity, size, res, kop, val, w_op, w_ia, w_fa, iw[q:q + r],
+                        iw[q + r:q + 2 * r], iw[q + 2 * r:q + 3 * r], iw[q + 3 * r:q + 4 * r],
+                        iw[q + 4 * r:q + 5 * r])
+    out = np.empty(m + (2 * m + n + 1) // 2, np.float64)
+    cfa = out[:m]
+    io = out[m:].view(np.int32)
+    cop = io[:m]
+    cia = io[m:2 * m]
+    o_size = io[2 * m:2 * m + n]
+    cfa[:] = w_fa[:m]
+    cop[:] = w_op[:m]
+    cia[:] = w_ia[:m]
+    o_size[:] = size
+    return o_size, cop, cia, cfa
