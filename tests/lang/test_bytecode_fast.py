@@ -18,6 +18,7 @@ from coevo.lang import opcodes as oc
 from coevo.lang.generate import GeneratorConfig, ramped_programs, random_program
 from coevo.lang.program import Program
 from coevo.lang.variation import crossover
+from coevo.limits import TriesExhaustedError
 
 # odd literals: products of the large ones overflow to inf, their differences are nan
 ODD = (0.0, -0.0, 0.01, 2.0, -3.5, 0.5, 1e-300, 5e-324, 1 / 3, 1e300, -1e300, 1.7e308, 15.0)
@@ -45,13 +46,24 @@ def check(p: Program) -> None:
 
 
 @settings(max_examples=60, deadline=None, suppress_health_check=SLOW)
-@given(st.integers(0, 2**32 - 1), st.integers(1, 10), st.sampled_from(FUNC_SETS),
-       st.integers(1, 4), st.lists(st.sampled_from(ODD), min_size=1, max_size=6))
-def test_generated_programs(seed, depth, funcs, variadic, terms):
+@given(st.integers(0, 2**32 - 1), st.integers(1, 5), st.integers(6, 10),
+       st.sampled_from(FUNC_SETS), st.integers(1, 4),
+       st.lists(st.sampled_from(ODD), min_size=1, max_size=6))
+def test_generated_programs(seed, depth, deep, funcs, variadic, terms):
+    """Ramped half-and-half (full trees of arity 4 stay below 400 nodes to depth 5), then
+    deeper grown ones."""
     rng = np.random.default_rng(seed)
     cfg = GeneratorConfig(terminals=tuple(terms), functions=funcs, variadic_arity=variadic,
                           min_depth=1, max_depth=depth, max_size=400)
     for p in ramped_programs(rng, 12, cfg, unique=False):
+        check(p)
+    cfg = GeneratorConfig(terminals=tuple(terms), functions=funcs, variadic_arity=variadic,
+                          min_depth=1, max_depth=deep, max_size=600)
+    for _ in range(6):
+        try:
+            p = random_program(rng, cfg, full=False, max_tries=50)
+        except TriesExhaustedError:  # a function set whose grown trees are mostly huge
+            continue
         check(p)
 
 
