@@ -1120,12 +1120,15 @@ def run_bytecode(op, arity, value):
 
     It runs once per offspring, so it is those steps fused: one right-to-left pass for the
     sizes and the folding (:func:`_fold_marks`), then the compiler walking the folded
-    program in place (:func:`_compile_marked`). Allocations dominate at these sizes, so
-    there are two: one scratch array (float64, its tail viewed as int32) sliced into the
-    temporaries, and one for the four results, sliced likewise. The result is the
+    program in place (:func:`_compile_marked`). Allocations cost as much as a pass at these
+    sizes, so there are two: one scratch array (float64, its tail viewed as int32) sliced
+    into the temporaries, and one for the four results, sliced likewise. The result is the
     step-by-step pipeline's, bit for bit (the tests hold it to a frozen copy of it)."""
     n = op.shape[0]
-    w = np.empty(10 * n + 8, np.float64)
+    cap = 64  # the scratch rounded up to a power of two: the allocator then reuses the
+    while cap < n:  # block freed by the last call (an exact size varies with every call)
+        cap *= 2
+    w = np.empty(10 * cap + 8, np.float64)
     val = w[:n]
     vstack = w[n:2 * n + 1]
     w_fa = w[2 * n + 1:4 * n + 3]
@@ -1149,8 +1152,10 @@ def run_bytecode(op, arity, value):
     cop = io[:m]
     cia = io[m:2 * m]
     o_size = io[2 * m:2 * m + n]
-    cfa[:] = w_fa[:m]
-    cop[:] = w_op[:m]
-    cia[:] = w_ia[:m]
-    o_size[:] = size
+    for j in range(m):
+        cfa[j] = w_fa[j]
+        cop[j] = w_op[j]
+        cia[j] = w_ia[j]
+    for j in range(n):
+        o_size[j] = size[j]
     return o_size, cop, cia, cfa
