@@ -10,9 +10,10 @@ is their product, which a critter maximises by surviving, turning little, and go
 
 from __future__ import annotations
 
+import numba as nb
 import numpy as np
 
-from coevo.engine.trial import STEP_LENGTH
+from coevo.engine.trial import STEP_LENGTH, TURN_LIMIT
 from coevo.registry import Registry
 
 SCORES: Registry = Registry("score")
@@ -47,6 +48,57 @@ def check_score(name: str, cell: float) -> None:
         raise ValueError(f"score: unknown score {name!r}; known: {', '.join(SCORES.names())}")
     if not cell > 0:
         raise ValueError(f"cell must be positive, got {cell}")
+
+
+#: the built-in scores :func:`score_pairs` computes in one compiled call
+PAIR_CODES = {"paper": 0, "coverage": 1, "paper_x_coverage": 2}
+
+
+@nb.njit(cache=True, nogil=True)
+def _score_pairs(steps, sum_abs_turn, sum_turn, cells, step_limit, reach, code, virulence,
+                 out):
+    """``out[:, 0]``: the score ``code`` of each trial, by the numpy formulas' operations
+    in their order (:func:`coevo.engine.trial.trial_score`, :func:`score_coverage`);
+    ``out[:, 1]``: what its layout gains (``coevolution.encounters.layout_score``)."""
+    for i in range(steps.shape[0]):
+        n = steps[i]
+        paper = 0.0
+        if code != 1:
+            if n == 0:
+                excess = 1.0
+                unbalance = 1.0
+            else:
+                full = n * TURN_LIMIT
+                v = sum_abs_turn[i] / full
+                excess = 1.0 - 0.5 * (1.0 if v > 1.0 else v)  # np.minimum (nan stays)
+                v = abs(sum_turn[i]) / full
+                unbalance = 1.0 - 0.5 * (1.0 if v > 1.0 else v)
+            raw = n / step_limit if step_limit else 0.0
+            paper = raw * excess * unbalance
+        cover = 0.0
+        if code != 0 and step_limit != 0:
+            v = (cells[i] - 1) / reach
+            cover = 1.0 if v > 1.0 else v
+        s = paper if code == 0 else cover if code == 1 else paper * cover
+        x = 1.0 - s
+        out[i, 0] = s
+        out[i, 1] = x if virulence >= 1.0 else \
+            2.0 * x / virulence - (x * x) / (virulence * virulence)
+    return out
+
+
+def score_pairs(name: str, res, cell: float, virulence: float) -> np.ndarray:
+    """``(n, 2)``: the score ``name`` of each trial of ``res`` and what its layout gains
+    (``1 - s``, or at ``virulence < 1`` Cartlidge and Bullock's curve): for a built-in
+    score (:data:`PAIR_CODES`), one compiled call giving the numpy path's bits (tested)."""
+    code = PAIR_CODES[name]
+    steps = np.ascontiguousarray(res.steps, dtype=np.int64)
+    reach = res.step_limit * STEP_LENGTH / cell if res.step_limit else 1.0
+    return _score_pairs(steps, np.ascontiguousarray(res.sum_abs_turn, dtype=np.float64),
+                        np.ascontiguousarray(res.sum_turn, dtype=np.float64),
+                        np.ascontiguousarray(res.cells, dtype=np.int64), int(res.step_limit),
+                        float(reach), code, float(virulence),
+                        np.empty((steps.shape[0], 2), np.float64))
 
 
 def score_of(name: str, res, cell: float = 1.0) -> np.ndarray:
