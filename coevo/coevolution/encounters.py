@@ -84,7 +84,8 @@ class Encounters:
         ci, li = pairs[:, 0], pairs[:, 1]
         pid = np.fromiter((i for i, _ in programs), np.int64, len(programs))
         lid = np.fromiter((i for i, _ in layouts), np.int64, len(layouts))
-        courses = [self._course(ident, lay) for ident, lay in layouts]
+        walled = self._walled
+        courses = [walled.get(ident) or self._course(ident, lay) for ident, lay in layouts]
         seg_list = [c[0] for c in courses]
         mot_list = [c[1] for c in courses]
         origin = np.array([c[2] for c in courses], dtype=np.float64).reshape(-1, 2)

@@ -67,17 +67,17 @@ def _distinct_slots(pool: Pool, picks: np.ndarray, r: int):
     pairs ``(n * k, 2)`` (column ``r``: the newborn, the other: the opponent's index) and
     the opponents' ids, newborn by newborn."""
     n, k = picks.shape
-    flat = picks.ravel()
-    slots, first, inverse = np.unique(flat, return_index=True, return_inverse=True)
-    order = np.argsort(first, kind="stable")  # first met first
-    rank = np.empty(len(order), np.int64)
-    rank[order] = np.arange(len(order))
+    flat = picks.ravel().tolist()
+    index: dict[int, int] = {}
+    for s in flat:  # first met first
+        if s not in index:
+            index[s] = len(index)
     ids, genomes = pool.ids, pool.genomes
-    distinct = [(ids[s], genomes[s]) for s in slots[order].tolist()]
+    distinct = [(ids[s], genomes[s]) for s in index]
     pairs = np.empty((n * k, 2), dtype=np.int64)
     pairs[:, r] = np.repeat(np.arange(n, dtype=np.int64), k)
-    pairs[:, 1 - r] = rank[inverse.reshape(-1)]
-    return distinct, pairs, [ids[s] for s in flat.tolist()]
+    pairs[:, 1 - r] = [index[s] for s in flat]
+    return distinct, pairs, [ids[s] for s in flat]
 
 
 @dataclass

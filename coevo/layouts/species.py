@@ -18,6 +18,11 @@ from coevo.pools.selection import SELECTION
 from coevo.pools.species import SPECIES
 
 
+def _json_rows(rows: list[list[float]]) -> str:
+    """``json.dumps(rows)`` for rows of finite floats."""
+    return "[" + ", ".join("[" + ", ".join(map(float.__repr__, r)) + "]" for r in rows) + "]"
+
+
 @SPECIES.register("layout")
 class LayoutSpecies:
     """Layouts of the arena of ``genome`` (a :class:`LayoutConfig`), bred by the selection
@@ -79,6 +84,14 @@ class LayoutSpecies:
                           {"segments": genome.segments.tolist(),
                            "motion": genome.motion.tolist()})
         return {"genome": text, "size": genome.count, "material": genome.material}
+
+    def describe_many(self, genomes: list[Layout]) -> tuple[list, list, list]:
+        """:meth:`describe` of each, as columns (genome, size, material): a static
+        layout's text written as ``json.dumps`` writes a list of lists of finite floats
+        (``repr`` of each, ``", "`` between; tested equal)."""
+        text = [_json_rows(g.segments.tolist()) if g.motion is None
+                else self.describe(g)["genome"] for g in genomes]
+        return text, [g.count for g in genomes], [g.material for g in genomes]
 
     def stats(self, genomes: list[Layout]) -> dict[str, float]:
         return {"mean_size": float(np.mean([g.count for g in genomes])),

@@ -557,3 +557,19 @@ def test_free_area_between_half_the_bound_and_the_bound_is_refused():
     assert 100 < area < 200
     assert check_layout(corner, small) == "free_area"
     assert check_layout(corner, dataclasses.replace(small, min_free_area=area - 1)) is None
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.lists(st.lists(st.one_of(st.floats(-1e6, 1e6),
+                                   st.sampled_from([0.0, -0.0, 1e-310, 5e-324, 40.0])),
+                         min_size=4, max_size=4), max_size=12))
+def test_describe_many_is_describe(rows):
+    """The births table's text of a layout: json.dumps of its segments, whichever way."""
+    from coevo.layouts.species import LayoutSpecies, _json_rows
+
+    assert _json_rows(rows) == json.dumps(rows)
+    lay = Layout(np.array(rows, dtype=np.float64).reshape(-1, 4))
+    sp = LayoutSpecies.__new__(LayoutSpecies)
+    text, size, material = sp.describe_many([lay])
+    d = sp.describe(lay)
+    assert (text[0], size[0], material[0]) == (d["genome"], d["size"], d["material"])
