@@ -138,32 +138,30 @@ class Side:
         self.store.append(record)
         self._place(ident, len(self.pool) - 1)
 
+    def _swap(self, slot: int, genome, ident: int, fitness: float) -> int:
+        """The pool's side of :meth:`replace` (the record is the caller's)."""
+        old = self.pool.ids[slot]
+        del self.slot_of[old]
+        self.slot_by_id[old] = -1
+        self.pool.replace(slot, genome, ident, fitness)
+        self._place(ident, slot)
+        return old
+
     def replace_in_order(self, slots: np.ndarray, genomes: list, idents: list[int],
                          opponents: np.ndarray, scores: np.ndarray,
                          fitness: np.ndarray) -> list[int]:
         """:meth:`replace` of newborn ``i`` in ``slots[i]`` with the record
         ``(opponents[i], scores[i])`` (``(n, k)`` arrays), one after another; returns the
         ids replaced (a newborn replaced by a later one of the batch among them)."""
-        pool, slot_of, olds = self.pool, self.slot_of, []
-        for slot, genome, ident, fit in zip(slots.tolist(), genomes, idents,
-                                            fitness.tolist(), strict=True):
-            old = pool.ids[slot]
-            del slot_of[old]
-            self.slot_by_id[old] = -1
-            pool.replace(slot, genome, ident, fit)
-            self._place(ident, slot)
-            olds.append(old)
+        olds = [self._swap(slot, genome, ident, fit) for slot, genome, ident, fit in
+                zip(slots.tolist(), genomes, idents, fitness.tolist(), strict=True)]
         self.store.set_rows(slots, opponents, scores)
         return olds
 
     def replace(self, slot: int, genome, ident: int, record, fitness: float) -> int:
         """Put a newborn in ``slot``; ``record``: see :meth:`Records.set`."""
-        old = self.pool.ids[slot]
-        del self.slot_of[old]
-        self.slot_by_id[old] = -1
-        self.pool.replace(slot, genome, ident, fitness)
+        old = self._swap(slot, genome, ident, fitness)
         self.store.set(slot, record)
-        self._place(ident, slot)
         return old
 
 
