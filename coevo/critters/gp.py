@@ -138,6 +138,14 @@ def gather_rows(store: tuple[np.ndarray, ...], slots: list[int]) -> tuple[np.nda
     return ops[rows, cols], ars[rows, cols], vals[rows, cols], off
 
 
+def _used_copy(store) -> tuple[np.ndarray, ...]:
+    """A program store's ``(ops, ars, vals, lens)``, copied as wide as its longest row
+    (its rows are twice the size limit wide, for the children to come)."""
+    w = max(int(store.lens.max(initial=0)), 1)
+    return (store.ops[:, :w].copy(), store.ars[:, :w].copy(), store.vals[:, :w].copy(),
+            store.lens.copy())
+
+
 class GPSnapshot:
     """A :meth:`SteadyStateGP.state` whose programs ``slots`` are still rows of a copy of
     the program store (``store``: ``(ops, ars, vals, lens)``; copying the whole arrays is
@@ -418,8 +426,7 @@ class SteadyStateGP:
             "case_score": [c.tolist() for c in self.case_score],
             "rng": [r.bit_generator.state for r in
                     (self.rng_init, self.rng_breed, self.rng_replace)],
-        }, slots, (store.ops.copy(), store.ars.copy(), store.vals.copy(), store.lens.copy())
-            if slots else None)
+        }, slots, _used_copy(store) if slots else None)
 
     def load_state(self, state: dict) -> None:
         self.born = int(state["born"])

@@ -11,6 +11,7 @@ import numba as nb
 import numpy as np
 
 from coevo import limits
+from coevo.fastrng import generator, pointers
 from coevo.lang import opcodes as oc
 from coevo.lang.program import Program
 from coevo.limits import TriesExhaustedError
@@ -68,7 +69,7 @@ def random_tree(rng: np.random.Generator, depth: int, full: bool,
     :func:`random_tree_python` (the same draws from ``rng``, the same tree; tested)."""
     fn_ops, fn_arity, terms, cap = _tables(cfg, depth)
     out = (np.empty(cap, np.int8), np.empty(cap, np.int32), np.empty(cap, np.float64))
-    n = _random_tree(rng, depth, full, fn_ops, fn_arity, terms, out)
+    n = _random_tree_at(pointers(rng), depth, full, fn_ops, fn_arity, terms, out)
     if n < 0:
         raise RuntimeError(f"a tree of depth {depth} outgrew its {cap} nodes")
     return Program(out[0][:n], out[1][:n], out[2][:n])
@@ -199,3 +200,11 @@ def ramped_programs(rng: np.random.Generator, n: int, cfg: GeneratorConfig = Gen
         seen.add(p.text)
         out.append(p)
     return out
+
+
+@nb.njit(cache=True)
+def _random_tree_at(ptrs, depth, full, fn_ops, fn_arity, terms, out):
+    """:func:`_random_tree` on ``generator(ptrs)`` (:mod:`coevo.fastrng`): the same draws,
+    without unboxing the Generator at every tree."""
+    return _random_tree(generator(ptrs), depth, full, fn_ops, fn_arity, terms, out)
+
