@@ -575,211 +575,6 @@ for _o, _cf, _cl, _t in ((oc.ADD, oc.CADD, oc.ADDC, oc.ADD2), (oc.SUB, oc.CSUB, 
 
 
 @nb.njit(**_JIT)
-def compile_run(op, arity, value, size):
-    """The engine's bytecode of a (folded) prefix program: :func:`compile_code` with the
-    superinstructions of :mod:`coevo.lang.opcodes` where they apply, each doing the
-    operations of the plain instructions it replaces in their order:
-
-    * ``look`` and ``turn`` of a constant: LOOKC, TURNC (the constant's finiteness is still
-      checked when the instruction runs, as LOOK and TURN check their argument);
-    * ``+``, ``-``, ``*`` of two or more arguments as a chain of two-argument steps from the
-      first argument (``(a + b) + c``, as the variadic loop), a constant argument folded
-      into its step (ADDC, or CADD when the constant is the first argument and the second
-      is computed: ``c + b``, the same operands in the same order); ``+`` and ``*`` of one
-      argument are that argument (no instruction), ``-`` of one its negation (NEG);
-    * ``%`` with a constant divisor or dividend: DIVC, CDIV (still protected);
-    * ``iflte`` with a constant ``b`` or ``a``: JNLEC, CJNLE; with ``a`` a ``look`` of a
-      constant and ``b`` a constant: LOOKCJ (two slots); a constant then-branch: PUSHJ.
-
-    The order of the looks and turns that run is the program's (arguments left to right),
-    so the noise draws, numbered by look, are the same. Jumps to jumps are then threaded.
-    """
-    n = op.shape[0]
-    cop = np.empty(2 * n + 2, dtype=np.int32)
-    cia = np.zeros(2 * n + 2, dtype=np.int32)
-    cfa = np.zeros(2 * n + 2, dtype=np.float64)
-    # frames: node, state, next child, two slots (a pending opcode and its constant's
-    # node; or the jump slots to patch)
-    f_node = np.empty(n + 1, dtype=np.int64)
-    f_state = np.empty(n + 1, dtype=np.int64)
-    f_next = np.empty(n + 1, dtype=np.int64)
-    f_a = np.empty(n + 1, dtype=np.int64)
-    f_b = np.empty(n + 1, dtype=np.int64)
-    top = 0
-    f_node[0], f_state[0], f_next[0], f_a[0], f_b[0] = 0, 0, 1, -1, -1
-    m = 0
-    while top >= 0:
-        i = f_node[top]
-        o = op[i]
-        k = arity[i]
-        s = f_state[top]
-        child = -1
-        done = False
-        if o == oc.CONST:
-            cop[m] = oc.PUSH
-            cfa[m] = value[i]
-            m += 1
-            done = True
-        elif o == oc.LOOK or o == oc.TURN or o == oc.ABS:  # one argument
-            if s == 0 and o != oc.ABS and op[i + 1] == oc.CONST:
-                cop[m] = oc.LOOKC if o == oc.LOOK else oc.TURNC
-                cfa[m] = value[i + 1]
-                m += 1
-                done = True
-            elif s == 0:
-                f_state[top] = 1
-                child = i + 1
-            else:
-                cop[m] = o
-                cia[m] = 1
-                m += 1
-                done = True
-        elif o == oc.DIV:
-            a = i + 1
-            b = a + size[a]
-            if s == 0:
-                if op[b] == oc.CONST:
-                    f_state[top] = 3
-                    child = a
-                elif op[a] == oc.CONST:
-                    f_state[top] = 4
-                    child = b
-                else:
-                    f_state[top] = 1
-                    child = a
-            elif s == 1:
-                f_state[top] = 2
-                child = b
-            elif s == 2:
-                cop[m] = oc.DIV
-                cia[m] = 2
-                m += 1
-                done = True
-            else:
-                cop[m] = oc.DIVC if s == 3 else oc.CDIV
-                cfa[m] = value[b] if s == 3 else value[a]
-                m += 1
-                done = True
-        elif (o == oc.ADD or o == oc.SUB or o == oc.MUL) and k >= 1:
-            if k == 1:
-                if s == 0:
-                    f_state[top] = 1
-                    child = i + 1
-                else:
-                    if o == oc.SUB:
-                        cop[m] = oc.NEG
-                        m += 1
-                    done = True
-            elif s == 0:
-                a = i + 1
-                b = a + size[a]
-                if op[a] == oc.CONST and op[b] != oc.CONST:
-                    f_a[top] = _C_FIRST[o]
-                    f_b[top] = a
-                    f_state[top] = 2
-                    f_next[top] = b + size[b]
-                    child = b
-                else:
-                    f_state[top] = 1
-                    f_next[top] = b
-                    child = a
-            else:
-                if f_a[top] >= 0:  # the step of the child just compiled
-                    cop[m] = f_a[top]
-                    cfa[m] = value[f_b[top]] if f_b[top] >= 0 else 0.0
-                    m += 1
-                    f_a[top] = -1
-                while child < 0 and f_state[top] < k:
-                    ch = f_next[top]
-                    f_next[top] += size[ch]
-                    f_state[top] += 1
-                    if op[ch] == oc.CONST:
-                        cop[m] = _C_LAST[o]
-                        cfa[m] = value[ch]
-                        m += 1
-                    else:
-                        f_a[top] = _TWO[o]
-                        f_b[top] = -1
-                        child = ch
-                done = child < 0
-        elif o == oc.IFLTE:
-            a = i + 1
-            b = a + size[a]
-            c = b + size[b]
-            d = c + size[c]
-            if s == 0:
-                if op[a] == oc.LOOK and op[a + 1] == oc.CONST and op[b] == oc.CONST:
-                    f_a[top] = m
-                    cop[m] = oc.LOOKCJ
-                    cfa[m] = value[a + 1]
-                    cop[m + 1] = oc.JMP  # the slot of the second constant; never run
-                    cia[m + 1] = m + 2
-                    cfa[m + 1] = value[b]
-                    m += 2
-                    s = 5
-                elif op[b] == oc.CONST and op[a] != oc.CONST:
-                    f_state[top] = 3
-                    child = a
-                elif op[a] == oc.CONST and op[b] != oc.CONST:
-                    f_state[top] = 4
-                    child = b
-                else:
-                    f_state[top] = 1
-                    child = a
-            elif s == 1:
-                f_state[top] = 2
-                child = b
-            elif s == 10:
-                f_b[top] = m
-                cop[m] = oc.JMP
-                m += 1
-                cia[f_a[top]] = m
-                f_state[top] = 12
-                child = d
-            elif s == 12:
-                cia[f_b[top]] = m
-                done = True
-            if 2 <= s <= 4:  # both arguments compiled (or one, the other a constant)
-                f_a[top] = m
-                cop[m] = oc.JNLE if s == 2 else (oc.JNLEC if s == 3 else oc.CJNLE)
-                cfa[m] = 0.0 if s == 2 else (value[b] if s == 3 else value[a])
-                m += 1
-                s = 5
-            if s == 5:  # the comparison is compiled: the then-branch
-                if op[c] == oc.CONST:  # PUSHJ: the then-branch and its jump in one
-                    f_b[top] = m
-                    cop[m] = oc.PUSHJ
-                    cfa[m] = value[c]
-                    m += 1
-                    cia[f_a[top]] = m
-                    f_state[top] = 12
-                    child = d
-                else:
-                    f_state[top] = 10
-                    child = c
-        else:  # + and * of no argument (folded before this, kept for completeness)
-            cop[m] = o
-            cia[m] = k
-            m += 1
-            done = True
-        if done:
-            top -= 1
-        elif child >= 0:
-            top += 1
-            f_node[top], f_state[top], f_next[top], f_a[top], f_b[top] = child, 0, child + 1, -1, -1
-    # thread jumps to unconditional jumps (never to a PUSHJ: it pushes)
-    for p in range(m):
-        q = cop[p]
-        if q == oc.JMP or q == oc.JNLE or q == oc.JNLEC or q == oc.CJNLE or q == oc.PUSHJ \
-                or q == oc.LOOKCJ:
-            t = cia[p]
-            while t < m and cop[t] == oc.JMP:
-                t = cia[t]
-            cia[p] = t
-    return cop[:m], cia[:m], cfa[:m]
-
-
-@nb.njit(**_JIT)
 def _fold_marks(op, arity, value, size, res, kop, val, sstack, pstack, vstack):
     """:func:`subtree_sizes` and :func:`fold_pure`'s analysis in one right-to-left pass, the
     folded program left in place rather than copied out: ``size`` the subtree sizes,
@@ -907,12 +702,30 @@ def _fold_marks(op, arity, value, size, res, kop, val, sstack, pstack, vstack):
 @nb.njit(**_JIT)
 def _compile_marked(arity, size, res, kop, val, cop, cia, cfa, f_node, f_state, f_next, f_a,
                     f_b):
-    """:func:`compile_run` of the folded program :func:`_fold_marks` marked, read in place:
-    the same walk, with every node reached through ``res`` (a static branch stands for its
-    ``iflte``), its opcode ``kop`` and its constant ``val``; the children are found by the
-    original sizes. Writes the bytecode into ``cop``, ``cia``, ``cfa`` and returns its
-    length; every slot it emits has all three written (an argument it has not is 0, as in
-    :func:`compile_run`'s zeroed arrays), so the arrays need no zeroing."""
+    """The engine's bytecode of the folded program :func:`_fold_marks` marked, read in
+    place: every node reached through ``res`` (a static branch stands for its ``iflte``),
+    its opcode ``kop`` and its constant ``val``; the children found by the original sizes.
+    Writes the bytecode into ``cop``, ``cia``, ``cfa`` and returns its length; every slot
+    it emits has all three written (an argument it has not is 0), so the arrays need no
+    zeroing. It is the plain compilation (:func:`compile_code`) with the superinstructions
+    of :mod:`coevo.lang.opcodes` where they apply, each doing the operations of the plain
+    instructions it replaces in their order (the pipeline before, ``compile_run``, is kept
+    frozen in ``tests/lang/bytecode_ref.py``):
+
+    * ``look`` and ``turn`` of a constant: LOOKC, TURNC (the constant's finiteness is still
+      checked when the instruction runs, as LOOK and TURN check their argument);
+    * ``+``, ``-``, ``*`` of two or more arguments as a chain of two-argument steps from the
+      first argument (``(a + b) + c``, as the variadic loop), a constant argument folded
+      into its step (ADDC, or CADD when the constant is the first argument and the second
+      is computed: ``c + b``, the same operands in the same order); ``+`` and ``*`` of one
+      argument are that argument (no instruction), ``-`` of one its negation (NEG);
+    * ``%`` with a constant divisor or dividend: DIVC, CDIV (still protected);
+    * ``iflte`` with a constant ``b`` or ``a``: JNLEC, CJNLE; with ``a`` a ``look`` of a
+      constant and ``b`` a constant: LOOKCJ (two slots); a constant then-branch: PUSHJ.
+
+    The order of the looks and turns that run is the program's (arguments left to right),
+    so the noise draws, numbered by look, are the same. Jumps to jumps are then threaded.
+    """
     top = 0
     f_node[0], f_state[0], f_next[0], f_a[0], f_b[0] = res[0], 0, res[0] + 1, -1, -1
     m = 0
@@ -1116,7 +929,7 @@ def _compile_marked(arity, size, res, kop, val, cop, cia, cfa, f_node, f_state, 
 def run_bytecode(op, arity, value):
     """``(size, cop, cia, cfa)``: the subtree sizes and the bytecode the engine runs: the
     program with its pure subtrees folded and its static branches selected
-    (:func:`fold_pure`), compiled with superinstructions (:func:`compile_run`).
+    (:func:`fold_pure`), compiled with superinstructions (:func:`_compile_marked`).
 
     It runs once per offspring, so it is those steps fused: one right-to-left pass for the
     sizes and the folding (:func:`_fold_marks`), then the compiler walking the folded

@@ -213,7 +213,7 @@ class Program:
         """The bytecode the engine runs: the program with every subtree that neither looks
         nor turns folded into the constant the interpreter computes for it and every
         ``iflte`` whose comparison is such a subtree replaced by the branch it always takes
-        (``kernels.fold_pure``), compiled with superinstructions (``kernels.compile_run``:
+        (``kernels.fold_pure``), compiled with superinstructions (``kernels.run_bytecode``:
         constants as immediate operands, two-argument arithmetic, fused look-and-branch):
         the same trials as :attr:`code`, bit for bit, in fewer instructions (``brute=True``
         runs :attr:`code`)."""
