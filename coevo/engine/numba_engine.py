@@ -26,6 +26,8 @@ from numba.extending import intrinsic
 
 from coevo.engine.trial import (
     COLLISION,
+    CONTACT_TOLERANCE,
+    END_TOLERANCE,
     ERROR,
     FOG,
     RADIUS,
@@ -47,7 +49,8 @@ _LOOKC, _TURNC, _JNLEC, _CJNLE, _LOOKCJ, _PUSHJ = (oc.LOOKC, oc.TURNC, oc.JNLEC,
 _ADD2, _SUB2, _MUL2, _NEG = oc.ADD2, oc.SUB2, oc.MUL2, oc.NEG
 _ADDC, _CADD, _SUBC, _CSUB, _MULC, _CMUL, _DIVC, _CDIV = (oc.ADDC, oc.CADD, oc.SUBC, oc.CSUB,
                                                           oc.MULC, oc.CMUL, oc.DIVC, oc.CDIV)
-_R2 = RADIUS * RADIUS
+_R2 = (RADIUS - CONTACT_TOLERANCE) ** 2  # the contact rule (trial.py)
+_END = END_TOLERANCE
 _PAD = 16  # doubles: 128 bytes
 _BLOCK = 1  # tasks a worker takes at a time (from a shared counter: see _run_range)
 
@@ -74,13 +77,15 @@ def _ray_one(segs: np.ndarray, i: int, px: float, py: float, dx: float, dy: floa
     denom = dx * sy - dy * sx
     tnum = apx * sy - apy * sx
     unum = apx * dy - apy * dx
+    # ``unum`` is the signed distance of ``a`` from the ray's line (``u`` is a unit vector)
+    # and ``unum - denom`` that of ``b``: an end within _END of the line is on it.
     if denom > 0.0:
-        if tnum >= 0.0 and unum >= 0.0 and unum <= denom:
+        if tnum >= 0.0 and unum >= -_END and unum <= denom + _END:
             return tnum / denom
     elif denom < 0.0:
-        if tnum <= 0.0 and unum <= 0.0 and unum >= denom:
+        if tnum <= 0.0 and unum <= _END and unum >= denom - _END:
             return tnum / denom
-    elif unum == 0.0:
+    elif abs(unum) <= _END:
         # collinear: parallel and on the ray's line; project both ends onto the ray
         ta = apx * dx + apy * dy
         tb = (apx + sx) * dx + (apy + sy) * dy
@@ -118,8 +123,9 @@ def ray_distance(segs: np.ndarray, lo: int, hi: int, px: float, py: float, dx: f
     trajectories are chaotic (one ulp in a look value can become a different path):
     ``d = cross(a - p, s) / cross(u, s)`` for a crossing; for a collinear overlap the nearer
     end, ``max(0, min(dot(a - p, u), dot(b - p, u)))``. Whether the ray crosses a segment is
-    decided by signs (``t >= 0`` and ``0 <= u <= 1`` without dividing), so the one division
-    is paid only for the segments actually met.
+    decided by signs (``t >= 0`` and ``0 <= u <= 1`` without dividing, each end within
+    ``END_TOLERANCE`` of the ray's line counted on it: the endpoint rule, docs/model.md), so
+    the one division is paid only for the segments actually met.
     """
     best = np.inf
     for i in range(lo, hi):
@@ -209,8 +215,9 @@ def collides_on(cur, on, n: int, px: float, py: float) -> bool:
 #   as computed; then the rounding in ``tnum``, ``unum`` and ``denom`` moves the computed
 #   ``d`` by at most about 10 eps |a - p| / THETA, and the point ``p + d u`` lies within
 #   m ~ 1e-11 R of the segment (the perpendicular errors are ~eps R). Registering each
-#   segment in every cell within 2 * margin (margin = 1e-9 R >> m + the DDA's own rounding)
-#   of its bounding box puts it in the cell, as walked, where its computed hit lies.
+#   segment in every cell within 2 * margin (margin = 1e-9 R >> m + the DDA's own rounding,
+#   plus END_TOLERANCE / THETA: the endpoint rule lets a hit fall that far past an end) of its
+#   bounding box puts it in the cell, as walked, where its computed hit lies.
 # * A segment within THETA of parallel may be "hit" anywhere along the ray's line by
 #   rounding (computed ``tnum`` and ``denom`` both noise); those are always tested: every
 #   segment sits in the direction buckets within one bucket of its own (a pseudo-angle of
@@ -291,7 +298,8 @@ def build_broadphase(segs: np.ndarray, seg_off: np.ndarray):
         ymin = min(segs[s0:s1, 1].min(), segs[s0:s1, 3].min())
         ymax = max(segs[s0:s1, 1].max(), segs[s0:s1, 3].max())
         r = 1.0 + max(max(abs(xmin), abs(xmax)), max(abs(ymin), abs(ymax)))
-        margin = 1e-9 * r
+        # the endpoint rule's tolerance moves a hit at most _END / THETA past a segment's end
+        margin = 1e-9 * r + _END / 1.9e-3
         pad = 4.0 * margin
         w = xmax - xmin + 2.0 * pad
         h = ymax - ymin + 2.0 * pad

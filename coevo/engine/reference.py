@@ -31,9 +31,13 @@ How each rule is implemented, and why:
   ``d``, the distance to the nearest meeting, is the project's pinned formula (see
   ``_World.sight``; a collinear overlap meets at its nearer end) and the value
   is ``(1 - d/15)**2`` where ``d < 15``, else 0 (no intersection: 0).
+  Segments are closed, with ends decided by a tolerance (the endpoint rule): a segment whose
+  end lies within ``END_TOLERANCE`` (1e-10) of the ray is met, which Shapely's intersection of
+  the rounded ray can miss; the Numba engine's sign test carries the same tolerance.
 * **One step**: net turn 0; evaluate the program once (an error ends the trial, the step not
   counted); ``abs(net) > 0.075`` is whiplash (step not counted); move 0.5 along the heading;
-  a centre nearer than 0.5 to any segment is a collision (step not counted); otherwise the
+  a centre nearer than 0.5 (less ``CONTACT_TOLERANCE``, 1e-10) to any segment is a collision
+  (step not counted); otherwise the
   step is survived and its net turn goes into the sums and the left/right counts.
 
 * **Coverage** (``Trial.cells``): the poses of the finished trail, start included, mapped to
@@ -67,6 +71,8 @@ from shapely.geometry import LineString, MultiLineString, MultiPoint, Point
 
 from coevo.engine.trial import (
     CELL,
+    CONTACT_TOLERANCE,
+    END_TOLERANCE,
     FOG,
     RADIUS,
     STEP_LENGTH,
@@ -102,6 +108,9 @@ class _World:
         self.pieces = np.array([Point(x1, y1) if (x1, y1) == (x2, y2)
                                 else LineString([(x1, y1), (x2, y2)])
                                 for x1, y1, x2, y2 in self.ends], dtype=object)
+        self.heads = shapely.points(segments[:, :2]) if len(segments) else np.empty(0, object)
+        self.tails = shapely.points(segments[:, 2:]) if len(segments) else np.empty(0, object)
+        self.coincidences = 0  # looks that passed within END_TOLERANCE of a segment's end
 
     def clearance(self, x: float, y: float) -> float:
         """Distance from ``(x, y)`` to the nearest segment (inf in a world without any)."""
@@ -118,16 +127,34 @@ class _World:
         can grow into a different path: for a crossing ``cross(a - p, s) / cross(u, s)``
         (``u`` the unit direction, ``s = b - a``); for an overlap, the distance along the ray
         to its nearer end.
+
+        Segments are closed (the endpoint rule, ``docs/model.md``): a segment whose end lies
+        within ``END_TOLERANCE`` of the ray is met, even where Shapely's intersection of the
+        rounded ray is empty (its far end ``p + FOG u`` is rounded, so an end exactly on the
+        true ray can fall an ulp beside it). Such a look is counted in ``coincidences``: the
+        tests can tell a disagreement at the tolerance's own edge (an end at 1e-10, a
+        measure-zero event) from a bug.
         """
         ray = LineString([(x, y), (x + FOG * dx, y + FOG * dy)])
         hits = shapely.intersection(ray, self.pieces)
+        near_end = (shapely.dwithin(ray, self.heads, END_TOLERANCE)
+                    | shapely.dwithin(ray, self.tails, END_TOLERANCE))
+        if near_end.any():
+            self.coincidences += 1
         best = math.inf
-        for k in np.flatnonzero(~shapely.is_empty(hits)):
+        for k in np.flatnonzero(~shapely.is_empty(hits) | near_end):
             ax, ay, bx, by = self.ends[k]
             hit = hits[k]
             sx, sy = bx - ax, by - ay
             denom = dx * sy - dy * sx
-            if hit.geom_type == "Point" and denom != 0.0:
+            if hit.is_empty:  # an end within the tolerance, beside the rounded ray
+                if denom != 0.0:
+                    d = ((ax - x) * sy - (ay - y) * sx) / denom
+                    if d < 0.0:  # the lines cross behind the critter: not met
+                        continue
+                else:
+                    d = min((ax - x) * dx + (ay - y) * dy, (bx - x) * dx + (by - y) * dy)
+            elif hit.geom_type == "Point" and denom != 0.0:
                 d = ((ax - x) * sy - (ay - y) * sx) / denom
             else:  # an overlap along the ray (a point, where it only touches an end)
                 d = min((cx - x) * dx + (cy - y) * dy
@@ -303,7 +330,8 @@ def trail_cells(trail: np.ndarray, cell: float, origin: tuple[float, float]) -> 
 def simulate_reference(program: Program | str, segments, start,
                        step_limit: int = STEP_LIMIT, *, cell: float = CELL,
                        origin=None, motion=None, sensor_noise: float = 0.0,
-                       motor_noise: float = 0.0, seed: int = 0, key=(0, 0, 0)) -> Trial:
+                       motor_noise: float = 0.0, seed: int = 0, key=(0, 0, 0),
+                       coincidences: list[int] | None = None) -> Trial:
     """Run ``program`` for up to ``step_limit`` steps among ``segments`` from pose ``start``.
 
     ``segments`` is ``(n, 4)`` ``(x1, y1, x2, y2)`` (walls included), ``start`` is
@@ -317,6 +345,9 @@ def simulate_reference(program: Program | str, segments, start,
     ``motion`` ``(n, 8)`` makes segments move and blink; ``sensor_noise`` and ``motor_noise``
     are the standard deviations of the noise, drawn for ``seed`` and the trial's ``key``
     ``(individual, opponent or case, start)`` (see the module's note).
+
+    ``coincidences``, if a list, receives each step whose looks passed within
+    ``END_TOLERANCE`` of a segment's end (see :meth:`_World.sight`).
     """
     if isinstance(program, str):
         program = parse(program)
@@ -344,11 +375,15 @@ def simulate_reference(program: Program | str, segments, start,
         step[0] = t
         critter.net = 0.0
         critter.looks = 0
+        seen = world.coincidences
         try:
             _evaluate(tree, critter)
         except _CritterError:
             cause = "error"
             break
+        finally:
+            if coincidences is not None and world.coincidences > seen:
+                coincidences.append(t)
         if sigma_m > 0.0:
             eps = sigma_m * gauss(seed, k1, k2, k3, t, MOTOR)
             critter.net += eps
@@ -360,7 +395,7 @@ def simulate_reference(program: Program | str, segments, start,
         critter.move()
         if motion is not None:
             world = critter.world = _World(_positions(segs, motion, t + 1.0))
-        if world.clearance(critter.x, critter.y) < RADIUS:
+        if world.clearance(critter.x, critter.y) < RADIUS - CONTACT_TOLERANCE:
             cause = "collision"
             break
         trail.append((critter.x, critter.y, critter.heading))

@@ -18,6 +18,17 @@ RADIUS = 0.5  # the critter is a disk of diameter 1 body length
 TURN_LIMIT = 0.05
 WHIPLASH = 0.075
 FOG = 15.0
+#: The endpoint rule's tolerance (body lengths): segments are closed, and a segment's end this
+#: near a look ray's line (perpendicular distance) is on it, in both engines. It is far above
+#: the rounding of a pose or a direction (~1e-14 at the coordinates the model uses) and far
+#: below any distance the model resolves, so a ray that truly passes through an end is
+#: decided the same way whatever the rounding (docs/model.md, "The endpoint rule").
+END_TOLERANCE = 1e-10
+#: The contact rule's tolerance: a collision is a centre nearer than ``RADIUS -
+#: CONTACT_TOLERANCE`` to a segment, so that a critter that touches a wall at exactly its
+#: radius (common on grid courses: a start 2 from a wall, four half-steps towards it) survives
+#: in both engines, whichever way each one's distance formula rounds.
+CONTACT_TOLERANCE = 1e-10
 #: Default side of the coverage cells (coevolution.md, "Exploratory coverage"), body lengths.
 CELL = 1.0
 
