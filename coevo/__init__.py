@@ -14,7 +14,7 @@ so ``import coevo`` does not pull in pandas.
 
 from coevo import _jitcache
 
-_jitcache.configure()  # before any compiled function is defined (see coevo/_jitcache.py)
+_jitcache.install()  # before any compiled function is defined (see coevo/_jitcache.py)
 
 from coevo.engine import CAUSES, BatchResult, Trial, simulate, simulate_batch  # noqa: E402
 from coevo.lang import Program, ProgramError, ProgramSyntaxError, parse  # noqa: E402

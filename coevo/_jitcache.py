@@ -1,58 +1,190 @@
-"""Numba's disk cache, kept in step with the whole package's source.
+"""Numba's disk cache, keyed on what each kernel is built from.
 
-Numba invalidates a cached function when *its own* file changes, not when a function it
-calls in another file does: after an edit to the engine (``engine/numba_engine.py``) the
-fused births loop (``critters/compiled.py``) kept running the engine it was first compiled
-with, from its cache, on every later run. Its results were the old engine's, bit for bit,
-so nothing failed; after an upgrade that changed the model they would have been wrong.
+Numba's own rule keys a cached function on its file's folder and its file's content. Both are
+wrong for this package: a copy of the same source in another folder (a clone, a sweep
+worker's install, a CI checkout) compiles everything again, and an edit to a function that a
+kernel calls *in another file* (``critters/compiled.py`` inlines the engine of
+``engine/numba_engine.py``) leaves the old machine code in use, bit for bit, with nothing
+failing. The first version of this module named one folder by a digest of every ``.py`` file
+of the package: correct, but any edit anywhere (``cli.py`` included) recompiled every kernel.
 
-So the cache lives in a folder named by a digest of every ``.py`` file of the package:
-``$XDG_CACHE_HOME/coevo/numba/<digest>`` (``~/.cache`` without ``XDG_CACHE_HOME``). Any
-change to the source is a new folder and a fresh compilation. A ``NUMBA_CACHE_DIR`` set by
-the user wins (and with it Numba's own rule). The folder is handed to child processes
-(sweep workers) through the environment, marked as coevo's, so that a child running
-another copy of the package (a benchmark comparing two trees) takes its own.
+So each kernel is cached under the digest of its *closure*: its module's source and the
+source of every module of the package that it imports, transitively (import statements
+anywhere in a module, relative ones included). An edit to a kernel's file, or to a
+module it imports, changes the digest; an edit elsewhere does not; the folder's location
+plays no part. The cache lives in ``$XDG_CACHE_HOME/coevo/numba`` (``~/.cache`` without
+``XDG_CACHE_HOME``), or in ``NUMBA_CACHE_DIR`` when you set one, as
+``<module>/<digest>/``. Several versions of a module keep their own folders, so two trees
+compared in one benchmark do not evict each other.
+
+The rule is installed into Numba (a locator class ahead of Numba's own) when ``coevo`` is
+imported; nothing in ``os.environ`` changes. Files outside the package keep Numba's rules.
 """
 
 from __future__ import annotations
 
+import functools
 import hashlib
 import os
-import sys
+import re
 from pathlib import Path
 
-#: set beside NUMBA_CACHE_DIR when coevo chose it (a child process may choose again)
-_MARK = "COEVO_NUMBA_CACHE"
+from numba.core import caching
+
+ROOT = Path(__file__).resolve().parent
 
 
-def source_digest(root: Path) -> str:
-    """A digest of the names and bytes of every ``.py`` file under ``root``."""
-    h = hashlib.sha256()
+def cache_base() -> Path:
+    """The folder that holds every coevo kernel cache on this machine."""
+    user = os.environ.get("NUMBA_CACHE_DIR")
+    if user:
+        return Path(user)
+    base = os.environ.get("XDG_CACHE_HOME") or str(Path.home() / ".cache")
+    return Path(base) / "coevo" / "numba"
+
+
+def _module_name(root: Path, path: Path) -> str:
+    rel = path.relative_to(root).with_suffix("")
+    parts = [root.name, *rel.parts]
+    if parts[-1] == "__init__":
+        parts.pop()
+    return ".".join(parts)
+
+
+_IMPORT = re.compile(rb"^[ \t]*import[ \t]+([^\n#;]+)", re.M)
+_FROM = re.compile(rb"^[ \t]*from[ \t]+(\.*[\w.]*)[ \t]+import[ \t]+(\([^)]*\)|[^\n#;]+)", re.M)
+
+
+def _imports(source: bytes, name: str, is_package: bool) -> set[str]:
+    """Every module name that ``source`` imports, relative imports resolved against ``name``.
+
+    Read by pattern, not parsed (an ``ast`` walk of the package costs about a second at each
+    start): a line in a docstring that looks like an import only adds a dependency, which
+    costs a recompilation at worst, never a stale kernel."""
+    out: set[str] = set()
+    package = name if is_package else name.rpartition(".")[0]
+    for m in _IMPORT.finditer(source):
+        for part in m.group(1).decode().split(","):
+            if part.split():
+                out.add(part.split()[0])
+    for m in _FROM.finditer(source):
+        mod = m.group(1).decode()
+        dots = len(mod) - len(mod.lstrip("."))
+        if dots:
+            base = package.split(".")
+            base = base[:len(base) - (dots - 1)]
+            mod = ".".join(base + ([mod[dots:]] if mod[dots:] else []))
+        out.add(mod)
+        for part in m.group(2).decode().strip("()").replace("\\", " ").split(","):
+            if part.split():
+                out.add(f"{mod}.{part.split()[0]}")  # the names that are modules count
+    return out
+
+
+@functools.lru_cache(maxsize=8)
+def _graph(root: Path) -> tuple[dict[str, Path], dict[str, frozenset[str]], dict[str, bytes]]:
+    """The package's modules: their files, the package modules each imports, their bytes."""
+    files: dict[str, Path] = {}
     for p in sorted(root.rglob("*.py")):
-        h.update(p.relative_to(root).as_posix().encode())
+        files[_module_name(root, p)] = p
+    deps: dict[str, frozenset[str]] = {}
+    data: dict[str, bytes] = {}
+    for name, p in files.items():
+        data[name] = p.read_bytes()
+        found = _imports(data[name], name, p.name == "__init__.py")
+        # a package's __init__ runs first but gives a module only the names it imports from
+        # it, which ``found`` holds (``from coevo.engine import x`` names coevo.engine)
+        deps[name] = frozenset(m for m in found if m in files and m != name)
+    return files, deps, data
+
+
+def closure(root: Path, module: str) -> list[str]:
+    """``module`` and every package module it imports, directly or not (sorted)."""
+    _, deps, _ = _graph(root)
+    seen = {module}
+    todo = [module]
+    while todo:
+        for m in deps.get(todo.pop(), ()):
+            if m not in seen:
+                seen.add(m)
+                todo.append(m)
+    return sorted(seen)
+
+
+@functools.cache
+def kernel_digest(root: Path, module: str) -> str:
+    """A digest of the names and bytes of ``module``'s closure: what its kernels are built
+    from. Two copies of one source agree, wherever they lie."""
+    files, _, data = _graph(root)
+    h = hashlib.sha256()
+    for m in closure(root, module):
+        h.update(files[m].relative_to(root).as_posix().encode())
         h.update(b"\0")
-        h.update(p.read_bytes())
+        h.update(data[m])
         h.update(b"\0")
     return h.hexdigest()[:16]
 
 
-def cache_dir(root: Path) -> Path:
-    base = os.environ.get("XDG_CACHE_HOME") or str(Path.home() / ".cache")
-    return Path(base) / "coevo" / "numba" / source_digest(root)
+def locator_for(root: Path) -> type:
+    """A Numba cache locator class for the functions defined in the package at ``root``."""
+    root = Path(root).resolve()
+
+    class KernelLocator(caching._CacheLocator):
+        """Caches a function of the package under its module's closure digest."""
+
+        package_root = root
+
+        def __init__(self, py_func, py_file):
+            path = Path(py_file).resolve()
+            self._module = _module_name(root, path)
+            self._digest = kernel_digest(root, self._module)
+            self._lineno = py_func.__code__.co_firstlineno
+            self._path = cache_base() / self._module / self._digest
+
+        def get_cache_path(self) -> str:
+            return str(self._path)
+
+        def get_source_stamp(self) -> str:
+            return self._digest
+
+        def get_disambiguator(self) -> str:
+            return str(self._lineno)
+
+        @classmethod
+        def from_function(cls, py_func, py_file):
+            try:
+                path = Path(py_file).resolve()
+            except (OSError, TypeError):
+                return None
+            if not path.is_file() or not path.is_relative_to(root):
+                return None
+            self = cls(py_func, py_file)
+            try:
+                self.ensure_cache_path()
+            except OSError:
+                return None  # an unwritable cache: Numba's own locators try next
+            return self
+
+    return KernelLocator
 
 
-def configure() -> None:
-    """Point Numba's cache at this source's folder (before any function is compiled),
-    unless the user chose one. Where the folder cannot be made, Numba's default stays."""
-    user = os.environ.get("NUMBA_CACHE_DIR")
-    if user and os.environ.get(_MARK) != user:
-        return
-    try:
-        d = cache_dir(Path(__file__).resolve().parent)
-        d.mkdir(parents=True, exist_ok=True)
-    except OSError:
-        return
-    os.environ["NUMBA_CACHE_DIR"] = os.environ[_MARK] = str(d)
-    numba = sys.modules.get("numba")
-    if numba is not None:  # imported before coevo: its config has read the environment
-        numba.config.CACHE_DIR = str(d)
+def _impl_class():
+    return getattr(caching, "CacheImpl", None) or caching._CacheImpl
+
+
+def install(root: Path = ROOT) -> type:
+    """Put the locator for the package at ``root`` ahead of Numba's own (once per root)."""
+    classes = _impl_class()._locator_classes
+    root = Path(root).resolve()
+    for cls in classes:
+        if getattr(cls, "package_root", None) == root:
+            return cls
+    cls = locator_for(root)
+    classes.insert(0, cls)
+    return cls
+
+
+def cache_dir(module: str) -> Path:
+    """The folder where this source's kernels of ``module`` (``coevo.engine.numba_engine``)
+    are cached."""
+    return cache_base() / module / kernel_digest(ROOT, module)
