@@ -55,7 +55,7 @@ _IMPORT = re.compile(rb"^[ \t]*import[ \t]+([^\n#;]+)", re.M)
 _FROM = re.compile(rb"^[ \t]*from[ \t]+(\.*[\w.]*)[ \t]+import[ \t]+(\([^)]*\)|[^\n#;]+)", re.M)
 
 
-def _imports(source: bytes, name: str, is_package: bool) -> set[str]:
+def _imports(source: bytes, name: str, is_package: bool, modules) -> set[str]:
     """Every module name that ``source`` imports, relative imports resolved against ``name``.
 
     Read by pattern, not parsed (an ``ast`` walk of the package costs about a second at each
@@ -74,10 +74,11 @@ def _imports(source: bytes, name: str, is_package: bool) -> set[str]:
             base = package.split(".")
             base = base[:len(base) - (dots - 1)]
             mod = ".".join(base + ([mod[dots:]] if mod[dots:] else []))
-        out.add(mod)
         for part in m.group(2).decode().strip("()").replace("\\", " ").split(","):
             if part.split():
-                out.add(f"{mod}.{part.split()[0]}")  # the names that are modules count
+                # a name that is a module is that module; any other comes from ``mod``
+                out.add(f"{mod}.{part.split()[0]}" if f"{mod}.{part.split()[0]}" in modules
+                        else mod)
     return out
 
 
@@ -91,9 +92,10 @@ def _graph(root: Path) -> tuple[dict[str, Path], dict[str, frozenset[str]], dict
     data: dict[str, bytes] = {}
     for name, p in files.items():
         data[name] = p.read_bytes()
-        found = _imports(data[name], name, p.name == "__init__.py")
+        found = _imports(data[name], name, p.name == "__init__.py", files)
         # a package's __init__ runs first but gives a module only the names it imports from
-        # it, which ``found`` holds (``from coevo.engine import x`` names coevo.engine)
+        # it: ``from coevo.engine import CAUSES`` depends on coevo/engine/__init__.py, ``from
+        # coevo import limits`` only on coevo/limits.py
         deps[name] = frozenset(m for m in found if m in files and m != name)
     return files, deps, data
 
@@ -188,3 +190,20 @@ def cache_dir(module: str) -> Path:
     """The folder where this source's kernels of ``module`` (``coevo.engine.numba_engine``)
     are cached."""
     return cache_base() / module / kernel_digest(ROOT, module)
+
+
+def uncompiled_modules() -> list[str]:
+    """Kernel modules whose kernels this version has not cached yet: the engine on a fresh
+    machine, and any module cached for another version of its source (an edit, an upgrade).
+    A module that has never cached anything here is not listed unless it is the engine."""
+    files, _, data = _graph(ROOT)
+    base = cache_base()
+    out = []
+    for m in files:
+        if b"numba" not in data[m]:
+            continue
+        mine = cache_base() / m / kernel_digest(ROOT, m)
+        ever = (base / m).is_dir()
+        if (ever or m == "coevo.engine.numba_engine") and not any(mine.glob("*.nbi")):
+            out.append(m)
+    return out

@@ -1,5 +1,5 @@
 """The command line: ``coevo run | resume | plot | replay | analyze | evaluate | compare |
-animate | sweep | experiments``. Only this module prints.
+animate | sweep | warmup | experiments``. Only this module prints.
 
 Every command goes through the run-kind registry (:mod:`coevo.runs.kinds`): nothing here
 knows which kinds exist or what files a run folder holds. Every failure a user or the
@@ -37,10 +37,17 @@ Errors are one line, `coevo: error: ...`, with exit status 2."""
 def _progress_bar(total: int, initial: int, desc: str, unit: str):
     from tqdm import tqdm
 
+    from coevo.compile_clock import compile_seconds
+
+    # smoothing 0: the rate is done / elapsed, and the elapsed time leaves the compile out
     bar = tqdm(total=total, initial=initial, desc=desc, unit=unit, dynamic_ncols=True,
-               mininterval=0.5, file=sys.stderr)
+               mininterval=0.5, file=sys.stderr, smoothing=0)
+    seen = [compile_seconds()]
 
     def update(info: dict) -> None:
+        compiling = compile_seconds() - seen[0]
+        seen[0] += compiling
+        bar.start_t += compiling  # the ETA is the run's, not the compiler's
         bar.n = info["done"]
         extra = {"layout_best": f"{info['layout_best']:.3f}"} if "layout_best" in info else {}
         bar.set_postfix(best=f"{info['best']:.4f}", mean=f"{info['mean']:.3f}", **extra,
@@ -66,11 +73,21 @@ def _drive(run) -> None:
     print(f"plot it: coevo plot {run.folder}")
 
 
+def _say_if_cold() -> None:
+    """One line before the first compilation of this version's kernels on this machine."""
+    from coevo.warmup import COLD_SECONDS, cold
+
+    if cold():
+        log.info("compiling kernels, once per version of their source: about %d s on 2 cores "
+                 "(`coevo warmup` does it ahead; the run's clock leaves it out)", COLD_SECONDS)
+
+
 def cmd_run(args) -> int:
     from coevo.runs.folder import RunFolder
     from coevo.runs.kinds import load_experiment, new_run
 
     kind, cfg = load_experiment(args.config, args.seed, args.set or [])
+    _say_if_cold()
     args.folder = RunFolder(args.out or Path("results") / f"{cfg.experiment}-seed{cfg.seed}")
     run = new_run(kind, cfg, args.folder, force=args.force)
     log.info("run %s (seed %d) -> %s", cfg.experiment, cfg.seed, args.folder)
@@ -83,6 +100,7 @@ def cmd_resume(args) -> int:
     from coevo.runs.kinds import close_run, resume_run
 
     args.folder = folder = RunFolder(args.run_dir)
+    _say_if_cold()
     run = resume_run(folder)
     if run.done:
         close_run(run)
@@ -107,6 +125,22 @@ def cmd_replay(args) -> int:
         print(kind.replay_program(cfg, args.target))
     else:
         print(run_kind(DEFAULT_KIND).replay_program(None, args.target))
+    return 0
+
+
+def cmd_warmup(args) -> int:
+    from coevo.warmup import warmup
+
+    w = warmup(args.experiments or None, progress=lambda name: log.info("warming up %s", name))
+    if w.compiled:
+        slowest = sorted(w.compiled, key=lambda c: -c[2])[:5]
+        print(f"compiled {len(w.compiled)} kernels in {w.compile_seconds:.1f} s "
+              f"({w.seconds:.1f} s in all); the slowest:")
+        for name, _, sec in slowest:
+            print(f"  {sec:7.1f} s  {name}")
+    else:
+        print(f"every kernel was already compiled ({w.seconds:.1f} s to run "
+              f"{len(w.experiments)} tiny experiments)")
     return 0
 
 
@@ -322,6 +356,18 @@ def build_parser() -> argparse.ArgumentParser:
     from coevo.studies.command import add_parser as add_sweep
 
     add_sweep(sub)
+
+    wu = sub.add_parser(
+        "warmup", help="compile every kernel ahead (once per version of the source)",
+        formatter_class=fmt,
+        description="Compile the compiled kernels now, by running each shipped experiment "
+        "(or those named)\nfor a few births in a temporary folder, and say how long it "
+        "took. Later runs of this\nversion load them from the disk cache; CI and a sweep's "
+        "workers call it first.\n\nexample:\n  coevo warmup                 all of them\n"
+        "  coevo warmup bilat-pool-1    only what that experiment needs")
+    wu.add_argument("experiments", nargs="*", metavar="EXPERIMENT",
+                    help="shipped experiments (default: all)")
+    wu.set_defaults(fn=cmd_warmup)
 
     ex = sub.add_parser(
         "experiments", help="list the shipped experiments", formatter_class=fmt,

@@ -67,8 +67,9 @@ def test_relative_and_parenthesised_imports_count(tmp_path):
         (pkg / f).write_text("")
     (pkg / "sub" / "w.py").write_text("from . import (\n    y,\n)\nfrom ..x import thing\n"
                                       "from .z import *\n")
-    assert _jitcache.closure(pkg, "rpkg.sub.w") == ["rpkg.sub", "rpkg.sub.w", "rpkg.sub.y",
-                                                    "rpkg.sub.z", "rpkg.x"]
+    # ``from . import y`` needs y, not the package's __init__; ``from ..x import thing`` x
+    assert _jitcache.closure(pkg, "rpkg.sub.w") == ["rpkg.sub.w", "rpkg.sub.y", "rpkg.sub.z",
+                                                    "rpkg.x"]
 
 
 def test_the_package_kernels_depend_on_what_they_inline_and_not_on_the_cli():
@@ -76,7 +77,8 @@ def test_the_package_kernels_depend_on_what_they_inline_and_not_on_the_cli():
     assert "coevo.engine.numba_engine" in fused and "coevo.lang.kernels" in fused
     for module in ("coevo.engine.numba_engine", "coevo.critters.compiled",
                    "coevo.layouts.compiled", "coevo.lang.kernels"):
-        assert "coevo.cli" not in _jitcache.closure(_jitcache.ROOT, module)
+        closure = _jitcache.closure(_jitcache.ROOT, module)
+        assert not {"coevo.cli", "coevo", "coevo._jitcache"} & set(closure), closure
 
 
 _PROBE = """

@@ -8,6 +8,7 @@ from pathlib import Path
 
 from coevo.coevolution.config import CoevolveConfig
 from coevo.coevolution.loop import Coevolution, EpochLog
+from coevo.compile_clock import compile_seconds
 from coevo.runs.config import ConfigError, dump_toml, from_dict, to_dict
 from coevo.runs.folder import RunFolder, write_checkpoint
 from coevo.runs.io import OrderedWriter, read_json, write_json, write_text
@@ -39,6 +40,7 @@ class CoevolveRun:
         self.loop = Coevolution(cfg)
         self.critter_steps = 0
         self.elapsed = 0.0
+        self.compile_seconds = 0.0
         self._writer = OrderedWriter()
 
     @property
@@ -118,9 +120,11 @@ class CoevolveRun:
     def _run(self, progress: Callable[[dict], None] | None, stop_after: int | None) -> None:
         epochs = 0
         while not self.loop.done:
-            t0 = time.perf_counter()
+            t0, c0 = time.perf_counter(), compile_seconds()
             log = self.loop.step()
-            self.elapsed += time.perf_counter() - t0
+            compiling = compile_seconds() - c0  # left out of the run's clock
+            self.compile_seconds += compiling
+            self.elapsed += time.perf_counter() - t0 - compiling
             self.critter_steps += log.critter_steps
             self._write_epoch(log)
             if progress is not None:
@@ -137,7 +141,8 @@ class CoevolveRun:
             "experiment": self.cfg.experiment, "seed": self.cfg.seed, "kind": "coevolve",
             "epochs": self.loop.epochs_done, "births": self.loop.births,
             "encounters": self.loop.encounters.count, "critter_steps": self.critter_steps,
-            "compute_seconds": round(self.elapsed, 3), "status": "complete"})
+            "compute_seconds": round(self.elapsed, 3),
+            "compile_seconds": round(self.compile_seconds, 3), "status": "complete"})
 
     def report(self) -> str:
         rate = self.critter_steps / max(self.elapsed, 1e-9)
@@ -147,7 +152,9 @@ class CoevolveRun:
                 f"{self.loop.encounters.count} encounters; critters best "
                 f"{last.loc['critter', 'best']:.4f} mean {last.loc['critter', 'mean']:.4f}; "
                 f"layouts best {last.loc['layout', 'best']:.4f} mean "
-                f"{last.loc['layout', 'mean']:.4f}; {rate:.3g} critter-steps/s")
+                f"{last.loc['layout', 'mean']:.4f}; {rate:.3g} critter-steps/s"
+                + (f" (compiling {self.compile_seconds:.0f} s left out)"
+                   if self.compile_seconds >= 0.5 else ""))
 
 
 @RUN_KINDS.register("coevolve")

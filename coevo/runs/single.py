@@ -11,6 +11,7 @@ import numpy as np
 import pandas as pd
 
 from coevo import limits
+from coevo.compile_clock import compile_seconds
 from coevo.critters.gp import Births, GPConfig, SteadyStateGP
 from coevo.engine.trial import CAUSES
 from coevo.lang.program import Printer
@@ -106,6 +107,7 @@ class EvolveRun:
         self.summary: list[dict] = []
         self.critter_steps = 0
         self.elapsed = 0.0
+        self.compile_seconds = 0.0
         self._next_summary = cfg.summary_every
         # the files of a flush (its births rows built and printed, the checkpoint encoded)
         # are written by a background thread while the compiled loop runs on (it holds no
@@ -232,12 +234,14 @@ class EvolveRun:
     def _run(self, progress: Callable[[dict], None] | None, stop_after: int | None) -> None:
         batches = 0
         while not self.gp.done:
-            t0 = time.perf_counter()
+            t0, c0 = time.perf_counter(), compile_seconds()
             # up to the next summary in one compiled call where the run allows it (the
             # same births); batch by batch when asked to stop after a number of batches
             step = self.gp.step if stop_after is not None else self.gp.step_many
             b = step(limit=self._next_summary - self.gp.born)
-            self.elapsed += time.perf_counter() - t0
+            compiling = compile_seconds() - c0  # left out of the run's clock
+            self.compile_seconds += compiling
+            self.elapsed += time.perf_counter() - t0 - compiling
             self.critter_steps += b.critter_steps
             self._pending.append(b)
             due = self.gp.born >= self._next_summary or self.gp.done
@@ -258,14 +262,17 @@ class EvolveRun:
         write_json(self.folder.run_json, {
             "experiment": self.cfg.experiment, "seed": self.cfg.seed, "kind": "evolve",
             "individuals": self.gp.born, "critter_steps": self.critter_steps,
-            "compute_seconds": round(self.elapsed, 3), "status": "complete"})
+            "compute_seconds": round(self.elapsed, 3),
+            "compile_seconds": round(self.compile_seconds, 3), "status": "complete"})
 
     def report(self) -> str:
         rate = self.critter_steps / max(self.elapsed, 1e-9)
         last = self.summary[-1]
         return (f"{self.cfg.experiment}: {last['individuals']} individuals, best fitness "
                 f"{last['best_fitness']:.4f} (id {last['best_id']}, size {last['best_size']}), "
-                f"pool mean {last['mean_fitness']:.4f}; {rate:.3g} critter-steps/s")
+                f"pool mean {last['mean_fitness']:.4f}; {rate:.3g} critter-steps/s"
+                + (f" (compiling {self.compile_seconds:.0f} s left out)"
+                   if self.compile_seconds >= 0.5 else ""))
 
 
 @RUN_KINDS.register("evolve")

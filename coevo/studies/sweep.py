@@ -327,6 +327,11 @@ def _sweep(study: Study, folder: Path, scheduler: str | None, workers: int | Non
     live: dict[str, str] = {}  # token -> run id, of submitted attempts
     tries: dict[str, int] = {}  # attempts submitted in this call
 
+    from coevo.warmup import cold, warmup
+
+    if scheduler is None and cold():  # compile once here, not once in each local worker
+        log.info("compiling kernels for the local workers (once per version of the source)")
+        warmup(sorted(set(exp_copies.values())))
     with _client(scheduler, workers) as client:
         link = _dashboard(client)
         if link:

@@ -1,0 +1,70 @@
+"""Compile every kernel ahead: what CI, a sweep's workers and a new machine call first.
+
+A kernel is compiled on its first call with the argument types of that call, so the sure way
+to compile what the runs use is to run them: each shipped experiment, shrunk to a few births,
+into a temporary folder. Afterwards every run of this version of the source loads its
+kernels from the disk cache (``coevo/_jitcache.py``) in a second or two.
+"""
+
+from __future__ import annotations
+
+import tempfile
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+
+from coevo import _jitcache
+from coevo.compile_clock import CLOCK
+
+#: ``--set`` overrides that shrink a run of each kind to a few births
+TINY: dict[str, list[str]] = {
+    "coevolve": ["critters.pool_size=12", "layouts.pool_size=4", "epochs=1",
+                 "critters.batch_size=6", "layouts.batch_size=2"],
+    "evolve": ["pool_size=12", "individuals=24", "summary_every=12"],
+}
+
+#: a measured estimate for the line said before a cold start (benchmarks/startup.py)
+COLD_SECONDS = 60
+
+
+@dataclass(frozen=True)
+class Warmup:
+    """What a warm-up did: experiments run, seconds in all, seconds compiling, and the
+    functions compiled (none when every kernel came from the cache)."""
+
+    experiments: tuple[str, ...]
+    seconds: float
+    compile_seconds: float
+    compiled: tuple[tuple[str, str, float], ...]
+
+
+def cold() -> bool:
+    """Whether this version's kernels still have to be compiled on this machine."""
+    return bool(_jitcache.uncompiled_modules())
+
+
+def warmup(experiments: list[str | Path] | None = None,
+           progress: Callable[[str], None] | None = None) -> Warmup:
+    """Run each shipped experiment (or those named: names or TOML files) tiny, in a
+    temporary folder."""
+    from coevo.runs.experiments import shipped
+    from coevo.runs.folder import RunFolder
+    from coevo.runs.kinds import close_run, load_experiment, new_run
+
+    names = list(experiments) if experiments else sorted(shipped())
+    clock = CLOCK.install()
+    c0, n0, t0 = clock.seconds, len(clock.compiled), time.perf_counter()
+    with tempfile.TemporaryDirectory(prefix="coevo-warmup-") as tmp:
+        for i, name in enumerate(names):
+            if progress is not None:
+                progress(str(name))
+            kind, _ = load_experiment(name)
+            kind, cfg = load_experiment(name, None, TINY.get(kind.name, []))
+            run = new_run(kind, cfg, RunFolder(Path(tmp) / f"run{i}"))
+            try:
+                run.run()
+            finally:
+                close_run(run)
+    return Warmup(tuple(names), time.perf_counter() - t0, clock.seconds - c0,
+                  tuple(clock.compiled[n0:]))
