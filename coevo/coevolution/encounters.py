@@ -7,7 +7,7 @@ import numpy as np
 
 from coevo.engine import numba_engine as ne
 from coevo.engine.batch import BatchResult, _check_seed, check_noise, coverage_origin, run_tasks
-from coevo.engine.scores import PAIR_CODES, score_of, score_pairs
+from coevo.engine.scores import SCORES, score_of, score_pairs
 from coevo.engine.trial import CAUSES
 from coevo.lang.program import Program
 from coevo.layouts.genome import Layout
@@ -107,7 +107,7 @@ class Encounters:
                          origin[li], t_key, self.step_limit, self.cell, ne.GRID_FROM, True,
                          sig_s, sig_m, _check_seed(self.seed), None)
         res = BatchResult(*outs[:6], step_limit=self.step_limit, cells=outs[6])
-        if self.score in PAIR_CODES:  # the same bits, one compiled call
+        if SCORES[self.score].code is not None:  # the same bits, one compiled call
             scores = score_pairs(self.score, res, self.cell, self.virulence)
         else:
             critter = np.asarray(score_of(self.score, res, self.cell), dtype=np.float64)

@@ -22,19 +22,18 @@ import numpy as np
 
 from coevo.coevolution.config import CoevolveConfig
 from coevo.coevolution.encounters import ROLES, ColumnRows, Encounters
-from coevo.coevolution.records import MEAN, MIN, OTHER, Records, mean_rows
+from coevo.coevolution.records import MEAN, OTHER, Records, mean_rows
 from coevo.coevolution.sampling import Sampler, shared_sample
 from coevo.critters.species import CritterSpecies
 from coevo.fastrng import pointers
 from coevo.layouts.species import LayoutSpecies
 from coevo.pools import kernels
-from coevo.pools.aggregators import AGGREGATORS, agg_mean, agg_min, aggregate_1d
+from coevo.pools.aggregators import AGGREGATORS, aggregate_1d
 from coevo.pools.pool import Pool
 from coevo.pools.selection import REPLACEMENT
 from coevo.pools.species import Species
 
 #: the registered replacement rules that have a compiled twin
-_REPLACE_CODE = {REPLACEMENT[name]: code for name, code in kernels.REPLACE_CODES.items()}
 
 
 def fitness_entropy(fitness: np.ndarray, bins: int = 100) -> float:
@@ -236,7 +235,7 @@ class Coevolution:
         whole record, what crediting one at a time leaves (no fitness of this side is read
         in between: the batch reads and changes only the other side's)."""
         agg = self._agg[side.name]
-        mode = MEAN if agg is agg_mean else MIN if agg is agg_min else OTHER
+        mode = OTHER if agg.code is None else agg.code
         touched, new = side.store.credit(side.slots(idents), opponents, scores,
                                          side.pool.fitness, mode)
         if mode == OTHER:
@@ -390,7 +389,7 @@ class Coevolution:
         self._credit_all(other, opp_ids, met, theirs)
         shared = self.shared_fitness(me) if sharing else None
         mcc = getattr(me.cfg, "minimal_criterion", False)
-        if self._agg[me.name] is agg_mean and k:  # the same bits, one compiled call
+        if self._agg[me.name].code == MEAN and k:  # the same bits, one compiled call
             fits = mean_rows(np.ascontiguousarray(mine.reshape(n, k)))
         else:
             fits = np.array([self._fitness_of(me, mine[i * k:(i + 1) * k])
@@ -427,7 +426,7 @@ class Coevolution:
         the rule has a compiled twin (None otherwise: :meth:`_insert` draws): inserting
         newborn ``i`` puts ``fits[i]`` in its slot before the next draw, unless the draws
         read a fixed ``selection`` array (fitness sharing's)."""
-        code = _REPLACE_CODE.get(REPLACEMENT[side.cfg.replacement])
+        code = REPLACEMENT[side.cfg.replacement].code
         if code is None:
             return None
         sel = side.pool.fitness if selection is None else selection

@@ -15,12 +15,14 @@ from __future__ import annotations
 import numba as nb
 import numpy as np
 
+from coevo.pools.aggregators import CODE_MEAN, CODE_MIN
 from coevo.pools.pairwise import pairwise_sum
 
 _JIT = {"cache": True, "nogil": True}
 
-#: What :meth:`Records.credit` computes in the compiled call.
-MEAN, MIN, OTHER = 0, 1, 2
+#: What :meth:`Records.credit` computes in the compiled call: an aggregator rule's ``code``
+#: (``CODE_MEAN``, ``CODE_MIN``), or OTHER (nothing: the caller recomputes).
+MEAN, MIN, OTHER = CODE_MEAN, CODE_MIN, -1
 
 
 @nb.njit(**_JIT)

@@ -12,12 +12,12 @@ import numpy as np
 
 from coevo.fastrng import pointers
 from coevo.pools import kernels
-from coevo.registry import Registry
+from coevo.registry import RuleRegistry
 
-SAMPLING: Registry = Registry("sampling rule")
+SAMPLING = RuleRegistry("sampling rule")
 
 
-@SAMPLING.register("uniform")
+@SAMPLING.register("uniform", code=kernels.SAMPLE_UNIFORM)
 def sample_uniform(rng: np.random.Generator, fitness: np.ndarray, hof_size: int,
                    size: int) -> tuple[str, int]:
     return "pool", int(rng.integers(len(fitness)))
@@ -108,13 +108,16 @@ class Sampler:
         self.names, self.weights = parse_sampling(spec)
         self.shared = self.names == (SHARED,)
         self.rules = [] if self.shared else [SAMPLING[n] for n in self.names]
+        # one rule, whose compiled twin draws whole rows (kernels.uniform_rows: uniform)
+        self._compiled = (len(self.rules) == 1
+                          and self.rules[0].code == kernels.SAMPLE_UNIFORM)
         self.size = size
 
     def draw_slots(self, rng: np.random.Generator, fitness: np.ndarray, k: int,
                    rows: int) -> np.ndarray | None:
-        """:meth:`draw_rows` as an ``(rows, k)`` array of pool slots, for the ``uniform``
-        rule alone (the same draws); None for the other rules (nothing drawn)."""
-        if self.names == ("uniform",) and len(fitness):
+        """:meth:`draw_rows` as an ``(rows, k)`` array of pool slots, for one rule with a
+        compiled twin (the same draws); None otherwise (nothing drawn)."""
+        if self._compiled and len(fitness):
             return kernels.uniform_rows_at(pointers(rng), len(fitness), k, rows)
         return None
 
@@ -122,7 +125,7 @@ class Sampler:
                   k: int, rows: int) -> list[list[tuple[str, int]]]:
         """``rows`` calls of :meth:`draw`, one after another; the ``uniform`` rule alone in
         one compiled call (``kernels.uniform_rows``: the same draws)."""
-        if self.names == ("uniform",) and len(fitness):
+        if self._compiled and len(fitness):
             picks = kernels.uniform_rows_at(pointers(rng), len(fitness), k, rows).tolist()
             return [[("pool", j) for j in row] for row in picks]
         return [self.draw(rng, fitness, hof_size, k) for _ in range(rows)]

@@ -18,21 +18,19 @@ from coevo.critters.config import CritterConfig
 from coevo.critters.species import CritterSpecies, _store
 from coevo.engine.noise import NoiseConfig
 from coevo.engine.prepared import PreparedCases
-from coevo.engine.scores import check_score, score_of
+from coevo.engine.scores import CODE_PAPER, SCORES, check_score, score_of
 from coevo.engine.trial import CELL, STEP_LIMIT
 from coevo.lang.program import Printer, Program, parse, print_texts
 from coevo.limits import TriesExhaustedError
 from coevo.pools import kernels
 from coevo.pools.aggregators import AGGREGATORS, aggregate_rows
 from coevo.pools.pool import Pool
-from coevo.pools.selection import REPLACEMENT
+from coevo.pools.selection import REPLACEMENT, SELECTION
 
 #: nodes at most in the compiled loop's program store (pool size times size limit) and in
 #: one call's children (births times size limit): larger runs go batch by batch
 _STORE_NODES = 1 << 22
 
-#: the registered replacement rules that have a compiled twin
-_REPLACE_CODE = {REPLACEMENT[name]: code for name, code in kernels.REPLACE_CODES.items()}
 
 
 @dataclass(frozen=True)
@@ -189,8 +187,9 @@ class SteadyStateGP:
         self.case_score: list[np.ndarray] = []  # per slot
         self.born = 0
         self._aggregate = AGGREGATORS[cfg.aggregate]
+        self._score = SCORES[cfg.score]
         self._replace = REPLACEMENT[cfg.replacement]
-        self._replace_code = _REPLACE_CODE.get(self._replace)  # None: no compiled twin
+        self._replace_code = self._replace.code  # None: no compiled twin
         self._exhausted = False  # the compiled loop's last birth found no new child
         # the noise is keyed by the run's seed (a SeedSequence's entropy, if given one)
         noise_seed = seed.entropy if isinstance(seed, np.random.SeedSequence) else seed
@@ -265,8 +264,9 @@ class SteadyStateGP:
         programs are the individuals ``first_id, first_id + 1, ...`` (the noise's key)."""
         ids = np.arange(first_id, first_id + len(programs)) if self.cfg.noise.on else None
         res, paper = self._prepared.run(programs, ids)
-        score = paper if self.cfg.score == "paper" else score_of(self.cfg.score, res,
-                                                                 self.cfg.cell)
+        # the paper's score comes out of the compiled trials; any other rule is applied here
+        score = paper if self._score.code == CODE_PAPER else score_of(self.cfg.score, res,
+                                                                      self.cfg.cell)
         return res, score, aggregate_rows(self._aggregate, score)
 
     def step(self, limit: int | None = None) -> Births:
@@ -309,10 +309,10 @@ class SteadyStateGP:
         c = self.cfg
         return (c.batch_size == 1 and not c.variation.mutation_rate > 0.0
                 and c.variation.max_size * max(len(self._pool), 1) <= _STORE_NODES
-                and self.n_cases == 1 and c.score == "paper"
-                and c.aggregate in ("mean", "min", "max", "median")
+                and self.n_cases == 1 and self._score.code == CODE_PAPER
+                and self._aggregate.one_case_is_identity
                 and self._replace_code is not None
-                and c.selection in kernels.SELECT_CODES and len(self._pool) > 0)
+                and SELECTION[c.selection].code is not None and len(self._pool) > 0)
 
     def step_many(self, limit: int | None = None) -> Births:
         """Up to ``limit`` births (default: the rest of the run) as :meth:`step` would make
@@ -357,7 +357,7 @@ class SteadyStateGP:
         cases = (prep.segs, prep.seg_off, prep.grid, prep.course, prep.pose, prep.origin,
                  prep.step_limit, max(prep.max_segs, 1), prep.cell, motion, moving, sig_s,
                  sig_m, seed)
-        breed = (kernels.SELECT_CODES[c.selection], c.tournament_size, v.crossover_rate,
+        breed = (SELECTION[c.selection].code, c.tournament_size, v.crossover_rate,
                  v.p_internal, v.max_size, c.max_breed_tries, self._replace_code,
                  c.replacement_size, c.insertion == "if_better")
         made = compiled.births_loop(

@@ -106,7 +106,7 @@ def breed_unique(rng: np.random.Generator, pool: Pool[Program], n: int, select, 
     ids ``(n, 2)``. Parents are selected on ``fitness`` (default: the pool's)."""
     pf = pool.fitness if fitness is None else fitness
     pf = np.ascontiguousarray(pf, dtype=np.float64)
-    code = _SELECT_CODE.get(select)
+    code = getattr(select, "code", None)  # None: no compiled twin (or a plain function)
     genomes = pool.genomes
     max_size = variation.max_size
     kids: list[Program] = []
@@ -154,10 +154,6 @@ def breed_unique(rng: np.random.Generator, pool: Pool[Program], n: int, select, 
             raise TriesExhaustedError(f"no new unique offspring within {max_tries} tries: "
                                       "the pool has converged")
     return kids, parents
-
-
-#: the registered selection rules that have a compiled twin
-_SELECT_CODE = {SELECTION[name]: code for name, code in kernels.SELECT_CODES.items()}
 
 
 @SPECIES.register("critter")

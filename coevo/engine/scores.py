@@ -14,18 +14,21 @@ import numba as nb
 import numpy as np
 
 from coevo.engine.trial import STEP_LENGTH, TURN_LIMIT
-from coevo.registry import Registry
+from coevo.registry import RuleRegistry
 
-SCORES: Registry = Registry("score")
+#: name -> rule ``(BatchResult, cell) -> scores``; each built-in score carries the code of its
+#: branch in :func:`_score_pairs`
+SCORES = RuleRegistry("score")
+CODE_PAPER, CODE_COVERAGE, CODE_PAPER_X_COVERAGE = 0, 1, 2
 
 
-@SCORES.register("paper")
-def score_paper(res) -> np.ndarray:
+@SCORES.register("paper", code=CODE_PAPER)
+def score_paper(res, cell: float = 1.0) -> np.ndarray:
     """Steps survived over the step limit, times the excess and unbalance penalties."""
     return res.score
 
 
-@SCORES.register("coverage")
+@SCORES.register("coverage", code=CODE_COVERAGE)
 def score_coverage(res, cell: float = 1.0) -> np.ndarray:
     """``(cells - 1) / (step_limit * 0.5 / cell)``, capped at 1: 1 for a straight run that
     survives the whole trial (it enters a new cell every ``cell / 0.5`` steps), about 0.07
@@ -36,7 +39,7 @@ def score_coverage(res, cell: float = 1.0) -> np.ndarray:
     return np.minimum(1.0, (np.asarray(res.cells) - 1) / reach)
 
 
-@SCORES.register("paper_x_coverage")
+@SCORES.register("paper_x_coverage", code=CODE_PAPER_X_COVERAGE)
 def score_paper_x_coverage(res, cell: float = 1.0) -> np.ndarray:
     """The product of the two: surviving in style, and exploring."""
     return score_paper(res) * score_coverage(res, cell)
@@ -48,10 +51,6 @@ def check_score(name: str, cell: float) -> None:
         raise ValueError(f"score: unknown score {name!r}; known: {', '.join(SCORES.names())}")
     if not cell > 0:
         raise ValueError(f"cell must be positive, got {cell}")
-
-
-#: the built-in scores :func:`score_pairs` computes in one compiled call
-PAIR_CODES = {"paper": 0, "coverage": 1, "paper_x_coverage": 2}
 
 
 @nb.njit(cache=True, nogil=True)
@@ -90,8 +89,8 @@ def _score_pairs(steps, sum_abs_turn, sum_turn, cells, step_limit, reach, code, 
 def score_pairs(name: str, res, cell: float, virulence: float) -> np.ndarray:
     """``(n, 2)``: the score ``name`` of each trial of ``res`` and what its layout gains
     (``1 - s``, or at ``virulence < 1`` Cartlidge and Bullock's curve): for a built-in
-    score (:data:`PAIR_CODES`), one compiled call giving the numpy path's bits (tested)."""
-    code = PAIR_CODES[name]
+    score with a ``code``, one compiled call giving the numpy path's bits (tested)."""
+    code = SCORES[name].code
     steps = np.ascontiguousarray(res.steps, dtype=np.int64)
     reach = res.step_limit * STEP_LENGTH / cell if res.step_limit else 1.0
     return _score_pairs(steps, np.ascontiguousarray(res.sum_abs_turn, dtype=np.float64),
@@ -103,5 +102,4 @@ def score_pairs(name: str, res, cell: float, virulence: float) -> np.ndarray:
 
 def score_of(name: str, res, cell: float = 1.0) -> np.ndarray:
     """Score ``res`` by the registered score ``name`` (``cell``: the coverage grid's cell)."""
-    fn = SCORES[name]
-    return fn(res) if name == "paper" else fn(res, cell)
+    return SCORES[name](res, cell)

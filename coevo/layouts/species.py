@@ -60,7 +60,7 @@ class LayoutSpecies:
         parents = np.empty((n, 2), dtype=np.int64)
         rejections: Counter = Counter()
         forbidden = set(pool.keys)
-        code = kernels.SELECT_CODES.get(self.pool_cfg.selection)
+        code = self._select.code  # None: the rule has no compiled twin
         if code is not None:
             pf = np.ascontiguousarray(pf, dtype=np.float64)
             ptrs = pointers(rng)

@@ -18,9 +18,12 @@ from coevo.fastrng import generator
 
 _JIT = {"cache": True, "nogil": True}
 
-#: rule codes of the compiled rules, by the registered names
-SELECT_CODES = {"tournament": 0, "random": 1}
-REPLACE_CODES = {"inverse_tournament": 0, "worst": 1, "random": 2}
+#: the branches of :func:`select` and :func:`replace_slot`: each is the ``code`` of the rule
+#: registered with it (``pools.selection``), the rule's definition being its Python function
+SELECT_TOURNAMENT, SELECT_RANDOM = 0, 1
+REPLACE_INVERSE_TOURNAMENT, REPLACE_WORST, REPLACE_RANDOM = 0, 1, 2
+#: the one sampling rule with a compiled twin (:func:`uniform_rows`)
+SAMPLE_UNIFORM = 0
 
 
 @nb.njit(**_JIT)
@@ -43,7 +46,8 @@ def _arg_best(fitness, draws, sign):
 
 @nb.njit(**_JIT)
 def select(rng, fitness, size, code):
-    """One parent by ``SELECT_CODES[code]``: ``selection.tournament`` or ``select_random``."""
+    """One parent by the selection rule whose ``code`` this is: ``selection.tournament`` or
+    ``select_random``."""
     n = fitness.shape[0]
     if code == 0:
         return _arg_best(fitness, rng.integers(0, n, size), 1)
@@ -60,8 +64,8 @@ def select_pair(rng, fitness, size, code):
 
 @nb.njit(**_JIT)
 def replace_slot(rng, fitness, size, code):
-    """The slot to replace by ``REPLACE_CODES[code]``: ``inverse_tournament``, ``worst``
-    (no draw) or ``random``."""
+    """The slot to replace by the replacement rule whose ``code`` this is:
+    ``inverse_tournament``, ``worst`` (no draw) or ``random``."""
     n = fitness.shape[0]
     if code == 0:
         return _arg_best(fitness, rng.integers(0, n, size), -1)

@@ -7,8 +7,8 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from coevo.coevolution.records import MEAN, MIN, OTHER, Records, mean_rows, pairwise_sum
-from coevo.pools.aggregators import AGGREGATORS, agg_mean, agg_min, aggregate_1d
+from coevo.coevolution.records import OTHER, Records, mean_rows, pairwise_sum
+from coevo.pools.aggregators import AGGREGATORS, agg_mean, aggregate_1d
 
 floats = st.floats(allow_nan=True, allow_infinity=True, width=64)
 
@@ -53,7 +53,7 @@ def test_credit_gives_each_member_the_aggregate_of_its_whole_record(name):
     what appending to Python lists and aggregating them gives."""
     rng = np.random.default_rng(3)
     agg = AGGREGATORS[name]
-    mode = MEAN if agg is agg_mean else MIN if agg is agg_min else OTHER
+    mode = OTHER if agg.code is None else agg.code
     slots = 23
     store = Records(width=2)  # small, so that it grows
     lists = []

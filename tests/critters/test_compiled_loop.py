@@ -87,12 +87,12 @@ def fitness_cases(seed: int):
 @given(st.integers(0, 2**32 - 1), st.integers(1, 9))
 def test_compiled_selection_and_replacement_are_the_rules(seed, size):
     f = fitness_cases(seed)
-    for name, code in pk.SELECT_CODES.items():
+    for name, code in selection.SELECTION.compiled():
         a, b = np.random.default_rng(seed), np.random.default_rng(seed)
         for _ in range(5):
             assert pk.select(b, f, size, code) == selection.SELECTION[name](a, f, size)
             assert same_state(a, b)
-    for name, code in pk.REPLACE_CODES.items():
+    for name, code in selection.REPLACEMENT.compiled():
         a, b = np.random.default_rng(seed), np.random.default_rng(seed)
         for _ in range(5):
             assert pk.replace_slot(b, f, size, code) == selection.REPLACEMENT[name](a, f, size)

@@ -111,7 +111,7 @@ def test_batch_replacement_is_one_draw_per_insertion(seed, size, update):
     k = int(rng.integers(1, 12))
     fits = rng.random(k)
     take = rng.random(k) < 0.8
-    for name, code in pk.REPLACE_CODES.items():
+    for name, code in selection.REPLACEMENT.compiled():
         a, b = np.random.default_rng(seed + 1), np.random.default_rng(seed + 1)
         want, live = [], f.copy()
         for i in range(k):

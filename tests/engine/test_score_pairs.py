@@ -8,7 +8,7 @@ from hypothesis import strategies as st
 
 from coevo.coevolution.encounters import layout_score
 from coevo.engine.batch import BatchResult
-from coevo.engine.scores import PAIR_CODES, score_of, score_pairs
+from coevo.engine.scores import SCORES, score_of, score_pairs
 
 ODD = [0.0, -0.0, 1e-300, 0.015, 0.05, 1.0, 7.5, 15.0, 1e300, np.inf, -np.inf, np.nan]
 
@@ -34,8 +34,8 @@ def bits(a) -> np.ndarray:
 
 
 @settings(max_examples=300, deadline=None)
-@given(results(), st.sampled_from(sorted(PAIR_CODES)), st.sampled_from([0.3, 1.0, 2.5]),
-       st.sampled_from([0.25, 0.75, 1.0, 1.5]))
+@given(results(), st.sampled_from([n for n, _ in SCORES.compiled()]),
+       st.sampled_from([0.3, 1.0, 2.5]), st.sampled_from([0.25, 0.75, 1.0, 1.5]))
 def test_score_pairs_is_score_of_and_layout_score(res, name, cell, virulence):
     with np.errstate(all="ignore"):
         want = np.asarray(score_of(name, res, cell), dtype=np.float64)

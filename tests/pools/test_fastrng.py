@@ -10,6 +10,7 @@ from hypothesis import strategies as st
 
 from coevo.fastrng import pointers
 from coevo.pools import kernels
+from coevo.pools.selection import REPLACEMENT, SELECTION
 
 BITS = [np.random.PCG64, np.random.PCG64DXSM, np.random.Philox, np.random.SFC64,
         np.random.MT19937]
@@ -31,7 +32,7 @@ def twins(bits, seed: int):
 @pytest.mark.parametrize("bits", BITS)
 @settings(max_examples=40, deadline=None)
 @given(seed=st.integers(0, 2**32 - 1), n=st.integers(1, 60), size=st.integers(1, 9),
-       code=st.sampled_from(sorted(kernels.SELECT_CODES.values())))
+       code=st.sampled_from([c for _, c in SELECTION.compiled()]))
 def test_select_pair_at_is_select_pair(bits, seed, n, size, code):
     a, b = twins(bits, seed)
     fit = np.random.default_rng(seed).random(n)
@@ -57,7 +58,7 @@ def test_uniform_rows_at_is_uniform_rows(bits, seed, n_pool, k, rows):
 @pytest.mark.parametrize("bits", BITS)
 @settings(max_examples=40, deadline=None)
 @given(seed=st.integers(0, 2**32 - 1), n=st.integers(2, 50), size=st.integers(1, 9),
-       code=st.sampled_from(sorted(kernels.REPLACE_CODES.values())), update=st.booleans())
+       code=st.sampled_from([c for _, c in REPLACEMENT.compiled()]), update=st.booleans())
 def test_replace_slots_at_is_replace_slots(bits, seed, n, size, code, update):
     a, b = twins(bits, seed)
     r = np.random.default_rng(seed + 1)
