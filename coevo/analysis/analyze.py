@@ -26,6 +26,7 @@ from coevo.analysis.raceplots import (
     coverage_grid,
     master_figure,
     plot_coverage,
+    side_scales,
 )
 from coevo.analysis.stats import write_tables
 from coevo.analysis.tournaments import arms_race, read_champions, run_champion_encounters
@@ -94,9 +95,9 @@ def analyze_run(run_dir: str | Path, suite_name: str = "heldout") -> list[Path]:
                          out / "coverage")
 
     if kind.name == "coevolve":
-        enc = run_champion_encounters(folder.path, step_limit)
+        enc = run_champion_encounters(folder.path)  # by the run's own rules
         paths.append(out / "champion_encounters.parquet")
-        race = arms_race(enc, cfg.virulence)
+        race = arms_race(enc)
         for side in ("critter", "layout"):
             p = out / f"ciao_{side}.csv"
             write_text(p, race[f"{side}_ciao"].to_csv())
@@ -115,7 +116,8 @@ def analyze_run(run_dir: str | Path, suite_name: str = "heldout") -> list[Path]:
         write_text(out / "dominance.csv", dom.to_csv(index=False))
         paths += [out / "master.csv", out / "dominance.csv"]
         paths += save_figure(master_figure(curves, dominant,
-                                           f"{cfg.experiment}: master tournament"),
+                                           f"{cfg.experiment}: master tournament",
+                                           side_scales(cfg.score, cfg.virulence)),
                              out / "master")
         critters, _ = read_champions(folder.path)
         by_epoch = suite.evaluate({f"epoch {e}": p for e, p in critters.items()}, courses,

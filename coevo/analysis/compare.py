@@ -191,18 +191,16 @@ def mean_ciao_figures(runs: list[RunFolder], cond: pd.DataFrame, out: Path) -> l
         run_champion_encounters,
         score_matrix,
     )
-    from coevo.runs.kinds import folder_run
-
     paths: list[Path] = []
     for name, g in cond.groupby("condition", sort=True):
-        mats, virulence = [], 1.0
+        mats, lays = [], []
         for i in g.index:
-            _, cfg = folder_run(runs[i])
-            virulence = cfg.virulence
-            mats.append(score_matrix(run_champion_encounters(runs[i].path)))
+            enc = run_champion_encounters(runs[i].path)  # each run by its own rules
+            mats.append(score_matrix(enc))
+            lays.append(layout_matrix(enc))
         mean = pd.concat(mats).groupby(level=0).mean().sort_index(axis=1)
+        lay = pd.concat(lays).groupby(level=0).mean().sort_index(axis=1)
         safe = str(name).replace("/", "_")
-        fig = ciao_figure(ciao(mean), ciao(layout_matrix(mean, virulence)),
-                          f"{name}: CIAO, mean of {len(mats)} runs")
+        fig = ciao_figure(ciao(mean), ciao(lay), f"{name}: CIAO, mean of {len(mats)} runs")
         paths += save_figure(fig, out / f"ciao-{safe}")
     return paths

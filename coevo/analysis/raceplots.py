@@ -57,37 +57,53 @@ def ciao_figure(critter_ciao: pd.DataFrame, layout_ciao: pd.DataFrame,
     return fig
 
 
-def plot_master(ax, curves: dict[str, pd.Series], dominant: dict[str, list[int]] | None = None):
-    """Master tournament: each side's champions' mean score over all the other side's
-    champions, against epoch; the dominant champions (dominance tournament) as filled
-    markers. ``curves`` maps a side (``critter``, ``layout``) to a Series indexed by
-    epoch."""
-    for side, s in curves.items():
-        color = SIDE_COLORS.get(side, "black")
-        ax.plot(s.index.to_numpy(), s.to_numpy(), color=color, linewidth=1.0,
-                label=SIDE_LABELS.get(side, side))
-        if dominant and dominant.get(side):
-            d = [e for e in dominant[side] if e in s.index]
-            ax.plot(d, s.loc[d].to_numpy(), linestyle="none", marker="o", markersize=3.2,
-                    color=color)
-    ax.set_xlabel("epoch", fontsize=STYLE["axes.labelsize"])
-    ax.set_ylabel("mean score against all\nopposing champions", fontsize=STYLE["axes.labelsize"])
-    ax.set_ylim(0.0, 1.0)
-    ax.xaxis.set_major_locator(MaxNLocator(nbins=5, integer=True))
+def plot_master(ax, curve: pd.Series, side: str, scale: str,
+                dominant: list[int] | None = None):
+    """Master tournament of one side: its champions' mean score over all the other side's
+    champions, against epoch, on that side's own scale (``scale`` names it: a critter's
+    score, or what a layout gains, which reduced virulence puts on another curve); the
+    dominant champions (dominance tournament) as filled markers."""
+    color = SIDE_COLORS.get(side, "black")
+    ax.plot(curve.index.to_numpy(), curve.to_numpy(), color=color, linewidth=1.0,
+            label=SIDE_LABELS.get(side, side))
     handles, labels = ax.get_legend_handles_labels()
     if dominant:
+        d = [e for e in dominant if e in curve.index]
+        ax.plot(d, curve.loc[d].to_numpy(), linestyle="none", marker="o", markersize=3.2,
+                color=color)
         handles.append(Line2D([], [], linestyle="none", marker="o", markersize=3.2,
-                              color="grey"))
+                              color=color))
         labels.append("dominant champion")
+    ax.set_xlabel("epoch", fontsize=STYLE["axes.labelsize"])
+    ax.set_ylabel(scale, fontsize=STYLE["axes.labelsize"])
+    ax.set_ylim(0.0, 1.0)
+    ax.xaxis.set_major_locator(MaxNLocator(nbins=5, integer=True))
     ax.legend(handles, labels, loc="best", fontsize=STYLE["legend.fontsize"], frameon=False)
     return _style(ax)
 
 
+def side_scales(score: str = "paper", virulence: float = 1.0) -> dict[str, str]:
+    """The y-axis label of each side's master tournament: what its numbers measure."""
+    gain = "1 - s" if virulence >= 1.0 else f"reduced virulence {virulence:g} of 1 - s"
+    return {"critter": f"critter's mean {score} score\nagainst all layout champions",
+            "layout": f"layout's mean gain ({gain})\nagainst all critter champions"}
+
+
 def master_figure(curves: dict[str, pd.Series], dominant: dict[str, list[int]] | None = None,
-                  title: str | None = None) -> Figure:
-    fig, axes = new_figure(COLUMN_WIDTH, 2.3)
+                  title: str | None = None,
+                  scales: dict[str, str] | None = None) -> Figure:
+    """Both sides' master tournaments, one panel each (their scales differ), one column
+    wide."""
+    scales = scales or side_scales()
+    sides = list(curves)
+    fig, axes = new_figure(COLUMN_WIDTH, 1.6 * len(sides) + 0.4, len(sides), 1,
+                           sharex=True)
     with mpl.rc_context(STYLE):
-        plot_master(axes[0, 0], curves, dominant)
+        for ax, side in zip(axes[:, 0], sides, strict=True):
+            plot_master(ax, curves[side], side, scales.get(side, f"{side} mean score"),
+                        (dominant or {}).get(side))
+        for ax in axes[:-1, 0]:
+            ax.set_xlabel("")
         if title:
             axes[0, 0].set_title(title, fontsize=STYLE["axes.labelsize"])
     return fig

@@ -208,9 +208,11 @@ class CoevolveKind:
         prog = read_program(program or critters[-1])
         lay = course(layouts[-1])
         trials, value = replay(prog, lay.cases, step_limit=cfg.step_limit,
-                               aggregate=cfg.aggregate)
+                               aggregate=cfg.aggregate, score=cfg.score,
+                               cell=cfg.cell)
         return f"champion layout: {layouts[-1]}\n" + format_replay(
-            prog, lay.cases, trials, cfg.aggregate, value) + noise_note(cfg.noise)
+            prog, lay.cases, trials, cfg.aggregate, value, cfg.score, cfg.cell) \
+            + noise_note(cfg.noise)
 
     @staticmethod
     def replay_program(cfg: CoevolveConfig, program: str | Path) -> str:

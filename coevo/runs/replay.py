@@ -5,7 +5,8 @@ from __future__ import annotations
 from pathlib import Path
 
 from coevo.engine.batch import simulate
-from coevo.engine.trial import STEP_LIMIT, Trial
+from coevo.engine.scores import score_of
+from coevo.engine.trial import CELL, STEP_LIMIT, Trial
 from coevo.lang.program import Program, ProgramSyntaxError, parse
 from coevo.pools.aggregators import AGGREGATORS
 from coevo.runs.config import ConfigError
@@ -32,11 +33,15 @@ def read_program(path: str | Path) -> Program:
 
 
 def replay(program: Program, cases: list, step_limit: int = STEP_LIMIT,
-           aggregate: str = "mean") -> tuple[list[Trial], float]:
-    """Every case's trial and the aggregate fitness over their scores."""
+           aggregate: str = "mean", score: str = "paper",
+           cell: float = CELL) -> tuple[list[Trial], float]:
+    """Every case's trial and the aggregate fitness over their scores, by the run's score
+    rule (``score``, with its coverage ``cell``) as the run computed it."""
     # the Course itself, so that a moving course moves (replays are noiseless)
-    trials = [simulate(program, c, start=s, step_limit=step_limit) for c, s in cases]
-    return trials, float(AGGREGATORS[aggregate]([t.score for t in trials]))
+    trials = [simulate(program, c, start=s, step_limit=step_limit, cell=cell)
+              for c, s in cases]
+    scores = [float(score_of(score, t, cell)) for t in trials]
+    return trials, float(AGGREGATORS[aggregate](scores))
 
 
 def noise_note(noise) -> str:
@@ -48,17 +53,24 @@ def noise_note(noise) -> str:
 
 
 def format_replay(program: Program, cases: list, trials: list[Trial], agg_name: str,
-                  agg: float) -> str:
+                  agg: float, score: str = "paper", cell: float = CELL) -> str:
+    """The trials as a table: steps, cause, the paper's raw score and penalties, and the
+    run's own score of each trial (``score``: the paper's, or another rule, as a column of
+    its own), then the aggregate fitness."""
     lines = [f"program: {program}", f"size: {len(program)}", ""]
     width = max(6, *(len(c.name) for c, _ in cases))
+    own = score != "paper"
     head = (f"{'case':>4} {'course':<{width}} {'start':<22} {'steps':>5} {'cause':<10} {'raw':>8} "
-            f"{'excess':>8} {'unbal':>8} {'score':>10} {'left':>5} {'right':>5}")
+            f"{'excess':>8} {'unbal':>8} {'paper' if own else 'score':>10} {'left':>5} {'right':>5}"
+            + (f" {score:>10}" if own else ""))
     lines.append(head)
     for k, ((c, s), t) in enumerate(zip(cases, trials, strict=True)):
         start = "(" + ", ".join(f"{v:g}" for v in s) + ")"
         lines.append(f"{k:>4} {c.name:<{width}} {start:<22} {t.steps:>5} {t.cause:<10} "
                      f"{t.raw:>8.4f} {t.excess_penalty:>8.4f} {t.unbalance_penalty:>8.4f} "
-                     f"{t.score:>10.6f} {t.left:>5} {t.right:>5}")
+                     f"{t.score:>10.6f} {t.left:>5} {t.right:>5}"
+                     + (f" {float(score_of(score, t, cell)):>10.6f}" if own else ""))
     lines.append("")
-    lines.append(f"{agg_name} fitness over {len(trials)} case(s): {agg:.10g}")
+    lines.append(f"{agg_name} fitness over {len(trials)} case(s): {agg:.10g}"
+                 + (f" (of the {score} score)" if own else ""))
     return "\n".join(lines)

@@ -313,8 +313,10 @@ class EvolveKind:
         cfg, cases = load_evolve_config(folder.read_config(), str(folder.config))
         prog = read_program(folder.best if program is None else program)
         trials, value = replay(prog, cases, step_limit=cfg.step_limit,
-                               aggregate=cfg.aggregate)
-        return format_replay(prog, cases, trials, cfg.aggregate, value) + noise_note(cfg.noise)
+                               aggregate=cfg.aggregate, score=cfg.score,
+                               cell=cfg.cell)
+        return format_replay(prog, cases, trials, cfg.aggregate, value, cfg.score,
+                             cfg.cell) + noise_note(cfg.noise)
 
     @staticmethod
     def replay_program(cfg: EvolveConfig | None, program: str | Path) -> str:
@@ -325,5 +327,7 @@ class EvolveKind:
                               cfg.experiment)
         prog = read_program(program)
         trials, value = replay(prog, cases, step_limit=cfg.step_limit,
-                               aggregate=cfg.aggregate)
-        return format_replay(prog, cases, trials, cfg.aggregate, value)
+                               aggregate=cfg.aggregate, score=cfg.score,
+                               cell=cfg.cell)
+        return format_replay(prog, cases, trials, cfg.aggregate, value, cfg.score,
+                             cfg.cell)

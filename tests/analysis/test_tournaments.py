@@ -11,17 +11,22 @@ import pandas as pd
 import pytest
 
 import coevo
-from coevo.analysis.raceplots import ciao_figure, coverage_grid, master_figure
+from coevo.analysis.raceplots import ciao_figure, coverage_grid, master_figure, side_scales
 from coevo.analysis.tournaments import (
+    Rules,
     arms_race,
     ciao,
     dominance_sequence,
     dominates,
+    layout_matrix,
     master_tournament,
+    read_champions,
     run_champion_encounters,
     score_matrix,
 )
 from coevo.cli import main
+from coevo.coevolution.encounters import layout_score
+from coevo.engine.batch import simulate_batch
 from coevo.runs.tables import read_table
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -66,8 +71,8 @@ def _fake_run(tmp_path: Path) -> Path:
 
 
 def test_champion_encounters_on_a_run_known_by_construction(tmp_path):
-    run = _fake_run(tmp_path)
-    enc = run_champion_encounters(run)
+    run = _fake_run(tmp_path)  # champions only, no configuration: the rules are given
+    enc = run_champion_encounters(run, rules=Rules())
     assert (run / "analysis" / "champion_encounters.parquet").is_file()
     m = score_matrix(enc)
     # straight up from y = 12: survives while the centre stays 0.5 short of the wall
@@ -76,15 +81,52 @@ def test_champion_encounters_on_a_run_known_by_construction(tmp_path):
         n = int(np.floor(2 * (wall - 12.0 - 0.5)))  # exactly 0.5 away is not a collision
         assert m.loc[0, j] == pytest.approx(n / 300)
         assert m.loc[1, j] == pytest.approx(0.25)   # the circler survives, penalties 1/2
-    race = arms_race(enc, virulence=1.0)
+    race = arms_race(enc)
     assert race["critter_dominance"] == [0, 1]
     assert race["critter_master"].loc[1] == pytest.approx(0.25)
     assert race["layout_matrix"].loc[0, 0] == pytest.approx(1 - m.loc[0, 0])
-    # the cache is reused, and recomputed when the champions change
-    assert run_champion_encounters(run).equals(enc)
+    # the cache is reused, and recomputed when the champions or the rules change
+    assert run_champion_encounters(run, rules=Rules()).equals(enc)
+    short = run_champion_encounters(run, rules=Rules(step_limit=3))
+    assert short["steps"].max() == 3
+    (run / "champions" / "critter-epoch0001.lisp").write_text("(turn 0.01)")
+    again = run_champion_encounters(run, rules=Rules())
+    assert again.loc[again["critter_epoch"] == 1, "score"].tolist() != \
+        enc.loc[enc["critter_epoch"] == 1, "score"].tolist()
     (run / "champions" / "critter-epoch0002.lisp").unlink()
     (run / "champions" / "layout-epoch0002.json").unlink()
-    assert sorted(run_champion_encounters(run)["critter_epoch"].unique()) == [0, 1]
+    assert sorted(run_champion_encounters(run, rules=Rules())["critter_epoch"].unique()) \
+        == [0, 1]
+
+
+def test_a_layouts_value_is_the_mean_of_its_gains_per_trial():
+    """Under reduced virulence the gain is a curve of ``1 - s``: the layout's value of two
+    starts scored 0.2 and 0.8 is the mean of the two gains, not the gain of 0.5."""
+    enc = pd.DataFrame({"critter_epoch": [0, 0], "layout_epoch": [0, 0], "start": [0, 1],
+                        "score": [0.2, 0.8]})
+    enc["layout_score"] = layout_score(enc["score"].to_numpy(), 0.5)
+    want = (layout_score(0.2, 0.5) + layout_score(0.8, 0.5)) / 2
+    assert layout_matrix(enc).loc[0, 0] == pytest.approx(want)
+    assert want != pytest.approx(layout_score(0.5, 0.5))
+
+
+def test_a_runs_meetings_follow_its_own_step_limit_score_and_virulence(tmp_path):
+    run = tmp_path / "co"
+    assert main(["run", str(EXP / "hosts-parasites-mean.toml"), "--out", str(run),
+                 "--set", "critters.pool_size=12", "--set", "layouts.pool_size=4",
+                 "--set", "epochs=1", "--set", "step_limit=120", "--set",
+                 'score="coverage"', "--set", "virulence=0.75"]) == 0
+    enc = run_champion_encounters(run)
+    assert Rules.of_run(run) == Rules(120, "coverage", 1.0, 0.75)
+    assert enc["steps"].max() <= 120
+    critters, layouts = read_champions(run)
+    lay = layouts[0]
+    res = simulate_batch([critters[0]], [(lay, tuple(map(float, s))) for s in lay.starts],
+                         step_limit=120)
+    want = np.minimum(1.0, (res.cells[0] - 1) / (120 * 0.5))  # the coverage score
+    got = enc[(enc["critter_epoch"] == 0) & (enc["layout_epoch"] == 0)].sort_values("start")
+    assert got["score"].to_numpy() == pytest.approx(want)
+    assert got["layout_score"].to_numpy() == pytest.approx(layout_score(want, 0.75))
 
 
 def test_coverage_grid_counts_trails_per_cell():
@@ -102,11 +144,15 @@ def test_figures_carry_their_labels():
     assert ("critter champion of epoch", "layout champion of epoch") in labels
     assert any("score" in a.get_ylabel() for a in fig.axes)  # the colour bar
     fig = master_figure({"critter": master_tournament(m), "layout": master_tournament(m)},
-                        {"critter": [0], "layout": [0, 2]})
-    ax = fig.axes[0]
-    assert ax.get_xlabel() == "epoch" and "mean score" in ax.get_ylabel()
-    assert [t.get_text() for t in ax.get_legend().get_texts()] == [
-        "critter champions", "layout champions", "dominant champion"]
+                        {"critter": [0], "layout": [0, 2]}, scales=side_scales("paper", 0.75))
+    crit, lay = fig.axes[0], fig.axes[1]
+    assert lay.get_xlabel() == "epoch"
+    # each side on its own axis, named by what its numbers are
+    assert "paper score" in crit.get_ylabel() and "reduced virulence 0.75" in lay.get_ylabel()
+    assert [t.get_text() for t in crit.get_legend().get_texts()] == [
+        "critter champions", "dominant champion"]
+    assert [t.get_text() for t in lay.get_legend().get_texts()] == [
+        "layout champions", "dominant champion"]
 
 
 @pytest.fixture(scope="module")
@@ -195,3 +241,17 @@ def test_public_plot_functions_take_an_ax():
     fig, axes = plots.new_figure()
     c = coevo.course("empty-box")
     assert plots.draw_course(axes[0, 0], c.segments, c.arena) is axes[0, 0]
+
+
+def test_replay_gives_the_fitness_the_run_logged_by_its_own_score(tmp_path, capsys):
+    run = tmp_path / "cov"
+    assert main(["run", str(EXP / "bilat-pool-1.toml"), "--out", str(run), "--set",
+                 "pool_size=12", "--set", "individuals=24", "--set", "summary_every=12",
+                 "--set", 'score="coverage"', "--set", "step_limit=150"]) == 0
+    capsys.readouterr()
+    assert main(["replay", str(run)]) == 0
+    out = capsys.readouterr().out
+    best = read_table(run, "summary")["best_fitness"].iloc[-1]
+    line = next(x for x in out.splitlines() if "fitness over" in x)
+    assert "coverage score" in line and float(line.split(":")[1].split()[0]) == \
+        pytest.approx(best, abs=1e-9)
