@@ -125,10 +125,10 @@ def main() -> None:
 
     def checked_layout() -> None:
         for s in segs:
-            Layout._checked(s.copy())  # a copy per call, as vary hands over a new array
+            Layout.from_checked(s.copy())  # a copy per call, as vary hands over a new array
 
     report("Layout", *per_call((user_layout, checked_layout), a.calls, a.reps))
-    print("(Layout: Layout(segs), which checks and copies, against Layout._checked of a "
+    print("(Layout: Layout(segs), which checks and copies, against Layout.from_checked of a "
           "copy)")
 
 

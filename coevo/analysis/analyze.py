@@ -28,7 +28,12 @@ from coevo.analysis.raceplots import (
     plot_coverage,
 )
 from coevo.analysis.stats import write_tables
-from coevo.analysis.tournaments import arms_race, read_champions, run_champion_encounters
+from coevo.analysis.tournaments import (
+    CACHE,
+    arms_race,
+    read_champions,
+    run_champion_encounters,
+)
 from coevo.engine.batch import simulate
 from coevo.runs.config import ConfigError
 from coevo.runs.folder import RunFolder
@@ -40,7 +45,7 @@ def final_champion(folder: RunFolder):
     """``(name, Program)`` of the run's final champion critter."""
     if folder.best.is_file():
         return "best", read_program(folder.best)
-    critters = sorted(folder.champions.glob("critter-epoch*.lisp"))
+    critters = list(folder.champion_files("critter").values())
     if not critters:
         raise ConfigError(f"{folder}: neither best.txt nor champion critters to analyse")
     return critters[-1].stem, read_program(critters[-1])
@@ -95,7 +100,7 @@ def analyze_run(run_dir: str | Path, suite_name: str = "heldout") -> list[Path]:
 
     if kind.name == "coevolve":
         enc = run_champion_encounters(folder.path, step_limit)
-        paths.append(out / "champion_encounters.parquet")
+        paths.append(out / CACHE)
         race = arms_race(enc, cfg.virulence)
         for side in ("critter", "layout"):
             p = out / f"ciao_{side}.csv"
@@ -132,7 +137,7 @@ def analyze_run(run_dir: str | Path, suite_name: str = "heldout") -> list[Path]:
 def heldout_epoch_figure(by_epoch: pd.DataFrame, title: str):
     """Each epoch's champion critter on the held-out suite: mean and min score over the
     suite's trials."""
-    from coevo.analysis.plots import COLUMN_WIDTH, _style
+    from coevo.analysis.plots import COLUMN_WIDTH, apply_style
 
     fig, axes = new_figure(COLUMN_WIDTH, 2.2)
     ax = axes[0, 0]
@@ -150,7 +155,7 @@ def heldout_epoch_figure(by_epoch: pd.DataFrame, title: str):
         ax.legend(loc="best", fontsize=STYLE["legend.fontsize"], frameon=False)
         ax.set_title(f"{title}: champions on the held-out suite",
                      fontsize=STYLE["axes.labelsize"])
-        _style(ax)
+        apply_style(ax)
     return fig
 
 

@@ -18,7 +18,14 @@ import matplotlib as mpl
 import numpy as np
 import pandas as pd
 
-from coevo.analysis.plots import CASE_COLORS, COLUMN_WIDTH, STYLE, _style, new_figure, save_figure
+from coevo.analysis.plots import (
+    CASE_COLORS,
+    COLUMN_WIDTH,
+    STYLE,
+    apply_style,
+    new_figure,
+    save_figure,
+)
 from coevo.analysis.stats import compare, describe, write_tables
 from coevo.runs.config import ConfigError, to_dict
 from coevo.runs.folder import RunFolder
@@ -31,11 +38,12 @@ def find_runs(paths: list[str | Path]) -> list[RunFolder]:
     for p in map(Path, paths):
         if not p.exists():
             raise ConfigError(f"{p}: no such folder")
-        if (p / "config.toml").is_file():
+        if RunFolder(p).is_run():
             found.append(RunFolder(p))
         else:
-            found += [RunFolder(c.parent) for c in sorted(p.rglob("config.toml"))
-                      if "checkpoint" not in c.parts]
+            config, checkpoint = RunFolder(p).config.name, RunFolder(p).checkpoint.parent.name
+            found += [RunFolder(c.parent) for c in sorted(p.rglob(config))
+                      if checkpoint not in c.relative_to(p).parts]
     if not found:
         raise ConfigError(f"no run folders (with a config.toml) under {', '.join(map(str, paths))}")
     return found
@@ -121,7 +129,7 @@ def plot_bands(ax, df: pd.DataFrame, xlabel: str, ylabel: str):
     ax.set_ylabel(ylabel, fontsize=STYLE["axes.labelsize"])
     ax.legend(loc="best", fontsize=STYLE["legend.fontsize"], frameon=False,
               title="median and IQR", title_fontsize=STYLE["legend.fontsize"])
-    return _style(ax)
+    return apply_style(ax)
 
 
 def plot_strip(ax, df: pd.DataFrame, value: str, seed: int = 0):
@@ -136,7 +144,7 @@ def plot_strip(ax, df: pd.DataFrame, value: str, seed: int = 0):
                 markersize=2.5, color=CASE_COLORS[k % len(CASE_COLORS)], alpha=0.8)
     ax.set_xticks(range(len(conds)), conds, rotation=20, ha="right")
     ax.set_ylabel(value.replace("_", " "), fontsize=STYLE["axes.labelsize"])
-    return _style(ax)
+    return apply_style(ax)
 
 
 def compare_runs(paths: list[str | Path], out: str | Path, seed: int = 0) -> list[Path]:

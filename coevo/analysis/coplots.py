@@ -16,7 +16,6 @@ The drawing uses the house style and helpers of :mod:`coevo.analysis.plots` (``n
 
 from __future__ import annotations
 
-import re
 from pathlib import Path
 
 import matplotlib as mpl
@@ -31,13 +30,14 @@ from coevo.analysis.plots import (
     COLUMN_WIDTH,
     PAGE_WIDTH,
     STYLE,
-    _style,
+    apply_style,
     draw_course,
     draw_trail,
     new_figure,
     save_figure,
 )
 from coevo.runs.config import ConfigError, read_toml
+from coevo.runs.folder import CHAMPION_NAMES, RunFolder
 from coevo.runs.replay import read_program
 from coevo.runs.tables import read_table
 
@@ -56,13 +56,11 @@ FITNESS_LINES: tuple[tuple[str, str, str, str], ...] = (
 MAX_CHAMPION_PANELS = 6
 CHAMPION_COLUMNS = 3
 
-_CHAMPION_FILE = re.compile(r"^(critter|layout)-epoch(\d+)\.(lisp|json)$")
-
 
 def is_coevolution_run(run_dir: str | Path) -> bool:
     """Whether ``run_dir/config.toml`` says ``kind = "coevolve"`` (False without one, or
     with one that is not valid TOML)."""
-    path = Path(run_dir) / "config.toml"
+    path = RunFolder(run_dir).config
     if not path.is_file():
         return False
     try:
@@ -93,7 +91,7 @@ def plot_pool_fitness(ax, epochs_df: pd.DataFrame, pool: str, legend: bool = Tru
     ax.xaxis.set_major_locator(MaxNLocator(nbins=5, integer=True))
     if legend:
         ax.legend(loc="best", fontsize=STYLE["legend.fontsize"], frameon=False)
-    return _style(ax)
+    return apply_style(ax)
 
 
 def fitness_figure(epochs_df: pd.DataFrame, title: str | None = None) -> Figure:
@@ -129,16 +127,11 @@ def pick_epochs(epochs, n: int = MAX_CHAMPION_PANELS) -> list[int]:
 
 
 def champion_files(run_dir: str | Path) -> dict[int, tuple[Path, Path]]:
-    """``{epoch: (critter .lisp, layout .json)}`` for each epoch with both champions."""
-    folder = Path(run_dir) / "champions"
-    found: dict[str, dict[int, Path]] = {"critter": {}, "layout": {}}
-    if folder.is_dir():
-        for f in folder.iterdir():
-            m = _CHAMPION_FILE.match(f.name)
-            if m and (m[1] == "critter") == (m[3] == "lisp"):
-                found[m[1]][int(m[2])] = f
-    both = sorted(set(found["critter"]) & set(found["layout"]))
-    return {e: (found["critter"][e], found["layout"][e]) for e in both}
+    """``{epoch: (critter .lisp, layout .json)}`` for each epoch with both champions (the
+    names are :class:`~coevo.runs.folder.RunFolder`'s)."""
+    folder = RunFolder(run_dir)
+    critters, layouts = folder.champion_files("critter"), folder.champion_files("layout")
+    return {e: (critters[e], layouts[e]) for e in critters if e in layouts}
 
 
 def champion_panels(run_dir: str | Path, step_limit: int = 300,
@@ -148,8 +141,7 @@ def champion_panels(run_dir: str | Path, step_limit: int = 300,
     starts (``step_limit`` long). Raises ConfigError if the run folder has no champions."""
     files = champion_files(run_dir)
     if not files:
-        raise ConfigError(f"{run_dir}: no champions (champions/critter-epochNNNN.lisp with "
-                          "champions/layout-epochNNNN.json)")
+        raise ConfigError(f"{run_dir}: no champions ({CHAMPION_NAMES})")
     panels = []
     for e in pick_epochs(files, n):
         critter_path, layout_path = files[e]
@@ -231,7 +223,7 @@ def plot_coevolution(run_dir: Path) -> list[Path]:
     Raises ConfigError naming the run folder and what is missing (``config.toml``, the
     ``epochs`` table or a pool's rows in it, the champions)."""
     run_dir = Path(run_dir)
-    cfg_path = run_dir / "config.toml"
+    cfg_path = RunFolder(run_dir).config
     if not cfg_path.is_file():
         raise ConfigError(f"{run_dir}: not a run folder (no config.toml)")
     data = read_toml(cfg_path)
@@ -254,7 +246,7 @@ def plot_coevolution(run_dir: Path) -> list[Path]:
                           f"{', '.join(missing)}")
     panels = champion_panels(run_dir, cfg.step_limit)  # read everything before writing anything
 
-    out = run_dir / "figures"
+    out = RunFolder(run_dir).figures
     paths = save_figure(fitness_figure(epochs, cfg.experiment), out / "fitness")
     shown = ", ".join(str(e) for e, _, _ in panels)
     title = (f"{cfg.experiment}: champion critter on champion layout, epochs {shown} "

@@ -77,7 +77,7 @@ def new_figure(width: float = COLUMN_WIDTH, height: float | None = None, nrows: 
     return fig, axes
 
 
-def _style(ax):
+def apply_style(ax):
     """Apply the house style's tick and font settings to an ``ax`` made elsewhere."""
     ax.tick_params(labelsize=STYLE["xtick.labelsize"], width=STYLE["xtick.major.width"],
                    length=STYLE["xtick.major.size"])
@@ -201,7 +201,7 @@ def plot_fitness(ax, summary_df: pd.DataFrame, x: str = "individuals",
     ax.set_xlim(0, max(float(df[x].max()) if len(df) else 1.0, 1.0))
     ax.xaxis.set_major_locator(MaxNLocator(nbins=5, integer=True))
     ax.legend(loc="best", fontsize=STYLE["legend.fontsize"], frameon=False)
-    return _style(ax)
+    return apply_style(ax)
 
 
 def save_figure(fig, path_without_suffix: str | Path, dpi: int = 200) -> list[Path]:
@@ -268,27 +268,29 @@ def trails_figure(cases: list, trials: list, title: str, every: int = 2) -> Figu
 def plot_single(run_dir: Path) -> list[Path]:
     """Draw a run folder's figures into ``run_dir/figures``; returns the files written
     (``trails.pdf``, ``trails.png``, ``fitness.pdf``, ``fitness.png``)."""
+    from coevo.runs.folder import RunFolder
     from coevo.runs.replay import read_program, replay
     from coevo.runs.single import load_run
 
     run_dir = Path(run_dir)
-    missing = [f for f in ("config.toml", "summary.parquet", "best.txt")
-               if not (run_dir / f).exists()]
+    folder = RunFolder(run_dir)
+    missing = [f.name for f in (folder.config, folder.table("summary"), folder.best)
+               if not f.exists()]
     if missing:
         raise ConfigError(f"{run_dir}: not a complete run folder, missing "
                           f"{', '.join(missing)}")
     cfg, cases = load_run(run_dir)
-    summary = pd.read_parquet(run_dir / "summary.parquet")
+    summary = pd.read_parquet(folder.table("summary"))
     if summary.empty:
-        raise ConfigError(f"{run_dir}: summary.parquet has no rows")
-    program = read_program(run_dir / "best.txt")
+        raise ConfigError(f"{folder.table('summary')}: no rows")
+    program = read_program(folder.best)
     trials, value = replay(program, cases, step_limit=cfg.step_limit,
                            aggregate=cfg.aggregate)
     logged = float(summary.sort_values("individuals")["best_fitness"].iloc[-1])
     if abs(logged - value) > 1e-9:
         log.warning("%s: best.txt replays to %s fitness %.10g, the summary's last row "
                     "logged %.10g", run_dir, cfg.aggregate, value, logged)
-    out = run_dir / "figures"
+    out = folder.figures
     paths: list[Path] = []
 
     how = f"{cfg.aggregate} fitness" if len(cases) > 1 else "fitness"

@@ -11,7 +11,14 @@ from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 from matplotlib.ticker import MaxNLocator
 
-from coevo.analysis.plots import CASE_COLORS, COLUMN_WIDTH, STYLE, _style, draw_course, new_figure
+from coevo.analysis.plots import (
+    CASE_COLORS,
+    COLUMN_WIDTH,
+    STYLE,
+    apply_style,
+    draw_course,
+    new_figure,
+)
 
 #: Colour map of scores in [0, 1]: perceptually uniform and safe for colour-blind readers.
 SCORE_CMAP = "viridis"
@@ -35,7 +42,7 @@ def plot_matrix(ax, m: pd.DataFrame, own: str, other: str, vmin: float = 0.0,
     ax.set_ylabel(f"{own} champion of epoch", fontsize=STYLE["axes.labelsize"])
     ax.xaxis.set_major_locator(MaxNLocator(nbins=5, integer=True))
     ax.yaxis.set_major_locator(MaxNLocator(nbins=5, integer=True))
-    return _style(ax)
+    return apply_style(ax)
 
 
 def ciao_figure(critter_ciao: pd.DataFrame, layout_ciao: pd.DataFrame,
@@ -80,7 +87,7 @@ def plot_master(ax, curves: dict[str, pd.Series], dominant: dict[str, list[int]]
                               color="grey"))
         labels.append("dominant champion")
     ax.legend(handles, labels, loc="best", fontsize=STYLE["legend.fontsize"], frameon=False)
-    return _style(ax)
+    return apply_style(ax)
 
 
 def master_figure(curves: dict[str, pd.Series], dominant: dict[str, list[int]] | None = None,

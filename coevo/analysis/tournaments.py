@@ -30,6 +30,7 @@ from coevo.analysis.coplots import champion_files
 from coevo.engine.batch import simulate_batch
 from coevo.engine.trial import CAUSES
 from coevo.runs.config import ConfigError
+from coevo.runs.folder import CHAMPION_NAMES, RunFolder
 from coevo.runs.replay import read_program
 from coevo.world.course import course as load_course_file
 
@@ -61,8 +62,7 @@ def read_champions(run_dir: str | Path) -> tuple[dict[int, object], dict[int, ob
     """``({epoch: Program}, {epoch: Course})`` of every epoch with both champion files."""
     files = champion_files(run_dir)
     if not files:
-        raise ConfigError(f"{run_dir}: no champions (champions/critter-epochNNNN.lisp with "
-                          "champions/layout-epochNNNN.json)")
+        raise ConfigError(f"{run_dir}: no champions ({CHAMPION_NAMES})")
     return ({e: read_program(c) for e, (c, _) in files.items()},
             {e: load_course_file(lay) for e, (_, lay) in files.items()})
 
@@ -74,7 +74,7 @@ def run_champion_encounters(run_dir: str | Path, step_limit: int = 300,
     from coevo.runs.io import write_parquet
 
     critters, layouts = read_champions(run_dir)
-    path = Path(run_dir) / "analysis" / CACHE
+    path = RunFolder(run_dir).analysis / CACHE
     if cache and path.is_file():
         df = pd.read_parquet(path)
         if (sorted(df["critter_epoch"].unique()) == sorted(critters)

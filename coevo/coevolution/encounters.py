@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 
 from coevo.engine import numba_engine as ne
-from coevo.engine.batch import BatchResult, _check_seed, check_noise, coverage_origin, run_tasks
+from coevo.engine.batch import BatchResult, check_noise, check_seed, coverage_origin, run_tasks
 from coevo.engine.scores import PAIR_CODES, score_of, score_pairs
 from coevo.engine.trial import CAUSES
 from coevo.lang.program import Program
@@ -105,7 +105,7 @@ class Encounters:
                           starts.astype(np.int64).astype(np.uint64)]
         outs = run_tasks([p for _, p in programs], seg_list, mot_list, ci, li, pose,
                          origin[li], t_key, self.step_limit, self.cell, ne.GRID_FROM, True,
-                         sig_s, sig_m, _check_seed(self.seed), None)
+                         sig_s, sig_m, check_seed(self.seed), None)
         res = BatchResult(*outs[:6], step_limit=self.step_limit, cells=outs[6])
         if self.score in PAIR_CODES:  # the same bits, one compiled call
             scores = score_pairs(self.score, res, self.cell, self.virulence)

@@ -15,7 +15,7 @@ import numpy as np
 from coevo import limits
 from coevo.critters import compiled
 from coevo.critters.config import CritterConfig
-from coevo.critters.species import CritterSpecies, _store
+from coevo.critters.species import CritterSpecies, kept_store, program_store
 from coevo.engine.noise import NoiseConfig
 from coevo.engine.prepared import PreparedCases
 from coevo.engine.scores import check_score, score_of
@@ -236,13 +236,13 @@ class SteadyStateGP:
 
     def _rows(self, slots: list[int]) -> tuple[np.ndarray, ...]:
         """The program store's rows ``slots``, back to back (copies)."""
-        store = self._pool._program_store
+        store = kept_store(self._pool)
         return gather_rows((store.ops, store.ars, store.vals, store.lens), slots)
 
     def member_sizes(self) -> np.ndarray:
         """Every slot's program size (nodes), without settling the pool."""
         if self._stale:
-            return self._pool._program_store.lens[:len(self._pool)].copy()
+            return kept_store(self._pool).lens[:len(self._pool)].copy()
         return np.fromiter((len(g) for g in self._pool.genomes), np.int64, len(self._pool))
 
     def best_slot(self) -> int:
@@ -337,7 +337,7 @@ class SteadyStateGP:
 
     def _births_compiled(self, n: int) -> Births:
         c, v, pool = self.cfg, self.cfg.variation, self._pool
-        store = _store(pool, v.max_size)
+        store = program_store(pool, v.max_size)
         fitness = np.array(pool.fitness, dtype=np.float64)
         ids = np.asarray(pool.ids, dtype=np.int64)
         prep = self._prepared
@@ -353,7 +353,7 @@ class SteadyStateGP:
                 np.zeros((n, nc), np.int64), np.zeros((n, nc), np.float64),
                 np.zeros(n, np.float64), np.zeros(n, np.bool_), np.full(n, -1, np.int64),
                 np.full(n, -1, np.int64))
-        motion, moving, _, sig_s, sig_m, seed = prep._dyn
+        motion, moving, _, sig_s, sig_m, seed = prep.dyn
         cases = (prep.segs, prep.seg_off, prep.grid, prep.course, prep.pose, prep.origin,
                  prep.step_limit, max(prep.max_segs, 1), prep.cell, motion, moving, sig_s,
                  sig_m, seed)
@@ -417,7 +417,7 @@ class SteadyStateGP:
         in any thread (with that thread's printer), while this run goes on."""
         pool = self._pool
         slots = sorted(self._stale)
-        store = getattr(pool, "_program_store", None)
+        store = kept_store(pool)
         return GPSnapshot({
             "born": self.born,
             "programs": list(pool.keys),

@@ -84,10 +84,16 @@ class ProgramStore:
         changed.clear()
 
 
-def _store(pool: Pool[Program], min_width: int = 0) -> ProgramStore:
+def kept_store(pool: Pool[Program]) -> ProgramStore | None:
+    """The :class:`ProgramStore` kept on ``pool`` as it is (None before
+    :func:`program_store` made one): rows the pool may not hold as Programs yet."""
+    return getattr(pool, "_program_store", None)
+
+
+def program_store(pool: Pool[Program], min_width: int = 0) -> ProgramStore:
     """The pool's :class:`ProgramStore`, rows at least ``min_width`` wide (made on first
     use, kept on the pool)."""
-    store = getattr(pool, "_program_store", None)
+    store = kept_store(pool)
     if store is None:
         store = pool._program_store = ProgramStore()
         store._rebuild(pool.genomes, min_width)
@@ -116,7 +122,7 @@ def breed_unique(rng: np.random.Generator, pool: Pool[Program], n: int, select, 
             and n * max_size <= _BATCH_NODES):
         # the batch in one compiled call, duplicates found by the programs' arrays (what
         # their texts are equal by; tested): the same draws, the same children
-        store = _store(pool)
+        store = program_store(pool)
         made, op, ar, val, off, par = compiled.breed_batch(
             rng, n, (pf, np.asarray(pool.ids, dtype=np.int64), store.hash_rows(), store.ops,
                      store.ars, store.vals, store.lens),

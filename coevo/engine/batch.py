@@ -19,7 +19,7 @@ from coevo.world.draws import M64
 #: batches of fewer tasks run on the calling thread. With tasks taken from a shared counter
 #: (numba_engine._run_range) the host-parasite run's layout batches of 25 trials gain from
 #: both cores: 0.77-0.83 s serial against 0.5-0.6 s more of parallel work, in a 20-epoch run
-_SERIAL_BELOW = 8  # tasks
+SERIAL_BELOW = 8  # tasks
 
 
 def as_program(prog: Program | str) -> Program:
@@ -97,7 +97,7 @@ def check_noise(sensor_noise, motor_noise) -> tuple[float, float]:
     return out[0], out[1]
 
 
-def _check_seed(seed) -> np.uint64:
+def check_seed(seed) -> np.uint64:
     if isinstance(seed, bool) or not isinstance(seed, int | np.integer) or seed < 0:
         raise ValueError(f"seed must be a non-negative integer, got {seed!r}")
     return np.uint64(int(seed) & M64)
@@ -169,7 +169,7 @@ def simulate(prog: Program | str, segments, start=None, step_limit: int = STEP_L
     segs = _segments_of(segments, "segments")
     mot = _motion_of(segments, motion, len(segs))
     sig_s, sig_m = check_noise(sensor_noise, motor_noise)
-    seed_w = _check_seed(seed)
+    seed_w = check_seed(seed)
     k1, k2, k3 = (np.uint64(w) for w in _key_words(key, 3, "key")[0])
     x, y, h = check_pose(start)
     steps = _check_step_limit(step_limit)
@@ -282,7 +282,7 @@ def pack_dyn(seg_list: Sequence[np.ndarray], motions: Sequence[np.ndarray | None
     return motion, moving, np.ascontiguousarray(t_key), float(sig_s), float(sig_m), seed
 
 
-def _expand_cases(cases) -> list[tuple[np.ndarray, tuple[float, float, float], object]]:
+def expand_cases(cases) -> list[tuple[np.ndarray, tuple[float, float, float], object]]:
     """``(segments, start, motion or None)`` per fitness case."""
     if isinstance(cases, Course):
         cases = [cases]
@@ -330,7 +330,7 @@ def run_tasks(progs: Sequence[Program], seg_list: Sequence[np.ndarray],
             np.ascontiguousarray(t_origin), steps, max_code, max_segs, grid_from, reuse, cell,
             outs, dyn)
     # a few trials are not worth waking the thread pool for (same results either way)
-    workers = (1 if n_tasks < _SERIAL_BELOW else nb.get_num_threads()) if threads is None \
+    workers = (1 if n_tasks < SERIAL_BELOW else nb.get_num_threads()) if threads is None \
         else int(threads)
     if workers < 1:
         raise ValueError(f"threads must be at least 1, got {threads}")
@@ -390,12 +390,12 @@ def simulate_batch(programs: Sequence[Program | str], cases, *, pairs=None,
     if pairs is not None:
         pairs = _check_pairs(pairs)
     sig_s, sig_m = check_noise(sensor_noise, motor_noise)
-    seed_w = _check_seed(seed)
+    seed_w = check_seed(seed)
     progs = [as_program(p) for p in programs]
     steps = _check_step_limit(step_limit)
     cell = _check_cell(cell)
     origin = _check_origin(origin)
-    flat = _expand_cases(cases)
+    flat = expand_cases(cases)
     # one packed course per distinct segments array
     seg_ids: dict[tuple[int, int], int] = {}
     seg_list: list[np.ndarray] = []

@@ -21,12 +21,12 @@ import numpy as np
 
 from coevo.engine import numba_engine as ne
 from coevo.engine.batch import (
-    _SERIAL_BELOW,
+    SERIAL_BELOW,
     BatchResult,
-    _check_seed,
-    _expand_cases,
     check_noise,
+    check_seed,
     coverage_origin,
+    expand_cases,
     pack_dyn,
     pack_programs,
     pack_segments,
@@ -62,12 +62,12 @@ class PreparedCases:
 
     def __init__(self, cases, step_limit: int, cell: float = CELL, *,
                  sensor_noise: float = 0.0, motor_noise: float = 0.0, seed: int = 0):
-        flat = _expand_cases(cases)
+        flat = expand_cases(cases)
         seg_ids: dict[tuple[int, int], int] = {}
         seg_list: list[np.ndarray] = []
         mot_list: list[np.ndarray | None] = []
         self.noise = check_noise(sensor_noise, motor_noise)
-        self.seed = _check_seed(seed)
+        self.seed = check_seed(seed)
         self.n_cases = len(flat)
         course = np.empty(self.n_cases, dtype=np.int64)
         pose = np.empty((self.n_cases, 3), dtype=np.float64)
@@ -86,7 +86,7 @@ class PreparedCases:
         self.course, self.pose, self.origin = course, pose, origin
         self.noisy = self.noise[0] > 0.0 or self.noise[1] > 0.0
         self._seg_list, self._mot_list = seg_list, mot_list
-        self._dyn = pack_dyn(seg_list, mot_list, None, *self.noise, self.seed)
+        self.dyn = pack_dyn(seg_list, mot_list, None, *self.noise, self.seed)
         self.step_limit, self.cell = int(step_limit), float(cell)
         self._tasks: dict[int, tuple[np.ndarray, ...]] = {}
 
@@ -118,7 +118,7 @@ class PreparedCases:
                 np.zeros(n_tasks, np.float64), np.zeros(n_tasks, np.float64),
                 np.zeros(n_tasks, np.int64), np.zeros(n_tasks, np.int64),
                 np.zeros(n_tasks, np.int64))
-        dyn = self._dyn
+        dyn = self.dyn
         if self.noisy:
             pid = np.arange(n) if ids is None else np.asarray(ids, dtype=np.int64)
             t_key = np.zeros((n_tasks, 3), np.uint64)
@@ -128,7 +128,7 @@ class PreparedCases:
         args = (cop, cia, cfa, code_off, self.segs, self.seg_off, self.grid, t_prog, t_course,
                 t_pose, t_origin, self.step_limit, max_code, self.max_segs, ne.GRID_FROM, True,
                 self.cell, outs, dyn)
-        if n_tasks < _SERIAL_BELOW or nb.get_num_threads() == 1:
+        if n_tasks < SERIAL_BELOW or nb.get_num_threads() == 1:
             ne.run_tasks_serial(*args)
         else:
             ne.run_tasks_parallel(*args, nb.get_num_threads())

@@ -246,7 +246,7 @@ class Layout:
             object.__setattr__(self, "motion", check_motion(mot, len(segs), "layout"))
 
     @classmethod
-    def _checked(cls, segments: np.ndarray) -> Layout:
+    def from_checked(cls, segments: np.ndarray) -> Layout:
         """A static layout without starts that takes ``segments`` as it is: for the
         breeding code, whose arrays are already ``(k, 4)`` float64, C-contiguous, finite,
         at most ``MAX_SEGMENTS`` rows and its own (made read-only here, not copied).

@@ -112,7 +112,7 @@ def random_layout(rng: np.random.Generator, cfg: LayoutConfig) -> tuple[Layout, 
             segs, ok = compiled.random_segments(pointers(rng), params(cfg), k)
             if not ok:
                 raise _no_segment(cfg)
-            layout = Layout._checked(segs)
+            layout = Layout.from_checked(segs)
         reason = check_layout(layout, cfg)
         if reason is None:
             return layout, rejected
@@ -194,7 +194,7 @@ def vary(rng: np.random.Generator, mother: Layout, father: Layout,
         raise _no_segment(cfg)
     if status == compiled.NOT_FINITE or len(segs) > limits.MAX_SEGMENTS:
         return Layout(segs)  # raises, with the message of a layout given by hand
-    return Layout._checked(segs)
+    return Layout.from_checked(segs)
 
 
 def _motion_or_zeros(lay: Layout) -> np.ndarray:

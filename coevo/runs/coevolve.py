@@ -11,8 +11,8 @@ from coevo.coevolution.loop import Coevolution, EpochLog
 from coevo.runs.config import ConfigError, dump_toml, from_dict, to_dict
 from coevo.runs.folder import RunFolder, write_checkpoint
 from coevo.runs.io import OrderedWriter, read_json, write_json, write_text
-from coevo.runs.kinds import RUN_KINDS
 from coevo.runs.memory import BASELINE
+from coevo.runs.protocol import RUN_KINDS
 from coevo.runs.replay import format_replay, noise_note, read_program, replay
 from coevo.runs.schema import table
 from coevo.runs.tables import drop_parts_after, read_table, write_part
@@ -92,8 +92,7 @@ class CoevolveRun:
         for side in self.loop.sides:
             ident, genome = log.champions[side.name]
             suffix, text = side.species.champion_file(genome, ident, e, self.cfg.experiment)
-            champions.append((self.folder.champions / f"{side.name}-epoch{e:04d}.{suffix}",
-                              text))
+            champions.append((self.folder.champion(side.name, e, suffix), text))
         snapshot = self.loop.snapshot()  # cheap, here; packed (encoded) by the writer
         critter_steps, elapsed = self.critter_steps, self.elapsed
         checkpoint = self.folder.checkpoint
@@ -194,8 +193,8 @@ class CoevolveKind:
         from coevo.world.course import course
 
         cfg = load_coevolve_config(folder.read_config(), str(folder.config))
-        layouts = sorted(folder.champions.glob("layout-epoch*.json"))
-        critters = sorted(folder.champions.glob("critter-epoch*.lisp"))
+        layouts = list(folder.champion_files("layout").values())
+        critters = list(folder.champion_files("critter").values())
         if not layouts or not critters:
             raise ConfigError(f"{folder}: no champions to replay")
         prog = read_program(program or critters[-1])

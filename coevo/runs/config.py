@@ -13,6 +13,9 @@ import typing
 from pathlib import Path
 from typing import Any
 
+#: The kind of an experiment file without a ``kind`` key (the paper's runs).
+DEFAULT_KIND = "evolve"
+
 
 class ConfigError(ValueError):
     """A configuration that cannot be used; names the file and the key."""

@@ -5,7 +5,8 @@
     <run>/checkpoint/state.json  everything needed to continue exactly
     <run>/<table>.parquet        a table: one file, or a folder of per-epoch parts
     <run>/best.txt               single-pool runs: the best program
-    <run>/champions/             coevolution runs: each epoch's champions
+    <run>/champions/             coevolution runs: each epoch's champions,
+                                 <pool>-epoch<NNNN>.<suffix> (critter .lisp, layout .json)
     <run>/figures/, analysis/    what ``coevo plot`` and ``coevo analyze`` draw
     <run>/.lock, .lock.pid       the OS lock of the process running it, and that process's id
     <run>/**/.<name>.*.tmp       a file being written (atomically); stale after a kill
@@ -14,15 +15,25 @@
 from __future__ import annotations
 
 import json
+import re
 import shutil
 from pathlib import Path
 
-from coevo.runs.config import ConfigError, read_toml
+from coevo.runs.config import DEFAULT_KIND, ConfigError, read_toml
 from coevo.runs.io import read_json, write_text
 
 #: What a run writes (removed by :meth:`RunFolder.clear`, for ``--force``).
 OUTPUTS: tuple[str, ...] = ("run.json", "best.txt", "checkpoint", "champions", "figures",
                             "analysis")
+
+#: A champion file's name: pool, epoch (at least four digits), suffix.
+CHAMPION_FILE = re.compile(r"([a-z]+)-epoch(\d+)\.([a-z]+)\Z")
+
+#: The suffix of each pool's champion files (what the species write, and readers expect).
+CHAMPION_SUFFIX = {"critter": "lisp", "layout": "json"}
+
+#: How the champion files are named, for messages.
+CHAMPION_NAMES = "champions/critter-epochNNNN.lisp with champions/layout-epochNNNN.json"
 
 
 class RunFolderError(ConfigError):
@@ -60,6 +71,21 @@ class RunFolder:
     @property
     def champions(self) -> Path:
         return self.path / "champions"
+
+    def champion(self, pool: str, epoch: int, suffix: str) -> Path:
+        """The file of ``pool``'s champion of ``epoch`` (``suffix``: the species' format)."""
+        return self.champions / f"{pool}-epoch{epoch:04d}.{suffix}"
+
+    def champion_files(self, pool: str) -> dict[int, Path]:
+        """``{epoch: file}`` of ``pool``'s champions, in epoch order (by number, so that
+        epoch 10000 comes after 9999), each with its pool's suffix."""
+        found: dict[int, Path] = {}
+        if self.champions.is_dir():
+            for f in self.champions.iterdir():
+                m = CHAMPION_FILE.match(f.name)
+                if m and m[1] == pool and m[3] == CHAMPION_SUFFIX.get(pool):
+                    found[int(m[2])] = f
+        return dict(sorted(found.items()))
 
     @property
     def figures(self) -> Path:
@@ -105,8 +131,6 @@ class RunFolder:
         return read_toml(self.config)
 
     def kind(self) -> str:
-        from coevo.runs.kinds import DEFAULT_KIND
-
         return self.read_config().get("kind", DEFAULT_KIND)
 
     def clear(self, tables: tuple[str, ...]) -> None:

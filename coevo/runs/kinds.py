@@ -2,8 +2,9 @@
 new run in it, resume it, replay it.
 
 A run kind (``evolve``: the paper's single pool; ``coevolve``: host-parasite) is named by an
-experiment's ``kind`` key and implements one small protocol, so that the command line and
-the sweep driver hold no branch on the kind:
+experiment's ``kind`` key and implements one small protocol
+(:class:`~coevo.runs.protocol.RunKind`, registered in :data:`~coevo.runs.protocol.RUN_KINDS`),
+so that the command line and the sweep driver hold no branch on the kind:
 
 * ``load(data, where) -> config`` (a frozen dataclass; errors name ``where`` and the key),
 * ``new(config, folder) -> Run`` and ``resume(config, folder) -> Run``,
@@ -23,64 +24,24 @@ from __future__ import annotations
 import json
 import re
 from pathlib import Path
-from typing import Any, Protocol
+from typing import Any
 
 from coevo.registry import Registry
-from coevo.runs.config import ConfigError, apply_overrides
+from coevo.runs.config import DEFAULT_KIND, ConfigError, apply_overrides
 from coevo.runs.experiments import read_experiment
 from coevo.runs.folder import RunFolder, RunFolderError
 from coevo.runs.lock import RunLock
 from coevo.runs.memory import check_memory
+from coevo.runs.protocol import RUN_KINDS, Run, RunKind
 
-
-class Run(Protocol):
-    cfg: Any
-    folder: RunFolder
-    unit: str
-    elapsed: float
-    critter_steps: int
-
-    @property
-    def done(self) -> bool: ...
-
-    @property
-    def position(self) -> int: ...
-
-    @property
-    def total(self) -> int: ...
-
-    def start(self) -> None: ...
-
-    def run(self, progress=None, stop_after: int | None = None) -> None: ...
-
-    def report(self) -> str: ...
-
-
-class RunKind(Protocol):
-    name: str
-    tables: tuple[str, ...]
-
-    def load(self, data: dict, where: str) -> Any: ...
-
-    def new(self, cfg: Any, folder: RunFolder) -> Run: ...
-
-    def resume(self, cfg: Any, folder: RunFolder) -> Run: ...
-
-    def replay(self, folder: RunFolder, program: str | Path | None = None) -> str: ...
-
-    def replay_program(self, cfg: Any, program: str | Path) -> str: ...
-
-    def memory(self, cfg: Any) -> tuple[int, str]: ...
-
-
-RUN_KINDS: Registry = Registry("experiment kind")
-
-#: The kind of an experiment file without a ``kind`` key (the paper's runs).
-DEFAULT_KIND = "evolve"
+__all__ = ["DEFAULT_KIND", "RUN_KINDS", "Run", "RunKind", "close_run", "folder_run",
+           "load_experiment", "new_run", "resume_run", "run_kind"]
 
 
 def _registered() -> Registry:
-    # the kinds register themselves on import; importing them here keeps this module light
+    # the kinds register themselves in coevo.runs.protocol on import; importing them here,
+    # not at the top, keeps this module light (no import circle either way: they do not
+    # import this module)
     import coevo.runs.coevolve  # noqa: F401
     import coevo.runs.single  # noqa: F401
     return RUN_KINDS

@@ -17,8 +17,8 @@ from coevo.lang.program import Printer
 from coevo.runs.config import ConfigError, dump_toml, from_dict, to_dict
 from coevo.runs.folder import RunFolder, write_checkpoint
 from coevo.runs.io import OrderedWriter, read_json, write_json, write_parquet, write_text
-from coevo.runs.kinds import RUN_KINDS
 from coevo.runs.memory import BASELINE
+from coevo.runs.protocol import RUN_KINDS
 from coevo.runs.replay import format_replay, noise_note, read_program, replay
 from coevo.runs.schema import table
 from coevo.runs.tables import drop_parts_after, part_path, write_rows

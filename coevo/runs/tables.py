@@ -13,12 +13,13 @@ from pathlib import Path
 import pandas as pd
 import pyarrow.parquet as pq
 
+from coevo.runs.folder import RunFolder
 from coevo.runs.io import atomic_write
 from coevo.runs.schema import Table
 
 
 def part_path(run_dir: Path, name: str, index: int) -> Path:
-    return Path(run_dir) / f"{name}.parquet" / f"part-{index:05d}.parquet"
+    return RunFolder(run_dir).table(name) / f"part-{index:05d}.parquet"
 
 
 def write_rows(path: str | Path, table: Table, rows: list[dict] | dict | pd.DataFrame,
@@ -37,14 +38,14 @@ def write_part(run_dir: Path, table: Table, index: int, rows: list[dict] | dict 
 
 
 def parts(run_dir: Path, name: str) -> list[Path]:
-    folder = Path(run_dir) / f"{name}.parquet"
+    folder = RunFolder(run_dir).table(name)
     return sorted(folder.glob("part-*.parquet")) if folder.is_dir() else []
 
 
 def read_table(run_dir: str | Path, name: str) -> pd.DataFrame:
     """A table of a run folder as one DataFrame: its parts in order, or a single Parquet
     file of that name (single-pool runs, and the consolidated reference results)."""
-    single = Path(run_dir) / f"{name}.parquet"
+    single = RunFolder(run_dir).table(name)
     if single.is_file():
         return pd.read_parquet(single)
     files = parts(Path(run_dir), name)
@@ -57,7 +58,7 @@ def read_table(run_dir: str | Path, name: str) -> pd.DataFrame:
 
 def drop_parts_after(run_dir: Path, name: str, index: int) -> None:
     """Delete the parts after ``index`` (and any temporary file a kill left behind)."""
-    folder = Path(run_dir) / f"{name}.parquet"
+    folder = RunFolder(run_dir).table(name)
     if not folder.is_dir():
         return
     for f in folder.iterdir():

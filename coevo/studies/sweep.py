@@ -13,7 +13,6 @@ from __future__ import annotations
 
 import asyncio
 import contextlib
-import fcntl
 import json
 import logging
 import os
@@ -27,8 +26,10 @@ from datetime import UTC, datetime
 from pathlib import Path
 
 import pandas as pd
+from filelock import FileLock, Timeout
 
 from coevo.runs.config import ConfigError
+from coevo.runs.folder import RunFolder
 from coevo.studies.manifest import Manifest, atomic_write
 from coevo.studies.study import RunSpec, Study, experiment_bytes
 
@@ -47,13 +48,13 @@ def run_state(run_dir: str | Path) -> str:
     """``complete`` (``run.json`` says so), ``interrupted`` (a ``config.toml`` without a
     complete ``run.json``: resume it) or ``new`` (start it; a folder a kill left without a
     config holds nothing to keep)."""
-    d = Path(run_dir)
+    folder = RunFolder(run_dir)
     try:
-        if json.loads((d / "run.json").read_text()).get("status") == "complete":
+        if folder.is_complete():
             return "complete"
     except (FileNotFoundError, ValueError, AttributeError):
         pass
-    return "interrupted" if (d / "config.toml").exists() else "new"
+    return "interrupted" if folder.config.exists() else "new"
 
 
 # -- the study folder ------------------------------------------------------------------------
@@ -162,15 +163,12 @@ def _execute(job: Job, state: str) -> str | None:
 
 @contextlib.contextmanager
 def _locked(path: str) -> Iterator[None]:
-    """An exclusive ``flock`` on the run's lock file (released by the kernel if the process
-    dies, so a killed worker never leaves a run locked)."""
+    """An exclusive lock on the run's lock file, waited for (:mod:`filelock`, ``flock`` on
+    POSIX, as :mod:`coevo.runs.lock`: released by the kernel if the process dies, so a
+    killed worker never leaves a run locked)."""
     Path(path).parent.mkdir(parents=True, exist_ok=True)
-    with open(path, "a") as f:
-        fcntl.flock(f.fileno(), fcntl.LOCK_EX)
-        try:
-            yield
-        finally:
-            fcntl.flock(f.fileno(), fcntl.LOCK_UN)
+    with FileLock(path, timeout=-1):
+        yield
 
 
 def _drop_stale_temps(run_dir: str) -> None:
@@ -286,16 +284,16 @@ def _driver_lock(folder: Path) -> Iterator[None]:
     """One driver per study folder: the manifest has a single writer."""
     path = folder / LOCKS / "driver.lock"
     path.parent.mkdir(parents=True, exist_ok=True)
-    with open(path, "a") as f:
-        try:
-            fcntl.flock(f.fileno(), fcntl.LOCK_EX | fcntl.LOCK_NB)
-        except BlockingIOError:
-            raise ConfigError(f"{folder}: another `coevo sweep` is running on this study "
-                              "folder") from None
-        try:
-            yield
-        finally:
-            fcntl.flock(f.fileno(), fcntl.LOCK_UN)
+    lock = FileLock(path, timeout=0)
+    try:
+        lock.acquire()
+    except Timeout:
+        raise ConfigError(f"{folder}: another `coevo sweep` is running on this study "
+                          "folder") from None
+    try:
+        yield
+    finally:
+        lock.release()
 
 
 def _sweep(study: Study, folder: Path, scheduler: str | None, workers: int | None,

@@ -8,7 +8,7 @@ import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from coevo.critters.species import ProgramStore, _store, breed_unique
+from coevo.critters.species import ProgramStore, breed_unique, program_store
 from coevo.lang.generate import GeneratorConfig, random_program
 from coevo.lang.program import Program
 from coevo.lang.variation import VariationConfig, breed
@@ -82,7 +82,7 @@ def test_compiled_breeding_over_the_store_is_the_python_loop(seed, rule, rate, p
 
 def test_store_follows_the_pool_and_grows_for_long_programs():
     pool = make_pool(3, 10)
-    store = _store(pool)
+    store = program_store(pool)
     rng = np.random.default_rng(1)
     big = None
     while big is None:
@@ -90,7 +90,7 @@ def test_store_follows_the_pool_and_grows_for_long_programs():
         if len(p) > store.ops.shape[1]:
             big = p
     pool.replace(4, big, 99, 0.1)
-    store = _store(pool)
+    store = program_store(pool)
     assert isinstance(store, ProgramStore) and not pool.changed
     for s, g in enumerate(pool.genomes):
         m = int(store.lens[s])
