@@ -1,4 +1,4 @@
-"""Calibration figures of a Bilateral course (critter-model.md, the calibrated course).
+"""Calibration figures of a Bilateral course (docs/bilateral.md).
 
     python benchmarks/calibration.py                  # the calibrated course, 5 pools
     python benchmarks/calibration.py --course open-40 --pools 5

@@ -10,7 +10,7 @@ closure (DEAP evaluates the tree's string with ``eval``; that is what DEAP does)
 plain list of segment tuples, and the ray cast and the point-segment distance are plain
 Python loops over it (``math`` only, no numpy in the inner loop).
 
-It implements the model of ``shared/spec/critter-model.md`` with the project's decisions
+It implements the model of ``docs/model.md`` with the project's decisions
 (the quadrant-exact heading vector; the pinned formula of the distance along the ray; a
 collinear overlap is met at its nearer end; a non-finite argument to ``turn`` or
 ``look-for-obstacle`` ends the trial with cause ``error``), and nothing of coevo's engines:
@@ -25,7 +25,7 @@ from dataclasses import dataclass
 
 from deap import gp
 
-# The model's constants (critter-model.md).
+# The model's constants (docs/model.md, "Units").
 STEPS = 300
 STEP_LENGTH = 0.5
 RADIUS = 0.5

@@ -96,7 +96,7 @@ def draw_course(ax, segments, arena: Sequence[float] | None = None, color: str =
     ``segments`` is ``(n, 4)``: ``x1, y1, x2, y2``. The view is the ``arena``
     ``(x0, y0, x1, y1)`` where given, else the segments' bounding box, with a small margin
     so the walls are not clipped. Adds one ``LineCollection``. With ``motion`` (``(n, 8)``,
-    dynamics.md), an oscillating segment is drawn as the light band it sweeps (a
+    docs/dynamics.md), an oscillating segment is drawn as the light band it sweeps (a
     ``PolyCollection`` under the lines) around its middle position, and a blinking one
     dashed, over the whole trial (the static figure of a moving course).
     """

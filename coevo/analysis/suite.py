@@ -1,6 +1,6 @@
 """The held-out suite: shipped courses no experiment trains on, and reference critters.
 
-Generalisation (coevolution.md, "Analysis of the arms race") asks that champions of every
+Generalisation (docs/coevolution.md, "Analysis of the arms race") asks that champions of every
 kind of run be scored on the same fixed work. :data:`SUITES` names the courses
 (``coevo/world/courses/*.json``, the files are the authority); :func:`reference_critters`
 reads the critter programs shipped in ``coevo/analysis/critters/``; :func:`evaluate` scores
@@ -44,9 +44,9 @@ SUITES: dict[str, tuple[str, ...]] = {
 }
 
 #: Courses checked without the project's ``escape_circle`` rule, and why. The calibrated
-#: Bilateral is built so that circling in place dies from every start (critter-model.md,
-#: calibration rule 1), which is exactly what that rule forbids; it is still checked under
-#: the spec's rules (free area, and a turning circle in the region of each start).
+#: Bilateral is built so that circling in place dies from every start (docs/bilateral.md,
+#: calibration constraint 1), which is exactly what that rule forbids; it is still checked under
+#: the basic validity rules (free area, and a turning circle in the region of each start).
 ESCAPE_EXEMPT: dict[str, str] = {
     "bilateral": "calibrated so that circling in place dies from every start",
 }
@@ -132,7 +132,7 @@ def check_starts(c: Course) -> str | None:
     old ``open-40`` breaks it on purpose): None, or ``"wall_clearance"`` (a start nearer
     than :data:`START_CLEARANCE` to a wall), or ``"start_on_line"`` (a start within 0.05
     of the line through a segment, where a look along it would hinge on one ulp:
-    critter-model.md, calibration rule 3)."""
+    docs/bilateral.md, calibration constraint 3)."""
     xy = c.starts[:, :2]
     if point_segment_distance(xy, c.segments).min() < START_CLEARANCE:
         return "wall_clearance"

@@ -36,7 +36,7 @@ class MeetingConfig:
     alternate. ``sampling`` names how this pool's newborns draw opponents from the other
     pool (``sampling_size``: the tournament of the fitness-biased rule).
 
-    Remedies for a disengaged race (coevolution.md, "Keeping the race engaged"), all off by
+    Remedies for a disengaged race (docs/coevolution.md, "Keeping the race engaged"), all off by
     default: ``aggregate`` overrides the run's aggregate for this pool (e.g. ``"regret"``
     for layouts); ``fitness_sharing`` selects parents and the slot to replace by Rosin and
     Belew's competitive fitness sharing of the recorded scores (the logged fitness stays the

@@ -155,7 +155,7 @@ def simulate(prog: Program | str, segments, start=None, step_limit: int = STEP_L
     ``grid_from`` segments skip the broad phase's grid, which costs more than it saves
     there (0 forces it).
 
-    Moving and blinking segments (dynamics.md): ``motion`` ``(n, 8)`` (columns
+    Moving and blinking segments (docs/dynamics.md): ``motion`` ``(n, 8)`` (columns
     :data:`coevo.world.course.MOTION_COLUMNS`), by default a Course's own. Noise:
     ``sensor_noise`` and ``motor_noise`` are standard deviations (look value, revolutions);
     the draws are keyed by ``seed`` and the trial's identity ``key`` = ``(individual,

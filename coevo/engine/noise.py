@@ -1,4 +1,4 @@
-"""The noise of an experiment's trials (dynamics.md, "Noise"): TOML table ``[noise]``."""
+"""The noise of an experiment's trials (docs/dynamics.md, "Noise"): TOML table ``[noise]``."""
 
 from __future__ import annotations
 

@@ -142,7 +142,7 @@ def collides(segs: np.ndarray, lo: int, hi: int, px: float, py: float) -> bool:
     return hit
 
 
-# -- moving and blinking segments (dynamics.md) -------------------------------------------------
+# -- moving and blinking segments (docs/dynamics.md) --------------------------------------------
 #
 # A course with any moving or blinking segment skips the broad phase: each time its segments
 # are set to their positions at that time (``world_at``: a scratch copy of the course and an

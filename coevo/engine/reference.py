@@ -1,10 +1,10 @@
-"""The reference engine: the critter model of ``critter-model.md``, read as literally as possible.
+"""The reference engine: the critter model of ``docs/model.md``, read as literally as possible.
 
-This engine exists to be *obviously* right rather than fast. It is written from the spec page
+This engine exists to be *obviously* right rather than fast. It is written from the model's rules
 alone (plus the project decisions listed below) in plain Python, with Shapely doing the
 geometry, and it shares nothing with the Numba engine except :func:`heading_vector` and the
 constants of :mod:`coevo.engine.trial`. The test-suite runs both engines on the same cases, so
-a disagreement between them points at a bug in one of them (or at a gap in the spec).
+a disagreement between them points at a bug in one of them (or at a gap in the model's rules).
 
 How each rule is implemented, and why:
 
@@ -48,7 +48,7 @@ How each rule is implemented, and why:
 Zero-length segments (which :func:`check_segments` accepts) are point obstacles: GEOS ignores a
 degenerate line in an intersection, so they are kept apart as a ``MultiPoint``.
 
-* **Moving and blinking segments** (dynamics.md): the world is rebuilt for each time it is
+* **Moving and blinking segments** (docs/dynamics.md): the world is rebuilt for each time it is
   seen: the looks of step ``t`` see the segments at time ``t``, the collision test after the
   move the segments at ``t + 1``; at time ``t`` a segment is displaced by ``A * sin(2 pi (t /
   P + phi)) * (dx, dy)``, the sine being the y of ``heading_vector(t / P + phi)``, and exists
@@ -164,7 +164,7 @@ class _World:
 
 
 def _positions(segments: np.ndarray, motion: np.ndarray, t: float) -> np.ndarray:
-    """The segments that exist at time ``t``, at their positions then (dynamics.md)."""
+    """The segments that exist at time ``t``, at their positions then (docs/dynamics.md)."""
     out = []
     for (x1, y1, x2, y2), (dx, dy, amp, per, ph, q, duty, bph) in zip(
             segments.tolist(), motion.tolist(), strict=True):

@@ -1,6 +1,6 @@
 """The registry of trial scores: what one trial is worth, by name.
 
-``paper`` is Reynolds' survival with the style penalties (critter-model.md, "Score of one
+``paper`` is Reynolds' survival with the style penalties (docs/model.md, "Score of one
 trial"); ``coverage`` is the exploratory coverage the seed's Future Work asks for (the share
 of the pinned coverage grid's cells a straight run could reach in the trial); ``paper_x_coverage``
 is their product, which a critter maximises by surviving, turning little, and going places

@@ -1,4 +1,4 @@
-"""The score of one trial (critter-model.md, "Score of one trial") and its record.
+"""The score of one trial (docs/model.md, "Score of one trial") and its record.
 
 Glossary, used everywhere in the project: a trial's value is its ``score``; ``fitness`` is an
 aggregate of scores; ``steps`` are the steps survived; ``step_limit`` is the length of a
@@ -11,7 +11,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-#: Trial constants of the model (critter-model.md).
+#: Trial constants of the model (docs/model.md, "Units").
 STEP_LIMIT = 300
 STEP_LENGTH = 0.5
 RADIUS = 0.5  # the critter is a disk of diameter 1 body length
@@ -29,7 +29,7 @@ END_TOLERANCE = 1e-10
 #: radius (common on grid courses: a start 2 from a wall, four half-steps towards it) survives
 #: in both engines, whichever way each one's distance formula rounds.
 CONTACT_TOLERANCE = 1e-10
-#: Default side of the coverage cells (coevolution.md, "Exploratory coverage"), body lengths.
+#: Default side of the coverage cells (docs/model.md, "Coverage and the other scores").
 CELL = 1.0
 
 #: Cause codes, as the engines return them.
@@ -69,7 +69,7 @@ class Trial:
     ``trail`` is ``(steps + 1, 3)``: the start pose, then the pose after each survived step.
     ``sum_abs_turn`` and ``sum_turn`` are over the survived steps' net turns (revolutions).
     ``cells`` is the number of distinct coverage cells among the trail's poses, start
-    included (coevolution.md, "Exploratory coverage"; the engines say where the grid lies).
+    included (docs/model.md, "Coverage and the other scores").
     """
 
     steps: int

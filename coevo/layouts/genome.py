@@ -26,7 +26,7 @@ from coevo.world.course import (
     motion_row,
 )
 
-#: The critter's body radius (critter-model.md); a start must be at least this far from the walls.
+#: The critter's body radius (docs/model.md); a start must be at least this far from the walls.
 BODY_RADIUS = 0.5
 
 _PROBABILITIES = ("p_crossover", "p_move_endpoint", "p_move_segment", "p_rotate_segment",
@@ -42,7 +42,7 @@ class LayoutConfig:
     ``min_free_area`` is the least area of the critter centre's free region connected to
     each start. With ``escape_circle`` a critter must be able to survive from each start by
     turning at the limit every step, to one side or the other (the "perfect controller can
-    always survive" of the spec, for a critter that cannot turn on the spot). With
+    always survive" of the validity rules, docs/coevolution.md, for a critter that cannot turn on the spot). With
     ``random_starts`` N > 0 every layout is run from N start poses of its own, drawn at its
     birth uniformly from its free space (each valid under the same rules as ``starts``:
     clearance, free area, turning and escape circles), instead of the configured
@@ -51,7 +51,7 @@ class LayoutConfig:
     (crossover first). ``max_tries`` bounds the draws of :func:`random_layout` and
     :func:`breed_layout`.
 
-    Moving layouts (dynamics.md; all off by default, and then no draw differs from a static
+    Moving layouts (docs/dynamics.md; all off by default, and then no draw differs from a static
     run's): a new segment (initial or added) oscillates with probability ``p_oscillate``
     (direction uniform, amplitude uniform in ``(0, max_amplitude]``, period uniform in
     ``[min_period, max_period]`` steps, phase uniform) and blinks with probability

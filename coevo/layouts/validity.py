@@ -1,4 +1,4 @@
-"""What makes a layout valid (coevolution.md, "What makes a layout valid").
+"""What makes a layout valid (docs/coevolution.md, "What makes a layout valid").
 
 :func:`check_layout` returns ``None`` for a valid layout, else the first failing reason of
 :data:`REASONS`. The cheap rules are numpy (arena, count, length, material, start
@@ -27,7 +27,7 @@ accepts truly has the area and a truly clear circle connected to the start; it m
 a layout whose margin is within about ``0.5 * (1 / cos(pi / 32) - 1) = 0.0024`` (free space)
 or ``0.01`` (circle centre clearance) of the bound.
 
-Moving layouts (dynamics.md: a segment may oscillate and blink; ``Layout.motion``): the rules
+Moving layouts (docs/dynamics.md: a segment may oscillate and blink; ``Layout.motion``): the rules
 must hold at every time of a trial. They are checked once, on each segment's **swept
 region**, the parallelogram of all its positions (the segment at displacements ``s * A *
 (dx, dy)``, ``-1 <= s <= 1``; the sine takes every value in between, so this is exactly the

@@ -61,7 +61,7 @@ def _finite_number(v) -> bool:
         return False
 
 
-#: Columns of a motion array, one row per segment (dynamics.md): an oscillation of unit
+#: Columns of a motion array, one row per segment (docs/dynamics.md): an oscillation of unit
 #: direction ``(dx, dy)``, amplitude ``A`` and period ``P`` steps, phase ``phi`` in [0, 1);
 #: a blink of period ``Q`` steps, duty ``D`` in (0, 1], phase ``psi`` in [0, 1). ``P = 0``:
 #: no oscillation (then ``dx, dy, A, phi`` are 0); ``Q = 0``: no blink (``D, psi`` 0).
@@ -188,7 +188,7 @@ def swept_box(segments: np.ndarray, motion: np.ndarray | None) -> np.ndarray:
 
 def segments_at(segments: np.ndarray, motion: np.ndarray | None, t: float
                 ) -> tuple[np.ndarray, np.ndarray]:
-    """``(positions (n, 4), on (n,) bool)`` of the segments at time ``t`` (dynamics.md), by
+    """``(positions (n, 4), on (n,) bool)`` of the segments at time ``t`` (docs/dynamics.md), by
     the engines' formula (for figures; the engines each hold their own copy)."""
     from coevo.world.geometry import heading_vector
 
@@ -219,7 +219,7 @@ class Course:
     ``segments`` is ``(n, 4)`` float64 ``(x1, y1, x2, y2)``; ``starts`` is ``(m, 3)``
     ``(x, y, heading in revolutions)``; ``arena`` is the walled box ``(x0, y0, x1, y1)``.
     ``motion`` is None (a static course) or ``(n, 8)``, one row per segment (columns
-    :data:`MOTION_COLUMNS`, dynamics.md); a motion with no moving or blinking row is None.
+    :data:`MOTION_COLUMNS`, docs/dynamics.md); a motion with no moving or blinking row is None.
     """
 
     name: str

@@ -1,4 +1,4 @@
-"""Counter-based random draws for noisy trials (dynamics.md, "Noise"), pinned for every engine.
+"""Counter-based random draws for noisy trials (docs/dynamics.md, "Noise"), pinned for every engine.
 
 A draw is a pure function of its key, ``(seed, k1, k2, k3, t, which)``: the run's seed; the
 trial's identity (``k1`` the individual, ``k2`` the opponent layout or the fitness case,

@@ -3,7 +3,7 @@
 Directions are computed quadrant-exactly (a "sinpi/cospi" reduction), so that a heading of
 0.25 revolutions is exactly +y, 0.5 exactly -x, and so on. With a naive ``cos(2*pi*h)``, a
 critter facing "straight up" at x = 20 would look past the Bilateral axis segment at x = 20
-by 6e-17 and never see it; the reduction makes the model mean what the spec says.
+by 6e-17 and never see it; the reduction makes the model mean what docs/model.md says.
 
 After the reduction the angle is at most pi/4, where Taylor polynomials to x**17 (sine) and
 x**18 (cosine), evaluated by Horner's rule, are accurate to about an ulp. They replace the

@@ -1,4 +1,4 @@
-"""The remedies for a disengaged race (coevolution.md, "Keeping the race engaged"): each
+"""The remedies for a disengaged race (docs/coevolution.md, "Keeping the race engaged"): each
 changes what it claims, and with every option off the run is the one from before them."""
 
 from __future__ import annotations

@@ -1,4 +1,4 @@
-"""Coverage (coevolution.md, "Exploratory coverage"): cells of side ``cell`` from the
+"""Coverage (docs/model.md, "Coverage and the other scores"): cells of side ``cell`` from the
 arena's lower-left corner; ``cells`` = distinct cells among the trail's poses, start
 included. The compiled kernel counts them without a trail; the reference engine counts its
 trail's; here both are also held against counts made by hand or computed independently.

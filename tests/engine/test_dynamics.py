@@ -1,4 +1,4 @@
-"""Moving and blinking segments and noise (dynamics.md) in both engines.
+"""Moving and blinking segments and noise (docs/dynamics.md) in both engines.
 
 The compiled engine against the reference on hypothesis cases with motion and with noise
 (same steps, cause, trails within 1e-9); the trial clock (a blinking segment is seen and

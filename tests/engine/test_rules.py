@@ -1,6 +1,6 @@
-"""One test (or a few) per rule of ``critter-model.md``, run against every engine.
+"""One test (or a few) per rule of ``docs/model.md``, run against every engine.
 
-Each test builds a small situation whose outcome the spec page decides, with numbers that are
+Each test builds a small situation whose outcome the model decides, with numbers that are
 exact in binary where a boundary is tested, and asserts that outcome. Values that are not
 observable directly (what ``look-for-obstacle`` returned, what an expression evaluated to) are
 made observable through the heading: ``(turn (* 0.01 X))`` from a heading of 0 leaves the
@@ -35,7 +35,7 @@ BOX = box_walls(0.0, 0.0, 40.0, 40.0)
 # and a circler survives there, which several rule tests below use.
 OPEN40 = course("open-40")
 OPEN40_START = (20.0, 4.0, 0.25)
-# The paper's course as calibrated in critter-model.md.
+# The paper's course as calibrated (docs/bilateral.md).
 BILATERAL = course("bilateral")
 COURSES = {"bilateral": BILATERAL, "open-40": OPEN40}
 INF = "(* 1e308 10)"
@@ -126,7 +126,7 @@ def test_net_turn_of_exactly_0_075_is_not_whiplash(simulate, text, net):
 
 
 def test_whiplash_threshold_is_compared_in_ieee_doubles(simulate):
-    # 0.05 + 0.025 is 0.07500000000000001 in doubles, which exceeds double(0.075): the spec's
+    # 0.05 + 0.025 is 0.07500000000000001 in doubles, which exceeds double(0.075): the model's
     # "values are IEEE doubles" and "exceeds 0.075" make this whiplash (no tolerance).
     assert 0.05 + 0.025 > 0.075
     start = (20.0, 20.0, 0.0)

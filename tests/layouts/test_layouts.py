@@ -31,7 +31,7 @@ from coevo.layouts import (
 from coevo.world.course import CourseError, box_walls
 
 CFG = LayoutConfig()
-#: the spec page's rules alone (no escape circle), for the tests of free_area / turning_circle
+#: the basic validity rules alone (no escape circle), for the tests of free_area / turning_circle
 SPEC = LayoutConfig(escape_circle=False)
 R = turning_radius()
 CLEAR = 0.5 + R                      # clearance a turning circle's centre needs
@@ -500,7 +500,7 @@ def test_walls_past_the_clearance_on_both_sides_are_start_circle():
     x, y, h = CFG.starts[0]
     caged = Layout([[16.4, 1.0, 16.4, 9.0], [23.6, 1.0, 23.6, 9.0]])
     assert check_layout(caged, CFG) == "start_circle"
-    assert check_layout(caged, SPEC) is None  # the spec's rules alone let it through
+    assert check_layout(caged, SPEC) is None  # the basic rules alone let it through
     for prog in ("(turn 1)", "(turn -1)"):
         assert coevo.simulate(prog, caged.with_walls(CFG.arena), start=(x, y, h)).cause \
             == "collision"

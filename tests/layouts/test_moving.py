@@ -1,4 +1,4 @@
-"""Moving layouts (dynamics.md): motion travels with its segment, and the validity rules
+"""Moving layouts (docs/dynamics.md): motion travels with its segment, and the validity rules
 hold at every time of a trial (checked on the swept regions)."""
 
 from __future__ import annotations

@@ -1,6 +1,5 @@
-"""The four calibration constraints of the Bilateral course (critter-model.md, "The Bilateral
-course, as this project reconstructs it (calibrated)"), plus its coordinates as the page lists
-them.
+"""The four calibration constraints of the Bilateral course (docs/bilateral.md), plus its
+coordinates.
 
 Each constraint is a check that returns its violations; the calibrated course must have none,
 and the first reconstruction, ``open-40``, must have some, so that every check is shown to be

@@ -1,4 +1,4 @@
-"""Course files with moving and blinking segments (dynamics.md): format, errors, round trip."""
+"""Course files with moving and blinking segments (docs/dynamics.md): format, errors, round trip."""
 
 from __future__ import annotations
 
