@@ -1,4 +1,5 @@
-"""Statistics for comparing conditions over replicate runs (docs/coevolution.md, "Analysis of the arms race").
+"""Statistics for comparing conditions over replicate runs (docs/coevolution.md, "Analysis of
+the arms race").
 
 A study is a tidy DataFrame: one row per run, one or more grouping columns (``condition``, or
 e.g. ``aggregate`` and ``virulence``) and a value column (e.g. the best critter's held-out

@@ -42,7 +42,8 @@ class LayoutConfig:
     ``min_free_area`` is the least area of the critter centre's free region connected to
     each start. With ``escape_circle`` a critter must be able to survive from each start by
     turning at the limit every step, to one side or the other (the "perfect controller can
-    always survive" of the validity rules, docs/coevolution.md, for a critter that cannot turn on the spot). With
+    always survive" of the validity rules, docs/coevolution.md, for a critter that cannot
+    turn on the spot). With
     ``random_starts`` N > 0 every layout is run from N start poses of its own, drawn at its
     birth uniformly from its free space (each valid under the same rules as ``starts``:
     clearance, free area, turning and escape circles), instead of the configured
