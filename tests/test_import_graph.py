@@ -216,3 +216,27 @@ def test_the_private_name_scan_finds_crossings():
     assert any("uses _LIMIT of coevo.a" in b for b in bad)
     assert not any("_getvalue" in b for b in bad)  # a library's name
     assert not any(b.startswith("coevo.c") for b in bad)  # its own _x
+
+
+# -- one lock, one version -------------------------------------------------------------------
+
+def test_filelock_is_the_one_lock():
+    """Run folders and studies lock with :mod:`filelock` (``flock`` on POSIX), nothing else."""
+    users = [name for name, path in MODULES.items()
+             for node in _imports(ast.parse(path.read_text()))
+             if any(a.name.split(".")[0] == "fcntl" for a in node.names)
+             or isinstance(node, ast.ImportFrom) and (node.module or "").startswith("fcntl")]
+    assert not users, f"lock with filelock, not fcntl: {users}"
+
+
+def test_the_version_is_set_once():
+    import tomllib
+
+    project = tomllib.loads((PKG.parent / "pyproject.toml").read_text())
+    assert "version" not in project["project"] and "version" in project["project"]["dynamic"]
+    assert project["tool"]["setuptools"]["dynamic"]["version"] == {"attr": "coevo.__version__"}
+    setters = [name for name, path in MODULES.items()
+               for node in ast.walk(ast.parse(path.read_text()))
+               if isinstance(node, ast.Assign)
+               and any(isinstance(t, ast.Name) and t.id == "__version__" for t in node.targets)]
+    assert setters == ["coevo"]
