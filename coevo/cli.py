@@ -158,7 +158,9 @@ def cmd_evaluate(args) -> int:
                         aggregates=tuple(args.aggregate or ("mean", "min")))
     print(to_markdown(ev.summary))
     if Path(args.target).is_dir():
-        for p in write_tables(ev.summary, Path(args.target) / "analysis" /
+        from coevo.runs.folder import RunFolder
+
+        for p in write_tables(ev.summary, RunFolder(args.target).analysis /
                               f"evaluate-{args.suite}"):
             print(p)
     return 0
@@ -184,7 +186,9 @@ def cmd_animate(args) -> int:
     if not 0 <= k < len(c.starts):
         from coevo.runs.config import ConfigError
         raise ConfigError(f"--start {k}: course {c.name} has starts 0..{len(c.starts) - 1}")
-    out = Path(args.out or (Path(args.target) / "analysis" / f"{c.name}-start{k}.gif"
+    from coevo.runs.folder import RunFolder
+
+    out = Path(args.out or (RunFolder(args.target).analysis / f"{c.name}-start{k}.gif"
                             if Path(args.target).is_dir() else f"{name}-{c.name}-start{k}.gif"))
     if out.suffix not in (".gif", ".mp4"):
         from coevo.runs.config import ConfigError

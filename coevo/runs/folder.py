@@ -10,6 +10,9 @@
     <run>/figures/, analysis/    what ``coevo plot`` and ``coevo analyze`` draw
     <run>/.lock, .lock.pid       the OS lock of the process running it, and that process's id
     <run>/**/.<name>.*.tmp       a file being written (atomically); stale after a kill
+
+Inside these, the parts of a table folder are named by :mod:`coevo.runs.tables`, and the
+files in ``figures/`` and ``analysis/`` by the analysis that draws them.
 """
 
 from __future__ import annotations
