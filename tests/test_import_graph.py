@@ -158,9 +158,10 @@ def private_uses(tree: ast.AST) -> list[tuple[int, str, str]]:
     for node in ast.walk(tree):
         if isinstance(node, ast.ImportFrom) and (node.module or "").startswith("coevo") \
                 or isinstance(node, ast.ImportFrom) and node.level:
-            uses += [(node.lineno, "import", a.name) for a in node.names if _private(a.name)]
+            uses += [(node.lineno, "import", f"{node.module or ''}:{a.name}")
+                     for a in node.names if _private(a.name)]
         elif isinstance(node, ast.Import):
-            uses += [(node.lineno, "import", a.name) for a in node.names
+            uses += [(node.lineno, "import", f":{a.name}") for a in node.names
                      if a.name.startswith("coevo") and any(map(_private, a.name.split(".")))]
         elif isinstance(node, ast.Attribute) and _private(node.attr):
             uses.append((node.lineno, "attribute", node.attr))
@@ -172,9 +173,14 @@ def private_uses(tree: ast.AST) -> list[tuple[int, str, str]]:
     return uses
 
 
-#: Private modules and the one module allowed to import each (the package they belong to).
-#: ``coevo._jitcache`` is configured by ``coevo/__init__.py`` before anything compiles.
-PRIVATE_MODULE_USERS = {"_jitcache": {"coevo"}, "coevo._jitcache": {"coevo"}}
+def _private_module_of_own_package(importer: str, node_module: str, used: str) -> bool:
+    """A private module (``coevo._jitcache``) is private to its package: its package's
+    ``__init__`` and the modules directly in that package may import it."""
+    full = f"{node_module}.{used}" if node_module else used
+    if full not in MODULES:
+        return False
+    package = full.rsplit(".", 1)[0]
+    return importer == package or importer.rsplit(".", 1)[0] == package
 
 
 def crossings(trees: dict[str, ast.AST]) -> list[str]:
@@ -184,9 +190,9 @@ def crossings(trees: dict[str, ast.AST]) -> list[str]:
     for name, tree in trees.items():
         for line, kind, used in private_uses(tree):
             if kind == "import":
-                if name in PRIVATE_MODULE_USERS.get(used, ()):
-                    continue
-                bad.append(f"{name}:{line}: imports private {used}")
+                module, _, used = used.partition(":")
+                if not _private_module_of_own_package(name, module, used):
+                    bad.append(f"{name}:{line}: imports private {used}")
             elif used not in defined[name] and used in anywhere:
                 # an attribute no module of the package defines is a library's (numba's
                 # ``_getvalue``): not ours to rename
@@ -209,6 +215,8 @@ def test_the_private_name_scan_finds_crossings():
                              "def f(a: A, g):\n    return a._x, getattr(g, '_LIMIT'),"
                              " g._getvalue()\n"),
         "coevo.c": ast.parse("class C:\n    def __init__(self, o):\n        self._x = o._x\n"),
+        "coevo.d": ast.parse("from coevo import _jitcache\n"),  # its own package's
+        "coevo.runs.e": ast.parse("from coevo import _jitcache\n"),  # not its package
     }
     bad = crossings(trees)
     assert any("imports private _helper" in b for b in bad)
@@ -216,6 +224,8 @@ def test_the_private_name_scan_finds_crossings():
     assert any("uses _LIMIT of coevo.a" in b for b in bad)
     assert not any("_getvalue" in b for b in bad)  # a library's name
     assert not any(b.startswith("coevo.c") for b in bad)  # its own _x
+    assert not any(b.startswith("coevo.d") for b in bad)
+    assert any(b.startswith("coevo.runs.e") and "_jitcache" in b for b in bad)
 
 
 # -- one lock, one version -------------------------------------------------------------------
