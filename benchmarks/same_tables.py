@@ -85,8 +85,9 @@ def compare(a: Path, b: Path) -> list[str]:
     ra, rb = a / "run.json", b / "run.json"
     if ra.exists() and rb.exists():
         ja, jb = json.loads(ra.read_text()), json.loads(rb.read_text())
-        for j in (ja, jb):
+        for j in (ja, jb):  # wall clocks: what a warm or cold kernel cache changes
             j.pop("compute_seconds", None)
+            j.pop("compile_seconds", None)
         if ja != jb:
             problems.append(f"{a.name}/run.json differs: {ja} vs {jb}")
     return problems
