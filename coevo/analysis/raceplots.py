@@ -11,7 +11,14 @@ from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 from matplotlib.ticker import MaxNLocator
 
-from coevo.analysis.plots import CASE_COLORS, COLUMN_WIDTH, STYLE, _style, draw_course, new_figure
+from coevo.analysis.plots import (
+    CASE_COLORS,
+    COLUMN_WIDTH,
+    STYLE,
+    apply_style,
+    draw_course,
+    new_figure,
+)
 
 #: Colour map of scores in [0, 1]: perceptually uniform and safe for colour-blind readers.
 SCORE_CMAP = "viridis"
@@ -35,7 +42,7 @@ def plot_matrix(ax, m: pd.DataFrame, own: str, other: str, vmin: float = 0.0,
     ax.set_ylabel(f"{own} champion of epoch", fontsize=STYLE["axes.labelsize"])
     ax.xaxis.set_major_locator(MaxNLocator(nbins=5, integer=True))
     ax.yaxis.set_major_locator(MaxNLocator(nbins=5, integer=True))
-    return _style(ax)
+    return apply_style(ax)
 
 
 def ciao_figure(critter_ciao: pd.DataFrame, layout_ciao: pd.DataFrame,
@@ -79,7 +86,7 @@ def plot_master(ax, curve: pd.Series, side: str, scale: str,
     ax.set_ylim(0.0, 1.0)
     ax.xaxis.set_major_locator(MaxNLocator(nbins=5, integer=True))
     ax.legend(handles, labels, loc="best", fontsize=STYLE["legend.fontsize"], frameon=False)
-    return _style(ax)
+    return apply_style(ax)
 
 
 def side_scales(score: str = "paper", virulence: float = 1.0) -> dict[str, str]:

@@ -37,6 +37,7 @@ from coevo.engine.batch import simulate_batch
 from coevo.engine.scores import score_of
 from coevo.engine.trial import CAUSES, CELL, STEP_LIMIT
 from coevo.runs.config import ConfigError
+from coevo.runs.folder import CHAMPION_NAMES, RunFolder
 from coevo.runs.replay import read_program
 from coevo.world.course import course as load_course_file
 
@@ -55,7 +56,6 @@ class Rules:
     @classmethod
     def of_run(cls, run_dir: str | Path) -> Rules:
         """The rules in a run folder's configuration."""
-        from coevo.runs.folder import RunFolder
         from coevo.runs.kinds import folder_run
 
         _, cfg = folder_run(RunFolder(run_dir))
@@ -93,8 +93,7 @@ def read_champions(run_dir: str | Path) -> tuple[dict[int, object], dict[int, ob
     """``({epoch: Program}, {epoch: Course})`` of every epoch with both champion files."""
     files = champion_files(run_dir)
     if not files:
-        raise ConfigError(f"{run_dir}: no champions (champions/critter-epochNNNN.lisp with "
-                          "champions/layout-epochNNNN.json)")
+        raise ConfigError(f"{run_dir}: no champions ({CHAMPION_NAMES})")
     return ({e: read_program(c) for e, (c, _) in files.items()},
             {e: load_course_file(lay) for e, (_, lay) in files.items()})
 
@@ -119,7 +118,7 @@ def run_champion_encounters(run_dir: str | Path, cache: bool = True,
 
     rules = rules or Rules.of_run(run_dir)
     critters, layouts = read_champions(run_dir)
-    path = Path(run_dir) / "analysis" / CACHE
+    path = RunFolder(run_dir).analysis / CACHE
     key_path = path.with_suffix(".key")
     key = _cache_key(run_dir, rules)
     if cache and path.is_file() and key_path.is_file() and key_path.read_text() == key:
