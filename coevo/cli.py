@@ -154,6 +154,12 @@ def cmd_evaluate(args) -> int:
     if args.suite not in suite.SUITES:
         raise ConfigError(f"--suite: unknown suite {args.suite!r}; known: "
                           f"{', '.join(sorted(suite.SUITES))}")
+    from coevo.pools.aggregators import AGGREGATORS
+
+    for a in args.aggregate or ():
+        if a not in AGGREGATORS:
+            raise ConfigError(f"--aggregate: unknown aggregator {a!r}; known: "
+                              f"{', '.join(AGGREGATORS.names())}")
     ev = suite.evaluate(_critters_of(args.target), suite.suite_courses(args.suite),
                         aggregates=tuple(args.aggregate or ("mean", "min")))
     print(to_markdown(ev.summary))
@@ -178,14 +184,25 @@ def cmd_animate(args) -> int:
     from coevo.engine.batch import simulate
     from coevo.world.course import course
 
+    from coevo.analysis.animate import run_course
+
+    if args.every < 1:
+        from coevo.runs.config import ConfigError
+        raise ConfigError(f"--every {args.every}: draw every n-th step, n at least 1")
     (name, prog), = _critters_of(args.target).items()
-    c = course(args.course)
+    if args.course is not None:
+        c = course(args.course)
+    elif Path(args.target).is_dir():
+        c = run_course(Path(args.target))
+    else:
+        c = course("bilateral")
     k = args.start
     if not 0 <= k < len(c.starts):
         from coevo.runs.config import ConfigError
         raise ConfigError(f"--start {k}: course {c.name} has starts 0..{len(c.starts) - 1}")
-    out = Path(args.out or (Path(args.target) / "analysis" / f"{c.name}-start{k}.gif"
-                            if Path(args.target).is_dir() else f"{name}-{c.name}-start{k}.gif"))
+    slug = "-".join(c.name.split())
+    out = Path(args.out or (Path(args.target) / "analysis" / f"{slug}-start{k}.gif"
+                            if Path(args.target).is_dir() else f"{name}-{slug}-start{k}.gif"))
     if out.suffix not in (".gif", ".mp4"):
         from coevo.runs.config import ConfigError
         raise ConfigError(f"{out}: an animation is written as .gif or .mp4")
@@ -284,39 +301,85 @@ def build_parser() -> argparse.ArgumentParser:
                     "fitness cases to run")
     rp.set_defaults(fn=cmd_replay)
 
-    an = sub.add_parser("analyze", help="CIAO, master and dominance tournaments, coverage "
-                        "maps and held-out scores of a run, into RUN_DIR/analysis/")
-    an.add_argument("run_dir")
-    an.add_argument("--suite", default="heldout", help="held-out suite (default heldout)")
+    an = sub.add_parser(
+        "analyze", help="CIAO, master and dominance tournaments, coverage maps and held-out "
+        "scores of a run, into DIR/analysis/", formatter_class=fmt,
+        description="Measure one run folder: its final champion's scores on a held-out "
+        "suite of courses and its\ncoverage maps; for a coevolution run also the champions' "
+        "encounters, CIAO tables and\nfigures, and the master and dominance tournaments. "
+        "Reads DIR (config.toml, best.txt or\nchampions/, the tables); writes "
+        "DIR/analysis/ (CSV, Markdown and LaTeX tables, PDF and\nPNG figures) and prints "
+        "the paths written.",
+        epilog="example:\n  coevo analyze results/hosts-parasites-mean-seed1")
+    an.add_argument("run_dir", metavar="DIR", help="the run folder")
+    an.add_argument("--suite", default="heldout", metavar="NAME",
+                    help="held-out suite (default heldout)")
     an.set_defaults(fn=cmd_analyze)
 
-    ev = sub.add_parser("evaluate", help="score a run's champion or a program on the "
-                        "held-out suite, as a table")
-    ev.add_argument("target", help="a run folder, a program file, or program text")
-    ev.add_argument("--suite", default="heldout", help="suite name (default heldout)")
-    ev.add_argument("--aggregate", action="append", help="aggregate over trials, repeatable "
-                    "(default mean and min)")
+    ev = sub.add_parser(
+        "evaluate", help="score a run's champion or a program on the held-out suite, as a "
+        "table", formatter_class=fmt,
+        description="Score one critter on every start of every course of a suite and print "
+        "a Markdown table: one\nrow per course (and one over the whole suite), one column "
+        "per aggregate of the trial\nscores. TARGET is a run folder (its final champion; the "
+        "table is also written to\nDIR/analysis/evaluate-SUITE/ as CSV, Markdown and LaTeX), "
+        "a program file, or program text.\nNothing is written for a program.",
+        epilog="examples:\n  coevo evaluate results/bilat-pool-1-seed1\n"
+        "  coevo evaluate \"(turn (look-for-obstacle 0.1))\" --aggregate mean "
+        "--aggregate median")
+    ev.add_argument("target", metavar="TARGET",
+                    help="a run folder, a program file, or program text")
+    ev.add_argument("--suite", default="heldout", metavar="NAME",
+                    help="suite name (default heldout)")
+    ev.add_argument("--aggregate", action="append", metavar="NAME",
+                    help="aggregate over trials, repeatable (default mean and min; known: "
+                    "mean, min, median, max, regret)")
     ev.set_defaults(fn=cmd_evaluate)
 
-    cp = sub.add_parser("compare", help="compare conditions over replicate runs: medians, "
-                        "IQR, bootstrap intervals, Mann-Whitney U with Holm, A12")
-    cp.add_argument("dirs", nargs="+", help="run folders, or folders holding them")
-    cp.add_argument("--out", help="output folder (default FIRST_DIR/compare)")
-    cp.add_argument("--seed", type=int, default=0, help="seed of the bootstrap")
+    cp = sub.add_parser(
+        "compare", help="compare conditions over replicate runs: medians, IQR, bootstrap "
+        "intervals, Mann-Whitney U with Holm, A12", formatter_class=fmt,
+        description="Compare conditions over replicate runs. Reads the run folders given "
+        "(or found under the\nfolders given; a run's condition is its configuration less "
+        "its seed) and writes to\n--out: per measure, medians, IQR and bootstrap "
+        "intervals; with replicates of two or more\nconditions, Mann-Whitney U tests with "
+        "Holm's correction and A12 effect sizes; the\nfitness curves and end measures as "
+        "figures. The tests need at least two runs per\ncondition: with fewer only the "
+        "values are written.",
+        epilog="example:\n  coevo compare results/studies/aggregates --out "
+        "results/studies/aggregates/compare")
+    cp.add_argument("dirs", nargs="+", metavar="DIR",
+                    help="run folders, or folders holding them")
+    cp.add_argument("--out", metavar="DIR", help="output folder (default FIRST_DIR/compare)")
+    cp.add_argument("--seed", type=int, default=0, metavar="N",
+                    help="seed of the bootstrap (default 0)")
     cp.set_defaults(fn=cmd_compare)
 
-    am = sub.add_parser("animate", help="a trial as a GIF or MP4")
-    am.add_argument("target", help="a run folder (its champion), a program file, or text")
-    am.add_argument("--course", default="bilateral", help="course name or JSON file")
-    am.add_argument("--start", type=int, default=0, help="index of the course's start")
-    am.add_argument("--every", type=int, default=2, help="draw every n-th step")
-    am.add_argument("--sensor-noise", type=float, default=0.0,
+    am = sub.add_parser(
+        "animate", help="a trial as a GIF or MP4", formatter_class=fmt,
+        description="Animate one trial: the course, and the critter moving along its trail. "
+        "TARGET is a run\nfolder (its final champion, on the run's own course: a coevolution "
+        "run's last champion\nlayout, a single-pool run's course), a program file or "
+        "program text (on Bilateral);\n--course names another. Writes one .gif (Pillow) or "
+        ".mp4 (needs ffmpeg), by default\nDIR/analysis/COURSE-startK.gif for a run folder, "
+        "else PROGRAM-COURSE-startK.gif here,\nand prints its path.",
+        epilog="examples:\n  coevo animate results/bilat-pool-1-seed1\n"
+        "  coevo animate \"(turn 0.05)\" --course open-40 --every 5 --out circle.gif")
+    am.add_argument("target", metavar="TARGET",
+                    help="a run folder (its champion), a program file, or text")
+    am.add_argument("--course", metavar="COURSE",
+                    help="course name or JSON file (default: the run's own, else bilateral)")
+    am.add_argument("--start", type=int, default=0, metavar="K",
+                    help="index of the course's start (default 0)")
+    am.add_argument("--every", type=int, default=2, metavar="N",
+                    help="draw every N-th step, N >= 1 (default 2)")
+    am.add_argument("--sensor-noise", type=float, default=0.0, metavar="SIGMA",
                     help="sigma of the noise added to each look (default 0)")
-    am.add_argument("--motor-noise", type=float, default=0.0,
+    am.add_argument("--motor-noise", type=float, default=0.0, metavar="SIGMA",
                     help="sigma of the noise added to each step's turn, revolutions")
-    am.add_argument("--seed", type=int, default=0, help="seed of the noise draws "
-                    "(keyed (seed, 0, 0, start index))")
-    am.add_argument("--out", help="output file, .gif or .mp4")
+    am.add_argument("--seed", type=int, default=0, metavar="N", help="seed of the noise "
+                    "draws (keyed (seed, 0, 0, start index))")
+    am.add_argument("--out", metavar="FILE", help="output file, .gif or .mp4")
     am.set_defaults(fn=cmd_animate)
 
     from coevo.studies.command import add_parser as add_sweep

@@ -57,6 +57,23 @@ def trial_animation(trial, course, title: str = "", every: int = 1, fps: int = 2
     return fig, anim
 
 
+def run_course(folder: str | Path):
+    """The course a run folder's champion is animated on by default: a coevolution run's
+    last champion layout (``champions/layout-epochNNNN.json``, which ``coevo.course``
+    reads), else the course of a single-pool run's first fitness case (its own course, not
+    a fixed one)."""
+    from coevo.runs.folder import RunFolder
+    from coevo.world.course import course
+
+    folder = RunFolder(folder)
+    layouts = sorted(folder.champions.glob("layout-epoch*.json"))
+    if layouts:
+        return course(layouts[-1])
+    cases = folder.read_config().get("cases") or [{}]
+    name = cases[0].get("course", "bilateral") if isinstance(cases[0], dict) else "bilateral"
+    return course(name)
+
+
 def save_animation(anim, path: str | Path, fps: int = 20) -> Path:
     """Write ``anim`` to ``path``: ``.gif`` with Pillow, ``.mp4`` with ffmpeg."""
     path = Path(path)

@@ -12,6 +12,7 @@ IQR band per condition) and strip plots of the end measures.
 
 from __future__ import annotations
 
+import logging
 from pathlib import Path
 
 import matplotlib as mpl
@@ -23,6 +24,11 @@ from coevo.analysis.stats import compare, describe, write_tables
 from coevo.runs.config import ConfigError, to_dict
 from coevo.runs.folder import RunFolder
 from coevo.runs.tables import read_table
+
+log = logging.getLogger("coevo.analysis")
+
+#: Runs a condition needs before a spread, an interval or a test says anything about it.
+MIN_REPLICATES = 2
 
 
 def find_runs(paths: list[str | Path]) -> list[RunFolder]:
@@ -160,10 +166,19 @@ def compare_runs(paths: list[str | Path], out: str | Path, seed: int = 0) -> lis
     paths_out += write_tables(cond.drop(columns=["run"]).assign(run=[str(r) for r in runs]),
                               out / "runs")
     measures = [c for c in ends.columns if c not in ("condition", "seed")]
+    per = ends.groupby("condition")["seed"].count()
+    few = per[per < MIN_REPLICATES]
+    if len(few):
+        log.warning("%s: %s run(s) only; the IQR, the bootstrap intervals and the "
+                    "Mann-Whitney tests need at least %d runs of each condition (more seeds), "
+                    "so only the values are written", ", ".join(few.index),
+                    "/".join(map(str, few)), MIN_REPLICATES)
     for k, m in enumerate(measures):
-        paths_out += write_tables(describe(ends, m, seed=np.random.SeedSequence([seed, k])),
-                                  out / f"{m}_summary")
-        if ends["condition"].nunique() > 1:
+        summary = describe(ends, m, seed=np.random.SeedSequence([seed, k]))
+        lone = summary["n"] < MIN_REPLICATES
+        summary.loc[lone, ["q1", "q3", "iqr", "ci_low", "ci_high"]] = np.nan
+        paths_out += write_tables(summary, out / f"{m}_summary")
+        if ends["condition"].nunique() > 1 and not len(few):
             paths_out += write_tables(compare(ends, m), out / f"{m}_tests")
     fig, axes = new_figure(COLUMN_WIDTH, 2.4)
     with mpl.rc_context(STYLE):

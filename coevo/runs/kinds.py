@@ -149,14 +149,35 @@ def _hold(folder: RunFolder) -> RunLock:
     return lock
 
 
+def _not_a_runs(folder: RunFolder) -> list[str]:
+    """The names in a folder without a configuration that no run left there (its lock,
+    its outputs and tables, the temporary files of a killed write are a run's): a run
+    started there would write beside someone else's files."""
+    from coevo.runs.folder import OUTPUTS
+
+    kinds = _registered()
+    own = {folder.lock.name, folder.lock_owner.name, *OUTPUTS,
+           *(folder.table(t).name for n in kinds.names() for t in kinds[n].tables)}
+    return sorted(p.name for p in folder.path.iterdir()
+                  if p.name not in own and not (p.name.startswith(".") and
+                                                p.name.endswith(".tmp")))
+
+
 def new_run(kind: RunKind, cfg: Any, folder: RunFolder, force: bool = False) -> Run:
     """A new run in ``folder``, its configuration written and the folder locked; a folder
-    that already holds a run is refused unless ``force``, which removes that run's outputs
+    holding files but no run is refused (``force`` or not); one that already holds a run
+    is refused unless ``force``, which removes that run's outputs
     first; a folder another process is writing is refused, ``force`` or not. A run too
     large for the machine's memory is refused before the folder is made."""
     _check_memory(kind, cfg, cfg.experiment)
     if folder.path.exists() and not folder.path.is_dir():
         raise RunFolderError(f"{folder}: is a file, not a folder; give --out a folder path")
+    if folder.path.is_dir() and not folder.is_run():
+        other = _not_a_runs(folder)
+        if other:
+            raise RunFolderError(
+                f"{folder}: holds files that are not a run's ({', '.join(other[:3])}"
+                f"{', ...' if len(other) > 3 else ''}); give --out an empty or new folder")
     folder.path.mkdir(parents=True, exist_ok=True)
     lock = _hold(folder)
     try:

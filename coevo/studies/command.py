@@ -51,6 +51,11 @@ def cmd_sweep(args) -> int:
     try:
         manifest = run_sweep(study, out, scheduler=args.scheduler, workers=args.workers,
                              progress=progress)
+    except KeyboardInterrupt:
+        if bar is not None:
+            bar.close()
+        print(f"coevo: {interrupted(study, out, args)}", file=sys.stderr)
+        return 130
     finally:
         if bar is not None:
             bar.close()
@@ -61,6 +66,29 @@ def cmd_sweep(args) -> int:
     for rec in failed.itertuples():
         print(f"  failed {rec.run} after {rec.attempts} attempt(s): {rec.error}")
     return 1 if len(failed) else 0
+
+
+def interrupted(study, out: str, args) -> str:
+    """The one line after Ctrl-C: which runs are complete (their folders say so, whatever
+    the manifest had time to record) and the command that continues the study."""
+    from pathlib import Path
+
+    from coevo.studies.sweep import run_state
+
+    runs = [s.run_id for s in study.runs()]
+    states = {r: run_state(Path(out) / r) for r in runs}
+    done = [r for r in runs if states[r] == "complete"]
+    started = [r for r in runs if states[r] == "interrupted"]
+    listed = ", ".join(done[:6]) + (f" and {len(done) - 6} more" if len(done) > 6 else "")
+    again = f"coevo sweep {args.study}" + (f" --out {args.out}" if args.out else "")
+    if args.scheduler:
+        again += f" --scheduler {args.scheduler}"
+    return (f"interrupted; {len(done)} of {len(runs)} runs complete"
+            + (f" ({listed})" if done else "")
+            + (f", {len(started)} stopped part-way (kept at their last checkpoint)"
+               if started else "")
+            + f"; `{again}` continues: it skips the complete runs"
+            + (", resumes the stopped ones" if started else "") + " and runs the rest")
 
 
 def add_parser(subparsers) -> argparse.ArgumentParser:

@@ -342,3 +342,34 @@ def load_study(path: str | Path) -> Study:
         dup = next(n for n in names if names.count(n) > 1)
         raise ConfigError(f"{where}: grid: two conditions share the name {dup!r}")
     return study
+
+
+def check_runs(study: Study) -> None:
+    """Load every condition's configuration as its runs will be loaded (base experiment,
+    ``[set]``, the condition's overrides, a seed), so that a bad value or an unknown key is
+    refused before any worker starts, naming the study file, the key and the condition
+    (the experiment's own error would name a copy inside the study folder)."""
+    from coevo.runs.kinds import load_experiment
+
+    origin = {k: f"set.{k}" for k, _ in study.set}
+    origin.update({k: f"grid.{k}" for k, _ in study.grid})
+    seen: set[str] = set()
+    for spec in study.runs():
+        cond = spec.condition
+        if cond.name in seen:
+            continue
+        seen.add(cond.name)
+        try:
+            load_experiment(cond.experiment.path, spec.seed, list(spec.sets))
+        except ConfigError as e:
+            text = str(e).removeprefix(f"{cond.experiment.path}: ")
+            keys = dict(origin)
+            for n, ov in study.named:
+                if n in cond.name.split(",") and all(kv in cond.overrides for kv in ov):
+                    keys.update({k: f"conditions.{n}.{k}" for k, _ in ov})
+            key = next((src for k, src in sorted(keys.items(), key=lambda kv: -len(kv[0]))
+                        if text.startswith(f"{k}:") or f" {k}:" in text or f"{k!r}" in text
+                        or f"--set '{k}=" in text), None)
+            head = f"{key}: " if key else ""
+            raise ConfigError(f"{study.path}: {head}condition {cond.name} (experiment "
+                              f"{cond.experiment.path}): {text}") from None

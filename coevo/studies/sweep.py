@@ -30,7 +30,7 @@ import pandas as pd
 
 from coevo.runs.config import ConfigError
 from coevo.studies.manifest import Manifest, atomic_write
-from coevo.studies.study import RunSpec, Study, experiment_bytes
+from coevo.studies.study import RunSpec, Study, check_runs, experiment_bytes
 
 log = logging.getLogger("coevo.studies")
 
@@ -254,7 +254,10 @@ def _client(scheduler: str | None, workers: int | None) -> Iterator:
     from dask.system import CPU_COUNT  # the cores this process may use (affinity, cgroups)
 
     n = workers or CPU_COUNT
+    # the dashboard on a free port: the default 8787 is often taken (another sweep, a
+    # notebook), which dask reports as a warning the user did not cause
     with LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
+                      dashboard_address="127.0.0.1:0", silence_logs=logging.ERROR,
                       env={"NUMBA_NUM_THREADS": "1"}) as cluster, Client(cluster) as client:
         yield client
 
@@ -276,6 +279,7 @@ def run_sweep(study: Study, out: str | Path | None = None, *, scheduler: str | N
     the core count) is started and stopped here.
     """
     folder = Path(out if out is not None else default_out(study)).resolve()
+    check_runs(study)  # a bad key or value: refused before the folder or any worker
     prepare_folder(study, folder)
     with _driver_lock(folder):
         return _sweep(study, folder, scheduler, workers, progress)
@@ -377,8 +381,9 @@ def _sweep(study: Study, folder: Path, scheduler: str | None, workers: int | Non
                     time.sleep(0.1)
         finally:
             for row in manifest.rows.values():
-                if row["status"] == "running":
-                    row["status"] = "pending"  # stopped with the driver; a rerun resumes it
+                if row["status"] == "running":  # stopped with the driver; a rerun resumes it
+                    row["attempts"] += 1  # its result never comes back to be counted
+                    row["status"] = "pending"
             manifest.write()
             with contextlib.suppress(Exception):
                 client.unsubscribe_topic(topic)
