@@ -180,11 +180,9 @@ def cmd_compare(args) -> int:
 
 
 def cmd_animate(args) -> int:
-    from coevo.analysis.animate import save_animation, trial_animation
+    from coevo.analysis.animate import run_course, save_animation, trial_animation
     from coevo.engine.batch import simulate
     from coevo.world.course import course
-
-    from coevo.analysis.animate import run_course
 
     if args.every < 1:
         from coevo.runs.config import ConfigError
