@@ -26,8 +26,8 @@ EPILOG = """\
 examples:
   coevo experiments                        list the shipped experiments
   coevo run bilat-pool-1                   the paper's first run, into results/bilat-pool-1-seed1/
-  coevo run hosts-parasites-mean --set critters.pool_size=60 --set layouts.pool_size=20 \\
-      --set epochs=3                       a quick coevolution run
+  coevo run hosts-parasites-mean --set critters.pool_size=100 --set layouts.pool_size=20 \\
+      --set epochs=4                       a quick coevolution run
   coevo plot results/bilat-pool-1-seed1    draw its figures
   coevo resume results/bilat-pool-1-seed1  continue a run that was stopped
 
@@ -180,7 +180,7 @@ def cmd_compare(args) -> int:
 
 
 def cmd_animate(args) -> int:
-    from coevo.analysis.animate import run_course, save_animation, trial_animation
+    from coevo.analysis.animate import check_output, run_course, save_animation, trial_animation
     from coevo.engine.batch import simulate
     from coevo.world.course import course
 
@@ -201,9 +201,7 @@ def cmd_animate(args) -> int:
     slug = "-".join(c.name.split())
     out = Path(args.out or (Path(args.target) / "analysis" / f"{slug}-start{k}.gif"
                             if Path(args.target).is_dir() else f"{name}-{slug}-start{k}.gif"))
-    if out.suffix not in (".gif", ".mp4"):
-        from coevo.runs.config import ConfigError
-        raise ConfigError(f"{out}: an animation is written as .gif or .mp4")
+    check_output(out)
     noisy = args.sensor_noise or args.motor_noise
     if args.sensor_noise < 0 or args.motor_noise < 0 or args.seed < 0:
         from coevo.runs.config import ConfigError
@@ -439,8 +437,11 @@ def main(argv: list[str] | None = None) -> int:
     from coevo.world.course import CourseError
 
     args = build_parser().parse_args(argv)
-    logging.basicConfig(level=logging.DEBUG if args.verbose else logging.INFO,
+    # coevo's own messages at INFO; other libraries' (matplotlib's "Animation.save using
+    # ...", dask's) only when they are warnings, or with -v
+    logging.basicConfig(level=logging.DEBUG if args.verbose else logging.WARNING,
                         format="%(levelname)s %(message)s")
+    log.setLevel(logging.DEBUG if args.verbose else logging.INFO)
     try:
         return args.fn(args)
     except (ConfigError, CourseError, ProgramError) as e:

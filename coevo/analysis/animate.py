@@ -74,19 +74,24 @@ def run_course(folder: str | Path):
     return course(name)
 
 
-def save_animation(anim, path: str | Path, fps: int = 20) -> Path:
-    """Write ``anim`` to ``path``: ``.gif`` with Pillow, ``.mp4`` with ffmpeg."""
+def check_output(path: str | Path) -> None:
+    """Refuse an output that cannot be written (before any animation is built: one that is
+    built and never saved makes matplotlib warn)."""
     path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    if path.suffix == ".gif":
-        writer = PillowWriter(fps=fps)
-    elif path.suffix == ".mp4":
+    if path.suffix == ".mp4":
         if not FFMpegWriter.isAvailable():
             raise ConfigError(f"{path}: writing MP4 needs ffmpeg, which is not installed; "
                               "write a .gif instead")
-        writer = FFMpegWriter(fps=fps)
-    else:
+    elif path.suffix != ".gif":
         raise ConfigError(f"{path}: an animation is written as .gif or .mp4")
+
+
+def save_animation(anim, path: str | Path, fps: int = 20) -> Path:
+    """Write ``anim`` to ``path``: ``.gif`` with Pillow, ``.mp4`` with ffmpeg."""
+    path = Path(path)
+    check_output(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    writer = PillowWriter(fps=fps) if path.suffix == ".gif" else FFMpegWriter(fps=fps)
     tmp = path.with_name(f".{path.stem}.tmp{path.suffix}")
     anim.save(tmp, writer=writer)
     tmp.replace(path)

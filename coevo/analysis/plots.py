@@ -21,6 +21,7 @@ lines 0.8-1 pt.
 from __future__ import annotations
 
 import logging
+import warnings
 from collections.abc import Sequence
 from pathlib import Path
 
@@ -212,7 +213,11 @@ def save_figure(fig, path_without_suffix: str | Path, dpi: int = 200) -> list[Pa
     paths = []
     for suffix in (".pdf", ".png"):
         p = base.parent / (base.name + suffix)  # not with_suffix: names may hold dots
-        fig.savefig(p, dpi=dpi, bbox_inches="tight", pad_inches=0.02)
+        with warnings.catch_warnings():
+            # panels too small for their labels: the figure is still written (tight box),
+            # and the warning names matplotlib's internals, nothing a user can change
+            warnings.filterwarnings("ignore", message=r"(?i)constrained.?layout not applied")
+            fig.savefig(p, dpi=dpi, bbox_inches="tight", pad_inches=0.02)
         paths.append(p)
     return paths
 

@@ -31,7 +31,8 @@ def cmd_sweep(args) -> int:
 
         for name in list(logging.root.manager.loggerDict):
             if name == "distributed" or name.startswith("distributed."):
-                logging.getLogger(name).setLevel(logging.WARNING)
+                # a stopped worker, a closing cluster: dask's notes of its own shutdown
+                logging.getLogger(name).setLevel(logging.ERROR)
     out = args.out or str(default_out(study))
     bar = None
 
