@@ -289,3 +289,56 @@ def test_near_collinear_segments_whose_brute_force_hit_is_rounding_noise():
         cases += 1
         grid, mark, qid = _grid_args(segs)
         assert_same_ray(segs, grid, mark, qid, px, py, dx, dy)
+
+
+def _boundary_heading(rng: np.random.Generator) -> tuple[float, float]:
+    """A unit direction whose pseudo-angle lies within a few ulps of a direction bucket's
+    edge ``k * _BUCKET`` (an exact binary fraction), on either side of it."""
+    k = int(rng.integers(1, ne._ANGLE_BUCKETS))
+    p = k * ne._BUCKET + rng.integers(-3, 4) * 2.0**-52
+    # _seg_angle(sx, sy) = 1 - sx / (|sx| + sy) with sy >= 0: invert it for |sx| + sy = 1
+    sx, sy = 1.0 - p, 1.0 - abs(1.0 - p)
+    h = float(np.hypot(sx, sy))
+    return sx / h, sy / h
+
+
+def test_near_collinear_segments_at_a_direction_bucket_edge():
+    """Mutant numba_engine.py:363 (a segment registered only in its own direction bucket, not
+    its neighbours): a ray whose direction lies on a bucket's edge, against a segment within
+    rounding of parallel to it, whose direction rounds into the next bucket. Its phantom hit
+    (rounding noise of the crossing formula, as above) is nearer than a real obstacle, so
+    the grid finds it only through the direction buckets; it must still equal the brute
+    force, bit for bit."""
+    rng = np.random.default_rng(29)
+    # short segments far from the rays, so that the grid's cells are small (about 6 x 6):
+    # the blocker's cell then ends the walk before the ghost's cells
+    a = rng.uniform(-29, -20, (300, 2))
+    far = np.column_stack([a, a + rng.uniform(-0.5, 0.5, (300, 2))])
+    cases = across = 0
+    while cases < 60:
+        px, py = rng.uniform(2, 38, 2)
+        dx, dy = _boundary_heading(rng)
+        if rng.random() < 0.5:
+            dx, dy = -dx, -dy
+        ln, k = rng.uniform(2, 14), rng.uniform(0.5, 10)
+        e1, e2 = rng.normal(0, 1e-15, 2)
+        ax, ay = px + ln * dx - e1 * dy, py + ln * dy + e1 * dx
+        bx, by = ax + k * dx - e2 * dy, ay + k * dy + e2 * dx
+        ghost = np.array([[ax, ay, bx, by]])
+        d = ne.ray_distance(ghost, 0, 1, px, py, dx, dy)
+        if not d < ln - 0.5:
+            continue
+        m = 0.5 * (d + ln)
+        cx, cy = px + m * dx, py + m * dy
+        blocker = [[cx - 0.3 * dy, cy + 0.3 * dx, cx + 0.3 * dy, cy - 0.3 * dx]]
+        segs = np.ascontiguousarray(np.vstack([box_walls(-30, -30, 70, 70), far, ghost,
+                                               blocker]))
+        if ne.ray_distance(segs, 0, len(segs), px, py, dx, dy) != d:
+            continue
+        bucket = [int(np.floor(ne._seg_angle(x, y) / ne._BUCKET)) % ne._ANGLE_BUCKETS
+                  for x, y in ((dx, dy), (bx - ax, by - ay))]
+        across += bucket[0] != bucket[1]
+        cases += 1
+        grid, mark, qid = _grid_args(segs)
+        assert_same_ray(segs, grid, mark, qid, px, py, dx, dy)
+    assert across >= 5  # the cases the test is for: ray and segment in neighbouring buckets
