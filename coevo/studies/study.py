@@ -368,8 +368,16 @@ def check_runs(study: Study) -> None:
                 if n in cond.name.split(",") and all(kv in cond.overrides for kv in ov):
                     keys.update({k: f"conditions.{n}.{k}" for k, _ in ov})
             key = next((src for k, src in sorted(keys.items(), key=lambda kv: -len(kv[0]))
-                        if text.startswith(f"{k}:") or f" {k}:" in text or f"{k!r}" in text
-                        or f"--set '{k}=" in text), None)
+                        if _names_key(text, k)), None)
             head = f"{key}: " if key else ""
             raise ConfigError(f"{study.path}: {head}condition {cond.name} (experiment "
                               f"{cond.experiment.path}): {text}") from None
+
+
+def _names_key(text: str, key: str) -> bool:
+    """Whether an experiment's error ``text`` is about ``key`` (``a.b.c``), which it may
+    write ``a.b.c:``, ``a: b.c ...`` or ``a.b: c ...``, or quote."""
+    parts = key.split(".")
+    forms = [".".join(parts[:i]) + ": " + ".".join(parts[i:]) for i in range(1, len(parts))]
+    return (re.search(rf"(^|[\s'\"]){re.escape(key)}(:|'|\"|\s|=)", text) is not None
+            or any(re.search(rf"(^|\s){re.escape(f)}(\W|$)", text) for f in forms))

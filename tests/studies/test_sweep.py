@@ -490,3 +490,85 @@ def test_named_conditions_are_conditions_of_their_own(tmp_path):
                      '[set]\nvirulence = 0.5\n[conditions.x]\nvirulence = 0.75\n')
     with pytest.raises(ConfigError, match=r"conditions\.x\.virulence: also in \[set\]"):
         load_study(study)
+
+
+# -- issue 28: a study checked before any worker starts; Ctrl-C ---------------------------
+
+BAD_CONDITIONS = [
+    ({"aggregate": ["mean", "bogus"]}, {}, "", "grid.aggregate", "aggregate=bogus"),
+    ({"critters.colour": [1, 2]}, {}, "", "grid.critters.colour", "critters.colour=1"),
+    ({"aggregate": ["mean"]}, {"layouts.pool_size": -3}, "", "set.layouts.pool_size",
+     "aggregate=mean"),
+    ({"aggregate": ["mean"]}, {"epochz": 3}, "", "set.epochz", "aggregate=mean"),
+    ({}, {}, '[conditions.wide]\n"critters.tournament_size" = "seven"\n',
+     "conditions.wide.critters.tournament_size", "condition wide"),
+]
+
+
+@pytest.mark.parametrize(("grid", "sets", "tail", "key", "condition"), BAD_CONDITIONS)
+def test_a_bad_condition_is_refused_before_any_worker_starts(tmp_path, monkeypatch, capsys,
+                                                             grid, sets, tail, key, condition):
+    """Issue 28 row 2: the error named the copy inside the study folder after the good
+    conditions had run; now it names the user's study file, the key and the condition,
+    and no folder is made nor any cluster started."""
+    import coevo.studies.sweep as sweep
+
+    def no_cluster(*a, **k):
+        raise AssertionError("a cluster was started")
+
+    monkeypatch.setattr(sweep, "_client", no_cluster)
+    monkeypatch.chdir(tmp_path)
+    text = study_text("checked", grid, seeds=[1], extra_set=sets).replace(
+        "[grid]\n", "" if not grid else "[grid]\n") + tail
+    Path("checked.toml").write_text(text)
+    assert sweep_main(["sweep", "checked.toml", "--out", "out"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and err.startswith("coevo: error: checked.toml: "), err
+    assert key in err and condition in err, err
+    assert "study/experiments" not in err
+    assert not Path("out").exists()
+    assert coevo_main(["sweep", "checked.toml", "--out", "out"]) == 2  # as `coevo sweep`
+    assert capsys.readouterr().err == err
+
+
+def test_ctrl_c_during_a_sweep_names_the_complete_runs_and_counts_attempts(
+        tmp_path, scheduler, monkeypatch, capsys):
+    """Issue 28 row 3: Ctrl-C with 2 of 3 runs done said "nothing saved" and the manifest
+    had attempts=0; now the line names the complete runs and how to continue, and the
+    stopped attempt is counted."""
+    import coevo.studies.sweep as sweep
+
+    address, _ = scheduler
+    study = write_study(tmp_path, "stopped", {"aggregate": ["mean"]}, seeds=[1, 2, 3])
+    out = tmp_path / "study"
+    real = sweep.run_sweep
+
+    def interrupted_sweep(study, out, **kw):
+        shown = kw["progress"]
+
+        def progress(counts):
+            shown(counts)
+            if counts["done"] >= 2 and counts["running"] >= 1:
+                raise KeyboardInterrupt  # where a SIGINT lands: the driver's loop
+
+        return real(study, out, **{**kw, "progress": progress})
+
+    monkeypatch.setattr(sweep, "run_sweep", interrupted_sweep)
+    argv = ["sweep", str(study), "--out", str(out), "--scheduler", address]
+    assert coevo_main(argv) == 130
+    lines = [x for x in capsys.readouterr().err.splitlines() if x.startswith("coevo")]
+    complete = [f"aggregate=mean/seed-{s}" for s in (1, 2, 3)
+                if run_state(out / f"aggregate=mean/seed-{s}") == "complete"]
+    assert len(lines) == 1 and len(complete) >= 2, lines
+    line = lines[0]
+    assert line.startswith(f"coevo: interrupted; {len(complete)} of 3 runs complete ("), line
+    assert all(r in line for r in complete), line
+    assert f"`coevo sweep {study} --out {out} --scheduler {address}` continues" in line, line
+    m = read_manifest(out).set_index("run")
+    assert (m["attempts"] >= 1).all(), m  # the stopped attempt too
+    assert set(m.index[m["status"] == "done"]) <= set(complete)
+    assert not (m["status"] == "running").any()
+    monkeypatch.setattr(sweep, "run_sweep", real)
+    assert coevo_main(argv) == 0
+    again = read_manifest(out).set_index("run")
+    assert (again["status"] == "done").all() and (again["attempts"] >= 1).all()
