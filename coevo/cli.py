@@ -170,9 +170,18 @@ def cmd_evaluate(args) -> int:
     return 0
 
 
+def _check_seed(option: str, seed: int) -> None:
+    from coevo.limits import MAX_SEED
+    from coevo.runs.config import ConfigError
+
+    if not 0 <= seed <= MAX_SEED:
+        raise ConfigError(f"{option} {seed}: a seed is 0 to {MAX_SEED} (64-bit)")
+
+
 def cmd_compare(args) -> int:
     from coevo.analysis.compare import compare_runs
 
+    _check_seed("--seed", args.seed)
     out = Path(args.out) if args.out else Path(args.dirs[0]) / "compare"
     for p in compare_runs(args.dirs, out, seed=args.seed):
         print(p)
@@ -203,9 +212,14 @@ def cmd_animate(args) -> int:
                             if Path(args.target).is_dir() else f"{name}-{slug}-start{k}.gif"))
     check_output(out)
     noisy = args.sensor_noise or args.motor_noise
-    if args.sensor_noise < 0 or args.motor_noise < 0 or args.seed < 0:
-        from coevo.runs.config import ConfigError
-        raise ConfigError("--sensor-noise, --motor-noise and --seed must be >= 0")
+    import math
+
+    for option, sigma in (("--sensor-noise", args.sensor_noise),
+                          ("--motor-noise", args.motor_noise)):
+        if not (math.isfinite(sigma) and sigma >= 0):
+            from coevo.runs.config import ConfigError
+            raise ConfigError(f"{option} {sigma}: a standard deviation, finite and >= 0")
+    _check_seed("--seed", args.seed)
     trial = simulate(prog, c, start=tuple(c.starts[k]), sensor_noise=args.sensor_noise,
                      motor_noise=args.motor_noise, seed=args.seed, key=(0, 0, k))
     title = f"{name} on {c.name}" + (" (noisy)" if noisy else "")

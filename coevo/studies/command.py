@@ -8,9 +8,17 @@ from __future__ import annotations
 
 import argparse
 import logging
+import re
 import sys
 
 log = logging.getLogger("coevo")
+
+#: Local worker processes allowed: each runs one run on one core, and a LocalCluster of
+#: thousands of processes would only exhaust the machine before any run started.
+MAX_WORKERS = 256
+#: ``[protocol://]host:port`` (checked before the study folder is written)
+_ADDRESS = re.compile(r"^([a-z][a-z0-9+.-]*://)?(\[[0-9a-fA-F:]+\]|[^\s:/\[\]]+):"
+                      r"([1-9][0-9]{0,4})$")
 
 
 def cmd_sweep(args) -> int:
@@ -25,6 +33,12 @@ def cmd_sweep(args) -> int:
                           "workers it was started with)")
     if args.workers is not None and args.workers < 1:
         raise ConfigError(f"--workers: expected at least 1, got {args.workers}")
+    if args.workers is not None and args.workers > MAX_WORKERS:
+        raise ConfigError(f"--workers: at most {MAX_WORKERS} local worker processes, got "
+                          f"{args.workers}; for more, start a cluster and give --scheduler")
+    if args.scheduler and not _ADDRESS.match(args.scheduler):
+        raise ConfigError(f"--scheduler {args.scheduler!r}: expected a dask scheduler's "
+                          "address, [PROTOCOL://]HOST:PORT, e.g. tcp://10.0.0.5:8786")
     study = load_study(args.study)
     if not logging.getLogger().isEnabledFor(logging.DEBUG):  # dask's INFO chatter
         import distributed  # noqa: F401 - its import sets its loggers' levels; then ours

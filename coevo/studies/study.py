@@ -258,6 +258,9 @@ def load_study(path: str | Path) -> Study:
         raise ConfigError(f"{where}: is a directory, not a study file") from None
     except tomllib.TOMLDecodeError as e:
         raise ConfigError(f"{where}: not valid TOML ({e})") from None
+    except UnicodeDecodeError as e:
+        raise ConfigError(f"{where}: not UTF-8 text (byte {e.start}); save the study file "
+                          "as UTF-8") from None
 
     for key in data:
         if key not in STUDY_KEYS:
