@@ -189,13 +189,22 @@ def cmd_compare(args) -> int:
 
 
 def cmd_animate(args) -> int:
+    import math
+
     from coevo.analysis.animate import check_output, run_course, save_animation, trial_animation
     from coevo.engine.batch import simulate
+    from coevo.runs.config import ConfigError
     from coevo.world.course import course
 
+    # every option checked before any work: an animation built and then not saved makes
+    # matplotlib warn
     if args.every < 1:
-        from coevo.runs.config import ConfigError
         raise ConfigError(f"--every {args.every}: draw every n-th step, n at least 1")
+    for option, sigma in (("--sensor-noise", args.sensor_noise),
+                          ("--motor-noise", args.motor_noise)):
+        if not (math.isfinite(sigma) and sigma >= 0):
+            raise ConfigError(f"{option} {sigma}: a standard deviation, finite and >= 0")
+    _check_seed("--seed", args.seed)
     (name, prog), = _critters_of(args.target).items()
     if args.course is not None:
         c = course(args.course)
@@ -205,23 +214,15 @@ def cmd_animate(args) -> int:
         c = course("bilateral")
     k = args.start
     if not 0 <= k < len(c.starts):
-        from coevo.runs.config import ConfigError
         raise ConfigError(f"--start {k}: course {c.name} has starts 0..{len(c.starts) - 1}")
     slug = "-".join(c.name.split())
     out = Path(args.out or (Path(args.target) / "analysis" / f"{slug}-start{k}.gif"
                             if Path(args.target).is_dir() else f"{name}-{slug}-start{k}.gif"))
     check_output(out)
-    noisy = args.sensor_noise or args.motor_noise
-    import math
-
-    for option, sigma in (("--sensor-noise", args.sensor_noise),
-                          ("--motor-noise", args.motor_noise)):
-        if not (math.isfinite(sigma) and sigma >= 0):
-            from coevo.runs.config import ConfigError
-            raise ConfigError(f"{option} {sigma}: a standard deviation, finite and >= 0")
-    _check_seed("--seed", args.seed)
+    out.parent.mkdir(parents=True, exist_ok=True)  # fails here, before the animation
     trial = simulate(prog, c, start=tuple(c.starts[k]), sensor_noise=args.sensor_noise,
                      motor_noise=args.motor_noise, seed=args.seed, key=(0, 0, k))
+    noisy = args.sensor_noise or args.motor_noise
     title = f"{name} on {c.name}" + (" (noisy)" if noisy else "")
     _, anim = trial_animation(trial, c, title, every=args.every)
     print(save_animation(anim, out))

@@ -275,15 +275,33 @@ def test_every_option_has_bad_inputs():
 
 
 def _check_all(cases, capsys, root) -> dict[str, str]:
+    import warnings
+
     failures = {}
-    for what, argv in cases:
-        bad = _one_line_exit_2(argv, capsys, root)
-        if bad:
-            failures[what] = bad
+    with warnings.catch_warnings(record=True) as seen:
+        warnings.simplefilter("always")
+        warnings.simplefilter("ignore", DeprecationWarning)  # libraries' notes to us
+        _run_cases(cases, capsys, root, failures)
+        import gc
+
+        gc.collect()  # an animation built and not saved warns from its finaliser
+    for w in seen:
+        failures[f"warning {w.category.__name__}"] = str(w.message)
     with capsys.disabled():
         for what, bad in failures.items():
             print(f"FUZZ {what}: {bad}")
     return failures
+
+
+def _run_cases(cases, capsys, root, failures) -> None:
+    for what, argv in cases:
+        t = time.perf_counter()
+        bad = _one_line_exit_2(argv, capsys, root)
+        if os.environ.get("FUZZ_TIMES"):
+            with capsys.disabled():
+                print(f"TIME {time.perf_counter() - t:.3f} {what}")
+        if bad:
+            failures[what] = bad
 
 
 def test_fuzz_every_command_and_option(guarded, capsys):

@@ -191,7 +191,7 @@ def test_animate_writes_no_third_party_chatter(tmp_path, capsys):
 def test_a_figure_too_small_for_its_panels_is_saved_without_a_warning(tmp_path):
     from coevo.analysis.plots import new_figure, save_figure
 
-    fig, axes = new_figure(1.0, 0.5, 1, 8)
+    fig, axes = new_figure(0.6, 0.3, 1, 3)
     for ax in axes.flat:
         ax.set_ylabel("a long label " * 3)
         ax.set_title("a title " * 4)
