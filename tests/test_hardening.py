@@ -153,7 +153,8 @@ def test_run_into_an_empty_folder_or_again_with_force(tmp_path, capsys):
 @pytest.mark.parametrize(("command", "reads", "writes"), [
     ("analyze", "Reads DIR", "writes"), ("evaluate", "TARGET is", "written"),
     ("compare", "Reads the run folders", "writes to"),
-    ("animate", "TARGET is", "Writes one"), ("run", "CONFIG is", "run folder")])
+    ("animate", "TARGET is", "Writes one"), ("run", "CONFIG is", "run folder"),
+    ("sweep", "Reads the study file", "writes the study folder")])
 def test_help_says_what_it_reads_writes_and_an_example(capsys, command, reads, writes):
     with pytest.raises(SystemExit) as e:
         main([command, "-h"])

@@ -110,8 +110,16 @@ def add_parser(subparsers) -> argparse.ArgumentParser:
     """Register ``sweep`` on ``coevo``'s sub-parsers (``build_parser``'s ``sub``)."""
     p = subparsers.add_parser(
         "sweep", help="run a study (conditions x seeds) on dask.distributed",
+        formatter_class=argparse.RawDescriptionHelpFormatter,
         description="Run every run of a study file not yet complete: skip finished runs, "
-                    "resume interrupted ones, retry failed ones.")
+                    "resume interrupted\nones, retry failed ones. Reads the study file "
+                    "and its base experiments (every condition\nis checked before any "
+                    "worker starts); writes the study folder: one run folder per\n"
+                    "condition and seed, and manifest.parquet/.csv (one row per run: status, "
+                    "attempts,\nworker, error).",
+        epilog="examples:\n  coevo sweep experiments/studies/aggregates.toml --workers 2\n"
+               "  coevo sweep experiments/studies/aggregates.toml --scheduler "
+               "tcp://HOST:8786 --out /shared/aggregates")
     p.add_argument("study", help="study TOML, e.g. experiments/studies/aggregates.toml")
     p.add_argument("--out", help="study folder (default results/studies/<study>/)")
     p.add_argument("--scheduler", metavar="ADDRESS",
@@ -131,8 +139,9 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("-v", "--verbose", action="store_true", help="debug logging")
     add_parser(parser.add_subparsers(dest="command", required=True))
     args = parser.parse_args(argv)
-    logging.basicConfig(level=logging.DEBUG if args.verbose else logging.INFO,
+    logging.basicConfig(level=logging.DEBUG if args.verbose else logging.WARNING,
                         format="%(levelname)s %(message)s")
+    log.setLevel(logging.DEBUG if args.verbose else logging.INFO)
     try:
         return args.fn(args)
     except ConfigError as e:

@@ -14,6 +14,7 @@ import subprocess
 import sys
 import time
 import tomllib
+import warnings
 from pathlib import Path
 
 import pandas as pd
@@ -169,10 +170,27 @@ def scheduler(tmp_path_factory):
 
 # -- the study runs -------------------------------------------------------------------------
 
-def test_local_cluster_runs_equal_coevo_run(tmp_path, references):
+def test_local_cluster_runs_equal_coevo_run(tmp_path, references, capfd):
     study = write_study(tmp_path, "aggregates", {"aggregate": list(AGGREGATES)})
     out = tmp_path / "study"
-    assert sweep_main(["sweep", str(study), "--out", str(out), "--workers", "2"]) == 0
+    capfd.readouterr()
+    with contextlib.ExitStack() as stack:  # dask's default dashboard port, taken
+        busy = stack.enter_context(socket.socket())
+        with contextlib.suppress(OSError):
+            busy.bind(("127.0.0.1", 8787))
+            busy.listen()
+        seen = stack.enter_context(warnings.catch_warnings(record=True))
+        warnings.simplefilter("always")
+        warnings.simplefilter("ignore", DeprecationWarning)
+        warnings.simplefilter("ignore", ResourceWarning)  # sockets closed late, inside dask
+        assert coevo_main(["sweep", str(study), "--out", str(out), "--workers", "2"]) == 0
+    assert not [str(w.message) for w in seen], [str(w.message) for w in seen]
+    # issue 28 row 4: nothing from dask (a port in use, workers stopping), in any process
+    err = capfd.readouterr().err
+    said = [x for x in err.replace("\r", "\n").splitlines()
+            if x.strip() and not x.startswith("aggregates:")]
+    assert not [x for x in said if not x.startswith("INFO ")], said
+    assert "8787" not in err and "distributed" not in err, err
     m = assert_aggregates_study(out, references)
     assert (m["attempts"] == 1).all() and not m["resumed"].any()
     assert (m["worker"].str.startswith("tcp://127.0.0.1:")).all()
