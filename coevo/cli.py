@@ -129,8 +129,11 @@ def cmd_replay(args) -> int:
 
 
 def cmd_warmup(args) -> int:
+    from coevo.runs.kinds import load_experiment
     from coevo.warmup import warmup
 
+    for name in args.experiments:  # every name checked before anything is compiled
+        load_experiment(name)
     w = warmup(args.experiments or None, progress=lambda name: log.info("warming up %s", name))
     if w.compiled:
         slowest = sorted(w.compiled, key=lambda c: -c[2])[:5]

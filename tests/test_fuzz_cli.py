@@ -40,6 +40,7 @@ ROLES = {
     ("animate", "target"): "target", ("animate", "course"): "course",
     ("animate", "out"): "out_file", ("sweep", "study"): "study",
     ("sweep", "out"): "study_out", ("sweep", "scheduler"): "address",
+    ("warmup", "experiments"): "experiment_names",
 }
 #: out-of-range values of the numeric options (wrong types are generated from the type)
 RANGES = {
@@ -102,6 +103,8 @@ def _bad_of_role(role: str, w: dict[str, Path]) -> list[str]:
         "out_file": [str(w["root"] / "a.png"), f"{f}/a.gif", str(w["root"] / "a")],
         "course": [*common, str(d["empty_dir"]), str(d["course.json"]), "no-such-course"],
         "name": ["no-such-name", ""],
+        "experiment_names": [*common, str(d["empty_dir"]), str(d["empty.toml"]),
+                             "no-such-experiment"],
         "address": ["nonsense", "tcp://", "tcp://host:port"],
         "set": ["nokey", "=1", "pool_size=oops", "individuals=-1", "variation.mutation_rate=2",
                 "no_such_key=1"],
@@ -119,7 +122,7 @@ def _base(command: str, dest: str, w: dict[str, Path]) -> list[str]:
         "evaluate": ["evaluate", "(turn 0.05)"], "compare": ["compare", run],
         "animate": ["animate", "(turn 0.05)", "--every", "100", "--out", f"{new}.gif"],
         "sweep": ["sweep", str(w["study.toml"]), "--out", new],
-        "experiments": ["experiments"],
+        "experiments": ["experiments"], "warmup": ["warmup"],
     }[command]
 
 
@@ -158,6 +161,8 @@ def generated_cases(w: dict[str, Path]) -> list[tuple[str, list[str]]]:
                 else:
                     argv = [*base, flag, v] if not v.startswith("-") else [*base, f"{flag}={v}"]
                 cases.append((f"{command} {flag or a.dest} {v!r}", argv))
+    cases.append(("warmup a good name, then a bad one",
+                  ["warmup", "bilat-pool-1", "no-such-experiment"]))
     cases.append(("no command", []))
     cases.append(("unknown command", ["no-such-command"]))
     return cases
