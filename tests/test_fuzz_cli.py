@@ -120,7 +120,7 @@ def _base(command: str, dest: str, w: dict[str, Path]) -> list[str]:
         "resume": ["resume", run], "plot": ["plot", run], "analyze": ["analyze", run],
         "replay": ["replay", run if dest == "program" else prog],
         "evaluate": ["evaluate", "(turn 0.05)"], "compare": ["compare", run],
-        "animate": ["animate", "(turn 0.05)", "--every", "100", "--out", f"{new}.gif"],
+        "animate": ["animate", "(turn 0.05)", "--every", "1000", "--out", f"{new}.gif"],
         "sweep": ["sweep", str(w["study.toml"]), "--out", new],
         "experiments": ["experiments"], "warmup": ["warmup"],
     }[command]

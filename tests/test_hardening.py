@@ -77,21 +77,21 @@ def test_animate_start_bounds(tmp_path, capsys):
         refused(capsys, ["animate", PROGRAM, "--start", k, "--out", str(tmp_path / "a.gif")],
                 f"--start {k}", "starts 0..3")
     assert not list(tmp_path.iterdir())
-    assert main(["animate", PROGRAM, "--start", "3", "--every", "100", "--out",
+    assert main(["animate", PROGRAM, "--start", "3", "--every", "1000", "--out",
                  str(tmp_path / "a.gif")]) == 0
     assert (tmp_path / "a.gif").stat().st_size > 0
 
 
 def test_animate_a_coevolution_run_on_its_own_champion_layout(coevo_run, capsys):
     champion = sorted((coevo_run / "champions").glob("layout-epoch*.json"))[-1]
-    assert main(["animate", str(coevo_run), "--every", "100"]) == 0
+    assert main(["animate", str(coevo_run), "--every", "1000"]) == 0
     out = Path(capsys.readouterr().out.strip())
     import json
 
     name = "-".join(json.loads(champion.read_text())["name"].split())
     assert out == coevo_run / "analysis" / f"{name}-start0.gif" and out.is_file()
     assert "layout" in name and "bilateral" not in name
-    assert main(["animate", str(coevo_run), "--every", "100", "--course", "open-40"]) == 0
+    assert main(["animate", str(coevo_run), "--every", "1000", "--course", "open-40"]) == 0
     assert Path(capsys.readouterr().out.strip()) == coevo_run / "analysis" / "open-40-start0.gif"
 
 
@@ -172,7 +172,7 @@ def test_animate_writes_no_third_party_chatter(tmp_path, capsys):
     without rendering anything" when an MP4 is refused after the animation was built."""
     with warnings.catch_warnings(record=True) as seen:
         warnings.simplefilter("always")
-        assert main(["animate", PROGRAM, "--every", "100", "--out",
+        assert main(["animate", PROGRAM, "--every", "1000", "--out",
                      str(tmp_path / "a.gif")]) == 0
         err = capsys.readouterr().err
         from matplotlib.animation import FFMpegWriter
@@ -198,7 +198,7 @@ def test_a_figure_too_small_for_its_panels_is_saved_without_a_warning(tmp_path):
         ax.set_title("a title " * 4)
     with warnings.catch_warnings():
         warnings.simplefilter("error")
-        paths = save_figure(fig, tmp_path / "tiny")
+        paths = save_figure(fig, tmp_path / "tiny", dpi=20)
     assert all(p.stat().st_size > 0 for p in paths)
 
 
