@@ -484,7 +484,9 @@ def _os_error_line(e: OSError, args) -> str:
         todo = (f"free some space, then `coevo resume {folder}` continues from the last "
                 "checkpoint" if resumable else "free some space and try again")
     elif e.errno in (errno.EROFS, errno.EACCES, errno.EPERM):
+        config = getattr(args, "config", None)
         todo = ("choose a writable place with --out" if args.command == "run"
+                and (config is None or str(e.filename) != str(config))
                 else "make it readable and writable, or copy it somewhere that is")
     elif e.errno in (errno.ENOENT, errno.ENOTDIR, errno.EEXIST, errno.EISDIR):
         todo = "check the path" + (" given to --out" if args.command == "run" else "")

@@ -76,17 +76,15 @@ def world(tmp_path_factory) -> dict[str, Path]:
         w[d].mkdir()
     (w["other_dir"] / "notes.txt").write_text("mine\n")
     w["missing"] = root / "no-such-thing"
-    if os.geteuid() != 0:  # root reads anything: there, undecodable bytes stand in for it
-        w["unreadable"] = root / "unreadable"
-        w["unreadable"].write_text("x = 1\n")
-        w["unreadable"].chmod(0)
+    w["unreadable"] = root / "unreadable"  # mode 0; and refused by `guarded` for root
+    w["unreadable"].write_text("x = 1\n")
+    w["unreadable"].chmod(0)
     return w
 
 
 def _bad_of_role(role: str, w: dict[str, Path]) -> list[str]:
     f, d = str(w["notes.txt"]), w
-    unreadable = [str(w["unreadable"])] if "unreadable" in w else []
-    common = [str(w["missing"]), str(w["binary"]), *unreadable]
+    common = [str(w["missing"]), str(w["binary"]), str(w["unreadable"])]
     return {
         "toml": [*common, str(d["empty_dir"]), str(d["empty.toml"]), str(d["course.json"]),
                  str(d["study.toml"])],
@@ -135,6 +133,10 @@ def _actions(command: str) -> list[argparse.Action]:
     return [a for a in COMMANDS[command]._actions if not isinstance(a, argparse._HelpAction)]
 
 
+#: case -> the name its error line must hold (the file or folder given)
+NAMED: dict[str, str] = {}
+
+
 def generated_cases(w: dict[str, Path]) -> list[tuple[str, list[str]]]:
     """``(what, argv)`` for every bad input of every option of every command."""
     cases: list[tuple[str, list[str]]] = []
@@ -161,6 +163,8 @@ def generated_cases(w: dict[str, Path]) -> list[tuple[str, list[str]]]:
                 else:
                     argv = [*base, flag, v] if not v.startswith("-") else [*base, f"{flag}={v}"]
                 cases.append((f"{command} {flag or a.dest} {v!r}", argv))
+                if v.startswith(str(w["root"])) and v != str(w["run"]):
+                    NAMED[cases[-1][0]] = Path(v).name
     cases.append(("warmup a good name, then a bad one",
                   ["warmup", "bilat-pool-1", "no-such-experiment"]))
     cases.append(("no command", []))
@@ -233,7 +237,8 @@ def _tree(root: Path) -> set[str]:
     return {str(p.relative_to(root)) for p in root.rglob("*")}
 
 
-def _one_line_exit_2(argv: list[str], capsys, root: Path) -> str | None:
+def _one_line_exit_2(argv: list[str], capsys, root: Path, name: str | None = None
+                     ) -> str | None:
     """None if ``argv`` is answered as it should be, else what went wrong."""
     before = _tree(root)
     try:
@@ -250,7 +255,7 @@ def _one_line_exit_2(argv: list[str], capsys, root: Path) -> str | None:
     lines = [x for x in err.splitlines() if x.strip()]
     written = _tree(root) - before
     if rc != 2 or out or len(lines) != 1 or not lines[0].startswith("coevo: error: ") \
-            or written:
+            or written or (name is not None and name not in lines[0]):
         return f"rc={rc} out={out[:200]!r} err={err[-400:]!r} written={sorted(written)[:5]}"
     return None
 
@@ -266,6 +271,21 @@ def guarded(monkeypatch, world):
 
     monkeypatch.setattr(cli, "_drive", no_run)
     monkeypatch.setattr(sweep, "_client", no_cluster)
+    if os.geteuid() == 0:  # root reads a file of mode 0: the kernel's answer, simulated
+        import builtins
+        import errno
+        import io
+
+        real_open = io.open
+        locked = str(world["unreadable"])
+
+        def open_(file, *a, **k):
+            if isinstance(file, str | os.PathLike) and os.fspath(file) == locked:
+                raise PermissionError(errno.EACCES, os.strerror(errno.EACCES), locked)
+            return real_open(file, *a, **k)
+
+        monkeypatch.setattr(io, "open", open_)
+        monkeypatch.setattr(builtins, "open", open_)
     monkeypatch.chdir(world["empty_dir"])
     return world
 
@@ -301,7 +321,7 @@ def _check_all(cases, capsys, root) -> dict[str, str]:
 def _run_cases(cases, capsys, root, failures) -> None:
     for what, argv in cases:
         t = time.perf_counter()
-        bad = _one_line_exit_2(argv, capsys, root)
+        bad = _one_line_exit_2(argv, capsys, root, NAMED.get(what))
         if os.environ.get("FUZZ_TIMES"):
             with capsys.disabled():
                 print(f"TIME {time.perf_counter() - t:.3f} {what}")

@@ -226,3 +226,26 @@ def test_the_readme_quick_coevolution_run_engages(tmp_path, capsys, seed):
     assert (crit["diversity"].iloc[1:] > 1.0).all(), crit
     assert last["best"] - last["mean"] > 0.1, crit
     assert (ep[ep["pool"] == "layout"]["diversity"] > 0.5).all(), ep
+
+
+def test_an_unreadable_configuration_is_not_blamed_on_out(tmp_path, capsys, monkeypatch):
+    """Found by the generated fuzz test: permission denied on CONFIG advised --out."""
+    import builtins
+    import errno
+    import io
+    import os
+
+    cfg = tmp_path / "exp.toml"
+    cfg.write_text('experiment = "x"\n')
+    real = io.open
+
+    def open_(file, *a, **k):  # what the kernel says for a file of mode 0 (root reads it)
+        if isinstance(file, str | os.PathLike) and os.fspath(file) == str(cfg):
+            raise PermissionError(errno.EACCES, os.strerror(errno.EACCES), str(cfg))
+        return real(file, *a, **k)
+
+    monkeypatch.setattr(io, "open", open_)
+    monkeypatch.setattr(builtins, "open", open_)
+    line = refused(capsys, ["run", str(cfg), "--out", str(tmp_path / "o")], str(cfg),
+                   "permission denied", "make it readable")
+    assert "--out" not in line

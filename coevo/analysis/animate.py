@@ -84,6 +84,12 @@ def check_output(path: str | Path) -> None:
                               "write a .gif instead")
     elif path.suffix != ".gif":
         raise ConfigError(f"{path}: an animation is written as .gif or .mp4")
+    if path.is_dir():
+        raise ConfigError(f"{path}: is a folder; give --out a file name ending .gif or .mp4")
+    above = next((q for q in path.parents if q.exists()), None)
+    if above is not None and not above.is_dir():
+        raise ConfigError(f"{path}: {above} is a file, not a folder; give --out a path in a "
+                          "folder")
 
 
 def save_animation(anim, path: str | Path, fps: int = 20) -> Path:
