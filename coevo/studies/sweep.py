@@ -18,6 +18,8 @@ import json
 import logging
 import os
 import queue
+import signal
+import threading
 import time
 import traceback
 import uuid
@@ -256,10 +258,28 @@ def _client(scheduler: str | None, workers: int | None) -> Iterator:
     n = workers or CPU_COUNT
     # the dashboard on a free port: the default 8787 is often taken (another sweep, a
     # notebook), which dask reports as a warning the user did not cause
-    with LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
-                      dashboard_address="127.0.0.1:0", silence_logs=logging.ERROR,
-                      env={"NUMBA_NUM_THREADS": "1"}) as cluster, Client(cluster) as client:
+    with _sigint_ignored():  # the workers inherit it: Ctrl-C is the driver's to handle
+        cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
+                               dashboard_address="127.0.0.1:0", silence_logs=logging.ERROR,
+                               env={"NUMBA_NUM_THREADS": "1"})
+    with cluster, Client(cluster) as client:
         yield client
+
+
+@contextlib.contextmanager
+def _sigint_ignored() -> Iterator[None]:
+    """SIGINT ignored while the local workers are spawned. Ctrl-C signals the terminal's
+    whole process group: workers that took it died printing KeyboardInterrupt tracebacks
+    of dask's internals. A process started with SIGINT ignored keeps it ignored (Python
+    installs no handler then), so only the driver stops, and it closes the cluster."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, previous)
 
 
 def _order(specs: list[RunSpec]) -> list[RunSpec]:
@@ -336,63 +356,78 @@ def _sweep(study: Study, folder: Path, scheduler: str | None, workers: int | Non
     if scheduler is None and cold():  # compile once here, not once in each local worker
         log.info("compiling kernels for the local workers (once per version of the source)")
         warmup(sorted(set(exp_copies.values())))
-    with _client(scheduler, workers) as client:
-        link = _dashboard(client)
-        if link:
-            log.info("dask dashboard: %s", link)
-        events: queue.SimpleQueue = queue.SimpleQueue()
-        client.subscribe_topic(topic, lambda ev: events.put(ev[1]))
-        pending = as_completed()
+    try:
+        with _client(scheduler, workers) as client:
+            link = _dashboard(client)
+            if link:
+                log.info("dask dashboard: %s", link)
+            events: queue.SimpleQueue = queue.SimpleQueue()
+            client.subscribe_topic(topic, lambda ev: events.put(ev[1]))
+            pending = as_completed()
 
-        def submit(spec: RunSpec) -> None:
-            token = uuid.uuid4().hex
-            job = Job(spec.run_id, str(folder / spec.run_id),
-                      exp_copies[spec.condition.experiment.path], spec.seed, spec.sets,
-                      str(folder / LOCKS / f"{spec.run_id}.lock"), topic, token)
-            live[token] = spec.run_id
-            tries[spec.run_id] = tries.get(spec.run_id, 0) + 1
-            manifest.rows[spec.run_id]["status"] = "pending"
-            pending.add(client.submit(run_task, job, key=f"coevo-run-{token}", pure=False))
+            def submit(spec: RunSpec) -> None:
+                token = uuid.uuid4().hex
+                job = Job(spec.run_id, str(folder / spec.run_id),
+                          exp_copies[spec.condition.experiment.path], spec.seed, spec.sets,
+                          str(folder / LOCKS / f"{spec.run_id}.lock"), topic, token)
+                live[token] = spec.run_id
+                tries[spec.run_id] = tries.get(spec.run_id, 0) + 1
+                manifest.rows[spec.run_id]["status"] = "pending"
+                pending.add(client.submit(run_task, job, key=f"coevo-run-{token}", pure=False))
 
-        try:
-            for spec in todo:
-                submit(spec)
-            manifest.write()
-            while not pending.is_empty():
-                changed = False
-                while not events.empty():
-                    msg = events.get()
-                    rid = live.get(msg.get("token"))
-                    if rid and manifest.rows[rid]["status"] in ("pending", "running"):
-                        manifest.rows[rid].update(status="running", worker=msg["worker"],
-                                                  started=msg["started"])
+            try:
+                for spec in todo:
+                    submit(spec)
+                manifest.write()
+                while not pending.is_empty():
+                    changed = False
+                    while not events.empty():
+                        msg = events.get()
+                        rid = live.get(msg.get("token"))
+                        if rid and manifest.rows[rid]["status"] in ("pending", "running"):
+                            manifest.rows[rid].update(status="running", worker=msg["worker"],
+                                                      started=msg["started"])
+                            changed = True
+                    for fut in pending.next_batch(block=False):
+                        token = fut.key.removeprefix("coevo-run-")
+                        rid = live.pop(token)
+                        _record(manifest.rows[rid], fut)
                         changed = True
-                for fut in pending.next_batch(block=False):
-                    token = fut.key.removeprefix("coevo-run-")
-                    rid = live.pop(token)
-                    _record(manifest.rows[rid], fut)
-                    changed = True
-                    row = manifest.rows[rid]
-                    if row["status"] == "failed":
-                        log.warning("run %s failed (attempt %d): %s", rid, row["attempts"],
-                                    row["error"])
-                        if tries[rid] <= study.retries:
-                            submit(manifest.specs[rid])
-                if changed:
-                    manifest.write()
-                    if progress:
-                        progress(manifest.counts())
-                else:
-                    time.sleep(0.1)
-        finally:
-            for row in manifest.rows.values():
-                if row["status"] == "running":  # stopped with the driver; a rerun resumes it
-                    row["attempts"] += 1  # its result never comes back to be counted
-                    row["status"] = "pending"
-            manifest.write()
-            with contextlib.suppress(Exception):
-                client.unsubscribe_topic(topic)
+                        row = manifest.rows[rid]
+                        if row["status"] == "failed":
+                            log.warning("run %s failed (attempt %d): %s", rid, row["attempts"],
+                                        row["error"])
+                            if tries[rid] <= study.retries:
+                                submit(manifest.specs[rid])
+                    if changed:
+                        manifest.write()
+                        if progress:
+                            progress(manifest.counts())
+                    else:
+                        time.sleep(0.1)
+            finally:
+                for row in manifest.rows.values():
+                    if row["status"] == "running":  # stopped with the driver; a rerun resumes it
+                        row["attempts"] += 1  # its result never comes back to be counted
+                        row["status"] = "pending"
+                manifest.write()
+                with contextlib.suppress(Exception):
+                    client.unsubscribe_topic(topic)
+    finally:  # runs that ended while the cluster closed (after Ctrl-C, say)
+        _settle(manifest, folder)
     return manifest.frame()
+
+
+def _settle(manifest: Manifest, folder: Path) -> None:
+    """Mark done the runs whose folders are complete though the manifest had no word of it
+    (their attempt ended while the driver was stopping), counting that attempt."""
+    changed = False
+    for rid, row in manifest.rows.items():
+        if row["status"] != "done" and run_state(folder / rid) == "complete":
+            row.update(status="done", error="", attempts=max(int(row["attempts"]), 1))
+            changed = True
+    if changed:
+        manifest.write()
 
 
 def _record(row: dict, fut) -> None:
