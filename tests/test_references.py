@@ -64,4 +64,4 @@ def test_the_scan_knows_a_foreign_reference_from_a_docs_page():
     assert foreign_references("(critter-model" + md + ', "Units")') == ["critter-model" + md]
     assert foreign_references("`dynamics" + md + "`") == ["dynamics" + md]
     assert foreign_references("docs/dynamics.md and [x](docs/coevolution.md)") == []
-    assert foreign_references("../docs/model.md, tests/layout_shapes.py, my-layout.md") == []
+    assert foreign_references("../docs/model.md, tests/layout_shapes.py, my-layout" + md) == []
