@@ -38,6 +38,7 @@ from coevo.engine.trial import (
     WHIPLASH_DEATH,
 )
 from coevo.lang import opcodes as oc
+from coevo.lang.arith import nary, protected_div
 from coevo.world import draws, geometry
 
 _JIT = {"cache": True, "nogil": True, "error_model": "numpy"}
@@ -733,60 +734,19 @@ def run_trial(cop, cia, cfa, c0: int, c1: int, segs, s0: int, s1: int, c: int, g
             elif o == _CMUL:
                 stack[sp - 1] = cfa[pc] * stack[sp - 1]
             elif o == _DIVC:
-                if cfa[pc] == 0.0:
-                    stack[sp - 1] = 1.0
-                else:
-                    stack[sp - 1] = stack[sp - 1] / cfa[pc]
+                stack[sp - 1] = protected_div(stack[sp - 1], cfa[pc])
             elif o == _CDIV:
-                b = stack[sp - 1]
-                if b == 0.0:
-                    stack[sp - 1] = 1.0
-                else:
-                    stack[sp - 1] = cfa[pc] / b
+                stack[sp - 1] = protected_div(cfa[pc], stack[sp - 1])
             elif o == _NEG:
                 stack[sp - 1] = -stack[sp - 1]
-            elif o == _ADD:
-                k = cia[pc]
-                if k == 0:
-                    stack[sp] = 0.0
-                    sp += 1
-                else:
-                    base = sp - k
-                    acc = stack[base]
-                    for j in range(base + 1, sp):
-                        acc += stack[j]
-                    stack[base] = acc
-                    sp = base + 1
-            elif o == _SUB:
-                k = cia[pc]
-                base = sp - k
-                if k == 1:
-                    stack[base] = -stack[base]
-                else:
-                    acc = stack[base]
-                    for j in range(base + 1, sp):
-                        acc -= stack[j]
-                    stack[base] = acc
-                    sp = base + 1
-            elif o == _MUL:
-                k = cia[pc]
-                if k == 0:
-                    stack[sp] = 1.0
-                    sp += 1
-                else:
-                    base = sp - k
-                    acc = stack[base]
-                    for j in range(base + 1, sp):
-                        acc *= stack[j]
-                    stack[base] = acc
-                    sp = base + 1
+            elif o == _ADD or o == _SUB or o == _MUL:  # noqa: SIM109
+                # k arguments stack[base:sp] (k = 0: the result is pushed)
+                base = sp - cia[pc]
+                stack[base] = nary(o, stack, base, cia[pc], 1)
+                sp = base + 1
             elif o == _DIV:
-                b = stack[sp - 1]
                 sp -= 1
-                if b == 0.0:
-                    stack[sp - 1] = 1.0
-                else:
-                    stack[sp - 1] = stack[sp - 1] / b
+                stack[sp - 1] = protected_div(stack[sp - 1], stack[sp])
             elif o == _ABS:
                 stack[sp - 1] = abs(stack[sp - 1])
             pc += 1

@@ -5,7 +5,7 @@ costs more than the trial itself when a steady-state run evaluates one offspring
 (40000 calls in bilat-pool-1). :class:`PreparedCases` does that work once and then calls
 the same compiled task runners with the same arguments, so the results are those of
 ``simulate_batch`` bit for bit (tested); :func:`trial_scores` is
-:func:`coevo.engine.trial.trial_score` compiled (tested on random trials).
+:func:`coevo.engine.trial.paper_scores`, the one definition of the paper's score.
 
 Coupling: this module calls ``numba_engine.run_tasks_serial`` / ``run_tasks_parallel``
 with ``simulate_batch``'s argument list; a change there must be made here too (the
@@ -31,29 +31,14 @@ from coevo.engine.batch import (
     pack_programs,
     pack_segments,
 )
-from coevo.engine.trial import CELL, TURN_LIMIT
+from coevo.engine.trial import CELL, paper_scores
 from coevo.lang.program import Program
 
 _JIT = {"cache": True, "nogil": True, "error_model": "numpy"}
 
 
-@nb.njit(**_JIT)
-def trial_scores(steps, step_limit, sum_abs_turn, sum_turn, out):
-    """``trial_score`` elementwise into ``out``, with its operations in its order:
-    ``raw * excess * unbalance``, each penalty ``1 - 0.5 * min(1, x / (steps * limit))``
-    and 1 where no step survived."""
-    for i in range(steps.shape[0]):
-        n = steps[i]
-        full = n * TURN_LIMIT
-        if n == 0:
-            excess = 1.0
-            unbalance = 1.0
-        else:
-            excess = 1.0 - 0.5 * min(1.0, sum_abs_turn[i] / full)
-            unbalance = 1.0 - 0.5 * min(1.0, abs(sum_turn[i]) / full)
-        raw = n / step_limit if step_limit else 0.0
-        out[i] = raw * excess * unbalance
-    return out
+#: the paper's score of each trial, into ``out`` (the one definition, in coevo.engine.trial)
+trial_scores = paper_scores
 
 
 class PreparedCases:

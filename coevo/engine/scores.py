@@ -13,7 +13,7 @@ from __future__ import annotations
 import numba as nb
 import numpy as np
 
-from coevo.engine.trial import STEP_LENGTH, TURN_LIMIT
+from coevo.engine.trial import STEP_LENGTH, paper_score
 from coevo.registry import RuleRegistry
 
 #: name -> rule ``(BatchResult, cell) -> scores``; each built-in score carries the code of its
@@ -57,28 +57,17 @@ def check_score(name: str, cell: float) -> None:
 def _score_pairs(steps, sum_abs_turn, sum_turn, cells, step_limit, reach, code, virulence,
                  out):
     """``out[:, 0]``: the score ``code`` of each trial, by the numpy formulas' operations
-    in their order (:func:`coevo.engine.trial.trial_score`, :func:`score_coverage`);
+    in their order (:func:`coevo.engine.trial.paper_score`, :func:`score_coverage`);
     ``out[:, 1]``: what its layout gains (``coevolution.encounters.layout_score``)."""
     for i in range(steps.shape[0]):
-        n = steps[i]
         paper = 0.0
-        if code != 1:
-            if n == 0:
-                excess = 1.0
-                unbalance = 1.0
-            else:
-                full = n * TURN_LIMIT
-                v = sum_abs_turn[i] / full
-                excess = 1.0 - 0.5 * (1.0 if v > 1.0 else v)  # np.minimum (nan stays)
-                v = abs(sum_turn[i]) / full
-                unbalance = 1.0 - 0.5 * (1.0 if v > 1.0 else v)
-            raw = n / step_limit if step_limit else 0.0
-            paper = raw * excess * unbalance
+        if code != CODE_COVERAGE:
+            paper = paper_score(steps[i], step_limit, sum_abs_turn[i], sum_turn[i])
         cover = 0.0
-        if code != 0 and step_limit != 0:
+        if code != CODE_PAPER and step_limit != 0:
             v = (cells[i] - 1) / reach
             cover = 1.0 if v > 1.0 else v
-        s = paper if code == 0 else cover if code == 1 else paper * cover
+        s = paper if code == CODE_PAPER else cover if code == CODE_COVERAGE else paper * cover
         x = 1.0 - s
         out[i, 0] = s
         out[i, 1] = x if virulence >= 1.0 else \

@@ -9,7 +9,10 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+import numba as nb
 import numpy as np
+
+_JIT = {"cache": True, "nogil": True}
 
 #: Trial constants of the model (critter-model.md).
 STEP_LIMIT = 300
@@ -37,29 +40,65 @@ SURVIVED, COLLISION, WHIPLASH_DEATH, ERROR = 0, 1, 2, 3
 CAUSES: tuple[str, ...] = ("survived", "collision", "whiplash", "error")
 
 
+@nb.njit(**_JIT)
+def penalty(turn_total: float, steps: int) -> float:
+    """A style penalty of a trial that survived ``steps`` steps: ``1 - 0.5 * min(1,
+    |turn_total| / (steps * TURN_LIMIT))``, 1 where no step survived. With the sum of the
+    steps' absolute net turns it is the excess penalty, with their signed sum the unbalance
+    penalty: 1.0 for a critter that never turns, 0.5 for one at the legal maximum every
+    step (one way, for the unbalance penalty)."""
+    if steps == 0:
+        return 1.0
+    v = abs(turn_total) / (steps * TURN_LIMIT)
+    return 1.0 - 0.5 * (1.0 if v > 1.0 else v)
+
+
+@nb.njit(**_JIT)
+def paper_score(steps: int, step_limit: int, sum_abs_turn: float, sum_turn: float) -> float:
+    """The paper's score of one trial, ``raw * excess_penalty * unbalance_penalty`` with
+    ``raw = steps / step_limit`` (its circumnavigator: 1.0, 0.69 and 0.93 give 0.64); 0 when
+    ``step_limit`` is 0. The one definition of the project: every compiled path calls this
+    function, and the array forms below loop over it."""
+    raw = steps / step_limit if step_limit else 0.0
+    return raw * penalty(sum_abs_turn, steps) * penalty(sum_turn, steps)
+
+
+@nb.njit(**_JIT)
+def paper_scores(steps, step_limit, sum_abs_turn, sum_turn, out):
+    """:func:`paper_score` of each trial of 1-d arrays, into ``out``."""
+    for i in range(steps.shape[0]):
+        out[i] = paper_score(steps[i], step_limit, sum_abs_turn[i], sum_turn[i])
+    return out
+
+
+@nb.njit(**_JIT)
+def _penalties(steps, sum_abs_turn, sum_turn, out):
+    for i in range(steps.shape[0]):
+        out[i, 0] = penalty(sum_abs_turn[i], steps[i])
+        out[i, 1] = penalty(sum_turn[i], steps[i])
+    return out
+
+
+def _flat(steps, *sums):
+    n = np.asarray(steps)
+    return (n.shape, np.ascontiguousarray(n.ravel(), dtype=np.int64),
+            *(np.ascontiguousarray(np.broadcast_to(np.asarray(x, dtype=np.float64),
+                                                   n.shape).ravel()) for x in sums))
+
+
 def penalties(steps, sum_abs_turn, sum_turn) -> tuple[np.ndarray, np.ndarray]:
     """``(excess_penalty, unbalance_penalty)`` of trials that survived ``steps`` steps
-    (scalars or arrays of one shape).
-
-    1.0 for a critter that never turns, 0.5 for one at the legal maximum every step; both
-    are 1 when no step survived. The one formula of the project: :class:`Trial` and
-    :class:`~coevo.engine.batch.BatchResult` both call it.
-    """
-    n = np.asarray(steps)
-    full = n * TURN_LIMIT
-    with np.errstate(divide="ignore", invalid="ignore"):
-        excess = 1.0 - 0.5 * np.minimum(1.0, np.asarray(sum_abs_turn) / full)
-        unbalance = 1.0 - 0.5 * np.minimum(1.0, np.abs(sum_turn) / full)
-    return np.where(n == 0, 1.0, excess), np.where(n == 0, 1.0, unbalance)
+    (scalars or arrays of one shape), by :func:`penalty`."""
+    shape, n, sa, st = _flat(steps, sum_abs_turn, sum_turn)
+    out = _penalties(n, sa, st, np.empty((n.shape[0], 2), np.float64))
+    return out[:, 0].reshape(shape), out[:, 1].reshape(shape)
 
 
 def trial_score(steps, step_limit: int, sum_abs_turn, sum_turn) -> np.ndarray:
-    """The paper's score, ``raw * excess_penalty * unbalance_penalty`` with ``raw = steps /
-    step_limit`` (its circumnavigator: 1.0, 0.69 and 0.93 give 0.64); 0 when
-    ``step_limit`` is 0."""
-    excess, unbalance = penalties(steps, sum_abs_turn, sum_turn)
-    raw = np.asarray(steps) / step_limit if step_limit else np.zeros_like(excess)
-    return raw * excess * unbalance
+    """:func:`paper_score` of trials (scalars or arrays of one shape)."""
+    shape, n, sa, st = _flat(steps, sum_abs_turn, sum_turn)
+    return paper_scores(n, int(step_limit), sa, st,
+                        np.empty(n.shape[0], np.float64)).reshape(shape)
 
 
 @dataclass(frozen=True, eq=False)
@@ -88,12 +127,13 @@ class Trial:
 
     @property
     def excess_penalty(self) -> float:
-        return float(penalties(self.steps, self.sum_abs_turn, self.sum_turn)[0])
+        return penalty(float(self.sum_abs_turn), int(self.steps))
 
     @property
     def unbalance_penalty(self) -> float:
-        return float(penalties(self.steps, self.sum_abs_turn, self.sum_turn)[1])
+        return penalty(float(self.sum_turn), int(self.steps))
 
     @property
     def score(self) -> float:
-        return float(trial_score(self.steps, self.step_limit, self.sum_abs_turn, self.sum_turn))
+        return paper_score(int(self.steps), int(self.step_limit), float(self.sum_abs_turn),
+                           float(self.sum_turn))

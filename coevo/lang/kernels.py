@@ -10,6 +10,7 @@ import numba as nb
 import numpy as np
 
 from coevo.lang import opcodes as oc
+from coevo.lang.arith import nary, protected_div
 
 _JIT = {"cache": True, "nogil": True}
 
@@ -312,48 +313,13 @@ def eval_pure(cop, cia, cfa):
         if o == oc.PUSH:
             stack[sp] = cfa[pc]
             sp += 1
-        elif o == oc.ADD:
-            k = cia[pc]
-            if k == 0:
-                stack[sp] = 0.0
-                sp += 1
-            else:
-                base = sp - k
-                acc = stack[base]
-                for j in range(base + 1, sp):
-                    acc += stack[j]
-                stack[base] = acc
-                sp = base + 1
-        elif o == oc.SUB:
-            k = cia[pc]
-            base = sp - k
-            if k == 1:
-                stack[base] = -stack[base]
-            else:
-                acc = stack[base]
-                for j in range(base + 1, sp):
-                    acc -= stack[j]
-                stack[base] = acc
-                sp = base + 1
-        elif o == oc.MUL:
-            k = cia[pc]
-            if k == 0:
-                stack[sp] = 1.0
-                sp += 1
-            else:
-                base = sp - k
-                acc = stack[base]
-                for j in range(base + 1, sp):
-                    acc *= stack[j]
-                stack[base] = acc
-                sp = base + 1
+        elif o == oc.ADD or o == oc.SUB or o == oc.MUL:  # noqa: SIM109
+            base = sp - cia[pc]
+            stack[base] = nary(o, stack, base, cia[pc], 1)
+            sp = base + 1
         elif o == oc.DIV:
-            b = stack[sp - 1]
             sp -= 1
-            if b == 0.0:
-                stack[sp - 1] = 1.0
-            else:
-                stack[sp - 1] = stack[sp - 1] / b
+            stack[sp - 1] = protected_div(stack[sp - 1], stack[sp])
         elif o == oc.ABS:
             stack[sp - 1] = abs(stack[sp - 1])
         elif o == oc.JNLE:
@@ -421,30 +387,10 @@ def fold_pure(op, arity, value, size):
             v = 0.0
         elif o == oc.CONST:
             v = value[i]
-        elif o == oc.ADD:
-            if k == 0:
-                v = 0.0
-            else:
-                v = stack[sp - 1]
-                for a in range(2, k + 1):
-                    v += stack[sp - a]
-        elif o == oc.SUB:
-            if k == 1:
-                v = -stack[sp - 1]
-            else:
-                v = stack[sp - 1]
-                for a in range(2, k + 1):
-                    v -= stack[sp - a]
-        elif o == oc.MUL:
-            if k == 0:
-                v = 1.0
-            else:
-                v = stack[sp - 1]
-                for a in range(2, k + 1):
-                    v *= stack[sp - a]
+        elif o == oc.ADD or o == oc.SUB or o == oc.MUL:  # noqa: SIM109
+            v = nary(o, stack, sp - 1, k, -1)  # the first argument on top
         elif o == oc.DIV:
-            b = stack[sp - 2]
-            v = 1.0 if b == 0.0 else stack[sp - 1] / b
+            v = protected_div(stack[sp - 1], stack[sp - 2])
         elif o == oc.ABS:
             v = abs(stack[sp - 1])
         elif o == oc.IFLTE:
@@ -625,8 +571,7 @@ def _fold_marks(op, arity, value, size, res, kop, val, sstack, pstack, vstack):
             sstack[sp - 1] = s
             size[i] = s
             if pstack[sp] != 0 and pstack[sp - 1] != 0:
-                b = vstack[sp - 1]
-                v = 1.0 if b == 0.0 else vstack[sp] / b
+                v = protected_div(vstack[sp], vstack[sp - 1])
                 vstack[sp - 1] = v
                 val[i] = v
                 kop[i] = oc.CONST
@@ -668,27 +613,7 @@ def _fold_marks(op, arity, value, size, res, kop, val, sstack, pstack, vstack):
                 pure = False
         v = 0.0
         if pure:
-            if o == oc.ADD:
-                if k == 0:
-                    v = 0.0
-                else:
-                    v = vstack[sp - 1]
-                    for a in range(2, k + 1):
-                        v += vstack[sp - a]
-            elif o == oc.SUB:
-                if k == 1:
-                    v = -vstack[sp - 1]
-                else:
-                    v = vstack[sp - 1]
-                    for a in range(2, k + 1):
-                        v -= vstack[sp - a]
-            else:
-                if k == 0:
-                    v = 1.0
-                else:
-                    v = vstack[sp - 1]
-                    for a in range(2, k + 1):
-                        v *= vstack[sp - a]
+            v = nary(o, vstack, sp - 1, k, -1)  # the first argument on top
             val[i] = v
         sp -= k
         sstack[sp] = s
