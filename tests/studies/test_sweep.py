@@ -590,3 +590,18 @@ def test_ctrl_c_during_a_sweep_names_the_complete_runs_and_counts_attempts(
     assert coevo_main(argv) == 0
     again = read_manifest(out).set_index("run")
     assert (again["status"] == "done").all() and (again["attempts"] >= 1).all()
+
+
+def test_local_workers_are_spawned_deaf_to_ctrl_c():
+    """Ctrl-C signals the terminal's whole process group: local workers that took it died
+    printing dask's KeyboardInterrupt tracebacks. A process spawned while the driver ignores
+    SIGINT ignores it too (Python installs no handler then); the driver's own is restored."""
+    from coevo.studies.sweep import _sigint_ignored
+
+    before = signal.getsignal(signal.SIGINT)
+    probe = [sys.executable, "-c", "import signal; print(signal.getsignal(signal.SIGINT))"]
+    with _sigint_ignored():
+        inside = subprocess.run(probe, capture_output=True, text=True, check=True).stdout
+    outside = subprocess.run(probe, capture_output=True, text=True, check=True).stdout
+    assert inside.strip() == "Handlers.SIG_IGN" and "default_int_handler" in outside
+    assert signal.getsignal(signal.SIGINT) is before
