@@ -599,9 +599,10 @@ def test_local_workers_are_spawned_deaf_to_ctrl_c():
     from coevo.studies.sweep import _sigint_ignored
 
     before = signal.getsignal(signal.SIGINT)
-    probe = [sys.executable, "-c", "import signal; print(signal.getsignal(signal.SIGINT))"]
+    probe = [sys.executable, "-c", "import signal; "
+             "print(signal.getsignal(signal.SIGINT) == signal.SIG_IGN)"]
     with _sigint_ignored():
         inside = subprocess.run(probe, capture_output=True, text=True, check=True).stdout
     outside = subprocess.run(probe, capture_output=True, text=True, check=True).stdout
-    assert inside.strip() == "Handlers.SIG_IGN" and "default_int_handler" in outside
+    assert inside.strip() == "True" and outside.strip() == "False"
     assert signal.getsignal(signal.SIGINT) is before
