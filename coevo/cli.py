@@ -201,7 +201,9 @@ def cmd_evaluate(args) -> int:
                         aggregates=tuple(args.aggregate or ("mean", "min")))
     print(to_markdown(ev.summary))
     if Path(args.target).is_dir():
-        for p in write_tables(ev.summary, Path(args.target) / "analysis" /
+        from coevo.runs.folder import RunFolder
+
+        for p in write_tables(ev.summary, RunFolder(args.target).analysis /
                               f"evaluate-{args.suite}"):
             print(p)
     return 0
@@ -252,8 +254,10 @@ def cmd_animate(args) -> int:
     k = args.start
     if not 0 <= k < len(c.starts):
         raise ConfigError(f"--start {k}: course {c.name} has starts 0..{len(c.starts) - 1}")
+    from coevo.runs.folder import RunFolder
+
     slug = "-".join(c.name.split())
-    out = Path(args.out or (Path(args.target) / "analysis" / f"{slug}-start{k}.gif"
+    out = Path(args.out or (RunFolder(args.target).analysis / f"{slug}-start{k}.gif"
                             if Path(args.target).is_dir() else f"{name}-{slug}-start{k}.gif"))
     check_output(out)
     out.parent.mkdir(parents=True, exist_ok=True)  # fails here, before the animation

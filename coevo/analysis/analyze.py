@@ -26,9 +26,15 @@ from coevo.analysis.raceplots import (
     coverage_grid,
     master_figure,
     plot_coverage,
+    side_scales,
 )
 from coevo.analysis.stats import write_tables
-from coevo.analysis.tournaments import arms_race, read_champions, run_champion_encounters
+from coevo.analysis.tournaments import (
+    CACHE,
+    arms_race,
+    read_champions,
+    run_champion_encounters,
+)
 from coevo.engine.batch import simulate
 from coevo.runs.config import ConfigError
 from coevo.runs.folder import RunFolder
@@ -40,7 +46,7 @@ def final_champion(folder: RunFolder):
     """``(name, Program)`` of the run's final champion critter."""
     if folder.best.is_file():
         return "best", read_program(folder.best)
-    critters = sorted(folder.champions.glob("critter-epoch*.lisp"))
+    critters = list(folder.champion_files("critter").values())
     if not critters:
         raise ConfigError(f"{folder}: neither best.txt nor champion critters to analyse")
     return critters[-1].stem, read_program(critters[-1])
@@ -94,9 +100,9 @@ def analyze_run(run_dir: str | Path, suite_name: str = "heldout") -> list[Path]:
                          out / "coverage")
 
     if kind.name == "coevolve":
-        enc = run_champion_encounters(folder.path, step_limit)
-        paths.append(out / "champion_encounters.parquet")
-        race = arms_race(enc, cfg.virulence)
+        enc = run_champion_encounters(folder.path)  # by the run's own rules
+        paths.append(out / CACHE)
+        race = arms_race(enc)
         for side in ("critter", "layout"):
             p = out / f"ciao_{side}.csv"
             write_text(p, race[f"{side}_ciao"].to_csv())
@@ -115,7 +121,8 @@ def analyze_run(run_dir: str | Path, suite_name: str = "heldout") -> list[Path]:
         write_text(out / "dominance.csv", dom.to_csv(index=False))
         paths += [out / "master.csv", out / "dominance.csv"]
         paths += save_figure(master_figure(curves, dominant,
-                                           f"{cfg.experiment}: master tournament"),
+                                           f"{cfg.experiment}: master tournament",
+                                           side_scales(cfg.score, cfg.virulence)),
                              out / "master")
         critters, _ = read_champions(folder.path)
         by_epoch = suite.evaluate({f"epoch {e}": p for e, p in critters.items()}, courses,
@@ -132,7 +139,7 @@ def analyze_run(run_dir: str | Path, suite_name: str = "heldout") -> list[Path]:
 def heldout_epoch_figure(by_epoch: pd.DataFrame, title: str):
     """Each epoch's champion critter on the held-out suite: mean and min score over the
     suite's trials."""
-    from coevo.analysis.plots import COLUMN_WIDTH, _style
+    from coevo.analysis.plots import COLUMN_WIDTH, apply_style
 
     fig, axes = new_figure(COLUMN_WIDTH, 2.2)
     ax = axes[0, 0]
@@ -150,7 +157,7 @@ def heldout_epoch_figure(by_epoch: pd.DataFrame, title: str):
         ax.legend(loc="best", fontsize=STYLE["legend.fontsize"], frameon=False)
         ax.set_title(f"{title}: champions on the held-out suite",
                      fontsize=STYLE["axes.labelsize"])
-        _style(ax)
+        apply_style(ax)
     return fig
 
 

@@ -19,7 +19,14 @@ import matplotlib as mpl
 import numpy as np
 import pandas as pd
 
-from coevo.analysis.plots import CASE_COLORS, COLUMN_WIDTH, STYLE, _style, new_figure, save_figure
+from coevo.analysis.plots import (
+    CASE_COLORS,
+    COLUMN_WIDTH,
+    STYLE,
+    apply_style,
+    new_figure,
+    save_figure,
+)
 from coevo.analysis.stats import compare, describe, write_tables
 from coevo.runs.config import ConfigError, to_dict
 from coevo.runs.folder import RunFolder
@@ -37,11 +44,12 @@ def find_runs(paths: list[str | Path]) -> list[RunFolder]:
     for p in map(Path, paths):
         if not p.exists():
             raise ConfigError(f"{p}: no such folder")
-        if (p / "config.toml").is_file():
+        if RunFolder(p).is_run():
             found.append(RunFolder(p))
         else:
-            found += [RunFolder(c.parent) for c in sorted(p.rglob("config.toml"))
-                      if "checkpoint" not in c.parts]
+            config, checkpoint = RunFolder(p).config.name, RunFolder(p).checkpoint.parent.name
+            found += [RunFolder(c.parent) for c in sorted(p.rglob(config))
+                      if checkpoint not in c.relative_to(p).parts]
     if not found:
         raise ConfigError(f"no run folders (with a config.toml) under {', '.join(map(str, paths))}")
     return found
@@ -127,7 +135,7 @@ def plot_bands(ax, df: pd.DataFrame, xlabel: str, ylabel: str):
     ax.set_ylabel(ylabel, fontsize=STYLE["axes.labelsize"])
     ax.legend(loc="best", fontsize=STYLE["legend.fontsize"], frameon=False,
               title="median and IQR", title_fontsize=STYLE["legend.fontsize"])
-    return _style(ax)
+    return apply_style(ax)
 
 
 def plot_strip(ax, df: pd.DataFrame, value: str, seed: int = 0):
@@ -142,7 +150,7 @@ def plot_strip(ax, df: pd.DataFrame, value: str, seed: int = 0):
                 markersize=2.5, color=CASE_COLORS[k % len(CASE_COLORS)], alpha=0.8)
     ax.set_xticks(range(len(conds)), conds, rotation=20, ha="right")
     ax.set_ylabel(value.replace("_", " "), fontsize=STYLE["axes.labelsize"])
-    return _style(ax)
+    return apply_style(ax)
 
 
 def compare_runs(paths: list[str | Path], out: str | Path, seed: int = 0) -> list[Path]:
@@ -206,18 +214,16 @@ def mean_ciao_figures(runs: list[RunFolder], cond: pd.DataFrame, out: Path) -> l
         run_champion_encounters,
         score_matrix,
     )
-    from coevo.runs.kinds import folder_run
-
     paths: list[Path] = []
     for name, g in cond.groupby("condition", sort=True):
-        mats, virulence = [], 1.0
+        mats, lays = [], []
         for i in g.index:
-            _, cfg = folder_run(runs[i])
-            virulence = cfg.virulence
-            mats.append(score_matrix(run_champion_encounters(runs[i].path)))
+            enc = run_champion_encounters(runs[i].path)  # each run by its own rules
+            mats.append(score_matrix(enc))
+            lays.append(layout_matrix(enc))
         mean = pd.concat(mats).groupby(level=0).mean().sort_index(axis=1)
+        lay = pd.concat(lays).groupby(level=0).mean().sort_index(axis=1)
         safe = str(name).replace("/", "_")
-        fig = ciao_figure(ciao(mean), ciao(layout_matrix(mean, virulence)),
-                          f"{name}: CIAO, mean of {len(mats)} runs")
+        fig = ciao_figure(ciao(mean), ciao(lay), f"{name}: CIAO, mean of {len(mats)} runs")
         paths += save_figure(fig, out / f"ciao-{safe}")
     return paths

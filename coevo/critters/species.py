@@ -84,10 +84,16 @@ class ProgramStore:
         changed.clear()
 
 
-def _store(pool: Pool[Program], min_width: int = 0) -> ProgramStore:
+def kept_store(pool: Pool[Program]) -> ProgramStore | None:
+    """The :class:`ProgramStore` kept on ``pool`` as it is (None before
+    :func:`program_store` made one): rows the pool may not hold as Programs yet."""
+    return getattr(pool, "_program_store", None)
+
+
+def program_store(pool: Pool[Program], min_width: int = 0) -> ProgramStore:
     """The pool's :class:`ProgramStore`, rows at least ``min_width`` wide (made on first
     use, kept on the pool)."""
-    store = getattr(pool, "_program_store", None)
+    store = kept_store(pool)
     if store is None:
         store = pool._program_store = ProgramStore()
         store._rebuild(pool.genomes, min_width)
@@ -106,7 +112,7 @@ def breed_unique(rng: np.random.Generator, pool: Pool[Program], n: int, select, 
     ids ``(n, 2)``. Parents are selected on ``fitness`` (default: the pool's)."""
     pf = pool.fitness if fitness is None else fitness
     pf = np.ascontiguousarray(pf, dtype=np.float64)
-    code = _SELECT_CODE.get(select)
+    code = getattr(select, "code", None)  # None: no compiled twin (or a plain function)
     genomes = pool.genomes
     max_size = variation.max_size
     kids: list[Program] = []
@@ -116,7 +122,7 @@ def breed_unique(rng: np.random.Generator, pool: Pool[Program], n: int, select, 
             and n * max_size <= _BATCH_NODES):
         # the batch in one compiled call, duplicates found by the programs' arrays (what
         # their texts are equal by; tested): the same draws, the same children
-        store = _store(pool)
+        store = program_store(pool)
         made, op, ar, val, off, par = compiled.breed_batch(
             rng, n, (pf, np.asarray(pool.ids, dtype=np.int64), store.hash_rows(), store.ops,
                      store.ars, store.vals, store.lens),
@@ -154,10 +160,6 @@ def breed_unique(rng: np.random.Generator, pool: Pool[Program], n: int, select, 
             raise TriesExhaustedError(f"no new unique offspring within {max_tries} tries: "
                                       "the pool has converged")
     return kids, parents
-
-
-#: the registered selection rules that have a compiled twin
-_SELECT_CODE = {SELECTION[name]: code for name, code in kernels.SELECT_CODES.items()}
 
 
 @SPECIES.register("critter")

@@ -18,8 +18,8 @@ from coevo.lang.program import Printer
 from coevo.runs.config import ConfigError, dump_toml, from_dict, to_dict
 from coevo.runs.folder import RunFolder, write_checkpoint
 from coevo.runs.io import OrderedWriter, read_json, write_json, write_parquet, write_text
-from coevo.runs.kinds import RUN_KINDS
 from coevo.runs.memory import BASELINE
+from coevo.runs.protocol import RUN_KINDS
 from coevo.runs.replay import format_replay, noise_note, read_program, replay
 from coevo.runs.schema import table
 from coevo.runs.tables import drop_parts_after, part_path, write_rows
@@ -313,8 +313,10 @@ class EvolveKind:
         cfg, cases = load_evolve_config(folder.read_config(), str(folder.config))
         prog = read_program(folder.best if program is None else program)
         trials, value = replay(prog, cases, step_limit=cfg.step_limit,
-                               aggregate=cfg.aggregate)
-        return format_replay(prog, cases, trials, cfg.aggregate, value) + noise_note(cfg.noise)
+                               aggregate=cfg.aggregate, score=cfg.score,
+                               cell=cfg.cell)
+        return format_replay(prog, cases, trials, cfg.aggregate, value, cfg.score,
+                             cfg.cell) + noise_note(cfg.noise)
 
     @staticmethod
     def replay_program(cfg: EvolveConfig | None, program: str | Path) -> str:
@@ -325,5 +327,7 @@ class EvolveKind:
                               cfg.experiment)
         prog = read_program(program)
         trials, value = replay(prog, cases, step_limit=cfg.step_limit,
-                               aggregate=cfg.aggregate)
-        return format_replay(prog, cases, trials, cfg.aggregate, value)
+                               aggregate=cfg.aggregate, score=cfg.score,
+                               cell=cfg.cell)
+        return format_replay(prog, cases, trials, cfg.aggregate, value, cfg.score,
+                             cfg.cell)
