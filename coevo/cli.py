@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import argparse
 import errno
+import functools
 import logging
 import sys
 from pathlib import Path
@@ -500,13 +501,20 @@ def _os_error_line(e: OSError, args) -> str:
     return f"{head}{reason}; {todo}"
 
 
+@functools.cache
+def _parser() -> argparse.ArgumentParser:
+    """The parser, built once per process: argparse looks up its message catalogues for
+    every parser it makes (about 10 ms for coevo's), which every in-process call paid."""
+    return build_parser()
+
+
 def main(argv: list[str] | None = None) -> int:
     from coevo.lang.program import ProgramError
     from coevo.limits import TriesExhaustedError
     from coevo.runs.config import ConfigError
     from coevo.world.course import CourseError
 
-    args = build_parser().parse_args(argv)
+    args = _parser().parse_args(argv)
     # coevo's own messages at INFO; other libraries' (matplotlib's "Animation.save using
     # ...", dask's) only when they are warnings, or with -v
     logging.basicConfig(level=logging.DEBUG if args.verbose else logging.WARNING,

@@ -107,7 +107,11 @@ def test_animate_course_of_the_run_is_the_layout_it_names(coevo_run):
 
 # -- row 7: compare with one run per condition ---------------------------------------------
 
-def test_compare_one_run_per_condition_writes_no_tests_and_says_why(tmp_path, capsys, caplog):
+def test_compare_one_run_per_condition_writes_no_tests_and_says_why(tmp_path, capsys, caplog,
+                                                                    monkeypatch):
+    import coevo.analysis.compare as compare
+
+    monkeypatch.setattr(compare, "save_figure", lambda fig, path: [])  # tables are the point
     runs = []
     for agg in ("mean", "min"):
         out = tmp_path / agg
