@@ -320,11 +320,7 @@ def _check_all(cases, capsys, root) -> dict[str, str]:
 
 def _run_cases(cases, capsys, root, failures) -> None:
     for what, argv in cases:
-        t = time.perf_counter()
         bad = _one_line_exit_2(argv, capsys, root, NAMED.get(what))
-        if os.environ.get("FUZZ_TIMES"):
-            with capsys.disabled():
-                print(f"TIME {time.perf_counter() - t:.3f} {what}")
         if bad:
             failures[what] = bad
 
