@@ -88,6 +88,7 @@ def compare(a: Path, b: Path) -> list[str]:
         for j in (ja, jb):  # wall clocks: what a warm or cold kernel cache changes
             j.pop("compute_seconds", None)
             j.pop("compile_seconds", None)
+            j.pop("provenance", None)  # times, host, command: what produced it, not its result
         if ja != jb:
             problems.append(f"{a.name}/run.json differs: {ja} vs {jb}")
     return problems

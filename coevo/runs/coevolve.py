@@ -14,6 +14,7 @@ from coevo.runs.folder import RunFolder, write_checkpoint
 from coevo.runs.io import OrderedWriter, read_json, write_json, write_text
 from coevo.runs.memory import BASELINE
 from coevo.runs.protocol import RUN_KINDS
+from coevo.runs.provenance import now, provenance
 from coevo.runs.replay import format_replay, noise_note, read_program, replay
 from coevo.runs.schema import table
 from coevo.runs.tables import drop_parts_after, read_table, write_part
@@ -41,6 +42,7 @@ class CoevolveRun:
         self.critter_steps = 0
         self.elapsed = 0.0
         self.compile_seconds = 0.0
+        self.started = now()  # by this process (a resumed run: its resumption)
         self._writer = OrderedWriter()
 
     @property
@@ -141,7 +143,8 @@ class CoevolveRun:
             "epochs": self.loop.epochs_done, "births": self.loop.births,
             "encounters": self.loop.encounters.count, "critter_steps": self.critter_steps,
             "compute_seconds": round(self.elapsed, 3),
-            "compile_seconds": round(self.compile_seconds, 3), "status": "complete"})
+            "compile_seconds": round(self.compile_seconds, 3), "status": "complete",
+            "provenance": provenance(self.folder.config, self.started)})
 
     def report(self) -> str:
         rate = self.critter_steps / max(self.elapsed, 1e-9)

@@ -20,6 +20,7 @@ from coevo.runs.folder import RunFolder, write_checkpoint
 from coevo.runs.io import OrderedWriter, read_json, write_json, write_parquet, write_text
 from coevo.runs.memory import BASELINE
 from coevo.runs.protocol import RUN_KINDS
+from coevo.runs.provenance import now, provenance
 from coevo.runs.replay import format_replay, noise_note, read_program, replay
 from coevo.runs.schema import table
 from coevo.runs.tables import drop_parts_after, part_path, write_rows
@@ -108,6 +109,7 @@ class EvolveRun:
         self.critter_steps = 0
         self.elapsed = 0.0
         self.compile_seconds = 0.0
+        self.started = now()  # by this process (a resumed run: its resumption)
         self._next_summary = cfg.summary_every
         # the files of a flush (its births rows built and printed, the checkpoint encoded)
         # are written by a background thread while the compiled loop runs on (it holds no
@@ -263,7 +265,8 @@ class EvolveRun:
             "experiment": self.cfg.experiment, "seed": self.cfg.seed, "kind": "evolve",
             "individuals": self.gp.born, "critter_steps": self.critter_steps,
             "compute_seconds": round(self.elapsed, 3),
-            "compile_seconds": round(self.compile_seconds, 3), "status": "complete"})
+            "compile_seconds": round(self.compile_seconds, 3), "status": "complete",
+            "provenance": provenance(self.folder.config, self.started)})
 
     def report(self) -> str:
         rate = self.critter_steps / max(self.elapsed, 1e-9)
