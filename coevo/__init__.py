@@ -31,6 +31,12 @@ _LAZY = {
 }
 
 
+def __dir__() -> list[str]:
+    """The module's names, the lazily loaded ones included (``dir(coevo)`` lists
+    ``read_table``)."""
+    return sorted(set(globals()) | set(_LAZY))
+
+
 def __getattr__(name: str):
     if name in _LAZY:
         import importlib

@@ -13,7 +13,14 @@ from coevo.engine import numba_engine as ne
 from coevo.engine.trial import CAUSES, CELL, STEP_LIMIT, Trial, penalties, trial_score
 from coevo.lang.program import Program, parse, prepare_code
 from coevo.limits import MAX_STEP_LIMIT
-from coevo.world.course import Course, CourseError, check_motion, check_pose, check_segments
+from coevo.world.course import (
+    Course,
+    CourseError,
+    check_motion,
+    check_pose,
+    check_segments,
+    course,
+)
 from coevo.world.draws import M64
 
 #: batches of fewer tasks run on the calling thread. With tasks taken from a shared counter
@@ -143,7 +150,8 @@ def simulate(prog: Program | str, segments, start=None, step_limit: int = STEP_L
              cell: float = CELL, origin=None, brute: bool = False,
              grid_from: int = ne.GRID_FROM, motion=None, sensor_noise: float = 0.0,
              motor_noise: float = 0.0, seed: int = 0, key=(0, 0, 0)) -> Trial:
-    """Run one trial of ``prog`` on ``segments`` (an ``(n, 4)`` array or a Course) from
+    """Run one trial of ``prog`` on ``segments`` (an ``(n, 4)`` array, a Course, or a course's
+    name) from
     ``start`` ``(x, y, heading)``; a Course's first start is the default.
 
     ``cells`` counts the coverage cells of side ``cell`` visited by the trail, laid from
@@ -162,6 +170,8 @@ def simulate(prog: Program | str, segments, start=None, step_limit: int = STEP_L
     opponent or case, start)`` (:mod:`coevo.world.draws`).
     """
     prog = as_program(prog)
+    if isinstance(segments, str):  # a shipped course by name, or a course file
+        segments = course(segments)
     if start is None:
         if not isinstance(segments, Course) or len(segments.starts) == 0:
             raise CourseError("simulate needs a start pose (x, y, heading)")
@@ -283,11 +293,14 @@ def pack_dyn(seg_list: Sequence[np.ndarray], motions: Sequence[np.ndarray | None
 
 
 def expand_cases(cases) -> list[tuple[np.ndarray, tuple[float, float, float], object]]:
-    """``(segments, start, motion or None)`` per fitness case."""
-    if isinstance(cases, Course):
+    """``(segments, start, motion or None)`` per fitness case; a course (or a shipped
+    course's name) gives one case per start."""
+    if isinstance(cases, Course | str):
         cases = [cases]
     out = []
     for k, case in enumerate(cases):
+        if isinstance(case, str):
+            case = course(case)
         if isinstance(case, Course):
             out.extend((case.segments, tuple(map(float, s)), case.motion) for s in case.starts)
             continue
