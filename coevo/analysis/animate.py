@@ -59,14 +59,13 @@ def trial_animation(trial, course, title: str = "", every: int = 1, fps: int = 2
 
 def run_course(folder: str | Path):
     """The course a run folder's champion is animated on by default: a coevolution run's
-    last champion layout (``champions/layout-epochNNNN.json``, which ``coevo.course``
-    reads), else the course of a single-pool run's first fitness case (its own course, not
-    a fixed one)."""
+    last champion layout (which ``coevo.course`` reads), else the course of a single-pool
+    run's first fitness case (its own course, not a fixed one)."""
     from coevo.runs.folder import RunFolder
     from coevo.world.course import course
 
     folder = RunFolder(folder)
-    layouts = sorted(folder.champions.glob("layout-epoch*.json"))
+    layouts = list(folder.champion_files("layout").values())  # in epoch order
     if layouts:
         return course(layouts[-1])
     cases = folder.read_config().get("cases") or [{}]
