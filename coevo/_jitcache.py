@@ -192,18 +192,13 @@ def cache_dir(module: str) -> Path:
     return cache_base() / module / kernel_digest(ROOT, module)
 
 
+#: the modules that hold the heavy kernels (the engine's task runners, the fused births loop,
+#: the records, the layouts' breeding): a version whose cache lacks any of them is cold
+KEY_MODULES = ("coevo.engine.numba_engine", "coevo.critters.compiled",
+               "coevo.coevolution.records", "coevo.layouts.compiled")
+
+
 def uncompiled_modules() -> list[str]:
-    """Kernel modules whose kernels this version has not cached yet: the engine on a fresh
-    machine, and any module cached for another version of its source (an edit, an upgrade).
-    A module that has never cached anything here is not listed unless it is the engine."""
-    files, _, data = _graph(ROOT)
-    base = cache_base()
-    out = []
-    for m in files:
-        if b"numba" not in data[m]:
-            continue
-        mine = cache_base() / m / kernel_digest(ROOT, m)
-        ever = (base / m).is_dir()
-        if (ever or m == "coevo.engine.numba_engine") and not any(mine.glob("*.nbi")):
-            out.append(m)
-    return out
+    """Those of :data:`KEY_MODULES` whose kernels this version has not cached on this machine
+    (a fresh machine, an edit, an upgrade)."""
+    return [m for m in KEY_MODULES if not any(cache_dir(m).glob("*.nbi"))]

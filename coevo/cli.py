@@ -75,12 +75,14 @@ def _drive(run) -> None:
 
 
 def _say_if_cold() -> None:
-    """One line before the first compilation of this version's kernels on this machine."""
-    from coevo.warmup import COLD_SECONDS, cold
+    """One line when the first kernel compilation of this process starts (this version's
+    kernels are not in the cache yet)."""
+    from coevo.compile_clock import CLOCK
+    from coevo.warmup import COLD_SECONDS
 
-    if cold():
-        log.info("compiling kernels, once per version of their source: about %d s on 2 cores "
-                 "(`coevo warmup` does it ahead; the run's clock leaves it out)", COLD_SECONDS)
+    CLOCK.announce(lambda: log.info(
+        "compiling kernels, once per version of their source: about %d s on 2 cores "
+        "(`coevo warmup` does it ahead; the run's clock leaves it out)", COLD_SECONDS))
 
 
 def cmd_run(args) -> int:

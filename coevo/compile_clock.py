@@ -10,6 +10,7 @@ their events inside its own), per function and signature.
 from __future__ import annotations
 
 import time
+from collections.abc import Callable
 from dataclasses import dataclass, field
 
 from numba.core import event
@@ -25,9 +26,18 @@ class CompileClock(event.Listener):
     _depth: int = 0
     _t0: float = 0.0
     _installed: bool = False
+    _announce: Callable[[], None] | None = None
+
+    def announce(self, say: Callable[[], None]) -> None:
+        """Call ``say`` once, when the next compilation starts (nothing said if none does:
+        a warm cache, or an error before any kernel runs)."""
+        self.install()._announce = say
 
     def on_start(self, ev: event.Event) -> None:
         if self._depth == 0:
+            if self._announce is not None:
+                say, self._announce = self._announce, None
+                say()
             self._t0 = time.perf_counter()
         self._depth += 1
 

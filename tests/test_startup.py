@@ -31,16 +31,30 @@ def test_the_clock_counts_each_outermost_compilation_once():
 def test_an_empty_cache_is_cold(tmp_path, monkeypatch):
     monkeypatch.delenv("NUMBA_CACHE_DIR", raising=False)
     monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path))
-    assert "coevo.engine.numba_engine" in _jitcache.uncompiled_modules()
+    assert _jitcache.uncompiled_modules() == list(_jitcache.KEY_MODULES)
     assert cold()
-    # a module cached for another version of its source is stale too
-    stale = _jitcache.cache_base() / "coevo.lang.kernels" / "0123456789abcdef"
-    stale.mkdir(parents=True)
-    assert "coevo.lang.kernels" in _jitcache.uncompiled_modules()
-    mine = _jitcache.cache_dir("coevo.lang.kernels")
-    mine.mkdir(parents=True)
-    (mine / "kernels.check_program-1.py311.nbi").write_bytes(b"")
-    assert "coevo.lang.kernels" not in _jitcache.uncompiled_modules()
+    for m in _jitcache.KEY_MODULES:  # an index for this version of each: warm
+        d = _jitcache.cache_dir(m)
+        d.mkdir(parents=True)
+        (d / "kernel-1.py311.nbi").write_bytes(b"")
+    assert not cold()
+    # a folder of another version of a module's source does not count
+    other = _jitcache.cache_base() / "coevo.engine.numba_engine" / "0123456789abcdef"
+    assert not other.exists()
+
+
+def test_the_announcement_comes_with_the_first_compilation_only():
+    said = []
+    CLOCK.announce(lambda: said.append(1))
+
+    @nb.njit
+    def f(x):
+        return x + 1
+
+    assert said == []  # nothing compiled yet
+    f(1)
+    f(2.0)  # a second compilation: said once
+    assert said == [1]
 
 
 def test_warmup_runs_each_named_experiment_tiny_and_writes_nothing_here(tmp_path,
