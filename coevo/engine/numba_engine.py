@@ -934,3 +934,28 @@ def static_dyn(n_courses: int):
     """The ``dyn`` argument of the task runners for static courses without noise."""
     return (np.zeros((1, 8), np.float64), np.zeros(max(n_courses, 1), np.bool_),
             np.zeros((1, 3), np.uint64), 0.0, 0.0, np.uint64(0))
+
+
+# -- replaying a turn sequence (the benchmark's solvability witnesses) ---------------------------
+
+@nb.njit(**_JIT)
+def replay_turns(segs: np.ndarray, x: float, y: float, h: float, turns: np.ndarray):
+    """``(steps survived, cause)`` of a critter that makes the net turn ``turns[t]`` at step
+    ``t`` instead of running a program: the step's rules otherwise (``|turn| > 0.075`` is
+    whiplash, the heading changes by the turn, the centre moves 0.5 along
+    :func:`heading_vector`, a centre nearer than ``0.5 - CONTACT_TOLERANCE`` to a segment is
+    a collision), brute force over all ``segs``. A non-finite turn is an error."""
+    n_s = segs.shape[0]
+    for t in range(turns.shape[0]):
+        a = turns[t]
+        if not math.isfinite(a):
+            return t, ERROR
+        if abs(a) > WHIPLASH:
+            return t, WHIPLASH_DEATH
+        h += a
+        dx, dy = heading_vector(h)
+        x += STEP_LENGTH * dx
+        y += STEP_LENGTH * dy
+        if collides(segs, 0, n_s, x, y):
+            return t, COLLISION
+    return turns.shape[0], SURVIVED

@@ -87,7 +87,7 @@ from coevo.world.course import check_motion, check_pose, check_segments
 from coevo.world.draws import MOTOR, gauss, trial_key
 from coevo.world.geometry import heading_vector
 
-__all__ = ["simulate_reference"]
+__all__ = ["replay_reference", "simulate_reference"]
 
 
 class _CritterError(Exception):
@@ -411,3 +411,25 @@ def simulate_reference(program: Program | str, segments, start,
     return Trial(steps=len(trail) - 1, cause=cause, trail=trail_arr,
                  sum_abs_turn=sum_abs, sum_turn=sum_signed, left=int(left), right=int(right),
                  step_limit=step_limit, cells=trail_cells(trail_arr, float(cell), tuple(origin)))
+
+
+def replay_reference(turns, segments, start) -> tuple[int, str]:
+    """``(steps survived, cause)`` of a critter that makes the net turn ``turns[t]`` at step
+    ``t`` instead of running a program (the benchmark's solvability witnesses): the step of
+    :func:`simulate_reference` with the program's net turn replaced, Shapely deciding the
+    collision. The Numba engine's ``replay_turns`` is the same rule."""
+    segs = check_segments(segments)
+    x, y, heading = check_pose(start)
+    world = _World(segs)
+    for t, a in enumerate(float(v) for v in turns):
+        if not math.isfinite(a):
+            return t, "error"
+        if math.fabs(a) > WHIPLASH:
+            return t, "whiplash"
+        heading += a
+        dx, dy = heading_vector(heading)
+        x += STEP_LENGTH * dx
+        y += STEP_LENGTH * dy
+        if world.clearance(x, y) < RADIUS - CONTACT_TOLERANCE:
+            return t, "collision"
+    return len(turns), "survived"
