@@ -162,10 +162,10 @@ def network(rng: np.random.Generator, small: bool) -> Draft:
 
 
 def maze(rng: np.random.Generator, small: bool) -> Draft:
-    """A grid maze (random depth-first) of cells 3-4.5 wide, braided: every dead end opened
+    """A grid maze (random depth-first) of cells 4-5 wide, braided: every dead end opened
     into a neighbour, then a share of the other walls removed, so that it has loops and no
     dead end. Walls are merged into straight runs."""
-    cell = float(rng.choice([3.0, 3.25, 3.5, 4.0, 4.5]))
+    cell = float(rng.choice([4.0, 4.25, 4.5, 5.0]))
     side0 = _side(rng, small, 16, 48)
     n = max(3, int(side0 // cell))
     side = _r(n * cell)

@@ -57,7 +57,9 @@ TRAIN_BASE = 1_000_000
 COMPOSITION = {"ring": 8, "network": 8, "maze": 7, "rooms": 7, "clutter-low": 4,
                "clutter-mid": 4, "clutter-high": 4, "posts": 7, "open": 7, "mirrored": 8}
 #: Published versions and the SHA-256 of their manifest (``<version>/MANIFEST.json``).
-VERSIONS: dict[str, str] = {}
+VERSIONS: dict[str, str] = {
+    "bench-v1": "52ff23f0f8ee44b74d53512eaa378079e7efe808dbe172aaa15c37aa28521dd9",
+}
 #: The current version.
 CURRENT = "bench-v1"
 
@@ -372,6 +374,27 @@ def manifest(version: str) -> dict:
 
 def manifest_text(version: str) -> str:
     return json.dumps({"version": version, "files": manifest(version)}, indent=1) + "\n"
+
+
+def check_frozen(version: str) -> str | None:
+    """None if ``version`` is published and its files are exactly those of its manifest
+    (same names, same SHA-256) and the manifest is the one :data:`VERSIONS` pins; else
+    what differs."""
+    if version not in VERSIONS:
+        return f"{version} is not a published version"
+    path = ROOT / version / "MANIFEST.json"
+    if not path.is_file():
+        return f"{path} is missing"
+    text = path.read_bytes()
+    if hashlib.sha256(text).hexdigest() != VERSIONS[version]:
+        return f"{path} differs from the manifest published as {version}"
+    files = json.loads(text)["files"]
+    now = manifest(version)
+    for name in sorted(set(files) | set(now)):
+        if files.get(name) != now.get(name):
+            return f"{version}/{name}: " + ("not in the manifest" if name not in files else
+                                           "missing" if name not in now else "changed")
+    return None
 
 
 def write_split(version: str, split: str) -> list[Path]:
