@@ -151,9 +151,14 @@ def cmd_evaluate(args) -> int:
     from coevo.analysis.stats import to_markdown, write_tables
     from coevo.runs.config import ConfigError
 
+    if "/" in args.suite:  # a benchmark split, e.g. bench-v1/test (docs/benchmark.md)
+        return _evaluate_bench(args)
+    if args.json:
+        raise ConfigError("--json: only for a benchmark split (--suite bench-v1/test)")
     if args.suite not in suite.SUITES:
         raise ConfigError(f"--suite: unknown suite {args.suite!r}; known: "
-                          f"{', '.join(sorted(suite.SUITES))}")
+                          f"{', '.join(sorted(suite.SUITES))}, or a benchmark split "
+                          "such as bench-v1/test")
     ev = suite.evaluate(_critters_of(args.target), suite.suite_courses(args.suite),
                         aggregates=tuple(args.aggregate or ("mean", "min")))
     print(to_markdown(ev.summary))
@@ -161,6 +166,29 @@ def cmd_evaluate(args) -> int:
         for p in write_tables(ev.summary, Path(args.target) / "analysis" /
                               f"evaluate-{args.suite}"):
             print(p)
+    return 0
+
+
+def _evaluate_bench(args) -> int:
+    """``evaluate --suite VERSION/SPLIT``: the benchmark's headline, survival and families
+    as a table (``--json``: one object per program, or the object alone for one)."""
+    import json
+
+    from coevo.analysis.stats import to_markdown
+    from coevo.bench.evaluate import evaluate_bench, summary_table
+    from coevo.bench.splits import BenchError, load_split
+    from coevo.runs.config import ConfigError
+
+    try:
+        courses = load_split(args.suite)
+    except BenchError as e:
+        raise ConfigError(f"--suite: {e}") from None
+    ev = evaluate_bench(_critters_of(args.target), courses)
+    if args.json:
+        heads = ev.headlines
+        print(json.dumps(next(iter(heads.values())) if len(heads) == 1 else heads, indent=1))
+    else:
+        print(to_markdown(summary_table(ev)))
     return 0
 
 
@@ -293,9 +321,12 @@ def build_parser() -> argparse.ArgumentParser:
     ev = sub.add_parser("evaluate", help="score a run's champion or a program on the "
                         "held-out suite, as a table")
     ev.add_argument("target", help="a run folder, a program file, or program text")
-    ev.add_argument("--suite", default="heldout", help="suite name (default heldout)")
+    ev.add_argument("--suite", default="heldout", help="suite name (default heldout) or a "
+                    "benchmark split such as bench-v1/test")
     ev.add_argument("--aggregate", action="append", help="aggregate over trials, repeatable "
                     "(default mean and min)")
+    ev.add_argument("--json", action="store_true", help="with a benchmark split: the "
+                    "headline object as JSON")
     ev.set_defaults(fn=cmd_evaluate)
 
     cp = sub.add_parser("compare", help="compare conditions over replicate runs: medians, "
