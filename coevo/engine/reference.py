@@ -416,20 +416,34 @@ def simulate_reference(program: Program | str, segments, start,
 def replay_reference(turns, segments, start) -> tuple[int, str]:
     """``(steps survived, cause)`` of a critter that makes the net turn ``turns[t]`` at step
     ``t`` instead of running a program (the benchmark's solvability witnesses): the step of
-    :func:`simulate_reference` with the program's net turn replaced, Shapely deciding the
-    collision. The Numba engine's ``replay_turns`` is the same rule."""
+    :func:`simulate_reference` with the program's net turn replaced. The poses are plain
+    Python (the heading changes by the turn, the centre moves 0.5 along
+    :func:`heading_vector`); Shapely gives every pose's distance to the segments at once,
+    and the first pose nearer than ``0.5 - CONTACT_TOLERANCE`` is the collision. The Numba
+    engine's ``replay_turns`` is the same rule."""
     segs = check_segments(segments)
     x, y, heading = check_pose(start)
-    world = _World(segs)
-    for t, a in enumerate(float(v) for v in turns):
+    xs, ys = [], []
+    cause, n = "survived", 0
+    for a in (float(v) for v in turns):
         if not math.isfinite(a):
-            return t, "error"
+            cause = "error"
+            break
         if math.fabs(a) > WHIPLASH:
-            return t, "whiplash"
+            cause = "whiplash"
+            break
         heading += a
         dx, dy = heading_vector(heading)
         x += STEP_LENGTH * dx
         y += STEP_LENGTH * dy
-        if world.clearance(x, y) < RADIUS - CONTACT_TOLERANCE:
-            return t, "collision"
-    return len(turns), "survived"
+        xs.append(x)
+        ys.append(y)
+        n += 1
+    if xs and len(segs):
+        world = _World(segs)
+        pts = shapely.points(np.asarray(xs), np.asarray(ys))
+        clear = np.min([shapely.distance(pts, g) for g in world.parts], axis=0)
+        hit = np.flatnonzero(clear < RADIUS - CONTACT_TOLERANCE)
+        if len(hit):
+            return int(hit[0]), "collision"
+    return n, cause

@@ -86,8 +86,8 @@ def test_clutter_is_seeded_and_its_file_names_the_seed():
 
 def test_reference_critters_parse_and_bilat_sources_match():
     crit = suite.reference_critters()
-    assert {"circler", "straight", "wall-follower", "bilat-pool-1", "bilat-repeat-1",
-            "bilat-repeat-min"} <= set(crit)
+    assert {"circler", "straight", "wall-follower", "wall-follower-v0", "bilat-pool-1",
+            "bilat-repeat-1", "bilat-repeat-min"} <= set(crit)
     for name, prog in crit.items():
         assert coevo.parse(str(prog)).size.tolist() == prog.size.tolist(), name
     for run in ("bilat-pool-1", "bilat-repeat-1", "bilat-repeat-min"):
@@ -125,10 +125,12 @@ def _right_wall_fraction(trail: np.ndarray, segs: np.ndarray, within: float = 3.
 
 @pytest.mark.parametrize("name", ["empty-box", "corridors", "zigzag", "spiral"])
 def test_wall_follower_follows_walls(name):
+    # the right-hand rule of the first wall follower (the benchmark's rewrite centres in
+    # corridors instead: tests/bench/test_bench.py holds it to its own measure)
     crit = suite.reference_critters()
     c = coevo.course(name)
     for start in c.starts:
-        t = coevo.simulate(crit["wall-follower"], c, start=start)
+        t = coevo.simulate(crit["wall-follower-v0"], c, start=start)
         assert t.cause == "survived"
         assert _right_wall_fraction(t.trail, c.segments) >= 0.85
         cells = {(int(x), int(y)) for x, y, _ in t.trail}
