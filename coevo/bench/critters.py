@@ -40,3 +40,18 @@ def bench_critters(random: int = RANDOM_PROGRAMS) -> dict[str, Program]:
     out.update({k: parse(v) for k, v in CONSTANT_TURNERS.items()})
     out.update(random_programs(random))
     return out
+
+
+def reference_table(split: str = "bench-v1/test", extra: dict | None = None):
+    """The reference critters' table on ``split`` (docs/benchmark.md): per critter the
+    headline, survival, survival on the ring and network courses, the worst family and its
+    mean, then each family's mean. ``extra`` adds programs by name."""
+    from coevo.bench.evaluate import evaluate_bench, summary_table
+
+    crit = {**bench_critters(), **(extra or {})}
+    ev = evaluate_bench(crit, split)
+    tab = summary_table(ev)
+    t = ev.trials
+    corr = t[t.family.isin(("ring", "network"))].groupby("program", sort=False).survived.mean()
+    tab.insert(3, "ring+network survival", tab.program.map(corr))
+    return tab

@@ -232,7 +232,7 @@ def maze(rng: np.random.Generator, small: bool) -> Draft:
 # ----------------------------------------------------------------------------- rooms
 
 def rooms(rng: np.random.Generator, small: bool) -> Draft:
-    """A grid of 2 x 2 to 4 x 4 rooms (6 to 12 wide) with thin walls; the rooms are joined
+    """A grid of 2 x 2 to 4 x 4 rooms (8 to 24 wide) with thin walls; the rooms are joined
     by doors 2-3 wide (a spanning tree of the rooms plus some more), each at a random place
     along its wall."""
     side = _side(rng, small, 16, 48)
