@@ -8,11 +8,12 @@ from pathlib import Path
 
 from coevo.coevolution.config import CoevolveConfig
 from coevo.coevolution.loop import Coevolution, EpochLog
+from coevo.compile_clock import compile_seconds
 from coevo.runs.config import ConfigError, dump_toml, from_dict, to_dict
 from coevo.runs.folder import RunFolder, write_checkpoint
 from coevo.runs.io import OrderedWriter, read_json, write_json, write_text
-from coevo.runs.kinds import RUN_KINDS
 from coevo.runs.memory import BASELINE
+from coevo.runs.protocol import RUN_KINDS
 from coevo.runs.replay import format_replay, noise_note, read_program, replay
 from coevo.runs.schema import table
 from coevo.runs.tables import drop_parts_after, read_table, write_part
@@ -39,6 +40,7 @@ class CoevolveRun:
         self.loop = Coevolution(cfg)
         self.critter_steps = 0
         self.elapsed = 0.0
+        self.compile_seconds = 0.0
         self._writer = OrderedWriter()
 
     @property
@@ -92,8 +94,7 @@ class CoevolveRun:
         for side in self.loop.sides:
             ident, genome = log.champions[side.name]
             suffix, text = side.species.champion_file(genome, ident, e, self.cfg.experiment)
-            champions.append((self.folder.champions / f"{side.name}-epoch{e:04d}.{suffix}",
-                              text))
+            champions.append((self.folder.champion(side.name, e, suffix), text))
         snapshot = self.loop.snapshot()  # cheap, here; packed (encoded) by the writer
         critter_steps, elapsed = self.critter_steps, self.elapsed
         checkpoint = self.folder.checkpoint
@@ -118,9 +119,11 @@ class CoevolveRun:
     def _run(self, progress: Callable[[dict], None] | None, stop_after: int | None) -> None:
         epochs = 0
         while not self.loop.done:
-            t0 = time.perf_counter()
+            t0, c0 = time.perf_counter(), compile_seconds()
             log = self.loop.step()
-            self.elapsed += time.perf_counter() - t0
+            compiling = compile_seconds() - c0  # left out of the run's clock
+            self.compile_seconds += compiling
+            self.elapsed += time.perf_counter() - t0 - compiling
             self.critter_steps += log.critter_steps
             self._write_epoch(log)
             if progress is not None:
@@ -137,7 +140,8 @@ class CoevolveRun:
             "experiment": self.cfg.experiment, "seed": self.cfg.seed, "kind": "coevolve",
             "epochs": self.loop.epochs_done, "births": self.loop.births,
             "encounters": self.loop.encounters.count, "critter_steps": self.critter_steps,
-            "compute_seconds": round(self.elapsed, 3), "status": "complete"})
+            "compute_seconds": round(self.elapsed, 3),
+            "compile_seconds": round(self.compile_seconds, 3), "status": "complete"})
 
     def report(self) -> str:
         rate = self.critter_steps / max(self.elapsed, 1e-9)
@@ -147,7 +151,9 @@ class CoevolveRun:
                 f"{self.loop.encounters.count} encounters; critters best "
                 f"{last.loc['critter', 'best']:.4f} mean {last.loc['critter', 'mean']:.4f}; "
                 f"layouts best {last.loc['layout', 'best']:.4f} mean "
-                f"{last.loc['layout', 'mean']:.4f}; {rate:.3g} critter-steps/s")
+                f"{last.loc['layout', 'mean']:.4f}; {rate:.3g} critter-steps/s"
+                + (f" (compiling {self.compile_seconds:.0f} s left out)"
+                   if self.compile_seconds >= 0.5 else ""))
 
 
 @RUN_KINDS.register("coevolve")
@@ -194,16 +200,18 @@ class CoevolveKind:
         from coevo.world.course import course
 
         cfg = load_coevolve_config(folder.read_config(), str(folder.config))
-        layouts = sorted(folder.champions.glob("layout-epoch*.json"))
-        critters = sorted(folder.champions.glob("critter-epoch*.lisp"))
+        layouts = list(folder.champion_files("layout").values())
+        critters = list(folder.champion_files("critter").values())
         if not layouts or not critters:
             raise ConfigError(f"{folder}: no champions to replay")
         prog = read_program(program or critters[-1])
         lay = course(layouts[-1])
         trials, value = replay(prog, lay.cases, step_limit=cfg.step_limit,
-                               aggregate=cfg.aggregate)
+                               aggregate=cfg.aggregate, score=cfg.score,
+                               cell=cfg.cell)
         return f"champion layout: {layouts[-1]}\n" + format_replay(
-            prog, lay.cases, trials, cfg.aggregate, value) + noise_note(cfg.noise)
+            prog, lay.cases, trials, cfg.aggregate, value, cfg.score, cfg.cell) \
+            + noise_note(cfg.noise)
 
     @staticmethod
     def replay_program(cfg: CoevolveConfig, program: str | Path) -> str:
