@@ -207,7 +207,8 @@ def cmd_evaluate(args) -> int:
 
 def _evaluate_bench(args) -> int:
     """``evaluate --suite VERSION/SPLIT``: the benchmark's headline, survival and families
-    as a table (``--json``: one object per program, or the object alone for one)."""
+    as a table (``--json``: one object per program, or the object alone for one). A run
+    folder is represented by its champion chosen on the validation split."""
     import json
 
     from coevo.analysis.stats import to_markdown
@@ -219,7 +220,19 @@ def _evaluate_bench(args) -> int:
         courses = load_split(args.suite)
     except BenchError as e:
         raise ConfigError(f"--suite: {e}") from None
-    ev = evaluate_bench(_critters_of(args.target), courses)
+    if Path(args.target).is_dir():  # a run: its champion chosen on the validation split
+        from coevo.bench.champions import validation_champion
+        from coevo.runs.folder import RunFolder
+
+        RunFolder(args.target).read_config()  # refuses a folder that is not a run
+        choice = validation_champion(args.target)
+        log.info(
+            "champion %s: best of %d candidates on the validation split (%.3f)", choice.name,
+            len(choice.candidates), choice.generalisation)
+        critters = {choice.name: choice.program}
+    else:
+        critters = _critters_of(args.target)
+    ev = evaluate_bench(critters, courses)
     if args.json:
         heads = ev.headlines
         print(json.dumps(next(iter(heads.values())) if len(heads) == 1 else heads, indent=1))
