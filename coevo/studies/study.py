@@ -21,7 +21,7 @@ from coevo.runs.config import ConfigError
 
 #: The keys a study file may hold.
 STUDY_KEYS = ("study", "description", "experiments", "seeds", "retries", "set", "grid",
-              "conditions")
+              "conditions", "confirms")
 #: Keys the study sets itself (``seed`` comes from ``seeds``), refused in ``[set]``/``[grid]``.
 RESERVED_KEYS = ("seed",)
 #: Longest condition name accepted: it is a folder name, with room for the study path.
@@ -77,6 +77,9 @@ class Study:
     grid: tuple[tuple[str, tuple[Any, ...]], ...]
     retries: int = 1
     named: tuple[tuple[str, tuple[tuple[str, Any], ...]], ...] = ()
+    #: The screening study file this one confirms (as written), or "" (docs/benchmark.md:
+    #: a confirmation runs on seeds its screening did not use).
+    confirms: str = ""
 
     @property
     def grid_keys(self) -> tuple[str, ...]:
@@ -246,8 +249,26 @@ def _seeds(value: Any, where: str) -> tuple[int, ...]:
     return tuple(value)
 
 
-def load_study(path: str | Path) -> Study:
-    """Read and check a study file; raise :class:`ConfigError` naming the file and key."""
+def _screening(value: Any, path: Path, where: str, seen: frozenset[str]) -> Study:
+    """The screening study a confirmation names (``confirms``: a study file, relative to
+    the working folder or else to the confirming file's folder)."""
+    key = f"{where}: confirms"
+    if not isinstance(value, str) or not value:
+        raise ConfigError(f"{key}: expected the path of the screening study file, got "
+                          f"{value!r}")
+    p = Path(value)
+    if not p.is_file() and (path.parent / p).is_file():
+        p = path.parent / p
+    if not p.is_file():
+        raise ConfigError(f"{key}: no such study file {value!r}")
+    if str(p.resolve()) in seen:
+        raise ConfigError(f"{key}: {value!r} confirms, in the end, this very study")
+    return load_study(p, _seen=seen)
+
+
+def load_study(path: str | Path, *, _seen: frozenset[str] = frozenset()) -> Study:
+    """Read and check a study file; raise :class:`ConfigError` naming the file and key.
+    A study that ``confirms`` a screening study may not reuse any of its seeds."""
     where = str(path)
     try:
         with Path(path).open("rb") as f:
@@ -331,8 +352,19 @@ def load_study(path: str | Path) -> Study:
             if key in set_keys or key in grid_keys:
                 raise ConfigError(f"{k}.{key}: also in [set] or [grid]; give a key in one")
         named.append((cname, tuple(overrides)))
-    study = Study(where, name, description, experiments, _seeds(data["seeds"], where),
-                  tuple(sets), tuple(grid), retries, tuple(named))
+    seeds = _seeds(data["seeds"], where)
+    confirms = ""
+    if "confirms" in data:
+        confirms = data["confirms"]
+        seen = _seen | {str(Path(path).resolve())}
+        screening = _screening(confirms, Path(path), where, seen)
+        reused = sorted(set(seeds) & set(screening.seeds))
+        if reused:
+            raise ConfigError(f"{where}: seeds: seed {reused[0]} is also a seed of the "
+                              f"screening study {confirms} that this study confirms (a "
+                              f"confirmation runs on new seeds; {len(reused)} reused)")
+    study = Study(where, name, description, experiments, seeds,
+                  tuple(sets), tuple(grid), retries, tuple(named), confirms)
     names = [c.name for c in study.conditions()]
     for n in names:
         if len(n) > MAX_CONDITION_NAME:
