@@ -8,7 +8,9 @@ encounters (``champion_encounters.parquet``, cached), both sides' CIAO matrices
 (``ciao.pdf/.png``, ``ciao_critter.csv``, ``ciao_layout.csv``), the master tournament with the
 dominant champions (``master.pdf/.png``, ``master.csv``, ``dominance.csv``), and every
 epoch's champion critter on the held-out suite (``heldout_by_epoch.csv``,
-``heldout_by_epoch.pdf/.png``).
+``heldout_by_epoch.pdf/.png``). For every run, the benchmark (docs/benchmark.md): the
+champion chosen on the validation split, on the test split (``bench.csv/.md/.tex``), and
+each candidate epoch's champion on the validation split (``bench_validation_by_epoch.csv``).
 """
 
 from __future__ import annotations
@@ -99,6 +101,8 @@ def analyze_run(run_dir: str | Path, suite_name: str = "heldout") -> list[Path]:
                                          f"{suite_name} suite (coverage)"),
                          out / "coverage")
 
+    paths += _bench(folder, out)
+
     if kind.name == "coevolve":
         enc = run_champion_encounters(folder.path)  # by the run's own rules
         paths.append(out / CACHE)
@@ -134,6 +138,28 @@ def analyze_run(run_dir: str | Path, suite_name: str = "heldout") -> list[Path]:
         paths += save_figure(heldout_epoch_figure(by_epoch, cfg.experiment),
                              out / "heldout_by_epoch")
     return paths
+
+
+def _bench(folder: RunFolder, out: Path) -> list[Path]:
+    """The benchmark (docs/benchmark.md): the champion chosen on the validation split among
+    the last fifth of epochs' champions, scored on the test split (``bench.csv/.md/.tex``:
+    one row), and every epoch's champion on the validation split
+    (``bench_validation_by_epoch.csv``)."""
+    from coevo.bench.champions import validation_champion, validation_curve
+    from coevo.bench.evaluate import evaluate_bench
+    from coevo.bench.splits import CURRENT
+
+    choice = validation_champion(folder)
+    h = evaluate_bench({choice.name: choice.program}, f"{CURRENT}/test").headlines[choice.name]
+    row = pd.DataFrame([{"champion": choice.name, "epoch": choice.epoch,
+                         "validation": choice.generalisation,
+                         "generalisation": h["generalisation"], "survival": h["survival"],
+                         "worst family": h["worst_family"],
+                         **{f: v["generalisation"] for f, v in h["families"].items()}}])
+    paths = write_tables(row, out / "bench")
+    curve = validation_curve(folder)
+    write_text(out / "bench_validation_by_epoch.csv", curve.to_csv(index=False))
+    return [*paths, out / "bench_validation_by_epoch.csv"]
 
 
 def heldout_epoch_figure(by_epoch: pd.DataFrame, title: str):

@@ -185,12 +185,20 @@ def test_analyze_a_coevolution_run(quick_runs):
     assert master["epoch"].tolist() == [0, 1, 2]
     held = pd.read_csv(a / "heldout_by_epoch.csv")
     assert held["epoch"].tolist() == [0, 1, 2] and held["mean"].between(0, 1).all()
+    # the benchmark: the best of the last fifth (epoch 2 alone) on validation, on test
+    curve = pd.read_csv(a / "bench_validation_by_epoch.csv")
+    assert curve["epoch"].tolist() == [0, 1, 2]
+    bench = pd.read_csv(a / "bench.csv")
+    assert bench["epoch"].tolist() == [2] and bench["generalisation"].between(0, 1).all()
+    assert bench["validation"].iloc[0] == pytest.approx(curve["generalisation"].iloc[-1])
 
 
 def test_analyze_and_evaluate_a_single_pool_run(quick_runs, capsys):
     _, singles = quick_runs
     assert main(["analyze", str(singles[0])]) == 0
     assert (singles[0] / "analysis" / "heldout.csv").is_file()
+    bench = pd.read_csv(singles[0] / "analysis" / "bench.csv")
+    assert bench["champion"].tolist() == ["best"] and bench["epoch"].isna().all()
     assert not (singles[0] / "analysis" / "ciao.png").exists()
     capsys.readouterr()
     assert main(["evaluate", "(turn 0.05)", "--suite", "heldout"]) == 0
