@@ -177,3 +177,5 @@ def test_evaluate_command(capsys):
     assert "| generalisation |" in capsys.readouterr().out
     assert main(["evaluate", "(turn 0)", "--suite", "bench-v7/test"]) == 2
     assert "unknown benchmark 'bench-v7'" in capsys.readouterr().err
+    assert main(["evaluate", "(turn 0)", "--suite", "bench-v1/test", "--aggregate", "min"]) == 2
+    assert "--aggregate: not with a benchmark split" in capsys.readouterr().err
