@@ -191,9 +191,14 @@ def cmd_evaluate(args) -> int:
     from coevo.analysis.stats import to_markdown, write_tables
     from coevo.runs.config import ConfigError
 
+    if "/" in args.suite:  # a benchmark split, e.g. bench-v1/test (docs/benchmark.md)
+        return _evaluate_bench(args)
+    if args.json:
+        raise ConfigError("--json: only for a benchmark split (--suite bench-v1/test)")
     if args.suite not in suite.SUITES:
         raise ConfigError(f"--suite: unknown suite {args.suite!r}; known: "
-                          f"{', '.join(sorted(suite.SUITES))}")
+                          f"{', '.join(sorted(suite.SUITES))}, or a benchmark split "
+                          "such as bench-v1/test")
     from coevo.pools.aggregators import AGGREGATORS
 
     for a in args.aggregate or ():
@@ -209,6 +214,45 @@ def cmd_evaluate(args) -> int:
         for p in write_tables(ev.summary, RunFolder(args.target).analysis /
                               f"evaluate-{args.suite}"):
             print(p)
+    return 0
+
+
+def _evaluate_bench(args) -> int:
+    """``evaluate --suite VERSION/SPLIT``: the benchmark's headline, survival and families
+    as a table (``--json``: one object per program, or the object alone for one). A run
+    folder is represented by its champion chosen on the validation split."""
+    import json
+
+    from coevo.analysis.stats import to_markdown
+    from coevo.bench.evaluate import evaluate_bench, summary_table
+    from coevo.bench.splits import BenchError, load_split
+    from coevo.runs.config import ConfigError
+
+    if args.aggregate:
+        raise ConfigError("--aggregate: not with a benchmark split (its measures are fixed: "
+                          "docs/benchmark.md)")
+    try:
+        courses = load_split(args.suite)
+    except BenchError as e:
+        raise ConfigError(f"--suite: {e}") from None
+    if Path(args.target).is_dir():  # a run: its champion chosen on the validation split
+        from coevo.bench.champions import validation_champion
+        from coevo.runs.folder import RunFolder
+
+        RunFolder(args.target).read_config()  # refuses a folder that is not a run
+        choice = validation_champion(args.target)
+        log.info(
+            "champion %s: best of %d candidates on the validation split (%.3f)", choice.name,
+            len(choice.candidates), choice.generalisation)
+        critters = {choice.name: choice.program}
+    else:
+        critters = _critters_of(args.target)
+    ev = evaluate_bench(critters, courses)
+    if args.json:
+        heads = ev.headlines
+        print(json.dumps(next(iter(heads.values())) if len(heads) == 1 else heads, indent=1))
+    else:
+        print(to_markdown(summary_table(ev)))
     return 0
 
 
@@ -385,10 +429,14 @@ def build_parser() -> argparse.ArgumentParser:
     ev.add_argument("target", metavar="TARGET",
                     help="a run folder, a program file, or program text")
     ev.add_argument("--suite", default="heldout", metavar="NAME",
-                    help="suite name (default heldout)")
+                    help="suite name (default heldout), or a benchmark split such as "
+                    "bench-v1/test (docs/benchmark.md): headline, survival, families; a "
+                    "run folder is then its champion chosen on the validation split")
     ev.add_argument("--aggregate", action="append", metavar="NAME",
                     help="aggregate over trials, repeatable (default mean and min; known: "
                     "mean, min, median, max, regret)")
+    ev.add_argument("--json", action="store_true",
+                    help="with a benchmark split: the headline object as JSON")
     ev.set_defaults(fn=cmd_evaluate)
 
     cp = sub.add_parser(
