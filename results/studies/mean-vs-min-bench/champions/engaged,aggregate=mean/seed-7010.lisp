@@ -1,0 +1,2 @@
+; engaged,aggregate=mean seed 7010: validation-chosen champion
+(iflte (look-for-obstacle (iflte (look-for-obstacle 0.01) (* 0.5 0.01) (- 2 0.01) 0.01)) 0.1 0 (* (turn (* (iflte (look-for-obstacle (- (- 0.01 (iflte 2 (% (abs 0.01) (abs 0.01)) (+ (- 0.01 0.1) 0.5) (look-for-obstacle (- 2 0.01)))) (turn 0.01))) (turn (- 0.01 2)) (look-for-obstacle 0) (+ (iflte (look-for-obstacle 0) (* 0.01 0.5) (- 0 (turn 0.01)) 0.01) 0.01)) 0)) 0))

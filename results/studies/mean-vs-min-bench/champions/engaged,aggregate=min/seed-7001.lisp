@@ -1,0 +1,2 @@
+; engaged,aggregate=min seed 7001: validation-chosen champion
+(- (turn (iflte 0.01 (+ 2 (iflte 0.01 (* 0 2) (abs 0.1) (look-for-obstacle 0.01))) (* 0 2) 0)) (turn (iflte 0.1 (look-for-obstacle (look-for-obstacle (* 0 2))) 0.5 (iflte (* 0 2) (+ (abs (turn 0.01)) (iflte 0.01 (+ (abs (look-for-obstacle 0.01)) 0) (look-for-obstacle 0.1) (look-for-obstacle (look-for-obstacle 0)))) (look-for-obstacle 0.1) (look-for-obstacle 0.01)))))

@@ -1,0 +1,2 @@
+; engaged,aggregate=min seed 7002: validation-chosen champion
+(- (turn (* (iflte 2 (% (turn (% 0.01 2)) 0.01) 0.01 0.1) (+ (- (look-for-obstacle 0.01) (% 0.01 2)) (+ (- (look-for-obstacle 0.01) (abs 0.01)) (iflte 0.5 2 0 2))))) (% 0.01 (* (* (iflte 2 0.1 2 2) 0.5) (* (- 0.01 0.5) (iflte 0.5 2 0 (* (* (- 2 (+ 0.1 (abs 0))) (* (* (look-for-obstacle 0) (iflte 0.5 2 0 2)) (* (abs 0) (look-for-obstacle (* (abs 0) (* (abs 0) (look-for-obstacle 0.1))))))) (look-for-obstacle 0.1)))))))

@@ -1,0 +1,2 @@
+; engaged,aggregate=min seed 7005: validation-chosen champion
+(% (look-for-obstacle (turn (abs (* (abs (* 0.5 0.5)) (look-for-obstacle (abs (* (% (+ 0.5 (* (* (abs 0.01) 2) (look-for-obstacle (look-for-obstacle 0.01)))) 0) (look-for-obstacle (% (look-for-obstacle (iflte 0.01 (turn 0.01) (look-for-obstacle 2) (- (% (iflte 0 0.01 0.5 0.01) 0.01) 0))) 0))))))))) (abs (* (look-for-obstacle (iflte 0.01 (turn 0.01) (+ 2 0) (turn (look-for-obstacle (look-for-obstacle (- 0.1 0.1)))))) (* (% (iflte 0 0.01 0.5 0.01) 2) (look-for-obstacle 0.5)))))

@@ -1,0 +1,2 @@
+; engaged,aggregate=min seed 7006: validation-chosen champion
+(+ (abs (- (- 0.01 0.1) (iflte (look-for-obstacle (look-for-obstacle (- 0.01 0.1))) (- (iflte (* 0.01 0.1) (- 0.1 0.1) (% 0.01 (abs (look-for-obstacle (abs 0.1)))) (look-for-obstacle 0)) (look-for-obstacle (- 0.1 0.1))) 0.1 (abs (turn (% 0.01 (- 0.5 0.1))))))) (+ (abs (abs (look-for-obstacle 0.1))) (turn (look-for-obstacle (look-for-obstacle (- (abs (look-for-obstacle 0)) 0.1))))))

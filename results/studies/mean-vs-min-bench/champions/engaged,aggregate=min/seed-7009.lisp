@@ -1,0 +1,2 @@
+; engaged,aggregate=min seed 7009: validation-chosen champion
+(% (look-for-obstacle 0) (turn (iflte (look-for-obstacle (% (- 0.01 (iflte (iflte (% (% 0.5 0.01) (look-for-obstacle (- 0.01 (+ (+ 0.5 0.5) (iflte (% (+ 0.5 0.5) (look-for-obstacle (- 0.01 (+ (+ 0.5 0.5) 0)))) 0.5 (iflte 0.5 0 0 0.01) (% (abs 0.1) 0.01)))))) 0.5 (* (look-for-obstacle (look-for-obstacle 0)) 2) (% (abs 0.1) 0.01)) 2 0.5 0)) (- (look-for-obstacle (abs 2)) (+ 0.5 (turn (abs 0.01)))))) 0.1 (look-for-obstacle 0) (turn (- 0.01 0)))))

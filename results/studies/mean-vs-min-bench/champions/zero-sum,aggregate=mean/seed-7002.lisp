@@ -1,0 +1,2 @@
+; zero-sum,aggregate=mean seed 7002: validation-chosen champion
+(iflte (iflte 2 (abs (* (iflte 0.5 (* 0.1 (* 0.5 0.5)) 0 2) 0.1)) 0 (* (- (- 0.01 0) (look-for-obstacle (+ (- 0.5 2) (+ 0.5 0.1)))) 2)) (look-for-obstacle 0.01) (turn (* 0.1 (iflte (iflte 2 0.01 0 (* (iflte 0.5 (* 0.1 (* 0.5 0.5)) 0 2) 0.1)) (look-for-obstacle 0.01) (turn (* 0.1 (+ (iflte 0.5 0.1 0.01 0.1) (abs (turn (- (- (look-for-obstacle 2) (- 0 0.1)) 0.5)))))) (turn 0)))) (turn (look-for-obstacle (- 0 0.1))))

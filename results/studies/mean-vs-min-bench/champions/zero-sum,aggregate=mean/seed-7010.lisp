@@ -1,0 +1,2 @@
+; zero-sum,aggregate=mean seed 7010: validation-chosen champion
+(iflte 2 (iflte (* (* (iflte 0.01 (% 0 (iflte 2 0 0 0.1)) 0.01 (% (look-for-obstacle 2) 2)) 0) (* (% 0.5 0.5) 0)) 0 (turn (* (+ (+ (abs 0.5) (% (look-for-obstacle 2) 2)) (abs 0.5)) (* (+ (look-for-obstacle (iflte (abs 0) (* 0.5 0.01) (- 2 0.01) (abs (% (* 0.01 0.01) (abs 0.5))))) (* 0.01 0)) 0.1))) (look-for-obstacle (look-for-obstacle 0.01))) (% 0.1 (- (abs 0.5) 2)) (+ (iflte 0 2 0.01 0.5) (% 0.5 0.5)))

@@ -1,0 +1,2 @@
+; zero-sum,aggregate=min seed 7004: validation-chosen champion
+(turn (- (- 0 0.5) (% (- (iflte 0.5 2 2 (iflte (- 0.01 0.5) (abs 0.1) (abs (+ (turn (% (- 0.1 (* (look-for-obstacle (turn (* 0.01 0.01))) 0.1)) (- (turn 0.01) 0.5))) 0.1)) (turn 0.5))) (- 0 0.5)) (look-for-obstacle (turn (iflte 0.01 0.5 0 (abs (iflte (% 0.1 0.1) 0.1 0.1 (* (+ (% 0.1 (% 0.5 (look-for-obstacle 0.1))) 0) (* (- 0.01 0.01) (iflte 0 (iflte 0.01 0.5 (look-for-obstacle 0) (% (- (% 0.01 0.01) (* 0.1 0.1)) (- 0 0.5))) 2 0)))))))))))
