@@ -76,12 +76,15 @@ def headline_figure(runs: pd.DataFrame, refs: pd.DataFrame):
             ax.scatter(i + rng.uniform(-0.15, 0.15, len(y)), y, s=8, color="black",
                        zorder=3)
             ax.hlines(np.median(y), i - 0.3, i + 0.3, color="tab:red", linewidth=1.5)
-        for r in refs.itertuples():
+        shown = -1.0
+        for r in refs.sort_values("generalisation", ascending=False).itertuples():
             ax.axhline(r.generalisation, color="grey", linewidth=0.6, linestyle=":")
-            ax.text(len(conds) - 0.5, r.generalisation, r.critter, fontsize=5,
-                    va="bottom", ha="right", color="grey")
-        ax.set_xticks(range(len(conds)),
-                      [c.replace(",", "\n") for c in conds], fontsize=STYLE["xtick.labelsize"])
+            if shown < 0 or shown - r.generalisation > 0.03:  # labels that do not collide
+                ax.text(len(conds) - 0.5, r.generalisation, r.critter, fontsize=5,
+                        va="bottom", ha="right", color="grey")
+                shown = r.generalisation
+        ax.set_xticks(range(len(conds)), [c.replace("aggregate=", "").replace(",", "\n")
+                                          for c in conds], fontsize=STYLE["xtick.labelsize"])
         ax.set_ylabel("champion on bench-v1/test\n(generalisation)",
                       fontsize=STYLE["axes.labelsize"])
         apply_style(ax)
