@@ -192,6 +192,18 @@ def simulate(prog: Program | str, segments, start=None, step_limit: int = STEP_L
                  cells=int(cells))
 
 
+def replay_turns(turns, segments, start) -> tuple[int, str]:
+    """``(survived steps, cause)`` of the net-turn sequence ``turns`` (one per step) replayed
+    on ``segments`` (an array or a Course) from ``start``: how a stored witness shows that a
+    start can be survived."""
+    t = np.ascontiguousarray(np.asarray(turns, dtype=np.float64).reshape(-1))
+    if not np.isfinite(t).all():
+        raise ValueError("turns must be finite")
+    x, y, h = check_pose(start)
+    n, cause = ne.replay_turns(t, _segments_of(segments, "segments"), x, y, h)
+    return int(n), CAUSES[cause]
+
+
 @dataclass(frozen=True, eq=False)
 class BatchResult:
     """Per-trial outcomes of :func:`simulate_batch`, arrays of one shape.

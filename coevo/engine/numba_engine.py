@@ -142,6 +142,26 @@ def collides(segs: np.ndarray, lo: int, hi: int, px: float, py: float) -> bool:
     return hit
 
 
+@nb.njit(**_JIT)
+def replay_turns(turns: np.ndarray, segs: np.ndarray, x: float, y: float,
+                 h: float) -> tuple[int, int]:
+    """``(survived steps, cause)`` of a critter whose net turn of step ``t`` is
+    ``turns[t]``: a witness that a course is solvable from a start (no program needed).
+    The step is the model's: the whiplash test, the move along the new heading, the
+    collision test (brute force)."""
+    for t in range(len(turns)):
+        net = turns[t]
+        if abs(net) > WHIPLASH:
+            return t, WHIPLASH_DEATH
+        h += net
+        dx, dy = heading_vector(h)
+        x += STEP_LENGTH * dx
+        y += STEP_LENGTH * dy
+        if collides(segs, 0, len(segs), x, y):
+            return t, COLLISION
+    return len(turns), SURVIVED
+
+
 # -- moving and blinking segments (dynamics.md) -------------------------------------------------
 #
 # A course with any moving or blinking segment skips the broad phase: each time its segments

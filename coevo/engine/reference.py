@@ -87,7 +87,7 @@ from coevo.world.course import check_motion, check_pose, check_segments
 from coevo.world.draws import MOTOR, gauss, trial_key
 from coevo.world.geometry import heading_vector
 
-__all__ = ["simulate_reference"]
+__all__ = ["replay_turns_reference", "simulate_reference"]
 
 
 class _CritterError(Exception):
@@ -325,6 +325,27 @@ def trail_cells(trail: np.ndarray, cell: float, origin: tuple[float, float]) -> 
     x0, y0 = origin
     return len({(float(np.floor((x - x0) / cell)), float(np.floor((y - y0) / cell)))
                 for x, y in trail[:, :2].tolist()})
+
+
+def replay_turns_reference(turns, segments, start) -> tuple[int, str]:
+    """``(survived steps, cause)`` of the net-turn sequence ``turns`` replayed from
+    ``start`` among ``segments``, by Shapely's distances (the reference of
+    :func:`coevo.engine.batch.replay_turns`)."""
+    segs = check_segments(segments)
+    x, y, heading = check_pose(start)
+    world = _World(segs)
+    for t, net in enumerate(float(v) for v in np.asarray(turns, dtype=np.float64).ravel()):
+        if not math.isfinite(net):
+            raise ValueError("turns must be finite")
+        if math.fabs(net) > WHIPLASH:
+            return t, "whiplash"
+        heading += net
+        dx, dy = heading_vector(heading)
+        x += STEP_LENGTH * dx
+        y += STEP_LENGTH * dy
+        if world.clearance(x, y) < RADIUS - CONTACT_TOLERANCE:
+            return t, "collision"
+    return len(np.asarray(turns).ravel()), "survived"
 
 
 def simulate_reference(program: Program | str, segments, start,
