@@ -29,6 +29,7 @@ from coevo.analysis.plots import (
     trails_figure,
 )
 from coevo.analysis.stats import compare, describe, write_tables
+from coevo.engine.trial import penalties
 from coevo.runs.io import write_parquet, write_text
 from coevo.runs.replay import read_program, replay
 from coevo.runs.single import load_run
@@ -43,15 +44,70 @@ CHECKPOINTS = (22000, 31000, 40000)
 def load(study: Path) -> tuple[pd.DataFrame, pd.DataFrame]:
     s = read_study(study, "summary")
     s["experiment"] = s["experiment"].map(lambda p: Path(str(p)).stem)
+    s = with_penalties(s, study)
     last = s.sort_values("individuals").groupby(["experiment", "seed"]).tail(1)
     bests = last[["experiment", "seed", "best_fitness", "best_program"]].sort_values(
         ["experiment", "seed"]).reset_index(drop=True)
     return s, bests
 
 
+def with_penalties(s: pd.DataFrame, study: Path) -> pd.DataFrame:
+    """``s`` with the penalties of each row's best program (their mean over the run's
+    fitness cases), replayed on the run's cases: ``best_excess_penalty``,
+    ``best_unbalance_penalty``, ``best_raw``."""
+    s = s.copy()
+    for col in ("best_excess_penalty", "best_unbalance_penalty", "best_raw"):
+        s[col] = np.nan
+    for (exp, seed), idx in s.groupby(["experiment", "seed"]).groups.items():
+        _, cases = load_run(study / f"experiment={exp}" / f"seed-{seed}")
+        progs = s.loc[idx, "best_program"].tolist()
+        uniq = sorted(set(progs))
+        res = coevo.simulate_batch(uniq, cases)
+        ex, un = penalties(res.steps, res.sum_abs_turn, res.sum_turn)
+        at = {p: k for k, p in enumerate(uniq)}
+        rows = [at[p] for p in progs]
+        s.loc[idx, "best_excess_penalty"] = ex.mean(axis=1)[rows]
+        s.loc[idx, "best_unbalance_penalty"] = un.mean(axis=1)[rows]
+        s.loc[idx, "best_raw"] = (res.steps / 300).mean(axis=1)[rows]
+    return s
+
+
+def penalty_table(s: pd.DataFrame, at: int) -> pd.DataFrame:
+    """The champions' penalties after ``at`` individuals: median (IQR) per experiment."""
+    rows = []
+    for exp in EXPERIMENTS:
+        x = s[(s["experiment"] == exp) & (s["individuals"] == at)]
+        if x.empty:
+            continue
+        row = {"experiment": exp, "individuals": at, "n": len(x)}
+        for col in ("best_raw", "best_excess_penalty", "best_unbalance_penalty"):
+            q1, med, q3 = np.quantile(x[col].to_numpy(), [0.25, 0.5, 0.75])
+            row.update({f"{col}_median": med, f"{col}_q1": q1, f"{col}_q3": q3})
+        rows.append(row)
+    return pd.DataFrame(rows)
+
+
+def spread_table(s: pd.DataFrame, at: int) -> pd.DataFrame:
+    """Across the three repeat starts: each bilat-repeat-1 champion's case scores after
+    ``at`` individuals, sorted (best, middle, worst), and their spread (best - worst)."""
+    x = s[(s["experiment"] == "bilat-repeat-1") & (s["individuals"] == at)]
+    cases = np.sort(x[[f"best_case{k}_score" for k in range(3)]].to_numpy(), axis=1)[:, ::-1]
+    rows = []
+    for name, v in (("best case", cases[:, 0]), ("middle case", cases[:, 1]),
+                    ("worst case", cases[:, 2]), ("spread (best - worst)",
+                                                  cases[:, 0] - cases[:, 2])):
+        q1, med, q3 = np.quantile(v, [0.25, 0.5, 0.75])
+        rows.append({"measure": name, "individuals": at, "n": len(v), "median": med,
+                     "q1": q1, "q3": q3})
+    rows.append({"measure": "paper's spread (0.46, 0.19, 0.02)", "individuals": 31000, "n": 1,
+                 "median": 0.44, "q1": np.nan, "q3": np.nan})
+    return pd.DataFrame(rows)
+
+
 def checkpoint_table(s: pd.DataFrame, checkpoints=CHECKPOINTS) -> pd.DataFrame:
     rows = []
-    for k, (exp, at) in enumerate((e, c) for e in EXPERIMENTS for c in checkpoints):
+    present = [e for e in EXPERIMENTS if (s["experiment"] == e).any()]
+    for k, (exp, at) in enumerate((e, c) for e in present for c in checkpoints):
         x = s[(s["experiment"] == exp) & (s["individuals"] == at)].copy()
         x["condition"] = exp
         d = describe(x, "best_fitness", seed=np.random.SeedSequence([12, k]))
@@ -128,6 +184,10 @@ def main(argv: list[str] | None = None) -> int:
                                          "paper": "almost three times"}]),
                           out / "harder_ratio")
 
+    paths += write_tables(penalty_table(s, checkpoints[-1]), out / "penalties")
+    paths += write_tables(spread_table(s, checkpoints[-1]), out / "spread")
+    if not (bests["experiment"] == "bilat-repeat-min").any():  # a study of the two runs
+        return _figures(args, s, bests, out, paths)
     mm = mean_against_min(bests)
     write_text(out / "mean_against_min_runs.csv", mm.to_csv(index=False))
     tabs = []
@@ -141,7 +201,10 @@ def main(argv: list[str] | None = None) -> int:
         d["A12_repeat1_over_min"] = float(c["A12"].iloc[0])
         tabs.append(d)
     paths += write_tables(pd.concat(tabs, ignore_index=True), out / "mean_against_min")
+    return _figures(args, s, bests, out, paths)
 
+
+def _figures(args, s: pd.DataFrame, bests: pd.DataFrame, out: Path, paths: list) -> int:
     # the paper's Figures 2-5 from the median seed, and the same curves over all seeds
     for exp, fig_trail, fig_curve in (("bilat-pool-1", 2, 3), ("bilat-repeat-1", 4, 5)):
         seed = median_seed(bests, exp)
@@ -149,13 +212,14 @@ def main(argv: list[str] | None = None) -> int:
         cfg, cases = load_run(run)
         prog = read_program(run / "best.txt")
         trials, value = replay(prog, cases, cfg.step_limit, cfg.aggregate)
-        fig = trails_figure(cases, trials, f"{exp}, seed {seed} (median of 30): best, "
+        n = int((bests["experiment"] == exp).sum())
+        fig = trails_figure(cases, trials, f"{exp}, seed {seed} (median of {n}): best, "
                             f"fitness {value:.3f}")
         paths += save_figure(fig, out / f"figure{fig_trail}-trail-{exp}")
         fig, axes = new_figure(COLUMN_WIDTH, 2.3)
         with mpl.rc_context(STYLE):
             plot_fitness(axes[0, 0], s[(s["experiment"] == exp) & (s["seed"] == seed)])
-            axes[0, 0].set_title(f"{exp}, seed {seed} (median of 30)",
+            axes[0, 0].set_title(f"{exp}, seed {seed} (median of {n})",
                                  fontsize=STYLE["axes.labelsize"])
         paths += save_figure(fig, out / f"figure{fig_curve}-fitness-{exp}")
     bands = s.drop(columns=["condition"]).rename(columns={"experiment": "condition",

@@ -24,7 +24,6 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 import coevo  # noqa: E402
-from coevo.engine import numba_engine as ne  # noqa: E402
 from coevo.engine.batch import replay_turns  # noqa: E402
 from coevo.lang.generate import ramped_programs  # noqa: E402
 from coevo.runs.config import read_toml  # noqa: E402

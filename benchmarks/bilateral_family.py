@@ -14,7 +14,10 @@ a family of 24 x 24 courses (``docs/bilateral.md`` tells the search and its outc
   ``apex_ahead`` in front of the sharp apex of a chevron (arms ``apex_angle`` from the
   vertical). Left of the apex the arm closes a pocket against the opening's left wall (narrower
   than 3.1: a critter that enters it dies); right of it the way is open into the interior.
-  The apex is ``apex_dx`` right of the axis, so that the repeat starts, a quarter body length
+  ``bay`` is the opening's extent right of the axis; ``right_post`` raises a post at its
+  edge up to that fraction of the apex's height, which makes the way right of the apex a
+  slot (narrow for a small ``bay``) that a critter must aim at. The apex is ``apex_dx``
+  right of the axis, so that the repeat starts, a quarter body length
   to either side, pass it on different sides;
 - the interior obstacles, mirrored about ``x = 12``: bars from the inner ring's sides at
   ``y = 12`` and diagonal bars at the top, scaled by ``clutter``; ``side_gap`` opens the inner
@@ -53,6 +56,7 @@ class BilateralParams:
     arm_length: float = 3.0
     opening: float = 2.2
     bay: float = 3.5
+    right_post: float = 0.0
     side_gap: float = 0.0
     clutter: float = 1.0
     closed: bool = False
@@ -60,9 +64,11 @@ class BilateralParams:
 
     def __post_init__(self) -> None:
         checks = [("band", 1.5, 3.0), ("post_spacing", 2.0, 8.0), ("post_length", 0.0, 1.2),
-                  ("inner_length", 0.0, 1.2), ("start_y", 0.8, 2.0), ("apex_ahead", 1.0, 4.0),
+                  ("inner_length", 0.0, 1.2), ("start_y", 0.6, 2.0), ("apex_ahead", 1.0, 4.0),
                   ("apex_dx", -0.5, 0.5), ("apex_angle", 10.0, 70.0), ("arm_length", 0.5, 8.0),
-                  ("opening", 1.0, 3.5), ("bay", 1.0, 5.0), ("side_gap", 0.0, 6.0), ("clutter", 0.0, 1.5)]
+                  ("opening", 1.0, 3.5), ("bay", 1.0, 5.0), ("right_post", 0.0, 1.0),
+                  ("side_gap", 0.0, 6.0),
+                  ("clutter", 0.0, 1.5)]
         for name, lo, hi in checks:
             v = getattr(self, name)
             if not (isinstance(v, int | float) and math.isfinite(v) and lo <= v <= hi):
@@ -141,6 +147,8 @@ def segments_of(p: BilateralParams) -> np.ndarray:
     segs.append((ax, ay, lx, ly))                       # left arm, closing the pocket
     segs.append((left_x, lo, left_x, ly))               # the pocket's left wall
     segs.append((ax, ay, ax + p.arm_length * math.sin(t), ay + p.arm_length * math.cos(t)))
+    if p.right_post > 0 and not p.closed:  # a slot right of the apex, narrower with the bay
+        segs.append((AXIS + b, lo, AXIS + b, lo + p.right_post * (ay - lo)))
     if p.closed:  # the opening is a bay: its top and right wall close the interior off
         top = max(ly, ay + p.arm_length * math.cos(t)) + 0.8
         segs.append((left_x, ly, left_x, top))

@@ -30,7 +30,6 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / "benchmarks"))
 
-import coevo  # noqa: E402
 from bilateral_checks import (  # noqa: E402
     plan_witness,
     pool_bests,
@@ -38,6 +37,8 @@ from bilateral_checks import (  # noqa: E402
     turner_survivors,
 )
 from bilateral_family import BilateralParams, make_course  # noqa: E402
+
+import coevo  # noqa: E402
 from coevo.critters.gp import SteadyStateGP  # noqa: E402
 from coevo.engine.batch import replay_turns  # noqa: E402
 from coevo.runs.config import read_toml  # noqa: E402
@@ -50,8 +51,9 @@ RANGES: dict = {
     "band": (2.0, 2.5), "post_spacing": (3.0, 5.0), "post_length": (0.2, 0.9),
     "inner_length": (0.0, 0.6), "start_y": (0.75, 1.05), "apex_ahead": (2.0, 3.0),
     "apex_dx": (0.03, 0.22), "apex_angle": (25.0, 45.0), "arm_length": (1.5, 3.5),
-    "opening": (1.9, 2.7), "bay": (3.2, 4.5), "closed": (True, False),
-    "side_gap": (0.0, 0.0, 3.0), "grid": (0.0, 4.5, 5.5), "clutter": (0.0, 1.0),
+    "opening": (1.9, 2.7), "bay": (1.6, 3.5), "right_post": (0.0, 1.0, 1.0),
+    "closed": (False, False, False, True), "side_gap": (0.0, 0.0, 3.0),
+    "grid": (0.0, 4.5, 5.5), "clutter": (0.0, 1.0),
 }
 
 

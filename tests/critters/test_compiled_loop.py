@@ -131,7 +131,7 @@ def test_aggregate_1d_has_the_registry_bits(seed):
 
 
 def test_prepared_cases_give_simulate_batch_results():
-    course = coevo.course("bilateral")
+    course = coevo.course("bilateral-c2")
     cases = [(course.segments, (12.0, 2.0, 0.25)), (course.segments, (11.75, 2.0, 0.25)),
              (coevo.course("open-40").segments, (20.0, 4.0, 0.25))]
     progs = programs(3, 40, GeneratorConfig())
@@ -178,7 +178,7 @@ def test_runs_benchmark_quick_prints_its_last_line():
 def test_prepared_cases_with_noise_and_motion_give_simulate_batch_results():
     from coevo.world.course import Course
 
-    course = coevo.course("bilateral")
+    course = coevo.course("bilateral-c2")
     mot = np.zeros((len(course.segments), 8))
     mot[6] = (0.0, 1.0, 1.0, 30.0, 0.0, 11.0, 0.7, 0.1)
     moving = Course("m", course.segments, course.starts, arena=course.arena, motion=mot)

@@ -130,7 +130,7 @@ def _gp_pair(cfg, seed):
     import coevo
     from coevo.critters.gp import SteadyStateGP
 
-    course = coevo.course("bilateral")
+    course = coevo.course("bilateral-c2")
     cases = [(course.segments, (12.0, 2.0, 0.25))]
     a, b = SteadyStateGP(cfg, cases, seed), SteadyStateGP(cfg, cases, seed)
     a.step()

@@ -23,7 +23,7 @@ def test_folded_bytecode_runs_the_same_trials(seed, depth):
     rng = np.random.default_rng(seed)
     cfg = GeneratorConfig(terminals=ODD, max_depth=depth, max_size=300)
     progs = [random_program(rng, cfg) for _ in range(60)]
-    course = coevo.course("bilateral")
+    course = coevo.course("bilateral-c2")
     start = np.array([12.0, 2.0, 0.25])
     plain = run([p.code for p in progs], course.segments, start)
     folded = run([p.run_code for p in progs], course.segments, start)
@@ -89,7 +89,7 @@ def test_brute_force_runs_the_plain_bytecode_and_matches():
     the engine's ``run_code``), no grid, no look reuse; the same trials, bit for bit."""
     rng = np.random.default_rng(5)
     cfg = GeneratorConfig(terminals=ODD, max_depth=7, max_size=300)
-    course = coevo.course("bilateral")
+    course = coevo.course("bilateral-c2")
     texts = [str(random_program(rng, cfg)) for _ in range(40)]
     fresh = [coevo.parse(t) for t in texts]
     brute = coevo.simulate_batch(fresh, course, brute=True, threads=1)

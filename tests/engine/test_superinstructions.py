@@ -65,7 +65,7 @@ def clutter(seed: int, n: int) -> np.ndarray:
     return np.ascontiguousarray(np.vstack([box_walls(0, 0, 40, 40), segs]))
 
 
-BILAT = coevo.course("bilateral")
+BILAT = coevo.course("bilateral-c2")
 CASES = {
     "bilateral": (BILAT.segments, np.array([12.0, 2.0, 0.25])),
     "clutter-grid": (clutter(3, 60), np.array([20.0, 1.5, 0.25])),

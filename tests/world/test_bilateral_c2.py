@@ -1,10 +1,12 @@
-"""The four calibration constraints of the Bilateral course (critter-model.md, "The Bilateral
-course, as this project reconstructs it (calibrated)"), plus its coordinates as the page lists
-them.
+"""The second reconstruction of the Bilateral course, ``bilateral-c2`` (the shipped
+``bilateral`` until the calibration by search of ``docs/bilateral.md``), held to what it was
+built for: circlers die from every start, no random pool program reaches 0.64, no start looks
+along a segment, the mirror symmetry; plus its coordinates. The calibrated course's own tests
+are in ``test_bilateral.py``.
 
-Each constraint is a check that returns its violations; the calibrated course must have none,
-and the first reconstruction, ``open-40``, must have some, so that every check is shown to be
-able to fail.
+Each constraint is a check that returns its violations; bilateral-c2 must have none, and the
+first reconstruction, ``open-40``, must have some, so that every check is shown to be able to
+fail.
 """
 
 from __future__ import annotations
@@ -25,11 +27,11 @@ from coevo.runs.single import load_evolve_config
 from coevo.world.course import Course, box_walls
 
 EXP = Path(__file__).resolve().parents[2] / "coevo" / "experiments"
-BILATERAL = coevo.course("bilateral")
+BILATERAL = coevo.course("bilateral-c2")
 OPEN40 = coevo.course("open-40")
-COURSES = {"bilateral": BILATERAL, "open-40": OPEN40}
+COURSES = {"bilateral-c2": BILATERAL, "open-40": OPEN40}
 #: (course, whether the calibration constraints hold on it)
-HOLDS = [("bilateral", True), ("open-40", False)]
+HOLDS = [("bilateral-c2", True), ("open-40", False)]
 
 SINGLE = BILATERAL.meta["start_sets"]["bilat-pool-1"]
 REPEAT = BILATERAL.meta["start_sets"]["bilat-repeat-1"]
@@ -41,9 +43,9 @@ def single_start(c: Course) -> tuple[float, float, float]:
     return tuple(map(float, c.starts[i]))
 
 
-# -- the coordinates, as the page lists them ---------------------------------------------------
+# -- the coordinates -----------------------------------------------------------------------
 
-def test_calibrated_course_is_the_spec_page_exactly():
+def test_bilateral_c2_coordinates():
     interior = [(6, 4.8, 9, 7.8), (18, 4.8, 15, 7.8), (4.2, 12, 7.8, 12), (19.8, 12, 16.2, 12),
                 (7.2, 16.2, 9.6, 18.6), (16.8, 16.2, 14.4, 18.6), (10.2, 20.4, 13.8, 20.4),
                 (12, 6, 9.5, 8.5), (12, 6, 14.5, 8.5)]
@@ -57,21 +59,6 @@ def test_calibrated_course_is_the_spec_page_exactly():
     assert single_start(BILATERAL) == (12.0, 2.0, 0.25)
     d = np.hypot(*(BILATERAL.starts[REPEAT, :2] - BILATERAL.starts[0, :2]).T)
     assert np.all(d <= 1 / 3)
-
-
-@pytest.mark.parametrize(("name", "cases"), [
-    ("bilat-pool-1", [(12.0, 2.0, 0.25)]),
-    ("bilat-repeat-1", [(11.75, 2.0, 0.25), (12.0, 2.25, 0.25), (12.25, 2.0, 0.25)]),
-    ("bilat-repeat-min", [(11.75, 2.0, 0.25), (12.0, 2.25, 0.25), (12.25, 2.0, 0.25)]),
-])
-def test_the_paper_experiments_run_on_the_calibrated_course(name, cases):
-    _, resolved = load_evolve_config(read_toml(EXP / f"{name}.toml"), name)
-    assert [c.name for c, _ in resolved] == ["bilateral"] * len(cases)
-    assert [s for _, s in resolved] == cases
-    starts = [tuple(s) for s in BILATERAL.starts.tolist()]
-    idx = BILATERAL.meta["start_sets"]["bilat-pool-1" if name == "bilat-pool-1"
-                                        else "bilat-repeat-1"]
-    assert [starts[i] for i in idx] == cases
 
 
 # -- 1. circling in place dies from every start ------------------------------------------------
@@ -228,7 +215,7 @@ def test_random_programs_are_stable_under_1e_9_shifts(random_programs, name, hol
     rays, ties = unstable_starts(COURSES[name], random_programs)
     assert (not rays) == holds, rays[:5]
     if holds:
-        # What does change on the calibrated course is one collision tie, reported to the
+        # What does change on bilateral-c2 is one collision tie, reported to the
         # lead: from (12, 2) straight up, the 7th step ends at (12, 5.5), exactly 0.5 from
         # the chevron's apex (12, 6), and survives; 1e-9 further up it collides.
         assert ties and {(t[1], t[2]) for t in ties} == {((12.0, 2.0, 0.25), (0.0, SHIFT, 0.0))}
@@ -257,7 +244,7 @@ def mirror_violations(c: Course, axis: float, tol: float = 1e-12) -> list:
     return bad
 
 
-@pytest.mark.parametrize(("name", "axis", "holds"), [("bilateral", 12.0, True),
+@pytest.mark.parametrize(("name", "axis", "holds"), [("bilateral-c2", 12.0, True),
                                                      ("open-40", 12.0, False)])
 def test_course_is_mirror_symmetric_about_x_12(name, axis, holds):
     bad = mirror_violations(COURSES[name], axis)
