@@ -43,7 +43,7 @@ def turner_programs(c: float) -> list[str]:
     with the first call clamped; a split whose parts sum to a double above 0.075 (a
     whiplash, not a turner) is left out."""
     def num(v: float) -> str:
-        return repr(round(v, 12))
+        return repr(float(v))
 
     splits: list[list[float]] = []
     if abs(c) <= TURN_LIMIT:

@@ -12,7 +12,7 @@ from coevo.world.course import CourseError, box_walls
 
 # The engine tests run on the first reconstruction, whose geometry they were written for
 # (the start looks straight up the axis segment at x = 20); the calibrated Bilateral course
-# has its own tests in test_calibration.py.
+# has its own tests in test_bilateral.py (and bilateral-c2 in test_bilateral_c2.py).
 OPEN40 = coevo.course("open-40")
 START = (20.0, 4.0, 0.25)
 

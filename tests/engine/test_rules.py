@@ -398,7 +398,7 @@ def test_never_turning_critter_has_no_penalty(simulate):
 @pytest.mark.parametrize("text", ["(turn 1)", "(turn -1)"])
 def test_critter_at_the_legal_maximum_has_penalties_one_half(simulate, text):
     # turning at the limit every step circles in place near the open-40 start (on the
-    # calibrated Bilateral course a circler dies: test_calibration.py)
+    # calibrated Bilateral course a circler dies: test_bilateral.py)
     t = run(simulate, text, segments=OPEN40.segments, start=OPEN40_START)
     assert t.cause == "survived" and t.steps == 300
     assert t.excess_penalty == pytest.approx(0.5)

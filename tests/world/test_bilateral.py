@@ -70,7 +70,7 @@ def turners(c: float) -> list[str]:
     value is dropped) where ``|c| <= 0.05``; halves; thirds; the limit plus the rest, with
     the first call asking far beyond it (clamped)."""
     def num(v: float) -> str:
-        return repr(round(v, 12))
+        return repr(float(v))
 
     out = []
     if abs(c) <= TURN_LIMIT:
@@ -187,18 +187,20 @@ def test_no_start_lies_on_a_segment_line():
 # -- the course is the family's member it says it is --------------------------------------------
 
 def test_the_interior_obstacles_are_mirrored_about_x_12():
-    """Every segment has its mirror image about x = 12 in the course, except the start's
-    chevron, pocket and slot (which make the two sides of the apex differ)."""
+    """Every segment has its mirror image about x = 12 in the course, except those of the
+    start's structure below the chevron's top: the inner ring's bottom edge either side of
+    the opening (wider on the right), the chevron, the pocket's wall and the slot's post."""
     segs = BILATERAL.segments
     flipped = np.column_stack([24 - segs[:, 0], segs[:, 1], 24 - segs[:, 2], segs[:, 3]])
     match = (np.abs(flipped[:, None, :] - segs[None]).max(-1) <= 1e-9) \
         | (np.abs(flipped[:, None, [2, 3, 0, 1]] - segs[None]).max(-1) <= 1e-9)
     lone = segs[~match.any(1)]
     params = BILATERAL.meta["params"]
-    near_start = (np.minimum(lone[:, 1], lone[:, 3]) < params["start_y"] + params["apex_ahead"]
-                  + params["arm_length"] + 1.0) \
-        & (np.abs((lone[:, 0] + lone[:, 2]) / 2 - 12) < 5)
-    assert near_start.all(), lone[~near_start]
+    apex_y, t = params["start_y"] + params["apex_ahead"], math.radians(params["apex_angle"])
+    top = apex_y + max((params["apex_dx"] + params["opening"]) / math.tan(t),
+                       params["arm_length"] * math.cos(t)) + 1e-9
+    low = np.maximum(lone[:, 1], lone[:, 3]) <= top
+    assert low.all(), lone[~low]
     assert 1 <= len(lone) <= 8
 
 
