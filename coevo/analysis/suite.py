@@ -51,6 +51,14 @@ ESCAPE_EXEMPT: dict[str, str] = {
     "bilateral": "calibrated so that circling in place dies from every start",
 }
 
+#: Courses checked with a start clearance below the default, and why: the calibrated
+#: Bilateral keeps the free width around its starts below a legal circle's (about 3.1 body
+#: lengths), so no segment can be 2 away from every start (``docs/bilateral.md``). Its
+#: clearance is its own least start-to-segment distance.
+CLEARANCE_EXEMPT: dict[str, str] = {
+    "bilateral": "the free width around its starts is below a legal circle's by design",
+}
+
 #: Least distance from a start to any segment, walls included (the layout rules' default
 #: ``start_clearance``, extended here to the walls).
 START_CLEARANCE = 2.0
@@ -109,13 +117,17 @@ def layout_config(c: Course, *, escape_circle: bool | None = None) -> LayoutConf
     diag = math.hypot(x1 - x0, y1 - y0)
     if escape_circle is None:
         escape_circle = c.name not in ESCAPE_EXEMPT
+    clearance = START_CLEARANCE
+    if c.name in CLEARANCE_EXEMPT and lay.count:
+        own = float(point_segment_distance(c.starts[:, :2], lay.segments).min())
+        clearance = min(clearance, math.floor(own * 1000) / 1000)
     return LayoutConfig(
         arena=c.arena, starts=tuple(tuple(map(float, s)) for s in c.starts),
         min_segments=0, max_segments=max(1, lay.count),
         min_length=float(min(lengths.min(), 1.0)) if lay.count else 1.0,
         max_length=max(diag, float(lengths.max()) if lay.count else 0.0),
         max_material=max(1.0, float(lengths.sum()) + 1.0),
-        start_clearance=START_CLEARANCE, escape_circle=escape_circle)
+        start_clearance=clearance, escape_circle=escape_circle)
 
 
 def check_course(c: Course) -> str | None:

@@ -11,7 +11,7 @@ import pytest
 import coevo
 from coevo.analysis import suite
 from coevo.layouts.genome import Layout, LayoutConfig
-from coevo.layouts.validity import check_layout
+from coevo.layouts.validity import check_layout, point_segment_distance
 from coevo.world.course import CourseError, shipped_courses
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -42,7 +42,12 @@ def test_course_is_valid_from_every_start(name):
         assert suite.check_starts(c) is None
     cfg = suite.layout_config(c)
     assert cfg.arena == c.arena and len(cfg.starts) == len(c.starts)
-    assert cfg.start_clearance == 2.0 and cfg.min_free_area == LayoutConfig().min_free_area
+    if name in suite.CLEARANCE_EXEMPT:  # its own least start-to-segment distance, below 2
+        own = point_segment_distance(c.starts[:, :2], suite.interior(c).segments).min()
+        assert own - 1e-3 < cfg.start_clearance <= min(own, 2.0)
+    else:
+        assert cfg.start_clearance == 2.0
+    assert cfg.min_free_area == LayoutConfig().min_free_area
     if name in suite.ESCAPE_EXEMPT:
         assert not cfg.escape_circle
         return
