@@ -184,7 +184,19 @@ def main(argv: list[str] | None = None) -> int:
                                          "paper": "almost three times"}]),
                           out / "harder_ratio")
 
-    paths += write_tables(penalty_table(s, checkpoints[-1]), out / "penalties")
+    paths += write_tables(pd.concat([penalty_table(s, at) for at in checkpoints],
+                                    ignore_index=True), out / "penalties")
+    # the paper's comparison: pool-1 after 22000 individuals against repeat-1 after 31000
+    if {22000, 31000} <= set(checkpoints):
+        x = pd.concat([s[(s["experiment"] == "bilat-pool-1") & (s["individuals"] == 22000)],
+                       s[(s["experiment"] == "bilat-repeat-1") & (s["individuals"] == 31000)]])
+        x = x.assign(condition=x["experiment"] + "@" + x["individuals"].astype(str))
+        c = compare(x, "best_fitness")
+        a = x.loc[x["experiment"] == "bilat-pool-1", "best_fitness"].to_numpy()
+        b = x.loc[x["experiment"] == "bilat-repeat-1", "best_fitness"].to_numpy()
+        r, lo, hi = ratio_of_medians(a, b)
+        c["ratio_of_medians"], c["ratio_ci_low"], c["ratio_ci_high"] = r, lo, hi
+        paths += write_tables(c, out / "pool22000_vs_repeat31000")
     paths += write_tables(spread_table(s, checkpoints[-1]), out / "spread")
     if not (bests["experiment"] == "bilat-repeat-min").any():  # a study of the two runs
         return _figures(args, s, bests, out, paths)
