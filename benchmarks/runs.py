@@ -114,7 +114,7 @@ def pool1(individuals: int, repeat: int = 1) -> dict:
     births = read_table(out, "births")
     progs = prepared(births["program"])
     cases = coevo.course("bilateral")
-    cfg_start = (12.0, 2.0, 0.25)
+    cfg_start = tuple(map(float, cases.starts[0]))  # bilat-pool-1's single start
     case = [(cases.segments, cfg_start)]
     res = coevo.simulate_batch(progs, case, threads=1)
     if not np.array_equal(res.steps[:, 0], births["case0_steps"].to_numpy()):
@@ -202,7 +202,7 @@ def deap_loop(pool_programs, pool_fitness, births: int, seed: int) -> float:
         creator.create("FitnessMax", base.Fitness, weights=(1.0,))
         creator.create("Individual", gp.PrimitiveTree, fitness=creator.FitnessMax)
     random.seed(seed)
-    course = coevo.course("bilateral")
+    course = coevo.course("bilateral-c2")  # the workload of the recorded rounds
     segments = [tuple(s) for s in course.segments.tolist()]
     start = (12.0, 2.0, 0.25)
     pop = []
@@ -235,7 +235,7 @@ def deap_loop(pool_programs, pool_fitness, births: int, seed: int) -> float:
 def steady_state(pool_size: int, births: int) -> dict:
     cfg = GPConfig(pool_size=pool_size, individuals=pool_size + births, batch_size=1,
                    generator=GeneratorConfig(max_size=50))
-    course = coevo.course("bilateral")
+    course = coevo.course("bilateral-c2")  # the workload of the recorded rounds
     cases = [(course.segments, (12.0, 2.0, 0.25))]
     warm = SteadyStateGP(GPConfig(pool_size=50, individuals=80), cases, 2)
     while not warm.done:

@@ -33,7 +33,7 @@ class CaseSpec:
     """One fitness case: a course (shipped name or JSON path) and a start pose."""
 
     course: str = "bilateral"
-    start: tuple[float, float, float] = (12.0, 2.0, 0.25)
+    start: tuple[float, float, float] = (12.0, 0.984, 0.25)  # bilat-pool-1's single start
 
 
 @dataclass(frozen=True)
