@@ -169,7 +169,8 @@ def test_replay_program_with_a_coevolution_config(tmp_path, capsys):
     refused(capsys, ["replay", str(p), "--config", "hosts-parasites-mean"],
             "no fixed fitness cases", "coevo replay RUN_DIR --program")
     assert main(["replay", str(p), "--config", "bilat-pool-1"]) == 0
-    assert "mean fitness over 1 case(s): 0.01" in capsys.readouterr().out  # 12 steps of 300
+    # a circler dies on the calibrated course: 5 steps of 300, both penalties 0.5
+    assert "mean fitness over 1 case(s): 0.00416666" in capsys.readouterr().out
 
 
 # -- row 5: negative seeds -----------------------------------------------------------------
