@@ -25,7 +25,7 @@ from bilateral_checks import plan_witness  # noqa: E402
 from bilateral_family import BilateralParams, make_course  # noqa: E402
 
 from coevo.engine.batch import replay_turns  # noqa: E402
-from coevo.engine.reference import replay_turns_reference  # noqa: E402
+from coevo.engine.reference import replay_reference  # noqa: E402
 
 COURSE = ROOT / "coevo" / "world" / "courses" / "bilateral.json"
 EXP = ROOT / "coevo" / "experiments"
@@ -47,10 +47,8 @@ def set_starts(text: str, single: list, repeat: list[list]) -> str:
         raise ValueError(f"expected 1 or 3 start lines, found {len(lines)}")
     new = [single] if len(lines) == 1 else repeat
     it = iter(new)
-    text = re.sub(r"^start = \[.*\]$", lambda _: "start = [" + ", ".join(
+    return re.sub(r"^start = \[.*\]$", lambda _: "start = [" + ", ".join(
         repr(float(v)) for v in next(it)) + "]", text, flags=re.M)
-    return text.replace("# the calibrated course of critter-model.md",
-                        "# the calibrated course (docs/bilateral.md)")
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -71,7 +69,7 @@ def main(argv: list[str] | None = None) -> int:
         for seed in range(20):
             w = plan_witness(c, tuple(s), seed=seed)
             if w is not None and replay_turns(w, c, tuple(s)) == (300, "survived") and \
-                    replay_turns_reference(w, c.segments, tuple(s)) == (300, "survived"):
+                    replay_reference(w, c.segments, tuple(s)) == (300, "survived"):
                 turns.append([float(v) for v in w])
                 break
         else:

@@ -57,19 +57,46 @@ def trial_animation(trial, course, title: str = "", every: int = 1, fps: int = 2
     return fig, anim
 
 
-def save_animation(anim, path: str | Path, fps: int = 20) -> Path:
-    """Write ``anim`` to ``path``: ``.gif`` with Pillow, ``.mp4`` with ffmpeg."""
+def run_course(folder: str | Path):
+    """The course a run folder's champion is animated on by default: a coevolution run's
+    last champion layout (which ``coevo.course`` reads), else the course of a single-pool
+    run's first fitness case (its own course, not a fixed one)."""
+    from coevo.runs.folder import RunFolder
+    from coevo.world.course import course
+
+    folder = RunFolder(folder)
+    layouts = list(folder.champion_files("layout").values())  # in epoch order
+    if layouts:
+        return course(layouts[-1])
+    cases = folder.read_config().get("cases") or [{}]
+    name = cases[0].get("course", "bilateral") if isinstance(cases[0], dict) else "bilateral"
+    return course(name)
+
+
+def check_output(path: str | Path) -> None:
+    """Refuse an output that cannot be written (before any animation is built: one that is
+    built and never saved makes matplotlib warn)."""
     path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    if path.suffix == ".gif":
-        writer = PillowWriter(fps=fps)
-    elif path.suffix == ".mp4":
+    if path.suffix == ".mp4":
         if not FFMpegWriter.isAvailable():
             raise ConfigError(f"{path}: writing MP4 needs ffmpeg, which is not installed; "
                               "write a .gif instead")
-        writer = FFMpegWriter(fps=fps)
-    else:
+    elif path.suffix != ".gif":
         raise ConfigError(f"{path}: an animation is written as .gif or .mp4")
+    if path.is_dir():
+        raise ConfigError(f"{path}: is a folder; give --out a file name ending .gif or .mp4")
+    above = next((q for q in path.parents if q.exists()), None)
+    if above is not None and not above.is_dir():
+        raise ConfigError(f"{path}: {above} is a file, not a folder; give --out a path in a "
+                          "folder")
+
+
+def save_animation(anim, path: str | Path, fps: int = 20) -> Path:
+    """Write ``anim`` to ``path``: ``.gif`` with Pillow, ``.mp4`` with ffmpeg."""
+    path = Path(path)
+    check_output(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    writer = PillowWriter(fps=fps) if path.suffix == ".gif" else FFMpegWriter(fps=fps)
     tmp = path.with_name(f".{path.stem}.tmp{path.suffix}")
     anim.save(tmp, writer=writer)
     tmp.replace(path)

@@ -13,13 +13,20 @@ from coevo.engine import numba_engine as ne
 from coevo.engine.trial import CAUSES, CELL, STEP_LIMIT, Trial, penalties, trial_score
 from coevo.lang.program import Program, parse, prepare_code
 from coevo.limits import MAX_STEP_LIMIT
-from coevo.world.course import Course, CourseError, check_motion, check_pose, check_segments
+from coevo.world.course import (
+    Course,
+    CourseError,
+    check_motion,
+    check_pose,
+    check_segments,
+    course,
+)
 from coevo.world.draws import M64
 
 #: batches of fewer tasks run on the calling thread. With tasks taken from a shared counter
 #: (numba_engine._run_range) the host-parasite run's layout batches of 25 trials gain from
 #: both cores: 0.77-0.83 s serial against 0.5-0.6 s more of parallel work, in a 20-epoch run
-_SERIAL_BELOW = 8  # tasks
+SERIAL_BELOW = 8  # tasks
 
 
 def as_program(prog: Program | str) -> Program:
@@ -97,7 +104,7 @@ def check_noise(sensor_noise, motor_noise) -> tuple[float, float]:
     return out[0], out[1]
 
 
-def _check_seed(seed) -> np.uint64:
+def check_seed(seed) -> np.uint64:
     if isinstance(seed, bool) or not isinstance(seed, int | np.integer) or seed < 0:
         raise ValueError(f"seed must be a non-negative integer, got {seed!r}")
     return np.uint64(int(seed) & M64)
@@ -143,7 +150,8 @@ def simulate(prog: Program | str, segments, start=None, step_limit: int = STEP_L
              cell: float = CELL, origin=None, brute: bool = False,
              grid_from: int = ne.GRID_FROM, motion=None, sensor_noise: float = 0.0,
              motor_noise: float = 0.0, seed: int = 0, key=(0, 0, 0)) -> Trial:
-    """Run one trial of ``prog`` on ``segments`` (an ``(n, 4)`` array or a Course) from
+    """Run one trial of ``prog`` on ``segments`` (an ``(n, 4)`` array, a Course, or a course's
+    name) from
     ``start`` ``(x, y, heading)``; a Course's first start is the default.
 
     ``cells`` counts the coverage cells of side ``cell`` visited by the trail, laid from
@@ -155,13 +163,15 @@ def simulate(prog: Program | str, segments, start=None, step_limit: int = STEP_L
     ``grid_from`` segments skip the broad phase's grid, which costs more than it saves
     there (0 forces it).
 
-    Moving and blinking segments (dynamics.md): ``motion`` ``(n, 8)`` (columns
+    Moving and blinking segments (docs/dynamics.md): ``motion`` ``(n, 8)`` (columns
     :data:`coevo.world.course.MOTION_COLUMNS`), by default a Course's own. Noise:
     ``sensor_noise`` and ``motor_noise`` are standard deviations (look value, revolutions);
     the draws are keyed by ``seed`` and the trial's identity ``key`` = ``(individual,
     opponent or case, start)`` (:mod:`coevo.world.draws`).
     """
     prog = as_program(prog)
+    if isinstance(segments, str):  # a shipped course by name, or a course file
+        segments = course(segments)
     if start is None:
         if not isinstance(segments, Course) or len(segments.starts) == 0:
             raise CourseError("simulate needs a start pose (x, y, heading)")
@@ -169,7 +179,7 @@ def simulate(prog: Program | str, segments, start=None, step_limit: int = STEP_L
     segs = _segments_of(segments, "segments")
     mot = _motion_of(segments, motion, len(segs))
     sig_s, sig_m = check_noise(sensor_noise, motor_noise)
-    seed_w = _check_seed(seed)
+    seed_w = check_seed(seed)
     k1, k2, k3 = (np.uint64(w) for w in _key_words(key, 3, "key")[0])
     x, y, h = check_pose(start)
     steps = _check_step_limit(step_limit)
@@ -195,12 +205,13 @@ def simulate(prog: Program | str, segments, start=None, step_limit: int = STEP_L
 def replay_turns(turns, segments, start) -> tuple[int, str]:
     """``(survived steps, cause)`` of the net-turn sequence ``turns`` (one per step) replayed
     on ``segments`` (an array or a Course) from ``start``: how a stored witness shows that a
-    start can be survived."""
+    start can be survived (the reference is
+    :func:`coevo.engine.reference.replay_reference`)."""
     t = np.ascontiguousarray(np.asarray(turns, dtype=np.float64).reshape(-1))
     if not np.isfinite(t).all():
         raise ValueError("turns must be finite")
     x, y, h = check_pose(start)
-    n, cause = ne.replay_turns(t, _segments_of(segments, "segments"), x, y, h)
+    n, cause = ne.replay_turns(_segments_of(segments, "segments"), x, y, h, t)
     return int(n), CAUSES[cause]
 
 
@@ -294,12 +305,15 @@ def pack_dyn(seg_list: Sequence[np.ndarray], motions: Sequence[np.ndarray | None
     return motion, moving, np.ascontiguousarray(t_key), float(sig_s), float(sig_m), seed
 
 
-def _expand_cases(cases) -> list[tuple[np.ndarray, tuple[float, float, float], object]]:
-    """``(segments, start, motion or None)`` per fitness case."""
-    if isinstance(cases, Course):
+def expand_cases(cases) -> list[tuple[np.ndarray, tuple[float, float, float], object]]:
+    """``(segments, start, motion or None)`` per fitness case; a course (or a shipped
+    course's name) gives one case per start."""
+    if isinstance(cases, Course | str):
         cases = [cases]
     out = []
     for k, case in enumerate(cases):
+        if isinstance(case, str):
+            case = course(case)
         if isinstance(case, Course):
             out.extend((case.segments, tuple(map(float, s)), case.motion) for s in case.starts)
             continue
@@ -342,7 +356,7 @@ def run_tasks(progs: Sequence[Program], seg_list: Sequence[np.ndarray],
             np.ascontiguousarray(t_origin), steps, max_code, max_segs, grid_from, reuse, cell,
             outs, dyn)
     # a few trials are not worth waking the thread pool for (same results either way)
-    workers = (1 if n_tasks < _SERIAL_BELOW else nb.get_num_threads()) if threads is None \
+    workers = (1 if n_tasks < SERIAL_BELOW else nb.get_num_threads()) if threads is None \
         else int(threads)
     if workers < 1:
         raise ValueError(f"threads must be at least 1, got {threads}")
@@ -402,12 +416,12 @@ def simulate_batch(programs: Sequence[Program | str], cases, *, pairs=None,
     if pairs is not None:
         pairs = _check_pairs(pairs)
     sig_s, sig_m = check_noise(sensor_noise, motor_noise)
-    seed_w = _check_seed(seed)
+    seed_w = check_seed(seed)
     progs = [as_program(p) for p in programs]
     steps = _check_step_limit(step_limit)
     cell = _check_cell(cell)
     origin = _check_origin(origin)
-    flat = _expand_cases(cases)
+    flat = expand_cases(cases)
     # one packed course per distinct segments array
     seg_ids: dict[tuple[int, int], int] = {}
     seg_list: list[np.ndarray] = []

@@ -38,6 +38,7 @@ from coevo.engine.trial import (
     WHIPLASH_DEATH,
 )
 from coevo.lang import opcodes as oc
+from coevo.lang.arith import nary, protected_div
 from coevo.world import draws, geometry
 
 _JIT = {"cache": True, "nogil": True, "error_model": "numpy"}
@@ -142,27 +143,7 @@ def collides(segs: np.ndarray, lo: int, hi: int, px: float, py: float) -> bool:
     return hit
 
 
-@nb.njit(**_JIT)
-def replay_turns(turns: np.ndarray, segs: np.ndarray, x: float, y: float,
-                 h: float) -> tuple[int, int]:
-    """``(survived steps, cause)`` of a critter whose net turn of step ``t`` is
-    ``turns[t]``: a witness that a course is solvable from a start (no program needed).
-    The step is the model's: the whiplash test, the move along the new heading, the
-    collision test (brute force)."""
-    for t in range(len(turns)):
-        net = turns[t]
-        if abs(net) > WHIPLASH:
-            return t, WHIPLASH_DEATH
-        h += net
-        dx, dy = heading_vector(h)
-        x += STEP_LENGTH * dx
-        y += STEP_LENGTH * dy
-        if collides(segs, 0, len(segs), x, y):
-            return t, COLLISION
-    return len(turns), SURVIVED
-
-
-# -- moving and blinking segments (dynamics.md) -------------------------------------------------
+# -- moving and blinking segments (docs/dynamics.md) --------------------------------------------
 #
 # A course with any moving or blinking segment skips the broad phase: each time its segments
 # are set to their positions at that time (``world_at``: a scratch copy of the course and an
@@ -753,60 +734,19 @@ def run_trial(cop, cia, cfa, c0: int, c1: int, segs, s0: int, s1: int, c: int, g
             elif o == _CMUL:
                 stack[sp - 1] = cfa[pc] * stack[sp - 1]
             elif o == _DIVC:
-                if cfa[pc] == 0.0:
-                    stack[sp - 1] = 1.0
-                else:
-                    stack[sp - 1] = stack[sp - 1] / cfa[pc]
+                stack[sp - 1] = protected_div(stack[sp - 1], cfa[pc])
             elif o == _CDIV:
-                b = stack[sp - 1]
-                if b == 0.0:
-                    stack[sp - 1] = 1.0
-                else:
-                    stack[sp - 1] = cfa[pc] / b
+                stack[sp - 1] = protected_div(cfa[pc], stack[sp - 1])
             elif o == _NEG:
                 stack[sp - 1] = -stack[sp - 1]
-            elif o == _ADD:
-                k = cia[pc]
-                if k == 0:
-                    stack[sp] = 0.0
-                    sp += 1
-                else:
-                    base = sp - k
-                    acc = stack[base]
-                    for j in range(base + 1, sp):
-                        acc += stack[j]
-                    stack[base] = acc
-                    sp = base + 1
-            elif o == _SUB:
-                k = cia[pc]
-                base = sp - k
-                if k == 1:
-                    stack[base] = -stack[base]
-                else:
-                    acc = stack[base]
-                    for j in range(base + 1, sp):
-                        acc -= stack[j]
-                    stack[base] = acc
-                    sp = base + 1
-            elif o == _MUL:
-                k = cia[pc]
-                if k == 0:
-                    stack[sp] = 1.0
-                    sp += 1
-                else:
-                    base = sp - k
-                    acc = stack[base]
-                    for j in range(base + 1, sp):
-                        acc *= stack[j]
-                    stack[base] = acc
-                    sp = base + 1
+            elif o == _ADD or o == _SUB or o == _MUL:  # noqa: SIM109
+                # k arguments stack[base:sp] (k = 0: the result is pushed)
+                base = sp - cia[pc]
+                stack[base] = nary(o, stack, base, cia[pc], 1)
+                sp = base + 1
             elif o == _DIV:
-                b = stack[sp - 1]
                 sp -= 1
-                if b == 0.0:
-                    stack[sp - 1] = 1.0
-                else:
-                    stack[sp - 1] = stack[sp - 1] / b
+                stack[sp - 1] = protected_div(stack[sp - 1], stack[sp])
             elif o == _ABS:
                 stack[sp - 1] = abs(stack[sp - 1])
             pc += 1
@@ -954,3 +894,28 @@ def static_dyn(n_courses: int):
     """The ``dyn`` argument of the task runners for static courses without noise."""
     return (np.zeros((1, 8), np.float64), np.zeros(max(n_courses, 1), np.bool_),
             np.zeros((1, 3), np.uint64), 0.0, 0.0, np.uint64(0))
+
+
+# -- replaying a turn sequence (the benchmark's solvability witnesses) ---------------------------
+
+@nb.njit(**_JIT)
+def replay_turns(segs: np.ndarray, x: float, y: float, h: float, turns: np.ndarray):
+    """``(steps survived, cause)`` of a critter that makes the net turn ``turns[t]`` at step
+    ``t`` instead of running a program: the step's rules otherwise (``|turn| > 0.075`` is
+    whiplash, the heading changes by the turn, the centre moves 0.5 along
+    :func:`heading_vector`, a centre nearer than ``0.5 - CONTACT_TOLERANCE`` to a segment is
+    a collision), brute force over all ``segs``. A non-finite turn is an error."""
+    n_s = segs.shape[0]
+    for t in range(turns.shape[0]):
+        a = turns[t]
+        if not math.isfinite(a):
+            return t, ERROR
+        if abs(a) > WHIPLASH:
+            return t, WHIPLASH_DEATH
+        h += a
+        dx, dy = heading_vector(h)
+        x += STEP_LENGTH * dx
+        y += STEP_LENGTH * dy
+        if collides(segs, 0, n_s, x, y):
+            return t, COLLISION
+    return turns.shape[0], SURVIVED

@@ -1,10 +1,10 @@
-"""The reference engine: the critter model of ``critter-model.md``, read as literally as possible.
+"""The reference engine: the critter model of ``docs/model.md``, read as literally as possible.
 
-This engine exists to be *obviously* right rather than fast. It is written from the spec page
+This engine exists to be *obviously* right rather than fast. It is written from the model's rules
 alone (plus the project decisions listed below) in plain Python, with Shapely doing the
 geometry, and it shares nothing with the Numba engine except :func:`heading_vector` and the
 constants of :mod:`coevo.engine.trial`. The test-suite runs both engines on the same cases, so
-a disagreement between them points at a bug in one of them (or at a gap in the spec).
+a disagreement between them points at a bug in one of them (or at a gap in the model's rules).
 
 How each rule is implemented, and why:
 
@@ -48,7 +48,7 @@ How each rule is implemented, and why:
 Zero-length segments (which :func:`check_segments` accepts) are point obstacles: GEOS ignores a
 degenerate line in an intersection, so they are kept apart as a ``MultiPoint``.
 
-* **Moving and blinking segments** (dynamics.md): the world is rebuilt for each time it is
+* **Moving and blinking segments** (docs/dynamics.md): the world is rebuilt for each time it is
   seen: the looks of step ``t`` see the segments at time ``t``, the collision test after the
   move the segments at ``t + 1``; at time ``t`` a segment is displaced by ``A * sin(2 pi (t /
   P + phi)) * (dx, dy)``, the sine being the y of ``heading_vector(t / P + phi)``, and exists
@@ -87,7 +87,7 @@ from coevo.world.course import check_motion, check_pose, check_segments
 from coevo.world.draws import MOTOR, gauss, trial_key
 from coevo.world.geometry import heading_vector
 
-__all__ = ["replay_turns_reference", "simulate_reference"]
+__all__ = ["replay_reference", "simulate_reference"]
 
 
 class _CritterError(Exception):
@@ -164,7 +164,7 @@ class _World:
 
 
 def _positions(segments: np.ndarray, motion: np.ndarray, t: float) -> np.ndarray:
-    """The segments that exist at time ``t``, at their positions then (dynamics.md)."""
+    """The segments that exist at time ``t``, at their positions then (docs/dynamics.md)."""
     out = []
     for (x1, y1, x2, y2), (dx, dy, amp, per, ph, q, duty, bph) in zip(
             segments.tolist(), motion.tolist(), strict=True):
@@ -327,27 +327,6 @@ def trail_cells(trail: np.ndarray, cell: float, origin: tuple[float, float]) -> 
                 for x, y in trail[:, :2].tolist()})
 
 
-def replay_turns_reference(turns, segments, start) -> tuple[int, str]:
-    """``(survived steps, cause)`` of the net-turn sequence ``turns`` replayed from
-    ``start`` among ``segments``, by Shapely's distances (the reference of
-    :func:`coevo.engine.batch.replay_turns`)."""
-    segs = check_segments(segments)
-    x, y, heading = check_pose(start)
-    world = _World(segs)
-    for t, net in enumerate(float(v) for v in np.asarray(turns, dtype=np.float64).ravel()):
-        if not math.isfinite(net):
-            raise ValueError("turns must be finite")
-        if math.fabs(net) > WHIPLASH:
-            return t, "whiplash"
-        heading += net
-        dx, dy = heading_vector(heading)
-        x += STEP_LENGTH * dx
-        y += STEP_LENGTH * dy
-        if world.clearance(x, y) < RADIUS - CONTACT_TOLERANCE:
-            return t, "collision"
-    return len(np.asarray(turns).ravel()), "survived"
-
-
 def simulate_reference(program: Program | str, segments, start,
                        step_limit: int = STEP_LIMIT, *, cell: float = CELL,
                        origin=None, motion=None, sensor_noise: float = 0.0,
@@ -432,3 +411,39 @@ def simulate_reference(program: Program | str, segments, start,
     return Trial(steps=len(trail) - 1, cause=cause, trail=trail_arr,
                  sum_abs_turn=sum_abs, sum_turn=sum_signed, left=int(left), right=int(right),
                  step_limit=step_limit, cells=trail_cells(trail_arr, float(cell), tuple(origin)))
+
+
+def replay_reference(turns, segments, start) -> tuple[int, str]:
+    """``(steps survived, cause)`` of a critter that makes the net turn ``turns[t]`` at step
+    ``t`` instead of running a program (the benchmark's solvability witnesses): the step of
+    :func:`simulate_reference` with the program's net turn replaced. The poses are plain
+    Python (the heading changes by the turn, the centre moves 0.5 along
+    :func:`heading_vector`); Shapely gives every pose's distance to the segments at once,
+    and the first pose nearer than ``0.5 - CONTACT_TOLERANCE`` is the collision. The Numba
+    engine's ``replay_turns`` is the same rule."""
+    segs = check_segments(segments)
+    x, y, heading = check_pose(start)
+    xs, ys = [], []
+    cause, n = "survived", 0
+    for a in (float(v) for v in turns):
+        if not math.isfinite(a):
+            cause = "error"
+            break
+        if math.fabs(a) > WHIPLASH:
+            cause = "whiplash"
+            break
+        heading += a
+        dx, dy = heading_vector(heading)
+        x += STEP_LENGTH * dx
+        y += STEP_LENGTH * dy
+        xs.append(x)
+        ys.append(y)
+        n += 1
+    if xs and len(segs):
+        world = _World(segs)
+        pts = shapely.points(np.asarray(xs), np.asarray(ys))
+        clear = np.min([shapely.distance(pts, g) for g in world.parts], axis=0)
+        hit = np.flatnonzero(clear < RADIUS - CONTACT_TOLERANCE)
+        if len(hit):
+            return int(hit[0]), "collision"
+    return n, cause

@@ -2,8 +2,9 @@
 new run in it, resume it, replay it.
 
 A run kind (``evolve``: the paper's single pool; ``coevolve``: host-parasite) is named by an
-experiment's ``kind`` key and implements one small protocol, so that the command line and
-the sweep driver hold no branch on the kind:
+experiment's ``kind`` key and implements one small protocol
+(:class:`~coevo.runs.protocol.RunKind`, registered in :data:`~coevo.runs.protocol.RUN_KINDS`),
+so that the command line and the sweep driver hold no branch on the kind:
 
 * ``load(data, where) -> config`` (a frozen dataclass; errors name ``where`` and the key),
 * ``new(config, folder) -> Run`` and ``resume(config, folder) -> Run``,
@@ -23,64 +24,24 @@ from __future__ import annotations
 import json
 import re
 from pathlib import Path
-from typing import Any, Protocol
+from typing import Any
 
 from coevo.registry import Registry
-from coevo.runs.config import ConfigError, apply_overrides
+from coevo.runs.config import DEFAULT_KIND, ConfigError, apply_overrides
 from coevo.runs.experiments import read_experiment
 from coevo.runs.folder import RunFolder, RunFolderError
 from coevo.runs.lock import RunLock
 from coevo.runs.memory import check_memory
+from coevo.runs.protocol import RUN_KINDS, Run, RunKind
 
-
-class Run(Protocol):
-    cfg: Any
-    folder: RunFolder
-    unit: str
-    elapsed: float
-    critter_steps: int
-
-    @property
-    def done(self) -> bool: ...
-
-    @property
-    def position(self) -> int: ...
-
-    @property
-    def total(self) -> int: ...
-
-    def start(self) -> None: ...
-
-    def run(self, progress=None, stop_after: int | None = None) -> None: ...
-
-    def report(self) -> str: ...
-
-
-class RunKind(Protocol):
-    name: str
-    tables: tuple[str, ...]
-
-    def load(self, data: dict, where: str) -> Any: ...
-
-    def new(self, cfg: Any, folder: RunFolder) -> Run: ...
-
-    def resume(self, cfg: Any, folder: RunFolder) -> Run: ...
-
-    def replay(self, folder: RunFolder, program: str | Path | None = None) -> str: ...
-
-    def replay_program(self, cfg: Any, program: str | Path) -> str: ...
-
-    def memory(self, cfg: Any) -> tuple[int, str]: ...
-
-
-RUN_KINDS: Registry = Registry("experiment kind")
-
-#: The kind of an experiment file without a ``kind`` key (the paper's runs).
-DEFAULT_KIND = "evolve"
+__all__ = ["DEFAULT_KIND", "RUN_KINDS", "Run", "RunKind", "close_run", "folder_run",
+           "load_experiment", "new_run", "resume_run", "run_kind"]
 
 
 def _registered() -> Registry:
-    # the kinds register themselves on import; importing them here keeps this module light
+    # the kinds register themselves in coevo.runs.protocol on import; importing them here,
+    # not at the top, keeps this module light (no import circle either way: they do not
+    # import this module)
     import coevo.runs.coevolve  # noqa: F401
     import coevo.runs.single  # noqa: F401
     return RUN_KINDS
@@ -149,14 +110,35 @@ def _hold(folder: RunFolder) -> RunLock:
     return lock
 
 
+def _not_a_runs(folder: RunFolder) -> list[str]:
+    """The names in a folder without a configuration that no run left there (its lock,
+    its outputs and tables, the temporary files of a killed write are a run's): a run
+    started there would write beside someone else's files."""
+    from coevo.runs.folder import OUTPUTS
+
+    kinds = _registered()
+    own = {folder.lock.name, folder.lock_owner.name, *OUTPUTS,
+           *(folder.table(t).name for n in kinds.names() for t in kinds[n].tables)}
+    return sorted(p.name for p in folder.path.iterdir()
+                  if p.name not in own and not (p.name.startswith(".") and
+                                                p.name.endswith(".tmp")))
+
+
 def new_run(kind: RunKind, cfg: Any, folder: RunFolder, force: bool = False) -> Run:
     """A new run in ``folder``, its configuration written and the folder locked; a folder
-    that already holds a run is refused unless ``force``, which removes that run's outputs
+    holding files but no run is refused (``force`` or not); one that already holds a run
+    is refused unless ``force``, which removes that run's outputs
     first; a folder another process is writing is refused, ``force`` or not. A run too
     large for the machine's memory is refused before the folder is made."""
     _check_memory(kind, cfg, cfg.experiment)
     if folder.path.exists() and not folder.path.is_dir():
         raise RunFolderError(f"{folder}: is a file, not a folder; give --out a folder path")
+    if folder.path.is_dir() and not folder.is_run():
+        other = _not_a_runs(folder)
+        if other:
+            raise RunFolderError(
+                f"{folder}: holds files that are not a run's ({', '.join(other[:3])}"
+                f"{', ...' if len(other) > 3 else ''}); give --out an empty or new folder")
     folder.path.mkdir(parents=True, exist_ok=True)
     lock = _hold(folder)
     try:

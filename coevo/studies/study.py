@@ -21,7 +21,7 @@ from coevo.runs.config import ConfigError
 
 #: The keys a study file may hold.
 STUDY_KEYS = ("study", "description", "experiments", "seeds", "retries", "set", "grid",
-              "conditions")
+              "conditions", "confirms")
 #: Keys the study sets itself (``seed`` comes from ``seeds``), refused in ``[set]``/``[grid]``.
 RESERVED_KEYS = ("seed",)
 #: Longest condition name accepted: it is a folder name, with room for the study path.
@@ -77,6 +77,9 @@ class Study:
     grid: tuple[tuple[str, tuple[Any, ...]], ...]
     retries: int = 1
     named: tuple[tuple[str, tuple[tuple[str, Any], ...]], ...] = ()
+    #: The screening study file this one confirms (as written), or "" (docs/benchmark.md:
+    #: a confirmation runs on seeds its screening did not use).
+    confirms: str = ""
 
     @property
     def grid_keys(self) -> tuple[str, ...]:
@@ -246,8 +249,26 @@ def _seeds(value: Any, where: str) -> tuple[int, ...]:
     return tuple(value)
 
 
-def load_study(path: str | Path) -> Study:
-    """Read and check a study file; raise :class:`ConfigError` naming the file and key."""
+def _screening(value: Any, path: Path, where: str, seen: frozenset[str]) -> Study:
+    """The screening study a confirmation names (``confirms``: a study file, relative to
+    the working folder or else to the confirming file's folder)."""
+    key = f"{where}: confirms"
+    if not isinstance(value, str) or not value:
+        raise ConfigError(f"{key}: expected the path of the screening study file, got "
+                          f"{value!r}")
+    p = Path(value)
+    if not p.is_file() and (path.parent / p).is_file():
+        p = path.parent / p
+    if not p.is_file():
+        raise ConfigError(f"{key}: no such study file {value!r}")
+    if str(p.resolve()) in seen:
+        raise ConfigError(f"{key}: {value!r} confirms, in the end, this very study")
+    return load_study(p, _seen=seen)
+
+
+def load_study(path: str | Path, *, _seen: frozenset[str] = frozenset()) -> Study:
+    """Read and check a study file; raise :class:`ConfigError` naming the file and key.
+    A study that ``confirms`` a screening study may not reuse any of its seeds."""
     where = str(path)
     try:
         with Path(path).open("rb") as f:
@@ -258,6 +279,9 @@ def load_study(path: str | Path) -> Study:
         raise ConfigError(f"{where}: is a directory, not a study file") from None
     except tomllib.TOMLDecodeError as e:
         raise ConfigError(f"{where}: not valid TOML ({e})") from None
+    except UnicodeDecodeError as e:
+        raise ConfigError(f"{where}: not UTF-8 text (byte {e.start}); save the study file "
+                          "as UTF-8") from None
 
     for key in data:
         if key not in STUDY_KEYS:
@@ -331,8 +355,19 @@ def load_study(path: str | Path) -> Study:
             if key in set_keys or key in grid_keys:
                 raise ConfigError(f"{k}.{key}: also in [set] or [grid]; give a key in one")
         named.append((cname, tuple(overrides)))
-    study = Study(where, name, description, experiments, _seeds(data["seeds"], where),
-                  tuple(sets), tuple(grid), retries, tuple(named))
+    seeds = _seeds(data["seeds"], where)
+    confirms = ""
+    if "confirms" in data:
+        confirms = data["confirms"]
+        seen = _seen | {str(Path(path).resolve())}
+        screening = _screening(confirms, Path(path), where, seen)
+        reused = sorted(set(seeds) & set(screening.seeds))
+        if reused:
+            raise ConfigError(f"{where}: seeds: seed {reused[0]} is also a seed of the "
+                              f"screening study {confirms} that this study confirms (a "
+                              f"confirmation runs on new seeds; {len(reused)} reused)")
+    study = Study(where, name, description, experiments, seeds,
+                  tuple(sets), tuple(grid), retries, tuple(named), confirms)
     names = [c.name for c in study.conditions()]
     for n in names:
         if len(n) > MAX_CONDITION_NAME:
@@ -342,3 +377,42 @@ def load_study(path: str | Path) -> Study:
         dup = next(n for n in names if names.count(n) > 1)
         raise ConfigError(f"{where}: grid: two conditions share the name {dup!r}")
     return study
+
+
+def check_runs(study: Study) -> None:
+    """Load every condition's configuration as its runs will be loaded (base experiment,
+    ``[set]``, the condition's overrides, a seed), so that a bad value or an unknown key is
+    refused before any worker starts, naming the study file, the key and the condition
+    (the experiment's own error would name a copy inside the study folder)."""
+    from coevo.runs.kinds import load_experiment
+
+    origin = {k: f"set.{k}" for k, _ in study.set}
+    origin.update({k: f"grid.{k}" for k, _ in study.grid})
+    seen: set[str] = set()
+    for spec in study.runs():
+        cond = spec.condition
+        if cond.name in seen:
+            continue
+        seen.add(cond.name)
+        try:
+            load_experiment(cond.experiment.path, spec.seed, list(spec.sets))
+        except ConfigError as e:
+            text = str(e).removeprefix(f"{cond.experiment.path}: ")
+            keys = dict(origin)
+            for n, ov in study.named:
+                if n in cond.name.split(",") and all(kv in cond.overrides for kv in ov):
+                    keys.update({k: f"conditions.{n}.{k}" for k, _ in ov})
+            key = next((src for k, src in sorted(keys.items(), key=lambda kv: -len(kv[0]))
+                        if _names_key(text, k)), None)
+            head = f"{key}: " if key else ""
+            raise ConfigError(f"{study.path}: {head}condition {cond.name} (experiment "
+                              f"{cond.experiment.path}): {text}") from None
+
+
+def _names_key(text: str, key: str) -> bool:
+    """Whether an experiment's error ``text`` is about ``key`` (``a.b.c``), which it may
+    write ``a.b.c:``, ``a: b.c ...`` or ``a.b: c ...``, or quote."""
+    parts = key.split(".")
+    forms = [".".join(parts[:i]) + ": " + ".".join(parts[i:]) for i in range(1, len(parts))]
+    return (re.search(rf"(^|[\s'\"]){re.escape(key)}(:|'|\"|\s|=)", text) is not None
+            or any(re.search(rf"(^|\s){re.escape(f)}(\W|$)", text) for f in forms))

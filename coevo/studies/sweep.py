@@ -13,11 +13,12 @@ from __future__ import annotations
 
 import asyncio
 import contextlib
-import fcntl
 import json
 import logging
 import os
 import queue
+import signal
+import threading
 import time
 import traceback
 import uuid
@@ -27,10 +28,12 @@ from datetime import UTC, datetime
 from pathlib import Path
 
 import pandas as pd
+from filelock import FileLock, Timeout
 
 from coevo.runs.config import ConfigError
+from coevo.runs.folder import RunFolder
 from coevo.studies.manifest import Manifest, atomic_write
-from coevo.studies.study import RunSpec, Study, experiment_bytes
+from coevo.studies.study import RunSpec, Study, check_runs, experiment_bytes
 
 log = logging.getLogger("coevo.studies")
 
@@ -47,13 +50,13 @@ def run_state(run_dir: str | Path) -> str:
     """``complete`` (``run.json`` says so), ``interrupted`` (a ``config.toml`` without a
     complete ``run.json``: resume it) or ``new`` (start it; a folder a kill left without a
     config holds nothing to keep)."""
-    d = Path(run_dir)
+    folder = RunFolder(run_dir)
     try:
-        if json.loads((d / "run.json").read_text()).get("status") == "complete":
+        if folder.is_complete():
             return "complete"
     except (FileNotFoundError, ValueError, AttributeError):
         pass
-    return "interrupted" if (d / "config.toml").exists() else "new"
+    return "interrupted" if folder.config.exists() else "new"
 
 
 # -- the study folder ------------------------------------------------------------------------
@@ -162,15 +165,12 @@ def _execute(job: Job, state: str) -> str | None:
 
 @contextlib.contextmanager
 def _locked(path: str) -> Iterator[None]:
-    """An exclusive ``flock`` on the run's lock file (released by the kernel if the process
-    dies, so a killed worker never leaves a run locked)."""
+    """An exclusive lock on the run's lock file, waited for (:mod:`filelock`, ``flock`` on
+    POSIX, as :mod:`coevo.runs.lock`: released by the kernel if the process dies, so a
+    killed worker never leaves a run locked)."""
     Path(path).parent.mkdir(parents=True, exist_ok=True)
-    with open(path, "a") as f:
-        fcntl.flock(f.fileno(), fcntl.LOCK_EX)
-        try:
-            yield
-        finally:
-            fcntl.flock(f.fileno(), fcntl.LOCK_UN)
+    with FileLock(path, timeout=-1):
+        yield
 
 
 def _drop_stale_temps(run_dir: str) -> None:
@@ -254,9 +254,30 @@ def _client(scheduler: str | None, workers: int | None) -> Iterator:
     from dask.system import CPU_COUNT  # the cores this process may use (affinity, cgroups)
 
     n = workers or CPU_COUNT
-    with LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
-                      env={"NUMBA_NUM_THREADS": "1"}) as cluster, Client(cluster) as client:
+    # the dashboard on a free port: the default 8787 is often taken (another sweep, a
+    # notebook), which dask reports as a warning the user did not cause
+    with _sigint_ignored():  # the workers inherit it: Ctrl-C is the driver's to handle
+        cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
+                               dashboard_address="127.0.0.1:0", silence_logs=logging.ERROR,
+                               env={"NUMBA_NUM_THREADS": "1"})
+    with cluster, Client(cluster) as client:
         yield client
+
+
+@contextlib.contextmanager
+def _sigint_ignored() -> Iterator[None]:
+    """SIGINT ignored while the local workers are spawned. Ctrl-C signals the terminal's
+    whole process group: workers that took it died printing KeyboardInterrupt tracebacks
+    of dask's internals. A process started with SIGINT ignored keeps it ignored (Python
+    installs no handler then), so only the driver stops, and it closes the cluster."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, previous)
 
 
 def _order(specs: list[RunSpec]) -> list[RunSpec]:
@@ -276,6 +297,7 @@ def run_sweep(study: Study, out: str | Path | None = None, *, scheduler: str | N
     the core count) is started and stopped here.
     """
     folder = Path(out if out is not None else default_out(study)).resolve()
+    check_runs(study)  # a bad key or value: refused before the folder or any worker
     prepare_folder(study, folder)
     with _driver_lock(folder):
         return _sweep(study, folder, scheduler, workers, progress)
@@ -286,16 +308,16 @@ def _driver_lock(folder: Path) -> Iterator[None]:
     """One driver per study folder: the manifest has a single writer."""
     path = folder / LOCKS / "driver.lock"
     path.parent.mkdir(parents=True, exist_ok=True)
-    with open(path, "a") as f:
-        try:
-            fcntl.flock(f.fileno(), fcntl.LOCK_EX | fcntl.LOCK_NB)
-        except BlockingIOError:
-            raise ConfigError(f"{folder}: another `coevo sweep` is running on this study "
-                              "folder") from None
-        try:
-            yield
-        finally:
-            fcntl.flock(f.fileno(), fcntl.LOCK_UN)
+    lock = FileLock(path, timeout=0)
+    try:
+        lock.acquire()
+    except Timeout:
+        raise ConfigError(f"{folder}: another `coevo sweep` is running on this study "
+                          "folder") from None
+    try:
+        yield
+    finally:
+        lock.release()
 
 
 def _sweep(study: Study, folder: Path, scheduler: str | None, workers: int | None,
@@ -327,62 +349,83 @@ def _sweep(study: Study, folder: Path, scheduler: str | None, workers: int | Non
     live: dict[str, str] = {}  # token -> run id, of submitted attempts
     tries: dict[str, int] = {}  # attempts submitted in this call
 
-    with _client(scheduler, workers) as client:
-        link = _dashboard(client)
-        if link:
-            log.info("dask dashboard: %s", link)
-        events: queue.SimpleQueue = queue.SimpleQueue()
-        client.subscribe_topic(topic, lambda ev: events.put(ev[1]))
-        pending = as_completed()
+    from coevo.warmup import cold, warmup
 
-        def submit(spec: RunSpec) -> None:
-            token = uuid.uuid4().hex
-            job = Job(spec.run_id, str(folder / spec.run_id),
-                      exp_copies[spec.condition.experiment.path], spec.seed, spec.sets,
-                      str(folder / LOCKS / f"{spec.run_id}.lock"), topic, token)
-            live[token] = spec.run_id
-            tries[spec.run_id] = tries.get(spec.run_id, 0) + 1
-            manifest.rows[spec.run_id]["status"] = "pending"
-            pending.add(client.submit(run_task, job, key=f"coevo-run-{token}", pure=False))
+    if scheduler is None and cold():  # compile once here, not once in each local worker
+        log.info("compiling kernels for the local workers (once per version of the source)")
+        warmup(sorted(set(exp_copies.values())))
+    try:
+        with _client(scheduler, workers) as client:
+            link = _dashboard(client)
+            if link:
+                log.info("dask dashboard: %s", link)
+            events: queue.SimpleQueue = queue.SimpleQueue()
+            client.subscribe_topic(topic, lambda ev: events.put(ev[1]))
+            pending = as_completed()
 
-        try:
-            for spec in todo:
-                submit(spec)
-            manifest.write()
-            while not pending.is_empty():
-                changed = False
-                while not events.empty():
-                    msg = events.get()
-                    rid = live.get(msg.get("token"))
-                    if rid and manifest.rows[rid]["status"] in ("pending", "running"):
-                        manifest.rows[rid].update(status="running", worker=msg["worker"],
-                                                  started=msg["started"])
+            def submit(spec: RunSpec) -> None:
+                token = uuid.uuid4().hex
+                job = Job(spec.run_id, str(folder / spec.run_id),
+                          exp_copies[spec.condition.experiment.path], spec.seed, spec.sets,
+                          str(folder / LOCKS / f"{spec.run_id}.lock"), topic, token)
+                live[token] = spec.run_id
+                tries[spec.run_id] = tries.get(spec.run_id, 0) + 1
+                manifest.rows[spec.run_id]["status"] = "pending"
+                pending.add(client.submit(run_task, job, key=f"coevo-run-{token}", pure=False))
+
+            try:
+                for spec in todo:
+                    submit(spec)
+                manifest.write()
+                while not pending.is_empty():
+                    changed = False
+                    while not events.empty():
+                        msg = events.get()
+                        rid = live.get(msg.get("token"))
+                        if rid and manifest.rows[rid]["status"] in ("pending", "running"):
+                            manifest.rows[rid].update(status="running", worker=msg["worker"],
+                                                      started=msg["started"])
+                            changed = True
+                    for fut in pending.next_batch(block=False):
+                        token = fut.key.removeprefix("coevo-run-")
+                        rid = live.pop(token)
+                        _record(manifest.rows[rid], fut)
                         changed = True
-                for fut in pending.next_batch(block=False):
-                    token = fut.key.removeprefix("coevo-run-")
-                    rid = live.pop(token)
-                    _record(manifest.rows[rid], fut)
-                    changed = True
-                    row = manifest.rows[rid]
-                    if row["status"] == "failed":
-                        log.warning("run %s failed (attempt %d): %s", rid, row["attempts"],
-                                    row["error"])
-                        if tries[rid] <= study.retries:
-                            submit(manifest.specs[rid])
-                if changed:
-                    manifest.write()
-                    if progress:
-                        progress(manifest.counts())
-                else:
-                    time.sleep(0.1)
-        finally:
-            for row in manifest.rows.values():
-                if row["status"] == "running":
-                    row["status"] = "pending"  # stopped with the driver; a rerun resumes it
-            manifest.write()
-            with contextlib.suppress(Exception):
-                client.unsubscribe_topic(topic)
+                        row = manifest.rows[rid]
+                        if row["status"] == "failed":
+                            log.warning("run %s failed (attempt %d): %s", rid, row["attempts"],
+                                        row["error"])
+                            if tries[rid] <= study.retries:
+                                submit(manifest.specs[rid])
+                    if changed:
+                        manifest.write()
+                        if progress:
+                            progress(manifest.counts())
+                    else:
+                        time.sleep(0.1)
+            finally:
+                for row in manifest.rows.values():
+                    if row["status"] == "running":  # stopped with the driver; a rerun resumes it
+                        row["attempts"] += 1  # its result never comes back to be counted
+                        row["status"] = "pending"
+                manifest.write()
+                with contextlib.suppress(Exception):
+                    client.unsubscribe_topic(topic)
+    finally:  # runs that ended while the cluster closed (after Ctrl-C, say)
+        _settle(manifest, folder)
     return manifest.frame()
+
+
+def _settle(manifest: Manifest, folder: Path) -> None:
+    """Mark done the runs whose folders are complete though the manifest had no word of it
+    (their attempt ended while the driver was stopping), counting that attempt."""
+    changed = False
+    for rid, row in manifest.rows.items():
+        if row["status"] != "done" and run_state(folder / rid) == "complete":
+            row.update(status="done", error="", attempts=max(int(row["attempts"]), 1))
+            changed = True
+    if changed:
+        manifest.write()
 
 
 def _record(row: dict, fut) -> None:

@@ -14,6 +14,7 @@ import subprocess
 import sys
 import time
 import tomllib
+import warnings
 from pathlib import Path
 
 import pandas as pd
@@ -169,10 +170,27 @@ def scheduler(tmp_path_factory):
 
 # -- the study runs -------------------------------------------------------------------------
 
-def test_local_cluster_runs_equal_coevo_run(tmp_path, references):
+def test_local_cluster_runs_equal_coevo_run(tmp_path, references, capfd):
     study = write_study(tmp_path, "aggregates", {"aggregate": list(AGGREGATES)})
     out = tmp_path / "study"
-    assert sweep_main(["sweep", str(study), "--out", str(out), "--workers", "2"]) == 0
+    capfd.readouterr()
+    with contextlib.ExitStack() as stack:  # dask's default dashboard port, taken
+        busy = stack.enter_context(socket.socket())
+        with contextlib.suppress(OSError):
+            busy.bind(("127.0.0.1", 8787))
+            busy.listen()
+        seen = stack.enter_context(warnings.catch_warnings(record=True))
+        warnings.simplefilter("always")
+        warnings.simplefilter("ignore", DeprecationWarning)
+        warnings.simplefilter("ignore", ResourceWarning)  # sockets closed late, inside dask
+        assert coevo_main(["sweep", str(study), "--out", str(out), "--workers", "2"]) == 0
+    assert not [str(w.message) for w in seen], [str(w.message) for w in seen]
+    # issue 28 row 4: nothing from dask (a port in use, workers stopping), in any process
+    err = capfd.readouterr().err
+    said = [x for x in err.replace("\r", "\n").splitlines()
+            if x.strip() and not x.startswith("aggregates:")]
+    assert not [x for x in said if not x.startswith("INFO ")], said
+    assert "8787" not in err and "distributed" not in err, err
     m = assert_aggregates_study(out, references)
     assert (m["attempts"] == 1).all() and not m["resumed"].any()
     assert (m["worker"].str.startswith("tcp://127.0.0.1:")).all()
@@ -490,3 +508,101 @@ def test_named_conditions_are_conditions_of_their_own(tmp_path):
                      '[set]\nvirulence = 0.5\n[conditions.x]\nvirulence = 0.75\n')
     with pytest.raises(ConfigError, match=r"conditions\.x\.virulence: also in \[set\]"):
         load_study(study)
+
+
+# -- issue 28: a study checked before any worker starts; Ctrl-C ---------------------------
+
+BAD_CONDITIONS = [
+    ({"aggregate": ["mean", "bogus"]}, {}, "", "grid.aggregate", "aggregate=bogus"),
+    ({"critters.colour": [1, 2]}, {}, "", "grid.critters.colour", "critters.colour=1"),
+    ({"aggregate": ["mean"]}, {"layouts.pool_size": -3}, "", "set.layouts.pool_size",
+     "aggregate=mean"),
+    ({"aggregate": ["mean"]}, {"epochz": 3}, "", "set.epochz", "aggregate=mean"),
+    ({}, {}, '[conditions.wide]\n"critters.tournament_size" = "seven"\n',
+     "conditions.wide.critters.tournament_size", "condition wide"),
+]
+
+
+@pytest.mark.parametrize(("grid", "sets", "tail", "key", "condition"), BAD_CONDITIONS)
+def test_a_bad_condition_is_refused_before_any_worker_starts(tmp_path, monkeypatch, capsys,
+                                                             grid, sets, tail, key, condition):
+    """Issue 28 row 2: the error named the copy inside the study folder after the good
+    conditions had run; now it names the user's study file, the key and the condition,
+    and no folder is made nor any cluster started."""
+    import coevo.studies.sweep as sweep
+
+    def no_cluster(*a, **k):
+        raise AssertionError("a cluster was started")
+
+    monkeypatch.setattr(sweep, "_client", no_cluster)
+    monkeypatch.chdir(tmp_path)
+    text = study_text("checked", grid, seeds=[1], extra_set=sets).replace(
+        "[grid]\n", "" if not grid else "[grid]\n") + tail
+    Path("checked.toml").write_text(text)
+    assert sweep_main(["sweep", "checked.toml", "--out", "out"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and err.startswith("coevo: error: checked.toml: "), err
+    assert key in err and condition in err, err
+    assert "study/experiments" not in err
+    assert not Path("out").exists()
+    assert coevo_main(["sweep", "checked.toml", "--out", "out"]) == 2  # as `coevo sweep`
+    assert capsys.readouterr().err == err
+
+
+def test_ctrl_c_during_a_sweep_names_the_complete_runs_and_counts_attempts(
+        tmp_path, scheduler, monkeypatch, capsys):
+    """Issue 28 row 3: Ctrl-C with 2 of 3 runs done said "nothing saved" and the manifest
+    had attempts=0; now the line names the complete runs and how to continue, and the
+    stopped attempt is counted."""
+    import coevo.studies.sweep as sweep
+
+    address, _ = scheduler
+    study = write_study(tmp_path, "stopped", {"aggregate": ["mean"]}, seeds=[1, 2, 3])
+    out = tmp_path / "study"
+    real = sweep.run_sweep
+
+    def interrupted_sweep(study, out, **kw):
+        shown = kw["progress"]
+
+        def progress(counts):
+            shown(counts)
+            if counts["done"] >= 2 and counts["running"] >= 1:
+                raise KeyboardInterrupt  # where a SIGINT lands: the driver's loop
+
+        return real(study, out, **{**kw, "progress": progress})
+
+    monkeypatch.setattr(sweep, "run_sweep", interrupted_sweep)
+    argv = ["sweep", str(study), "--out", str(out), "--scheduler", address]
+    assert coevo_main(argv) == 130
+    lines = [x for x in capsys.readouterr().err.splitlines() if x.startswith("coevo")]
+    complete = [f"aggregate=mean/seed-{s}" for s in (1, 2, 3)
+                if run_state(out / f"aggregate=mean/seed-{s}") == "complete"]
+    assert len(lines) == 1 and len(complete) >= 2, lines
+    line = lines[0]
+    assert line.startswith(f"coevo: interrupted; {len(complete)} of 3 runs complete ("), line
+    assert all(r in line for r in complete), line
+    assert f"`coevo sweep {study} --out {out} --scheduler {address}` continues" in line, line
+    m = read_manifest(out).set_index("run")
+    assert (m["attempts"] >= 1).all(), m  # the stopped attempt too
+    assert set(m.index[m["status"] == "done"]) <= set(complete)
+    assert not (m["status"] == "running").any()
+    monkeypatch.setattr(sweep, "run_sweep", real)
+    assert coevo_main(argv) == 0
+    again = read_manifest(out).set_index("run")
+    assert (again["status"] == "done").all() and (again["attempts"] >= 1).all()
+
+
+def test_local_workers_are_spawned_deaf_to_ctrl_c():
+    """Ctrl-C signals the terminal's whole process group: local workers that took it died
+    printing dask's KeyboardInterrupt tracebacks. A process spawned while the driver ignores
+    SIGINT ignores it too (Python installs no handler then); the driver's own is restored."""
+    from coevo.studies.sweep import _sigint_ignored
+
+    before = signal.getsignal(signal.SIGINT)
+    probe = [sys.executable, "-c", "import signal; "
+             "print(signal.getsignal(signal.SIGINT) == signal.SIG_IGN)"]
+    with _sigint_ignored():
+        inside = subprocess.run(probe, capture_output=True, text=True, check=True).stdout
+    outside = subprocess.run(probe, capture_output=True, text=True, check=True).stdout
+    assert inside.strip() == "True" and outside.strip() == "False"
+    assert signal.getsignal(signal.SIGINT) is before

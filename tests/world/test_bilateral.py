@@ -24,7 +24,7 @@ import pytest
 
 import coevo
 from coevo.engine.batch import replay_turns
-from coevo.engine.reference import replay_turns_reference, simulate_reference
+from coevo.engine.reference import replay_reference, simulate_reference
 from coevo.lang.generate import ramped_programs
 from coevo.runs.config import read_toml
 from coevo.runs.single import load_evolve_config
@@ -136,7 +136,7 @@ def test_each_start_has_a_witness_surviving_300_steps_in_both_engines(witnesses,
     assert turns.shape == (300,) and np.abs(turns).max() <= WHIPLASH
     start = tuple(BILATERAL.starts[k])
     assert replay_turns(turns, BILATERAL, start) == (300, "survived")
-    assert replay_turns_reference(turns, BILATERAL.segments, start) == (300, "survived")
+    assert replay_reference(turns, BILATERAL.segments, start) == (300, "survived")
     # and the replay can fail: the same turns from a start the witness was not made for
     # (or its mirror image) run into a wall
     other = tuple(BILATERAL.starts[(k + 1) % 4]) if k else (start[0], start[1], 0.30)
