@@ -13,8 +13,9 @@ score it elsewhere), ``summary.{md,tex,csv}`` (median, IQR and bootstrap interva
 test headline per condition), ``tests.{md,tex,csv}`` (Mann-Whitney U with Holm over every
 pair of conditions, A12), ``references.{md,csv}`` (the reference critters on the test split),
 ``validation_curves.csv`` with ``curves.{pdf,png}`` (median and IQR over seeds of each
-epoch's champion on the validation split) and ``headline.{pdf,png}`` (each run's test
-headline by condition, the reference critters as lines).
+epoch's champion on the validation split; runs that keep per-epoch champions only) and
+``headline.{pdf,png}`` (each run's test headline by condition, the reference critters as
+lines).
 """
 
 from __future__ import annotations
@@ -40,9 +41,13 @@ def curves(folder: Path) -> pd.DataFrame:
     for condition, seed, path in study_runs(folder):
         c = validation_curve(RunFolder(path))
         for r in c.itertuples():
+            if pd.isna(r.epoch):  # a single-pool run keeps only its best: no curve
+                continue
             rows.append({"condition": condition, "seed": seed, "epoch": int(r.epoch),
                          "generalisation": r.generalisation})
-    df = pd.DataFrame(rows)
+    df = pd.DataFrame(rows, columns=["condition", "seed", "epoch", "generalisation"])
+    if df.empty:
+        return pd.DataFrame(columns=["condition", "epoch", "median", "q25", "q75", "n"])
     g = df.groupby(["condition", "epoch"])["generalisation"]
     return pd.DataFrame({"median": g.median(), "q25": g.quantile(0.25),
                          "q75": g.quantile(0.75), "n": g.size()}).reset_index()
@@ -116,8 +121,9 @@ def main() -> None:
         write_tables(rep.tests, out / "tests")
     write_tables(rep.references, out / "references")
     cv = curves(folder)
-    cv.to_csv(out / "validation_curves.csv", index=False)
-    save_figure(curves_figure(cv), out / "curves")
+    if len(cv):
+        cv.to_csv(out / "validation_curves.csv", index=False)
+        save_figure(curves_figure(cv), out / "curves")
     save_figure(headline_figure(runs, rep.references), out / "headline")
 
 
