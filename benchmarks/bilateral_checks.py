@@ -28,7 +28,7 @@ from coevo.engine.batch import replay_turns  # noqa: E402
 from coevo.lang.generate import ramped_programs  # noqa: E402
 from coevo.runs.config import read_toml  # noqa: E402
 from coevo.runs.single import load_evolve_config  # noqa: E402
-from coevo.world.course import Course  # noqa: E402
+from coevo.world.course import Course, starts_on_segment_lines  # noqa: E402, F401
 
 EXP = ROOT / "coevo" / "experiments"
 TURN_LIMIT, WHIPLASH = 0.05, 0.075
@@ -95,17 +95,6 @@ def pool_bests(c: Course, seeds=(1, 2, 3, 4, 5)) -> list[float]:
     single = [(c, tuple(map(float, c.starts[0])))]
     return [float(coevo.simulate_batch(initial_pool(s), single).score[:, 0].max())
             for s in seeds]
-
-
-def starts_on_segment_lines(c: Course, tol: float = 1e-9) -> list:
-    out = []
-    for s in c.starts.tolist():
-        for seg in c.segments.tolist():
-            (x1, y1, x2, y2), (x, y) = seg, s[:2]
-            cross = (x2 - x1) * (y - y1) - (y2 - y1) * (x - x1)
-            if abs(cross) <= tol * math.hypot(x2 - x1, y2 - y1):
-                out.append((tuple(s), seg))
-    return out
 
 
 TURNS = np.round(np.linspace(-0.05, 0.05, 11), 12)

@@ -212,6 +212,21 @@ def box_walls(x0: float, y0: float, x1: float, y1: float) -> np.ndarray:
                     dtype=np.float64)
 
 
+def starts_on_segment_lines(c: Course, tol: float = 1e-9) -> list[tuple[tuple, list]]:
+    """``(start, segment)`` pairs where a start lies on a segment's line (within ``tol`` of
+    the segment's length): some ray from that start then runs along the segment or its
+    extension, a coincidence that the model's tolerances decide and a calibrated course
+    avoids (docs/bilateral.md, target 3)."""
+    out = []
+    for s in c.starts.tolist():
+        for seg in c.segments.tolist():
+            (x1, y1, x2, y2), (x, y) = seg, s[:2]
+            cross = (x2 - x1) * (y - y1) - (y2 - y1) * (x - x1)
+            if abs(cross) <= tol * math.hypot(x2 - x1, y2 - y1):
+                out.append((tuple(s), seg))
+    return out
+
+
 @dataclass(frozen=True, eq=False)
 class Course:
     """A world of line segments (walls included) and its start poses.

@@ -28,7 +28,7 @@ from coevo.engine.reference import replay_reference, simulate_reference
 from coevo.lang.generate import ramped_programs
 from coevo.runs.config import read_toml
 from coevo.runs.single import load_evolve_config
-from coevo.world.course import Course
+from coevo.world.course import Course, starts_on_segment_lines
 
 ROOT = Path(__file__).resolve().parents[2]
 EXP = ROOT / "coevo" / "experiments"
@@ -165,17 +165,6 @@ def test_no_random_program_reaches_0_64_from_the_single_start(seed):
 
 
 # -- 3. no ray from a start runs along a segment ----------------------------------------------
-
-def starts_on_segment_lines(c: Course, tol: float = 1e-9) -> list:
-    out = []
-    for s in c.starts.tolist():
-        for seg in c.segments.tolist():
-            (x1, y1, x2, y2), (x, y) = seg, s[:2]
-            cross = (x2 - x1) * (y - y1) - (y2 - y1) * (x - x1)
-            if abs(cross) <= tol * math.hypot(x2 - x1, y2 - y1):
-                out.append((tuple(s), seg))
-    return out
-
 
 def test_no_start_lies_on_a_segment_line():
     assert starts_on_segment_lines(BILATERAL) == []

@@ -24,7 +24,7 @@ from coevo.lang.generate import ramped_programs
 from coevo.lang.program import Program, format_number
 from coevo.runs.config import read_toml
 from coevo.runs.single import load_evolve_config
-from coevo.world.course import Course, box_walls
+from coevo.world.course import Course, box_walls, starts_on_segment_lines
 
 EXP = Path(__file__).resolve().parents[2] / "coevo" / "experiments"
 BILATERAL = coevo.course("bilateral-c2")
@@ -132,22 +132,9 @@ def test_no_random_program_reaches_0_64_from_the_single_start(pools, seed, name,
 
 # -- 3. no ray from a start runs along a segment -----------------------------------------------
 
-def starts_on_a_segment_line(c: Course, tol: float = 1e-9) -> list[tuple[tuple, list]]:
-    """(start, segment) pairs where the start lies on the segment's line: some ray from the
-    start then runs along the segment (or its extension, which a small shift can bring on)."""
-    out = []
-    for s in c.starts.tolist():
-        for seg in c.segments.tolist():
-            (x1, y1, x2, y2), (x, y) = seg, s[:2]
-            cross = (x2 - x1) * (y - y1) - (y2 - y1) * (x - x1)
-            if abs(cross) <= tol * np.hypot(x2 - x1, y2 - y1):
-                out.append((tuple(s), seg))
-    return out
-
-
 @pytest.mark.parametrize(("name", "holds"), HOLDS)
 def test_no_start_lies_on_a_segment_line(name, holds):
-    bad = starts_on_a_segment_line(COURSES[name])
+    bad = starts_on_segment_lines(COURSES[name])
     assert (not bad) == holds, bad
     if not holds:  # open-40: (20, 4) and (20, 4.25) look straight along (20,10)-(20,22)
         assert {b[0][:2] for b in bad} == {(20.0, 4.0), (20.0, 4.25)}
