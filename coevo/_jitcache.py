@@ -25,6 +25,7 @@ from __future__ import annotations
 
 import functools
 import hashlib
+import logging
 import os
 import re
 from pathlib import Path
@@ -174,14 +175,25 @@ def _impl_class():
     return getattr(caching, "CacheImpl", None) or caching._CacheImpl
 
 
-def install(root: Path = ROOT) -> type:
-    """Put the locator for the package at ``root`` ahead of Numba's own (once per root)."""
-    classes = _impl_class()._locator_classes
-    root = Path(root).resolve()
-    for cls in classes:
-        if getattr(cls, "package_root", None) == root:
-            return cls
-    cls = locator_for(root)
+def install(root: Path = ROOT) -> type | None:
+    """Put the locator for the package at ``root`` ahead of Numba's own (once per root).
+
+    The hooks are Numba's internals (``_CacheLocator``, ``CacheImpl._locator_classes``,
+    stable from 0.59 to 0.68): a release without them leaves Numba's own rule in place, with
+    a warning, rather than a package that does not import. Returns the locator class, or
+    None then."""
+    try:
+        classes = _impl_class()._locator_classes
+        root = Path(root).resolve()
+        for cls in classes:
+            if getattr(cls, "package_root", None) == root:
+                return cls
+        cls = locator_for(root)
+    except AttributeError as e:
+        logging.getLogger("coevo").warning(
+            "this Numba has no cache-locator hooks that coevo knows (%s): kernels are cached "
+            "by Numba's own rule, which misses edits to a kernel's callees in other files", e)
+        return None
     classes.insert(0, cls)
     return cls
 

@@ -139,3 +139,12 @@ def test_importing_coevo_changes_no_environment_variable(tmp_path):
     out = subprocess.run([sys.executable, "-c", code], env=env, cwd=ROOT, check=True,
                          capture_output=True, text=True).stdout
     assert json.loads(out.strip().splitlines()[-1]) is True
+
+
+def test_a_numba_without_the_hooks_leaves_its_own_rule_and_says_so(monkeypatch, caplog):
+    def missing():
+        raise AttributeError("module 'numba.core.caching' has no attribute 'CacheImpl'")
+
+    monkeypatch.setattr(_jitcache, "_impl_class", missing)
+    assert _jitcache.install(Path("/nowhere/pkg")) is None
+    assert any("Numba's own rule" in r.getMessage() for r in caplog.records)
