@@ -22,7 +22,7 @@ from typing import NamedTuple
 import numpy as np
 import pandas as pd
 
-from coevo.engine.batch import as_program, simulate_batch
+from coevo.engine.batch import programs_by_name, simulate_batch
 from coevo.engine.trial import CAUSES, STEP_LIMIT
 from coevo.lang.program import Program, parse
 from coevo.layouts.genome import Layout, LayoutConfig
@@ -216,14 +216,6 @@ class Evaluation(NamedTuple):
     summary: pd.DataFrame
 
 
-def _as_programs(programs: Mapping[str, Program | str] | Sequence[Program | str]
-                 ) -> dict[str, Program]:
-    if isinstance(programs, Mapping):
-        return {str(k): as_program(v) for k, v in programs.items()}
-    progs = [as_program(p) for p in programs]
-    return {str(p): p for p in progs}
-
-
 def summarize(trials: pd.DataFrame, aggregates: Iterable[str] = ("mean", "min"),
               by: str = "program", over: str = "course") -> pd.DataFrame:
     """Aggregate trial scores per ``by`` and ``over`` (and over the whole suite, as
@@ -257,7 +249,7 @@ def evaluate(programs: Mapping[str, Program | str] | Sequence[Program | str],
     text). Trials columns: program, course, start (index), x, y, heading, score, steps,
     cause.
     """
-    progs = _as_programs(programs)
+    progs = programs_by_name(programs)
     courses = suite_courses() if courses is None else list(courses)
     cases = [(c, i, tuple(map(float, s))) for c in courses for i, s in enumerate(c.starts)]
     res = simulate_batch(list(progs.values()), [(c, s) for c, _, s in cases],

@@ -19,7 +19,7 @@ import numpy as np
 import pandas as pd
 
 from coevo.bench.splits import COVERAGE_CAP, BenchCourse, load_split
-from coevo.engine.batch import as_program, simulate_batch
+from coevo.engine.batch import programs_by_name, simulate_batch
 from coevo.engine.trial import CAUSES, STEP_LIMIT
 from coevo.lang.program import Program
 
@@ -37,21 +37,13 @@ class BenchEvaluation(NamedTuple):
     headlines: dict[str, dict]
 
 
-def _programs(programs: Mapping[str, Program | str] | Sequence[Program | str]
-              ) -> dict[str, Program]:
-    if isinstance(programs, Mapping):
-        return {str(k): as_program(v) for k, v in programs.items()}
-    progs = [as_program(p) for p in programs]
-    return {str(p): p for p in progs}
-
-
 def evaluate_bench(programs: Mapping[str, Program | str] | Sequence[Program | str],
                    split: str | Sequence[BenchCourse] = "bench-v1/test",
                    threads: int | None = None) -> BenchEvaluation:
     """Every program from every start of every course of ``split`` (a published split's
     name or a list of courses), 300 steps, in one :func:`coevo.simulate_batch` call."""
     courses = load_split(split) if isinstance(split, str) else list(split)
-    progs = _programs(programs)
+    progs = programs_by_name(programs)
     cases = [(bc, i) for bc in courses for i in range(len(bc.course.starts))]
     res = simulate_batch(list(progs.values()),
                          [(bc.course, tuple(map(float, bc.course.starts[i]))) for bc, i in cases],

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
 import numba as nb
@@ -35,6 +35,16 @@ def as_program(prog: Program | str) -> Program:
     if isinstance(prog, str):
         return parse(prog)
     raise TypeError(f"expected a Program or its Lisp text, got {type(prog).__name__}")
+
+
+def programs_by_name(programs: Mapping[str, Program | str] | Sequence[Program | str]
+                     ) -> dict[str, Program]:
+    """``{name: Program}`` from a mapping (its keys) or a sequence (each program's text):
+    how the suite and the benchmark take the critters they score."""
+    if isinstance(programs, Mapping):
+        return {str(k): as_program(v) for k, v in programs.items()}
+    progs = [as_program(p) for p in programs]
+    return {str(p): p for p in progs}
 
 
 def _check_step_limit(step_limit: int) -> int:
