@@ -13,7 +13,7 @@ import pytest
 
 import coevo
 from coevo.cli import main
-from coevo.coevolution.loop import pack_array, pack_records, unpack_records
+from coevo.runs.checkpoint import pack_array, pack_records, unpack_records
 from coevo.critters.species import breed_unique
 from coevo.lang.generate import GeneratorConfig
 from coevo.lang.program import parse
@@ -58,7 +58,7 @@ def test_a_child_of_exactly_max_size_nodes_is_kept_on_the_python_path(size):
                      dataclasses.replace(var, max_size=size - 1), gen, 50)
 
 
-# -- coevolution/loop.py: a damaged checkpoint's record lengths ----------------------------
+# -- runs/checkpoint.py: a damaged checkpoint's record lengths ------------------------------
 
 RECORDS = [[(3, 0.5), (4, 0.25)], [], [(7, 1.0), (8, 0.0), (9, 0.125)]]
 
@@ -149,7 +149,7 @@ def test_a_run_with_seed_0(tmp_path, capsys):
     assert load_experiment("bilat-pool-1", MAX_SEED)[1].seed == MAX_SEED
 
 
-# -- coevolution/loop.py: the births table's parents are mother, then father ---------------
+# -- driver: the births table's parents are mother, then father --------------------
 
 def _nodes(p) -> list[tuple]:
     return list(zip(p.op.tolist(), p.arity.tolist(), p.value.tolist(), strict=True))

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import Any
 
 from coevo import limits
 from coevo.coevolution.sampling import parse_sampling
@@ -13,6 +14,8 @@ from coevo.engine.trial import CELL, STEP_LIMIT
 from coevo.layouts.genome import LayoutConfig
 from coevo.pools.aggregators import AGGREGATORS
 from coevo.pools.config import PoolConfig
+from coevo.registry import Registry
+from coevo.runs.config import ConfigError, from_dict
 
 
 def _check_meeting(cfg) -> None:
@@ -87,9 +90,48 @@ class LayoutPoolConfig(PoolConfig, MeetingConfig):
         _check_meeting(self)
 
 
+#: species name -> the configuration class of a pool of that species in a coevolution
+#: (what a ``[pools.NAME]`` table with ``species = "..."`` is read into)
+POOL_CONFIGS: Registry = Registry("pool configuration")
+POOL_CONFIGS.register("critter")(CritterPoolConfig)
+POOL_CONFIGS.register("layout")(LayoutPoolConfig)
+
+
+@dataclass(frozen=True)
+class NamedPool:
+    """One pool of a run: its name (in every table), its species (a name registered in
+    :data:`~coevo.pools.species.SPECIES`) and its configuration."""
+
+    name: str
+    species: str
+    cfg: Any
+
+
+def _named_pool(name: str, data: Any) -> NamedPool:
+    where = f"pools.{name}"
+    if not isinstance(data, dict):
+        raise ValueError(f"{where}: expected a table, got {type(data).__name__}")
+    species = data.get("species")
+    if species not in POOL_CONFIGS:
+        raise ValueError(f"{where}.species: expected one of "
+                         f"{', '.join(POOL_CONFIGS.names())}, got {species!r}")
+    rest = {k: v for k, v in data.items() if k != "species"}
+    try:
+        return NamedPool(name, species, from_dict(POOL_CONFIGS[species], rest, where))
+    except ConfigError as e:  # re-raised by the caller naming the file
+        raise ValueError(str(e)) from None
+
+
 @dataclass(frozen=True)
 class CoevolveConfig:
-    """A named host-parasite experiment."""
+    """A named host-parasite experiment.
+
+    Its pools are ``critters`` (named ``critter``) and ``layouts`` (named ``layout``), then
+    any ``[pools.NAME]`` tables in their order, each with a ``species`` (``critter`` or
+    ``layout``) and that species' pool keys: a third pool is configuration only
+    (``docs/driver.md``). Every layout pool plays in the arena and from the starts of
+    ``layouts.genome`` (one evaluator plays them all).
+    """
 
     experiment: str = "unnamed"
     kind: str = "coevolve"
@@ -105,8 +147,25 @@ class CoevolveConfig:
     noise: NoiseConfig = field(default_factory=NoiseConfig)  # sensor and motor noise
     critters: CritterPoolConfig = field(default_factory=CritterPoolConfig)
     layouts: LayoutPoolConfig = field(default_factory=LayoutPoolConfig)
+    pools: dict[str, Any] = field(default_factory=dict)  # more pools, by name
+
+    def named_pools(self) -> list[NamedPool]:
+        """Every pool of the run, in order (the order of tables, draws and ties)."""
+        return [NamedPool("critter", "critter", self.critters),
+                NamedPool("layout", "layout", self.layouts),
+                *(_named_pool(name, data) for name, data in self.pools.items())]
 
     def __post_init__(self) -> None:
+        for name in self.pools:
+            if name in ("critter", "layout") or not name.isidentifier():
+                raise ValueError(f"pools.{name}: a pool's name is an identifier other than "
+                                 "critter and layout (the pools of [critters], [layouts])")
+        for pool in self.named_pools()[2:]:
+            g, base = getattr(pool.cfg, "genome", None), self.layouts.genome
+            if g is not None and (g.arena, g.starts, g.random_starts) != (
+                    base.arena, base.starts, base.random_starts):
+                raise ValueError(f"pools.{pool.name}.genome: arena, starts and random_starts "
+                                 "must be those of layouts.genome")
         if self.kind != "coevolve":
             raise ValueError(f"kind must be 'coevolve' here, got {self.kind!r}")
         if self.epochs < 0 or self.encounters < 1 or self.step_limit < 1:

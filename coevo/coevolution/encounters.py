@@ -16,8 +16,9 @@ from coevo.world.course import Course, check_segments
 _CAUSE_NAMES = np.asarray(CAUSES, dtype=object)
 
 #: The roles of an encounter, in the column order of every score array: the host (a
-#: critter, which runs) and the parasite (a layout, which is run on).
-ROLES: tuple[str, str] = ("critter", "layout")
+#: critter, which runs) and the parasite (a layout, which is run on). A species says which
+#: it plays (its ``role``); a pool of the driver plays its species' role.
+ROLES: tuple[str, str] = ("host", "parasite")
 
 
 def layout_score(critter_score, virulence: float):
@@ -35,7 +36,9 @@ class Encounters:
 
     ``starts`` are the poses a layout is run from (one drawn per encounter from ``rng``),
     unless the layout has poses of its own (``random_starts``: then ``n_starts`` of them);
-    ``arena`` gives the walls added to every layout.
+    ``arena`` gives the walls added to every layout. With ``pool_columns`` (a run of more
+    than one pool per role) every row also names its two pools (``critter_pool``,
+    ``layout_pool``: see :data:`~coevo.runs.schema.ENCOUNTERS_OF_POOLS`).
     """
 
     def __init__(self, starts, arena, step_limit: int, virulence: float,
@@ -48,30 +51,38 @@ class Encounters:
         self.arena = tuple(arena)
         self.step_limit, self.virulence, self.rng = step_limit, virulence, rng
         self.count = 0
-        self._walled: dict[int, tuple[np.ndarray, object, tuple]] = {}
+        self.pool_columns = False
+        #: by parasite pool, by layout id
+        self._walled: dict[str, dict[int, tuple[np.ndarray, object, tuple]]] = {}
 
-    def _course(self, ident: int, layout: Layout) -> tuple[np.ndarray, object, tuple]:
+    def _course(self, ident: int, layout: Layout,
+                cache: dict | None = None) -> tuple[np.ndarray, object, tuple]:
         """The layout's walled segments, their motion (None if static) and the coverage
-        grid's corner, cached by the layout's id."""
-        c = self._walled.get(ident)
+        grid's corner, cached by the layout's id (in ``cache``: its pool's)."""
+        if cache is None:
+            cache = self._walled.setdefault("", {})
+        c = cache.get(ident)
         if c is None:
             world = layout.walled_world(self.arena)
             if isinstance(world, Course):
                 segs, mot = world.segments, world.motion
             else:
                 segs, mot = check_segments(world, f"layout {ident}"), None
-            c = self._walled[ident] = (segs, mot, coverage_origin(segs))
+            c = cache[ident] = (segs, mot, coverage_origin(segs))
         return c
 
     def _starts_of(self, layout: Layout) -> np.ndarray:
         return self.starts if layout.starts is None else layout.starts
 
     def play(self, members: list[list[tuple[int, object]]], pairs: np.ndarray, epoch: int,
-             initiator: str) -> tuple[np.ndarray, np.ndarray, dict[str, np.ndarray], int]:
-        """Run every pair; ``members[r]`` lists ``(id, genome)`` of role ``r`` and
+             initiator: str, parasite_pool: str = "", host_pool: str = ""
+             ) -> tuple[np.ndarray, np.ndarray, dict[str, np.ndarray], int]:
+        """Run every pair; ``members[r]`` lists ``(id, genome)`` of role ``r``
+        (:data:`ROLES`: the host's programs, then the parasite's layouts) and
         ``pairs[t, r]`` indexes it. Returns ``scores`` ``(n, 2)`` (column ``r``: what role
         ``r`` scored), whether each critter survived, the encounters-table rows as columns
-        (one entry per pair), and the critter-steps done.
+        (one entry per pair), and the critter-steps done. ``parasite_pool`` names the
+        layouts' pool (their ids are its ids) and ``host_pool`` the programs'.
 
         Every layout of ``members[1]`` is one packed course (what ``simulate_batch`` would
         pack for the pairs' cases; the trials are those of ``simulate_batch``, bit for bit,
@@ -84,8 +95,9 @@ class Encounters:
         ci, li = pairs[:, 0], pairs[:, 1]
         pid = np.fromiter((i for i, _ in programs), np.int64, len(programs))
         lid = np.fromiter((i for i, _ in layouts), np.int64, len(layouts))
-        walled = self._walled
-        courses = [walled.get(ident) or self._course(ident, lay) for ident, lay in layouts]
+        walled = self._walled.setdefault(parasite_pool, {})
+        courses = [walled.get(ident) or self._course(ident, lay, walled)
+                   for ident, lay in layouts]
         seg_list = [c[0] for c in courses]
         mot_list = [c[1] for c in courses]
         origin = np.array([c[2] for c in courses], dtype=np.float64).reshape(-1, 2)
@@ -122,6 +134,9 @@ class Encounters:
             "steps": res.steps, "cause": _CAUSE_NAMES[res.cause],
             "cells": res.cells, "score": scores[:, 0].copy(),
             "layout_score": scores[:, 1].copy()}
+        if self.pool_columns:
+            rows["critter_pool"] = np.full(n, host_pool, dtype=object)
+            rows["layout_pool"] = np.full(n, parasite_pool, dtype=object)
         self.count += n
         return scores, res.steps == self.step_limit, rows, res.critter_steps
 

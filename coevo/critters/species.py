@@ -167,10 +167,17 @@ class CritterSpecies:
     """GP programs (flat prefix arrays), keyed by their Lisp text."""
 
     name = "critter"
+    #: the side it plays in an encounter: it runs (coevo.coevolution.encounters.ROLES)
+    role = "host"
 
-    def __init__(self, cfg: CritterConfig):
-        self.cfg = cfg
+    def __init__(self, cfg: CritterConfig, name: str = "critter"):
+        self.cfg, self.name = cfg, name
         self._select = SELECTION[cfg.selection]
+
+    @classmethod
+    def of_pool(cls, cfg: CritterConfig, name: str) -> CritterSpecies:
+        """The species of the pool ``name`` configured by ``cfg`` (what the driver calls)."""
+        return cls(cfg, name)
 
     def key(self, genome: Program) -> str:
         return genome.text

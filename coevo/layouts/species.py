@@ -29,10 +29,18 @@ class LayoutSpecies:
     rule of ``pool``; every offspring is valid (rejections counted by reason)."""
 
     name = "layout"
+    #: the side it plays in an encounter: it is run on (coevo.coevolution.encounters.ROLES)
+    role = "parasite"
 
-    def __init__(self, pool: PoolConfig, genome: LayoutConfig):
-        self.pool_cfg, self.genome = pool, genome
+    def __init__(self, pool: PoolConfig, genome: LayoutConfig, name: str = "layout"):
+        self.pool_cfg, self.genome, self.name = pool, genome, name
         self._select = SELECTION[pool.selection]
+
+    @classmethod
+    def of_pool(cls, cfg, name: str) -> LayoutSpecies:
+        """The species of the pool ``name`` configured by ``cfg`` (a pool configuration
+        with a ``genome``: what the driver calls)."""
+        return cls(cfg, cfg.genome, name)
 
     def key(self, genome: Layout) -> str:
         return genome.key

@@ -7,7 +7,8 @@ from collections.abc import Callable
 from pathlib import Path
 
 from coevo.coevolution.config import CoevolveConfig
-from coevo.coevolution.loop import Coevolution, EpochLog
+from coevo.driver.compose import Coevolution
+from coevo.driver.driver import EpochLog
 from coevo.compile_clock import compile_seconds
 from coevo.runs.config import ConfigError, dump_toml, from_dict, to_dict
 from coevo.runs.folder import RunFolder, write_checkpoint
@@ -16,7 +17,7 @@ from coevo.runs.memory import BASELINE
 from coevo.runs.protocol import RUN_KINDS
 from coevo.runs.provenance import now, provenance
 from coevo.runs.replay import format_replay, noise_note, read_program, replay
-from coevo.runs.schema import table
+from coevo.runs.schema import ENCOUNTERS_OF_POOLS, table
 from coevo.runs.tables import drop_parts_after, read_table, write_part
 
 TABLES = ("births", "encounters", "epochs", "rejections")
@@ -27,7 +28,8 @@ def load_coevolve_config(data: dict, where: str) -> CoevolveConfig:
 
 
 class CoevolveRun:
-    """Drives a :class:`Coevolution` and writes its folder.
+    """Drives a :class:`Coevolution` (the driver configured with the run's pools and the
+    encounters evaluator) and writes its folder.
 
     After each epoch: that epoch's part of every table, its champions, then the checkpoint
     (each file atomically, the checkpoint last). A run killed at any moment resumes from its
@@ -85,15 +87,17 @@ class CoevolveRun:
         snapshots."""
         self._writer.wait()
         e, out = log.epoch, self.folder.path
+        encounters = (ENCOUNTERS_OF_POOLS if self.loop.encounters.pool_columns
+                      else table("coevolve", "encounters"))
         parts = [(table("coevolve", "births"), log.births.columns()),
-                 (table("coevolve", "encounters"), log.encounters.columns()),
+                 (encounters, log.encounters.columns()),
                  (table("coevolve", "epochs"), log.stats),
                  (table("coevolve", "rejections"),
                   [{"pool": pool, "epoch": e, "reason": r, "count": int(c)}
                    for pool, counts in log.rejections.items()
                    for r, c in sorted(counts.items())])]
         champions = []
-        for side in self.loop.sides:
+        for side in self.loop.pools:
             ident, genome = log.champions[side.name]
             suffix, text = side.species.champion_file(genome, ident, e, self.cfg.experiment)
             champions.append((self.folder.champion(side.name, e, suffix), text))

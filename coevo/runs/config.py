@@ -45,6 +45,11 @@ def _convert(tp, value, where: str):
             except ConfigError as e:
                 errors.append(str(e))
         raise ConfigError(errors[0] if errors else f"{where}: bad value {value!r}")
+    if origin is dict:
+        _, vt = typing.get_args(tp)
+        if not isinstance(value, dict):
+            raise ConfigError(f"{where}: expected a table, got {type(value).__name__}")
+        return {k: _convert(vt, v, _join(where, k)) for k, v in value.items()}
     if origin is tuple:
         args = typing.get_args(tp)
         if not isinstance(value, list | tuple):
@@ -112,6 +117,8 @@ def to_dict(obj) -> dict:
     def conv(v):
         if dataclasses.is_dataclass(v):
             return {f.name: conv(getattr(v, f.name)) for f in dataclasses.fields(v)}
+        if isinstance(v, dict):
+            return {k: conv(x) for k, x in v.items()}
         if isinstance(v, tuple | list):
             return [conv(x) for x in v]
         return v
@@ -195,7 +202,7 @@ def dump_toml(data: dict) -> str:
     def emit(table: dict, prefix: str) -> None:
         subs, arrays = [], []
         for k, v in table.items():
-            if v is None:
+            if v is None or (isinstance(v, dict) and not v):  # an empty table: no key
                 continue
             if isinstance(v, dict):
                 subs.append((k, v))

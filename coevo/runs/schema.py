@@ -262,6 +262,15 @@ TABLES: dict[tuple[str, str], Table] = {(t.kind, t.name): t for t in (
 )}
 
 
+#: The encounters table of a run with more than one pool of a role (``[pools.NAME]``): the
+#: coevolution's columns, then the two pools of each encounter (ids are ids within a pool).
+ENCOUNTERS_OF_POOLS = Table(
+    "coevolve", "encounters", "one trial: a critter of one pool on a layout of another",
+    TABLES[("coevolve", "encounters")].columns + _cols(
+        ("critter_pool", "str", "the critter's pool"),
+        ("layout_pool", "str", "the layout's pool")))
+
+
 def table(kind: str, name: str) -> Table:
     try:
         return TABLES[(kind, name)]

@@ -12,13 +12,8 @@ import pytest
 from test_coevolution import EXP, TABLES, TINY, _logs_equal, run_engine, tiny_config
 
 from coevo.cli import main
-from coevo.coevolution.loop import (
-    Coevolution,
-    pack_array,
-    pack_records,
-    unpack_array,
-    unpack_records,
-)
+from coevo.driver.compose import Coevolution
+from coevo.runs.checkpoint import pack_array, pack_records, unpack_array, unpack_records
 from coevo.runs.folder import write_checkpoint
 from coevo.runs.io import read_json
 from coevo.runs.tables import read_table

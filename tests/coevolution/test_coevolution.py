@@ -15,7 +15,8 @@ import coevo
 from coevo.cli import main
 from coevo.coevolution.config import CoevolveConfig
 from coevo.coevolution.encounters import layout_score
-from coevo.coevolution.loop import Coevolution, fitness_entropy
+from coevo.driver.compose import Coevolution
+from coevo.driver.driver import fitness_entropy
 from coevo.coevolution.sampling import Sampler, parse_sampling
 from coevo.pools.aggregators import AGGREGATORS
 from coevo.runs.coevolve import load_coevolve_config

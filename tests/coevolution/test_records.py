@@ -95,7 +95,8 @@ def test_credit_gives_each_member_the_aggregate_of_its_whole_record(name):
 def test_opponents_as_slots_are_the_opponents_as_pairs(n, k, size, r, seed):
     """_distinct_slots gives what _distinct gives of the same opponents as (id, genome)
     rows: the distinct ones in first-met order, the pairs, and the ids newborn by newborn."""
-    from coevo.coevolution.loop import _distinct, _distinct_slots
+    from coevo.driver.encounters import distinct_opponents as _distinct
+    from coevo.driver.encounters import distinct_slots as _distinct_slots
     from coevo.pools.pool import Pool
 
     rng = np.random.default_rng(seed)

@@ -12,7 +12,8 @@ import pytest
 
 from coevo.cli import main
 from coevo.coevolution.config import CoevolveConfig
-from coevo.coevolution.loop import Coevolution, Side
+from coevo.driver.compose import Coevolution
+from coevo.driver.pool import EncounterPool as Side
 from coevo.coevolution.sampling import Sampler, shared_sample
 from coevo.layouts.validity import check_layout
 from coevo.pools import AGGREGATORS
@@ -136,10 +137,11 @@ def test_regret_is_the_layouts_aggregate():
 
 
 def test_shared_fitness_shares_each_opponent():
-    side = Side(species=None, cfg=None, pool=None, sampler=Sampler("uniform", 7))
+    side = Side(species=None, cfg=None, pool=None, sampler=Sampler("uniform", 7),
+                aggregate=None)
     # member 0 alone scores against opponent 10; members 0 and 1 share opponent 11
     side.records = [[(10, 0.5), (11, 0.5)], [(11, 0.5)], [(12, 0.0)]]
-    got = Coevolution.shared_fitness(side)
+    got = side.shared_fitness()
     assert got.tolist() == pytest.approx([(1.0 + 0.5) / 2, 0.5, 0.0])
 
 

@@ -1,0 +1,69 @@
+"""A coevolution as a configuration of the driver: its named pools built through the
+species registry, the encounters evaluator, and the run's random streams."""
+
+from __future__ import annotations
+
+import numpy as np
+
+import coevo.critters.species  # noqa: F401  (registers the species "critter")
+import coevo.layouts.species  # noqa: F401  (registers the species "layout")
+from coevo.coevolution.config import CoevolveConfig
+from coevo.coevolution.encounters import ROLES, Encounters
+from coevo.coevolution.sampling import Sampler
+from coevo.driver.driver import Driver, stream_names
+from coevo.driver.encounters import EncounterEvaluator
+from coevo.driver.pool import EncounterPool
+from coevo.pools.aggregators import AGGREGATORS
+from coevo.pools.pool import Pool
+from coevo.pools.species import SPECIES, Species
+
+
+def species_of(cfg: CoevolveConfig) -> list[Species]:
+    """Every pool's species, in the run's pool order (:meth:`CoevolveConfig.named_pools`),
+    each built from its pool configuration by its class in :data:`SPECIES`."""
+    return [SPECIES[p.species].of_pool(p.cfg, p.name) for p in cfg.named_pools()]
+
+
+def build_pools(cfg: CoevolveConfig, species: list[Species],
+                rng: dict[str, np.random.Generator]) -> list[EncounterPool]:
+    pools = []
+    for sp, named in zip(species, cfg.named_pools(), strict=True):
+        if sp.role not in ROLES:
+            raise ValueError(f"pool {sp.name}: role {sp.role!r} is not one of {ROLES}")
+        pc = named.cfg
+        pools.append(EncounterPool(
+            sp, pc, Pool(key=sp.key), Sampler(pc.sampling, pc.sampling_size),
+            AGGREGATORS[pc.aggregate or cfg.aggregate], rng[f"{sp.name}_breed"],
+            rng["replace"]))
+    for role in ROLES:  # record keys: id * m + j among the m pools of one role
+        same = [p for p in pools if p.role == role]
+        for j, p in enumerate(same):
+            p.key_of = (len(same), j)
+    return pools
+
+
+class Coevolution(Driver):
+    """Host-parasite coevolution as a configuration of the :class:`Driver`: the pools of
+    ``cfg`` (``species``: their species, by default :func:`species_of` the configuration)
+    scored by encounters (:class:`EncounterEvaluator`)."""
+
+    def __init__(self, cfg: CoevolveConfig, species: list[Species] | None = None):
+        self.cfg = cfg
+        species = species_of(cfg) if species is None else list(species)
+        seq = np.random.SeedSequence(cfg.seed)
+        streams = stream_names([sp.name for sp in species])
+        rng = {name: np.random.default_rng(s)
+               for name, s in zip(streams, seq.spawn(len(streams)), strict=True)}
+        genome = cfg.layouts.genome
+        play = Encounters(genome.starts, genome.arena, cfg.step_limit, cfg.virulence,
+                          rng["starts"], genome.random_starts, cfg.score, cfg.cell,
+                          noise=cfg.noise, seed=cfg.seed)
+        pools = build_pools(cfg, species, rng)
+        play.pool_columns = any(p.key_of[0] > 1 for p in pools)
+        super().__init__(pools, EncounterEvaluator(play, rng["opponents"], cfg.encounters),
+                         cfg.epochs, rng)
+
+    @property
+    def encounters(self) -> Encounters:
+        """The run's encounters (their count, the score, the step limit)."""
+        return self.evaluator.play

@@ -1,0 +1,114 @@
+"""The checkpoint codec of a pool: its state as one dataclass, and that state as JSON-ready
+data (exact little-endian arrays in base64), read back from this form or from the nested
+lists an earlier version wrote.
+
+A pool of the driver (:mod:`coevo.driver`) gives its state as a :class:`PoolState` (a
+cheap snapshot, genomes already encoded by the species) and takes one back; this module is
+the one place that turns it into a checkpoint's data and back (see ``docs/driver.md``).
+"""
+
+from __future__ import annotations
+
+import base64
+from dataclasses import dataclass, field
+from itertools import chain
+
+import numpy as np
+
+
+def pack_array(a, dtype: str) -> str:
+    """``a`` as ``dtype`` (little-endian, e.g. ``"<f8"``), its bytes in base64: exact."""
+    return base64.b64encode(np.ascontiguousarray(a, dtype=dtype).tobytes()).decode("ascii")
+
+
+def unpack_array(text: str, dtype: str) -> np.ndarray:
+    """The array :func:`pack_array` packed as ``dtype`` (read-only)."""
+    return np.frombuffer(base64.b64decode(text, validate=True), dtype=dtype)
+
+
+def pack_flat(lengths, opponents, scores) -> dict:
+    """Members' records, one after another (``lengths``: each member's), as
+    ``{"lengths", "opponents", "scores"}``: int64, int64 and float64 (:func:`pack_array`)."""
+    return {"lengths": pack_array(lengths, "<i8"), "opponents": pack_array(opponents, "<i8"),
+            "scores": pack_array(scores, "<f8")}
+
+
+def pack_records(records: list[list[tuple[int, float]]]) -> dict:
+    """:func:`pack_flat` of members' records given as lists of ``(opponent id, score)``."""
+    lengths = np.fromiter(map(len, records), dtype=np.int64, count=len(records))
+    flat = list(chain.from_iterable(records))
+    opponents, scores = zip(*flat, strict=True) if flat else ((), ())
+    return pack_flat(lengths, np.array(opponents, dtype=np.int64),
+                     np.array(scores, dtype=np.float64))
+
+
+def unpack_records(data) -> tuple[list[list[tuple[int, float]]], list[list[float]]]:
+    """The records and their scores alone, from :func:`pack_records`'s form or from a list
+    per member of ``[opponent, score]`` pairs (the checkpoint of an earlier version)."""
+    if not isinstance(data, dict):
+        records = [[(int(o), float(s)) for o, s in rec] for rec in data]
+        return records, [[s for _, s in rec] for rec in records]
+    lengths = unpack_array(data["lengths"], "<i8")
+    opponents = unpack_array(data["opponents"], "<i8").tolist()
+    scores = unpack_array(data["scores"], "<f8").tolist()
+    if len(opponents) != len(scores) or int(lengths.sum()) != len(scores) \
+            or (lengths < 0).any():
+        raise ValueError(f"records: {len(opponents)} opponents, {len(scores)} scores and "
+                         f"lengths summing to {int(lengths.sum())} do not agree")
+    ends = np.cumsum(lengths).tolist()
+    starts = [0, *ends[:-1]] if ends else []
+    values = [scores[a:b] for a, b in zip(starts, ends, strict=True)]
+    records = [list(zip(opponents[a:b], v, strict=True))
+               for a, b, v in zip(starts, ends, values, strict=True)]
+    return records, values
+
+
+@dataclass
+class PoolState:
+    """Everything a pool of encounters needs to continue exactly: its members (genomes in
+    the species' encoded form, ids, fitness), their records of encounters as flat arrays
+    ``(lengths, opponents, scores)`` or, once decoded, as lists of ``(opponent, score)``,
+    its hall of fame, and its counters. A snapshot: nothing in it changes as the run goes
+    on (the caller passes copies)."""
+
+    genomes: list
+    ids: list[int]
+    fitness: np.ndarray | list[float]
+    records: tuple | list  # (lengths, opponents, scores) arrays, or decoded lists
+    hof: list[dict] = field(default_factory=list)  # epoch, id, fitness
+    hof_genomes: list = field(default_factory=list)
+    next_id: int = 0
+    births: int = 0
+
+    def pack(self) -> dict:
+        """The checkpoint's JSON-ready data: fitness and records as exact arrays in base64
+        (not nested lists of decimal floats, which cost most of a checkpoint's encoding)."""
+        records = self.records
+        packed = (pack_flat(*records) if isinstance(records, tuple)
+                  else pack_records(records))
+        return {"genomes": list(self.genomes), "ids": list(self.ids),
+                "fitness": pack_array(self.fitness, "<f8"), "records": packed,
+                "hof": [dict(h) for h in self.hof], "hof_genomes": list(self.hof_genomes),
+                "next_id": self.next_id, "births": self.births}
+
+    @classmethod
+    def unpack(cls, data: dict) -> PoolState:
+        """:meth:`pack`'s data back (or the nested lists of records and fitness a checkpoint
+        of an earlier version holds); records as lists of ``(opponent, score)``."""
+        fitness = data["fitness"]
+        fitness = (unpack_array(fitness, "<f8").tolist() if isinstance(fitness, str)
+                   else [float(f) for f in fitness])
+        records, _ = unpack_records(data["records"])
+        return cls(genomes=list(data["genomes"]), ids=[int(i) for i in data["ids"]],
+                   fitness=fitness, records=records, hof=[dict(h) for h in data["hof"]],
+                   hof_genomes=list(data["hof_genomes"]), next_id=int(data["next_id"]),
+                   births=int(data["births"]))
+
+
+def pack_driver(snapshot: dict) -> dict:
+    """A driver's snapshot (``{"sides": {name: PoolState}, ...}``) as JSON-ready data: each
+    pool's state packed, the rest (counters, random streams' states) as it is. The key
+    ``sides`` is the checkpoint format of the two-pool loop, kept so that old checkpoints
+    load and new ones look the same."""
+    return {**snapshot, "sides": {name: st.pack() if isinstance(st, PoolState) else st
+                                  for name, st in snapshot["sides"].items()}}
