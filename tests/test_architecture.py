@@ -1,4 +1,4 @@
-"""The shape of the package: the two-pool loop knows no pool by name, the command line no
+"""The shape of the package: the driver knows no pool or role by name, the command line no
 run kind, and imports run downward only."""
 
 from __future__ import annotations
@@ -20,7 +20,9 @@ LAYERS = {
     "critters": {"pools", "engine", "lang", "world"},
     "layouts": {"pools", "engine", "lang", "world"},
     "coevolution": {"critters", "layouts", "pools", "engine", "lang", "world"},
-    "runs": {"coevolution", "critters", "layouts", "pools", "engine", "lang", "world"},
+    "driver": {"coevolution", "critters", "layouts", "pools", "engine", "lang", "world"},
+    "runs": {"driver", "coevolution", "critters", "layouts", "pools", "engine", "lang",
+             "world"},
 }
 
 
@@ -39,11 +41,11 @@ def _is_docstring(tree, node) -> bool:
     return False
 
 
-def test_two_pool_loop_has_no_pool_name():
-    for name in ("loop.py",):
-        found = _strings(PKG / "coevolution" / name) & {"critter", "layout", "critters",
-                                                         "layouts"}
-        assert not found, f"coevolution/{name} names a pool: {found}"
+def test_driver_has_no_pool_name():
+    for path in sorted((PKG / "driver").glob("*.py")):
+        found = _strings(path) & {"critter", "layout", "critters", "layouts", "host",
+                                  "parasite"}
+        assert not found, f"driver/{path.name} names a pool or a role: {found}"
 
 
 def test_cli_has_no_run_kind_and_no_run_folder_file_names():

@@ -13,7 +13,6 @@ import pytest
 
 import coevo
 from coevo.cli import main
-from coevo.runs.checkpoint import pack_array, pack_records, unpack_records
 from coevo.critters.species import breed_unique
 from coevo.lang.generate import GeneratorConfig
 from coevo.lang.program import parse
@@ -24,6 +23,7 @@ from coevo.layouts.validity import check_layout
 from coevo.limits import MAX_SEED, TriesExhaustedError, check_max
 from coevo.pools import selection
 from coevo.pools.pool import Pool
+from coevo.runs.checkpoint import pack_array, pack_records, unpack_records
 from coevo.world.course import Course, box_walls
 
 # -- critters/species.py: the size limit of the Python breeding path ------------------------

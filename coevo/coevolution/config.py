@@ -15,7 +15,6 @@ from coevo.layouts.genome import LayoutConfig
 from coevo.pools.aggregators import AGGREGATORS
 from coevo.pools.config import PoolConfig
 from coevo.registry import Registry
-from coevo.runs.config import ConfigError, from_dict
 
 
 def _check_meeting(cfg) -> None:
@@ -99,27 +98,27 @@ POOL_CONFIGS.register("layout")(LayoutPoolConfig)
 
 @dataclass(frozen=True)
 class NamedPool:
-    """One pool of a run: its name (in every table), its species (a name registered in
-    :data:`~coevo.pools.species.SPECIES`) and its configuration."""
+    """A ``[pools.NAME]`` table: its ``species`` (a name registered in
+    :data:`POOL_CONFIGS` and :data:`~coevo.pools.species.SPECIES`) and that species' pool
+    configuration, read from the table's other keys."""
 
-    name: str
     species: str
     cfg: Any
 
+    @staticmethod
+    def config_select(data: dict) -> tuple[type, dict, str]:
+        """How the configuration reader builds one: the class its ``species`` key names,
+        the other keys, and the key that chose it."""
+        species = data.get("species")
+        if species not in POOL_CONFIGS:
+            raise ValueError(f"species: expected one of {', '.join(POOL_CONFIGS.names())}, "
+                             f"got {species!r}")
+        return POOL_CONFIGS[species], {k: v for k, v in data.items() if k != "species"}, \
+            "species"
 
-def _named_pool(name: str, data: Any) -> NamedPool:
-    where = f"pools.{name}"
-    if not isinstance(data, dict):
-        raise ValueError(f"{where}: expected a table, got {type(data).__name__}")
-    species = data.get("species")
-    if species not in POOL_CONFIGS:
-        raise ValueError(f"{where}.species: expected one of "
-                         f"{', '.join(POOL_CONFIGS.names())}, got {species!r}")
-    rest = {k: v for k, v in data.items() if k != "species"}
-    try:
-        return NamedPool(name, species, from_dict(POOL_CONFIGS[species], rest, where))
-    except ConfigError as e:  # re-raised by the caller naming the file
-        raise ValueError(str(e)) from None
+    def config_table(self) -> tuple[dict, Any]:
+        """The table it is written back as: ``species``, then the configuration's keys."""
+        return {"species": self.species}, self.cfg
 
 
 @dataclass(frozen=True)
@@ -147,24 +146,24 @@ class CoevolveConfig:
     noise: NoiseConfig = field(default_factory=NoiseConfig)  # sensor and motor noise
     critters: CritterPoolConfig = field(default_factory=CritterPoolConfig)
     layouts: LayoutPoolConfig = field(default_factory=LayoutPoolConfig)
-    pools: dict[str, Any] = field(default_factory=dict)  # more pools, by name
+    pools: dict[str, NamedPool] = field(default_factory=dict)  # more pools, by name
 
-    def named_pools(self) -> list[NamedPool]:
-        """Every pool of the run, in order (the order of tables, draws and ties)."""
-        return [NamedPool("critter", "critter", self.critters),
-                NamedPool("layout", "layout", self.layouts),
-                *(_named_pool(name, data) for name, data in self.pools.items())]
+    def named_pools(self) -> list[tuple[str, str, Any]]:
+        """Every pool of the run as ``(name, species, configuration)``, in order (the
+        order of tables, draws and schedule ties)."""
+        return [("critter", "critter", self.critters), ("layout", "layout", self.layouts),
+                *((name, p.species, p.cfg) for name, p in self.pools.items())]
 
     def __post_init__(self) -> None:
         for name in self.pools:
             if name in ("critter", "layout") or not name.isidentifier():
                 raise ValueError(f"pools.{name}: a pool's name is an identifier other than "
                                  "critter and layout (the pools of [critters], [layouts])")
-        for pool in self.named_pools()[2:]:
-            g, base = getattr(pool.cfg, "genome", None), self.layouts.genome
+        for name, _, pcfg in self.named_pools()[2:]:
+            g, base = getattr(pcfg, "genome", None), self.layouts.genome
             if g is not None and (g.arena, g.starts, g.random_starts) != (
                     base.arena, base.starts, base.random_starts):
-                raise ValueError(f"pools.{pool.name}.genome: arena, starts and random_starts "
+                raise ValueError(f"pools.{name}.genome: arena, starts and random_starts "
                                  "must be those of layouts.genome")
         if self.kind != "coevolve":
             raise ValueError(f"kind must be 'coevolve' here, got {self.kind!r}")

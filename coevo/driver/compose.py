@@ -21,16 +21,15 @@ from coevo.pools.species import SPECIES, Species
 def species_of(cfg: CoevolveConfig) -> list[Species]:
     """Every pool's species, in the run's pool order (:meth:`CoevolveConfig.named_pools`),
     each built from its pool configuration by its class in :data:`SPECIES`."""
-    return [SPECIES[p.species].of_pool(p.cfg, p.name) for p in cfg.named_pools()]
+    return [SPECIES[species].of_pool(pcfg, name) for name, species, pcfg in cfg.named_pools()]
 
 
 def build_pools(cfg: CoevolveConfig, species: list[Species],
                 rng: dict[str, np.random.Generator]) -> list[EncounterPool]:
     pools = []
-    for sp, named in zip(species, cfg.named_pools(), strict=True):
+    for sp, (_, _, pc) in zip(species, cfg.named_pools(), strict=True):
         if sp.role not in ROLES:
             raise ValueError(f"pool {sp.name}: role {sp.role!r} is not one of {ROLES}")
-        pc = named.cfg
         pools.append(EncounterPool(
             sp, pc, Pool(key=sp.key), Sampler(pc.sampling, pc.sampling_size),
             AGGREGATORS[pc.aggregate or cfg.aggregate], rng[f"{sp.name}_breed"],

@@ -21,7 +21,6 @@ import numpy as np
 from coevo.coevolution.encounters import ColumnRows
 from coevo.driver.encounters import EncounterEvaluator
 from coevo.driver.pool import EncounterPool
-from coevo.runs.checkpoint import PoolState, pack_driver
 
 
 def fitness_entropy(fitness: np.ndarray, bins: int = 100) -> float:
@@ -199,31 +198,23 @@ class Driver:
         return {p.name: p.births for p in self.pools}
 
     # -- checkpoints -------------------------------------------------------------------
-    def state(self) -> dict:
-        """Everything needed to continue exactly, as JSON-ready data: :meth:`pack` of
-        :meth:`snapshot`."""
-        return self.pack(self.snapshot())
-
     def snapshot(self) -> dict:
         """The state as it is now, cheaply (the main thread's part of a checkpoint): each
-        pool's :class:`PoolState` (copies, nothing packed); :meth:`pack` (the writer
-        thread's part) turns it into the checkpoint's JSON-ready data."""
+        pool's :class:`~coevo.pools.contract.PoolState` (copies), the counters and the
+        random streams' states; :func:`coevo.runs.checkpoint.pack_driver` (the writer
+        thread's part) makes it the checkpoint's JSON-ready data. Nothing in it changes as
+        the run goes on."""
         return {"epochs_done": self.epochs_done, "encounter_count": self.evaluator.count,
                 "sides": {p.name: p.state() for p in self.pools},
                 "rng": {k: r.bit_generator.state for k, r in self.rng.items()}}
 
-    @staticmethod
-    def pack(snapshot: dict) -> dict:
-        """A :meth:`snapshot` as JSON-ready data (:func:`~coevo.runs.checkpoint.pack_driver`)."""
-        return pack_driver(snapshot)
-
-    def load_state(self, state: dict) -> None:
-        """Continue from :meth:`state` (the packed form, or the nested lists of records and
-        fitness a checkpoint of an earlier version holds)."""
+    def load(self, snapshot: dict) -> None:
+        """Continue from a :meth:`snapshot` (a checkpoint's:
+        :func:`coevo.runs.checkpoint.unpack_driver`)."""
         for p in self.pools:
-            p.load(PoolState.unpack(state["sides"][p.name]))
-        self.epochs_done = int(state["epochs_done"])
-        self.evaluator.play.count = int(state["encounter_count"])
+            p.load(snapshot["sides"][p.name])
+        self.epochs_done = int(snapshot["epochs_done"])
+        self.evaluator.play.count = int(snapshot["encounter_count"])
         for k, r in self.rng.items():
-            r.bit_generator.state = state["rng"][k]
+            r.bit_generator.state = snapshot["rng"][k]
         self.evaluator.play.forget()

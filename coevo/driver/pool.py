@@ -20,11 +20,10 @@ from coevo.coevolution.sampling import Sampler
 from coevo.fastrng import pointers
 from coevo.pools import kernels
 from coevo.pools.aggregators import aggregate_1d
-from coevo.pools.contract import Asked, Told
+from coevo.pools.contract import Asked, PoolState, Told
 from coevo.pools.pool import Pool
 from coevo.pools.selection import REPLACEMENT
 from coevo.pools.species import Species
-from coevo.runs.checkpoint import PoolState
 
 
 @dataclass
@@ -255,7 +254,8 @@ class EncounterPool:
                          next_id=self.next_id, births=self.births)
 
     def load(self, st: PoolState) -> None:
-        """Continue from ``st`` (records decoded to lists: :meth:`PoolState.unpack`)."""
+        """Continue from ``st`` (records decoded to lists:
+        :func:`~coevo.runs.checkpoint.unpack_pool`)."""
         dec = self.species.decode
         self.pool = Pool(key=self.pool.key)
         self.store, self.slot_of = Records(), {}

@@ -4,7 +4,8 @@ A driver (:mod:`coevo.driver`) knows nothing of a pool's genome or rules: it ask
 ``n`` newborns (:meth:`AskTellPool.ask`), has an evaluator score them (against fixed cases,
 or against opponents drawn from other pools), and tells the pool what they scored and whom
 they met (:meth:`AskTellPool.tell`); the pool decides which newborns it admits and whom they
-replace. A pool's whole state is one :class:`~coevo.runs.checkpoint.PoolState`. A new pool
+replace. A pool's whole state is one :class:`PoolState` (its codec:
+:mod:`coevo.runs.checkpoint`). A new pool
 (a novelty archive, a MAP-Elites grid, a curriculum) is a class with these methods; see
 ``docs/driver.md``.
 """
@@ -45,6 +46,24 @@ class Told:
     survived: np.ndarray
 
 
+@dataclass
+class PoolState:
+    """Everything a pool of encounters needs to continue exactly: its members (genomes in
+    the species' encoded form, ids, fitness), their records of encounters as flat arrays
+    ``(lengths, opponents, scores)`` or, once decoded, as lists of ``(opponent, score)``,
+    its hall of fame, and its counters. A snapshot: nothing in it changes as the run goes
+    on (the pool gives copies). Its codec is :mod:`coevo.runs.checkpoint`."""
+
+    genomes: list
+    ids: list[int]
+    fitness: np.ndarray | list[float]
+    records: tuple | list  # (lengths, opponents, scores) arrays, or decoded lists
+    hof: list[dict] = field(default_factory=list)  # epoch, id, fitness
+    hof_genomes: list = field(default_factory=list)
+    next_id: int = 0
+    births: int = 0
+
+
 @runtime_checkable
 class AskTellPool(Protocol):
     """One named pool of a run. ``role`` is the side it plays in an encounter (``host``:
@@ -55,6 +74,12 @@ class AskTellPool(Protocol):
 
     def ask(self, n: int) -> Asked:
         """``n`` newborns to evaluate (none is in the pool yet)."""
+
+    def state(self) -> PoolState:
+        """A snapshot of the pool (copies)."""
+
+    def load(self, state: PoolState) -> None:
+        """Continue from ``state``."""
 
     def tell(self, asked: Asked, told: Told) -> tuple[list[int], np.ndarray]:
         """Admit and insert the newborns of ``asked`` given their results; returns, newborn

@@ -1,19 +1,20 @@
-"""The checkpoint codec of a pool: its state as one dataclass, and that state as JSON-ready
-data (exact little-endian arrays in base64), read back from this form or from the nested
-lists an earlier version wrote.
+"""The checkpoint codec: a pool's state (one dataclass,
+:class:`~coevo.pools.contract.PoolState`) as JSON-ready data (exact little-endian arrays in
+base64), and back, from this form or from the nested lists an earlier version wrote.
 
-A pool of the driver (:mod:`coevo.driver`) gives its state as a :class:`PoolState` (a
-cheap snapshot, genomes already encoded by the species) and takes one back; this module is
-the one place that turns it into a checkpoint's data and back (see ``docs/driver.md``).
+A pool of the driver (:mod:`coevo.driver`) gives its state as a ``PoolState`` (a cheap
+snapshot, genomes already encoded by its species) and loads one; this module is the one
+place that turns it into a checkpoint's data and back (see ``docs/driver.md``).
 """
 
 from __future__ import annotations
 
 import base64
-from dataclasses import dataclass, field
 from itertools import chain
 
 import numpy as np
+
+from coevo.pools.contract import PoolState
 
 
 def pack_array(a, dtype: str) -> str:
@@ -63,52 +64,42 @@ def unpack_records(data) -> tuple[list[list[tuple[int, float]]], list[list[float
     return records, values
 
 
-@dataclass
-class PoolState:
-    """Everything a pool of encounters needs to continue exactly: its members (genomes in
-    the species' encoded form, ids, fitness), their records of encounters as flat arrays
-    ``(lengths, opponents, scores)`` or, once decoded, as lists of ``(opponent, score)``,
-    its hall of fame, and its counters. A snapshot: nothing in it changes as the run goes
-    on (the caller passes copies)."""
+def pack_pool(st: PoolState) -> dict:
+    """A pool's state as the checkpoint's JSON-ready data: fitness and records as exact
+    arrays in base64 (not nested lists of decimal floats, which cost most of a checkpoint's
+    encoding); the genomes as the species encoded them."""
+    records = st.records
+    packed = pack_flat(*records) if isinstance(records, tuple) else pack_records(records)
+    return {"genomes": list(st.genomes), "ids": list(st.ids),
+            "fitness": pack_array(st.fitness, "<f8"), "records": packed,
+            "hof": [dict(h) for h in st.hof], "hof_genomes": list(st.hof_genomes),
+            "next_id": st.next_id, "births": st.births}
 
-    genomes: list
-    ids: list[int]
-    fitness: np.ndarray | list[float]
-    records: tuple | list  # (lengths, opponents, scores) arrays, or decoded lists
-    hof: list[dict] = field(default_factory=list)  # epoch, id, fitness
-    hof_genomes: list = field(default_factory=list)
-    next_id: int = 0
-    births: int = 0
 
-    def pack(self) -> dict:
-        """The checkpoint's JSON-ready data: fitness and records as exact arrays in base64
-        (not nested lists of decimal floats, which cost most of a checkpoint's encoding)."""
-        records = self.records
-        packed = (pack_flat(*records) if isinstance(records, tuple)
-                  else pack_records(records))
-        return {"genomes": list(self.genomes), "ids": list(self.ids),
-                "fitness": pack_array(self.fitness, "<f8"), "records": packed,
-                "hof": [dict(h) for h in self.hof], "hof_genomes": list(self.hof_genomes),
-                "next_id": self.next_id, "births": self.births}
-
-    @classmethod
-    def unpack(cls, data: dict) -> PoolState:
-        """:meth:`pack`'s data back (or the nested lists of records and fitness a checkpoint
-        of an earlier version holds); records as lists of ``(opponent, score)``."""
-        fitness = data["fitness"]
-        fitness = (unpack_array(fitness, "<f8").tolist() if isinstance(fitness, str)
-                   else [float(f) for f in fitness])
-        records, _ = unpack_records(data["records"])
-        return cls(genomes=list(data["genomes"]), ids=[int(i) for i in data["ids"]],
-                   fitness=fitness, records=records, hof=[dict(h) for h in data["hof"]],
-                   hof_genomes=list(data["hof_genomes"]), next_id=int(data["next_id"]),
-                   births=int(data["births"]))
+def unpack_pool(data: dict) -> PoolState:
+    """:func:`pack_pool`'s data back (or the nested lists of records and fitness a
+    checkpoint of an earlier version holds); records as lists of ``(opponent, score)``."""
+    fitness = data["fitness"]
+    fitness = (unpack_array(fitness, "<f8").tolist() if isinstance(fitness, str)
+               else [float(f) for f in fitness])
+    records, _ = unpack_records(data["records"])
+    return PoolState(genomes=list(data["genomes"]), ids=[int(i) for i in data["ids"]],
+                     fitness=fitness, records=records, hof=[dict(h) for h in data["hof"]],
+                     hof_genomes=list(data["hof_genomes"]), next_id=int(data["next_id"]),
+                     births=int(data["births"]))
 
 
 def pack_driver(snapshot: dict) -> dict:
     """A driver's snapshot (``{"sides": {name: PoolState}, ...}``) as JSON-ready data: each
-    pool's state packed, the rest (counters, random streams' states) as it is. The key
-    ``sides`` is the checkpoint format of the two-pool loop, kept so that old checkpoints
-    load and new ones look the same."""
-    return {**snapshot, "sides": {name: st.pack() if isinstance(st, PoolState) else st
+    pool's state packed (:func:`pack_pool`), the rest (counters, random streams' states) as
+    it is. The key ``sides`` is the two-pool loop's checkpoint format, kept so that its
+    checkpoints load and new ones read the same."""
+    return {**snapshot, "sides": {name: pack_pool(st) if isinstance(st, PoolState) else st
                                   for name, st in snapshot["sides"].items()}}
+
+
+def unpack_driver(data: dict) -> dict:
+    """:func:`pack_driver`'s data back as a snapshot a driver loads
+    (:meth:`~coevo.driver.driver.Driver.load`), from this version's checkpoint or an earlier
+    one."""
+    return {**data, "sides": {name: unpack_pool(st) for name, st in data["sides"].items()}}

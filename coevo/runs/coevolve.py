@@ -7,9 +7,10 @@ from collections.abc import Callable
 from pathlib import Path
 
 from coevo.coevolution.config import CoevolveConfig
+from coevo.compile_clock import compile_seconds
 from coevo.driver.compose import Coevolution
 from coevo.driver.driver import EpochLog
-from coevo.compile_clock import compile_seconds
+from coevo.runs.checkpoint import pack_driver, unpack_driver
 from coevo.runs.config import ConfigError, dump_toml, from_dict, to_dict
 from coevo.runs.folder import RunFolder, write_checkpoint
 from coevo.runs.io import OrderedWriter, read_json, write_json, write_text
@@ -69,7 +70,7 @@ class CoevolveRun:
         last = -1
         if ck.exists():
             state = read_json(ck)
-            self.loop.load_state(state["loop"])
+            self.loop.load(unpack_driver(state["loop"]))
             self.critter_steps = state["critter_steps"]
             self.elapsed = state["elapsed"]
             last = self.loop.epochs_done
@@ -110,7 +111,7 @@ class CoevolveRun:
                 write_part(out, tab, e, rows)
             for path, text in champions:
                 write_text(path, text)
-            write_checkpoint(checkpoint, {"loop": Coevolution.pack(snapshot),
+            write_checkpoint(checkpoint, {"loop": pack_driver(snapshot),
                                           "critter_steps": critter_steps, "elapsed": elapsed})
 
         self._writer.submit(write)

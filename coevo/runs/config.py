@@ -28,6 +28,15 @@ def _type_name(tp) -> str:
 def _convert(tp, value, where: str):
     """Check/convert one TOML value to the annotated type ``tp``."""
     origin = typing.get_origin(tp)
+    select = getattr(tp, "config_select", None)
+    if select is not None:  # a table whose class one of its keys chooses
+        if not isinstance(value, dict):
+            raise ConfigError(f"{where}: expected a table, got {type(value).__name__}")
+        try:
+            cls, rest, key = select(value)
+        except ValueError as e:
+            raise ConfigError(f"{where}: {e}") from None
+        return tp(value[key], from_dict(cls, rest, where))
     if dataclasses.is_dataclass(tp):
         if not isinstance(value, dict):
             raise ConfigError(f"{where}: expected a table, got {type(value).__name__}")
@@ -115,6 +124,10 @@ def from_dict(cls, data: dict, where: str):
 def to_dict(obj) -> dict:
     """A dataclass as TOML-ready nested dicts (tuples become lists)."""
     def conv(v):
+        table = getattr(v, "config_table", None)
+        if table is not None:  # see config_select in _convert
+            head, body = table()
+            return {**head, **conv(body)}
         if dataclasses.is_dataclass(v):
             return {f.name: conv(getattr(v, f.name)) for f in dataclasses.fields(v)}
         if isinstance(v, dict):

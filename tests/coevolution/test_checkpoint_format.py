@@ -13,15 +13,22 @@ from test_coevolution import EXP, TABLES, TINY, _logs_equal, run_engine, tiny_co
 
 from coevo.cli import main
 from coevo.driver.compose import Coevolution
-from coevo.runs.checkpoint import pack_array, pack_records, unpack_array, unpack_records
+from coevo.runs.checkpoint import (
+    pack_array,
+    pack_driver,
+    pack_records,
+    unpack_array,
+    unpack_driver,
+    unpack_records,
+)
 from coevo.runs.folder import write_checkpoint
 from coevo.runs.io import read_json
 from coevo.runs.tables import read_table
 
 
 def old_state(loop: Coevolution) -> dict:
-    """``Coevolution.state()`` as the previous version wrote it: nested lists of records
-    and a list of fitness values."""
+    """A checkpoint's loop state as the version before packed arrays wrote it: nested lists
+    of records and a list of fitness values."""
     def side_state(side) -> dict:
         enc = side.species.encode
         return {"genomes": [enc(g) for g in side.pool.genomes], "ids": list(side.pool.ids),
@@ -89,15 +96,15 @@ def test_state_is_packed_and_round_trips_exactly():
     cfg = tiny_config(epochs=4)
     first = Coevolution(cfg)
     first.step(), first.step()
-    state = through_json(first.state())
+    state = through_json(pack_driver(first.snapshot()))
     for name in ("critter", "layout"):
         side = state["sides"][name]
         assert isinstance(side["fitness"], str)
         assert set(side["records"]) == {"lengths", "opponents", "scores"}
     again = Coevolution(cfg)
-    again.load_state(state)
+    again.load(unpack_driver(state))
     assert_same_loops(first, again)
-    assert through_json(again.state()) == state
+    assert through_json(pack_driver(again.snapshot())) == state
 
 
 def test_a_previous_versions_state_loads_to_the_same_loop_and_continues_exactly():
@@ -106,8 +113,8 @@ def test_a_previous_versions_state_loads_to_the_same_loop_and_continues_exactly(
     first = Coevolution(cfg)
     logs = [first.step(), first.step()]
     new, old = Coevolution(cfg), Coevolution(cfg)
-    new.load_state(through_json(first.state()))
-    old.load_state(through_json(old_state(first)))
+    new.load(unpack_driver(through_json(pack_driver(first.snapshot()))))
+    old.load(unpack_driver(through_json(old_state(first))))
     assert_same_loops(first, old)
     assert_same_loops(new, old)
     while not old.done:
@@ -123,7 +130,7 @@ def test_a_run_folder_checkpointed_by_a_previous_version_resumes(tmp_path):
     ck = part / "checkpoint" / "state.json"
     state = read_json(ck)
     loop = Coevolution(tiny_config())  # the species are all load_state needs
-    loop.load_state(state["loop"])
+    loop.load(unpack_driver(state["loop"]))
     state["loop"] = old_state(loop)
     write_checkpoint(ck, state)
     assert isinstance(read_json(ck)["loop"]["sides"]["critter"]["records"], list)

@@ -15,10 +15,11 @@ import coevo
 from coevo.cli import main
 from coevo.coevolution.config import CoevolveConfig
 from coevo.coevolution.encounters import layout_score
+from coevo.coevolution.sampling import Sampler, parse_sampling
 from coevo.driver.compose import Coevolution
 from coevo.driver.driver import fitness_entropy
-from coevo.coevolution.sampling import Sampler, parse_sampling
 from coevo.pools.aggregators import AGGREGATORS
+from coevo.runs.checkpoint import pack_driver, unpack_driver
 from coevo.runs.coevolve import load_coevolve_config
 from coevo.runs.config import read_toml
 from coevo.runs.tables import read_table
@@ -171,9 +172,10 @@ def test_state_round_trip_continues_exactly():
     _, whole = run_engine(cfg)
     first = Coevolution(cfg)
     logs = [first.step(), first.step()]
-    state = json.loads(json.dumps(first.state()))  # through JSON, as a checkpoint is
+    # through JSON, as a checkpoint is
+    state = json.loads(json.dumps(pack_driver(first.snapshot())))
     again = Coevolution(cfg)
-    again.load_state(state)
+    again.load(unpack_driver(state))
     while not again.done:
         logs.append(again.step())
     _logs_equal(whole, logs)
@@ -184,10 +186,10 @@ def test_state_round_trip_needs_the_rng_restored():
     _, whole = run_engine(cfg)
     first = Coevolution(cfg)
     logs = [first.step(), first.step()]
-    state = json.loads(json.dumps(first.state()))
-    state["rng"] = Coevolution(cfg).state()["rng"]  # as if the RNG were not restored
+    state = json.loads(json.dumps(pack_driver(first.snapshot())))
+    state["rng"] = Coevolution(cfg).snapshot()["rng"]  # as if the RNG were not restored
     again = Coevolution(cfg)
-    again.load_state(state)
+    again.load(unpack_driver(state))
     while not again.done:
         logs.append(again.step())
     with pytest.raises(AssertionError):

@@ -12,11 +12,12 @@ import pytest
 
 from coevo.cli import main
 from coevo.coevolution.config import CoevolveConfig
+from coevo.coevolution.sampling import Sampler, shared_sample
 from coevo.driver.compose import Coevolution
 from coevo.driver.pool import EncounterPool as Side
-from coevo.coevolution.sampling import Sampler, shared_sample
 from coevo.layouts.validity import check_layout
 from coevo.pools import AGGREGATORS
+from coevo.runs.checkpoint import pack_driver, unpack_driver
 from coevo.runs.coevolve import load_coevolve_config
 from coevo.runs.config import read_toml
 from coevo.runs.tables import read_table
@@ -102,7 +103,7 @@ def test_random_starts_are_the_layouts_own_and_valid():
     assert len({(r.start_x, r.start_y) for r in enc.itertuples()}) > 10
     # the checkpoint keeps them
     again = Coevolution(cfg)
-    again.load_state(loop.state())
+    again.load(unpack_driver(pack_driver(loop.snapshot())))
     assert all(np.array_equal(a.starts, b.starts) for a, b in
                zip(again.sides[1].pool.genomes, lays.pool.genomes, strict=True))
 
