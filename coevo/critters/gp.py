@@ -269,6 +269,11 @@ class SteadyStateGP:
                                                                       self.cfg.cell)
         return res, score, aggregate_rows(self._aggregate, score)
 
+    def evaluate(self, programs: list[Program], first_id: int):
+        """``(trials, case scores, fitness)`` of ``programs`` on the run's fitness cases
+        (the evaluator of the single-pool driver: ``coevo.driver.fixed``)."""
+        return self._evaluate(programs, first_id)
+
     def step(self, limit: int | None = None) -> Births:
         """Evaluate the initial pool (first call) or breed, evaluate and insert one batch of
         ``batch_size`` (or fewer: ``limit``, so that a caller's log lands on round numbers)."""

@@ -36,7 +36,8 @@ class Asked:
 @dataclass
 class Told:
     """What the evaluation of :class:`Asked` newborns gave: newborn ``i`` met the opponents
-    ``opponents[i]`` (their record keys, see ``docs/driver.md``) and scored
+    ``opponents[i]`` (their record keys, see ``docs/driver.md``; fixed cases: the case
+    indices) and scored
     ``scores[i]`` against them (``(n, k)`` arrays, ``k`` encounters each); ``survived[i, j]``
     whether the host of that encounter ran to the step limit (what an admission rule such
     as the minimal criterion reads)."""
@@ -44,6 +45,8 @@ class Told:
     opponents: np.ndarray
     scores: np.ndarray
     survived: np.ndarray
+    #: what else the evaluator measured, for the pool's own rows (fixed cases: the trials)
+    detail: object = None
 
 
 @dataclass

@@ -12,7 +12,8 @@ import pandas as pd
 
 from coevo import limits
 from coevo.compile_clock import compile_seconds
-from coevo.critters.gp import Births, GPConfig, SteadyStateGP
+from coevo.critters.gp import Births, GPConfig
+from coevo.driver.fixed import single_pool
 from coevo.engine.trial import CAUSES
 from coevo.lang.program import Printer
 from coevo.runs.config import ConfigError, dump_toml, from_dict, to_dict
@@ -88,7 +89,8 @@ def resolve_cases(cfg: EvolveConfig, where: str) -> list[tuple[Course, tuple]]:
 
 
 class EvolveRun:
-    """Drives a :class:`SteadyStateGP` and keeps its run folder up to date.
+    """Drives a one-pool driver (a :class:`~coevo.critters.gp.SteadyStateGP` on fixed
+    cases: :mod:`coevo.driver.fixed`) and keeps its run folder up to date.
 
     Every ``summary_every`` individuals it writes the births since the last summary as one
     more part of the births table (``births.parquet/part-NNNNN.parquet``, as a coevolution
@@ -102,7 +104,9 @@ class EvolveRun:
     def __init__(self, cfg: EvolveConfig, folder: RunFolder, cases: list | None = None):
         self.cfg, self.folder = cfg, folder
         self.cases = resolve_cases(cfg, str(folder.config)) if cases is None else cases
-        self.gp = SteadyStateGP(cfg, [(c.segments, s) for c, s in self.cases], cfg.seed)
+        # the driver of one pool on fixed cases (coevo.driver.fixed), its pool the GP's
+        self.driver = single_pool(cfg, [(c.segments, s) for c, s in self.cases], cfg.seed)
+        self.gp = self.driver.pool.gp
         self._parts = 0  # births parts written (one per flush)
         self._pending: list[Births] = []  # batches since the last flush
         self.summary: list[dict] = []
@@ -237,9 +241,10 @@ class EvolveRun:
         batches = 0
         while not self.gp.done:
             t0, c0 = time.perf_counter(), compile_seconds()
-            # up to the next summary in one compiled call where the run allows it (the
-            # same births); batch by batch when asked to stop after a number of batches
-            step = self.gp.step if stop_after is not None else self.gp.step_many
+            # up to the next summary in the pool's compiled loop where the run allows it
+            # (the same births); batch by batch (ask, evaluate, tell) when asked to stop
+            # after a number of batches
+            step = self.driver.run_batch if stop_after is not None else self.driver.run_many
             b = step(limit=self._next_summary - self.gp.born)
             compiling = compile_seconds() - c0  # left out of the run's clock
             self.compile_seconds += compiling
