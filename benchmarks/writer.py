@@ -73,7 +73,11 @@ def main(argv=None) -> None:
         loop = run.loop
         if hasattr(loop, "snapshot"):  # the main thread snapshots, the writer packs
             snap = loop.snapshot()
-            best("pack", lambda: loop.pack(snap))
+            try:  # the codec in runs/ (trees with the driver); the loop's own before
+                from coevo.runs.checkpoint import pack_driver as pack
+            except ImportError:
+                pack = loop.pack
+            best("pack", lambda: pack(snap))
             main_part = loop.snapshot
         else:  # the main thread calls state(), the writer encodes it
             wall["pack"] = cpu["pack"] = 0.0

@@ -1,9 +1,12 @@
 """The species contract: what a genome must offer to live in a steady-state pool.
 
-A species knows its genomes (how to make, breed, key, describe and serialise them); the
-loops that use it (the single-pool GP, the two-pool coevolution) know nothing of the genome.
-A third pool or another genome is a new species, registered in :data:`SPECIES`, not an edit
-of a loop.
+A species knows its genomes (how to make, breed, key, describe and serialise them) and the
+role it plays in an encounter (``role``: ``host`` or ``parasite``); the driver that runs it
+(:mod:`coevo.driver`: the single-pool GP, the coevolution of any number of pools) knows
+nothing of the genome. A third pool of a known species is configuration only (a
+``[pools.NAME]`` table); another genome is a new species, registered in :data:`SPECIES`
+(built by its ``of_pool(cfg, name)``), with its pool configuration registered in
+``coevo.coevolution.config.POOL_CONFIGS``: not an edit of a loop (``docs/driver.md``).
 """
 
 from __future__ import annotations
@@ -21,9 +24,11 @@ G = TypeVar("G")
 
 @runtime_checkable
 class Species(Protocol[G]):
-    """One kind of individual. ``name`` is the pool's name in every table (``pool``)."""
+    """One kind of individual. ``name`` is the pool's name in every table (``pool``);
+    ``role`` the side it plays in an encounter."""
 
     name: str
+    role: str
 
     def key(self, genome: G) -> str:
         """Canonical text: two genomes with one key are the same individual."""
@@ -53,5 +58,5 @@ class Species(Protocol[G]):
         """``(file suffix, text)`` of a champion file that the project reads back."""
 
 
-#: name -> species class, built from its pool configuration.
+#: name -> species class, built from its pool configuration by ``of_pool(cfg, name)``.
 SPECIES: Registry = Registry("species")

@@ -179,15 +179,19 @@ class CoevolveKind:
     def memory(cfg: CoevolveConfig) -> tuple[int, str]:
         """Rough peak bytes: one epoch's table rows as Python dicts (about 1.2 KB per
         encounter, 1 KB plus the genome per birth), the encounters recorded on living
-        members (about 10 epochs' worth, two sides), twice while the checkpoint is written,
-        and the pools."""
-        c, lay = cfg.critters, cfg.layouts
-        births = c.epoch_births + lay.epoch_births
-        played = births * cfg.encounters
+        members (about 10 epochs' worth, both sides), twice while the checkpoint is written,
+        and the pools (every pool of the run)."""
+        c = cfg.critters
+        named = [p for _, _, p in cfg.named_pools()]
+        hosts = [hasattr(p, "variation") for p in named]  # critter pools (programs)
+        births = sum(p.epoch_births for p in named)
+        # a newborn meets ``encounters`` opponents of every pool of the other role
+        played = cfg.encounters * sum(
+            p.epoch_births * (hosts.count(not h)) for p, h in zip(named, hosts, strict=True))
         epoch = played * 1200 + births * (1000 + 6 * c.variation.max_size)
         records = 3 * 2 * played * min(cfg.epochs + 1, 10) * 110
-        pools = (c.pool_size * (40 * c.variation.max_size + 600)
-                 + lay.pool_size * (200 * lay.genome.max_segments + 2000))
+        pools = sum(p.pool_size * (40 * p.variation.max_size + 600) if hasattr(p, "variation")
+                    else p.pool_size * (200 * p.genome.max_segments + 2000) for p in named)
         return (BASELINE + epoch + records + pools,
                 "lower critters.pool_size, layouts.pool_size, births_per_epoch or encounters")
 
