@@ -214,7 +214,7 @@ class Driver:
         for p in self.pools:
             p.load(snapshot["sides"][p.name])
         self.epochs_done = int(snapshot["epochs_done"])
-        self.evaluator.play.count = int(snapshot["encounter_count"])
+        self.evaluator.count = int(snapshot["encounter_count"])
         for k, r in self.rng.items():
             r.bit_generator.state = snapshot["rng"][k]
-        self.evaluator.play.forget()
+        self.evaluator.forget()

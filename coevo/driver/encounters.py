@@ -68,6 +68,14 @@ class EncounterEvaluator:
         """Encounters played so far (the next encounter's number)."""
         return self.play.count
 
+    @count.setter
+    def count(self, n: int) -> None:
+        self.play.count = n
+
+    def forget(self) -> None:
+        """Drop what is cached of the pools' members (after a checkpoint is loaded)."""
+        self.play.forget()
+
     @staticmethod
     def opposing(pools: list[EncounterPool], me: EncounterPool) -> list[EncounterPool]:
         """The pools ``me`` meets: every pool of the other role, in pool order."""

@@ -12,9 +12,10 @@ import pytest
 from coevo.cli import main
 from coevo.driver.compose import Coevolution
 from coevo.driver.driver import EpochLog
+from coevo.pools.contract import AskTellPool
 from coevo.runs.checkpoint import pack_driver, unpack_driver
 from coevo.runs.coevolve import load_coevolve_config
-from coevo.runs.config import ConfigError, parse_toml
+from coevo.runs.config import ConfigError, dump_toml, parse_toml, to_dict
 from coevo.runs.tables import read_table
 
 THREE = """
@@ -131,6 +132,7 @@ def test_three_pools_resume_exactly():
     again.load(unpack_driver(state))
     while not again.done:
         again.step()
+    assert all(isinstance(p, AskTellPool) for p in again.pools)
     for a, b in zip(straight.pools, again.pools, strict=True):
         assert a.name == b.name and a.pool.ids == b.pool.ids
         assert np.array_equal(a.pool.fitness, b.pool.fitness)
@@ -156,3 +158,11 @@ def test_a_bad_pool_table_names_its_key(tmp_path):
     bad = THREE.replace("pool_size = 5", "pool_size = -5")
     with pytest.raises(ConfigError, match=r"pools\.hard"):
         load_coevolve_config(parse_toml(bad.encode(), "three"), "three")
+
+
+def test_the_written_config_reads_back_the_same(run_dir):
+    """``config.toml`` (what a resume reads) holds the third pool, its species included."""
+    cfg = load_coevolve_config(parse_toml(THREE.encode(), "three"), "three")
+    again = load_coevolve_config(parse_toml((run_dir / "config.toml").read_bytes(), "c"), "c")
+    assert again == cfg and again.pools["hard"].species == "layout"
+    assert dump_toml(to_dict(again)) == (run_dir / "config.toml").read_text()
