@@ -1,4 +1,5 @@
-"""Configuration of a host-parasite run: two pools, encounters, aggregate, virulence."""
+"""Configuration of a host-parasite run: its pools (two, or more: ``docs/driver.md``),
+encounters, aggregate, virulence."""
 
 from __future__ import annotations
 
@@ -33,10 +34,10 @@ def _check_meeting(cfg) -> None:
 
 @dataclass(frozen=True)
 class MeetingConfig:
-    """How a pool of a coevolution meets the other. ``births_per_epoch`` 0 means
-    ``pool_size``; the two pools' births per epoch set the ratio at which their batches
-    alternate. ``sampling`` names how this pool's newborns draw opponents from the other
-    pool (``sampling_size``: the tournament of the fitness-biased rule).
+    """How a pool of a coevolution meets the others. ``births_per_epoch`` 0 means
+    ``pool_size``; the pools' births per epoch set the ratio at which their batches
+    alternate. ``sampling`` names how this pool's newborns draw opponents from each pool of
+    the other role (``sampling_size``: the tournament of the fitness-biased rule).
 
     Remedies for a disengaged race (docs/coevolution.md, "Keeping the race engaged"), all off by
     default: ``aggregate`` overrides the run's aggregate for this pool (e.g. ``"regret"``
