@@ -4,6 +4,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+import numpy as np
+
 from coevo import limits
 from coevo.coevolution.sampling import parse_sampling
 from coevo.critters.config import CritterConfig
@@ -75,16 +77,41 @@ class LayoutPoolConfig(PoolConfig, MeetingConfig):
     says); ``genome`` holds the arena, the starts, the validity rules and the variation
     rates (see :class:`LayoutConfig`). With ``minimal_criterion`` (Brant and Stanley's MCC)
     a newborn layout is inserted only if some of the critters it met survived it and not
-    all did."""
+    all did. ``band = [lo, hi]`` (POET's admission band; empty: off) inserts a newborn
+    only if the share of the critters it met (its probe sample, ``encounters`` of them)
+    that survived it lies in ``[lo, hi]``; the layouts the critters outgrow are retired by
+    the replacement rule (``worst``: the one they beat most)."""
 
     pool_size: int = 100
     batch_size: int = 5
     minimal_criterion: bool = False
+    band: tuple[float, ...] = ()
     genome: LayoutConfig = field(default_factory=LayoutConfig)
 
     def __post_init__(self) -> None:
         super().__post_init__()
         _check_meeting(self)
+        if self.band:
+            if len(self.band) != 2 or not 0.0 <= self.band[0] <= self.band[1] <= 1.0:
+                raise ValueError(f"band must be [lo, hi] with 0 <= lo <= hi <= 1, got "
+                                 f"{list(self.band)}")
+            if self.minimal_criterion:
+                raise ValueError("band and minimal_criterion are two admission rules: "
+                                 "set one")
+
+    def admit(self, lived: np.ndarray) -> np.ndarray:
+        """Which newborns enter the pool, from ``lived`` ``(n, k)``: whether each critter
+        each newborn met survived it (all of them without an admission rule)."""
+        if self.band:
+            share = lived.mean(axis=1) if lived.shape[1] else np.zeros(len(lived))
+            return (share >= self.band[0]) & (share <= self.band[1])
+        if self.minimal_criterion:
+            return lived.any(axis=1) & ~lived.all(axis=1)
+        return np.ones(len(lived), dtype=np.bool_)
+
+    @property
+    def admits_all(self) -> bool:
+        return not (self.band or self.minimal_criterion)
 
 
 @dataclass(frozen=True)

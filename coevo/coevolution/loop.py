@@ -388,16 +388,17 @@ class Coevolution:
         # this side's fitness, so the order between the two does not matter
         self._credit_all(other, opp_ids, met, theirs)
         shared = self.shared_fitness(me) if sharing else None
-        mcc = getattr(me.cfg, "minimal_criterion", False)
+        admit = getattr(me.cfg, "admit", None)  # an admission rule (layouts')
+        if admit is not None and me.cfg.admits_all:
+            admit = None
         if self._agg[me.name].code == MEAN and k:  # the same bits, one compiled call
             fits = mean_rows(np.ascontiguousarray(mine.reshape(n, k)))
         else:
             fits = np.array([self._fitness_of(me, mine[i * k:(i + 1) * k])
                              for i in range(n)], dtype=np.float64)
         take = np.ones(n, dtype=np.bool_)
-        if mcc:  # a newborn that all its critters survived, or none, is not inserted
-            lived = survived.reshape(n, k)
-            take = lived.any(axis=1) & ~lived.all(axis=1)
+        if admit is not None:  # e.g. a newborn that all its critters survived, or none
+            take = admit(survived.reshape(n, k))
         slots = self._slots(me, fits, take, shared)
         replaced = []
         first_birth = me.births
@@ -411,7 +412,7 @@ class Coevolution:
             record = (opp_arr[i * k:(i + 1) * k], mine[i * k:(i + 1) * k])
             fit = float(fits[i])
             if not take[i]:
-                log.rejections[me.name]["minimal_criterion"] += 1
+                log.rejections[me.name]["band" if me.cfg.band else "minimal_criterion"] += 1
                 replaced.append(-1)
                 me.births += 1
                 continue

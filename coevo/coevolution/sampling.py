@@ -41,6 +41,18 @@ def sample_hall_of_fame(rng: np.random.Generator, fitness: np.ndarray, hof_size:
     return "hof", int(rng.integers(hof_size))
 
 
+@SAMPLING.register("buffer")
+def sample_buffer(rng: np.random.Generator, fitness: np.ndarray, hof_size: int,
+                  size: int) -> tuple[str, int]:
+    """A replay buffer's draw (Jiang et al.'s prioritised level replay, ACCEL): uniform over
+    the ``size`` fittest opponents (the buffer; ties to the lower slot). Mixed with
+    ``uniform`` it replays the buffer at the mix's weight: ``"buffer:0.5,uniform:0.5"``.
+    Over layouts whose aggregate is ``regret`` the buffer holds the high-regret ones."""
+    n = len(fitness)
+    top = np.argsort(-np.asarray(fitness), kind="stable")[:min(size, n)]
+    return "pool", int(top[int(rng.integers(len(top)))])
+
+
 #: Rosin and Belew's shared sampling chooses a batch's whole opponent set from the recorded
 #: scores (:func:`shared_sample`), so it is named here but not a per-draw rule.
 SHARED = "shared"

@@ -168,8 +168,15 @@ class GPSnapshot:
 class SteadyStateGP:
     """One steady-state GP run over fixed fitness cases; ``step()`` does one batch."""
 
-    def __init__(self, cfg: GPConfig, cases: Sequence, seed: int | np.random.SeedSequence):
+    def __init__(self, cfg: GPConfig, cases: Sequence, seed: int | np.random.SeedSequence,
+                 *, draw: int = 0, draw_rng: np.random.Generator | None = None):
+        """``draw`` > 0: each newborn (the initial pool included) is evaluated on ``draw``
+        of the ``cases`` drawn for it, uniformly with replacement, by ``draw_rng`` (its own
+        stream); 0: every newborn on every case."""
         self.cfg = cfg
+        if draw < 0 or (draw > 0) != (draw_rng is not None):
+            raise ValueError("draw > 0 needs its own draw_rng, and draw 0 none")
+        self.draw, self.rng_draw = int(draw), draw_rng
         self.species = CritterSpecies(cfg)
         self.cases = list(cases)
         self.n_cases = len(self.cases)
@@ -263,7 +270,11 @@ class SteadyStateGP:
         the paper's algorithm, and packing per call cost more than small trials); the
         programs are the individuals ``first_id, first_id + 1, ...`` (the noise's key)."""
         ids = np.arange(first_id, first_id + len(programs)) if self.cfg.noise.on else None
-        res, paper = self._prepared.run(programs, ids)
+        drawn = None
+        if self.draw:
+            drawn = self.rng_draw.integers(self.n_cases, size=(len(programs), self.draw))
+            self.last_drawn = drawn
+        res, paper = self._prepared.run(programs, ids, drawn)
         # the paper's score comes out of the compiled trials; any other rule is applied here
         score = paper if self._score.code == CODE_PAPER else score_of(self.cfg.score, res,
                                                                       self.cfg.cell)
@@ -309,7 +320,7 @@ class SteadyStateGP:
         c = self.cfg
         return (c.batch_size == 1 and not c.variation.mutation_rate > 0.0
                 and c.variation.max_size * max(len(self._pool), 1) <= _STORE_NODES
-                and self.n_cases == 1 and self._score.code == CODE_PAPER
+                and self.n_cases == 1 and not self.draw and self._score.code == CODE_PAPER
                 and self._aggregate.one_case_is_identity
                 and self._replace_code is not None
                 and SELECTION[c.selection].code is not None and len(self._pool) > 0)
@@ -424,8 +435,7 @@ class SteadyStateGP:
             "ids": list(pool.ids),
             "fitness": pool.fitness.tolist(),
             "case_score": [c.tolist() for c in self.case_score],
-            "rng": [r.bit_generator.state for r in
-                    (self.rng_init, self.rng_breed, self.rng_replace)],
+            "rng": [r.bit_generator.state for r in self._streams()],
         }, slots, _used_copy(store) if slots else None)
 
     def load_state(self, state: dict) -> None:
@@ -435,6 +445,10 @@ class SteadyStateGP:
                                   strict=True):
             self.pool.add(parse(text), int(ident), float(f), key=text)
         self.case_score = [np.asarray(c, dtype=np.float64) for c in state["case_score"]]
-        for r, s in zip((self.rng_init, self.rng_breed, self.rng_replace), state["rng"],
-                        strict=True):
+        for r, s in zip(self._streams(), state["rng"], strict=True):
             r.bit_generator.state = s
+
+    def _streams(self) -> tuple[np.random.Generator, ...]:
+        """The run's random streams, in the checkpoint's order."""
+        base = (self.rng_init, self.rng_breed, self.rng_replace)
+        return base if self.rng_draw is None else (*base, self.rng_draw)

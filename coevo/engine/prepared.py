@@ -85,11 +85,15 @@ class PreparedCases:
                                            np.ascontiguousarray(self.origin[t_case]))
         return t
 
-    def run(self, programs: Sequence[Program], ids=None) -> tuple[BatchResult, np.ndarray]:
+    def run(self, programs: Sequence[Program], ids=None, cases=None
+            ) -> tuple[BatchResult, np.ndarray]:
         """The :class:`BatchResult` that ``simulate_batch(programs, cases, step_limit=...,
         cell=..., program_keys=ids)`` gives, shape ``(len(programs), n_cases)``, and its
         paper scores. With noise, ``ids`` (default ``0 .. n - 1``) are the individuals'
-        identities: the trial of ``ids[p]`` on case ``c`` is keyed ``(ids[p], c, 0)``."""
+        identities: the trial of ``ids[p]`` on case ``c`` is keyed ``(ids[p], c, 0)``.
+
+        ``cases``, an ``(n, k)`` array of case indices, runs program ``p`` on the cases of
+        its row only (shape ``(n, k)``): each newborn on the cases drawn for it."""
         n = len(programs)
         if n == 1:
             cop, cia, cfa = programs[0].run_code
@@ -97,7 +101,22 @@ class PreparedCases:
             max_code = int(cop.shape[0])
         else:
             cop, cia, cfa, code_off, max_code = pack_programs(programs)
-        t_prog, t_course, t_pose, t_origin = self._task_arrays(n)
+        if cases is None:
+            t_prog, t_course, t_pose, t_origin = self._task_arrays(n)
+            t_case = None
+            width = self.n_cases
+        else:
+            t_case = np.ascontiguousarray(cases, dtype=np.int64)
+            if t_case.ndim != 2 or t_case.shape[0] != n:
+                raise ValueError(f"cases must be ({n}, k) case indices, got {t_case.shape}")
+            if t_case.size and not (0 <= t_case.min() and t_case.max() < self.n_cases):
+                raise ValueError(f"case indices must lie in [0, {self.n_cases})")
+            width = t_case.shape[1]
+            t_case = t_case.ravel()
+            t_prog = np.repeat(np.arange(n, dtype=np.int64), width)
+            t_course = np.ascontiguousarray(self.course[t_case])
+            t_pose = np.ascontiguousarray(self.pose[t_case])
+            t_origin = np.ascontiguousarray(self.origin[t_case])
         n_tasks = t_prog.shape[0]
         outs = (np.zeros(n_tasks, np.int64), np.zeros(n_tasks, np.int8),
                 np.zeros(n_tasks, np.float64), np.zeros(n_tasks, np.float64),
@@ -108,7 +127,8 @@ class PreparedCases:
             pid = np.arange(n) if ids is None else np.asarray(ids, dtype=np.int64)
             t_key = np.zeros((n_tasks, 3), np.uint64)
             t_key[:, 0] = pid.astype(np.uint64)[t_prog]
-            t_key[:, 1] = np.tile(np.arange(self.n_cases, dtype=np.uint64), n)
+            t_key[:, 1] = (np.tile(np.arange(self.n_cases, dtype=np.uint64), n)
+                           if t_case is None else t_case.astype(np.uint64))
             dyn = (*dyn[:2], t_key, *dyn[3:])
         args = (cop, cia, cfa, code_off, self.segs, self.seg_off, self.grid, t_prog, t_course,
                 t_pose, t_origin, self.step_limit, max_code, self.max_segs, ne.GRID_FROM, True,
@@ -119,7 +139,7 @@ class PreparedCases:
             ne.run_tasks_parallel(*args, nb.get_num_threads())
         score = trial_scores(outs[0], self.step_limit, outs[2], outs[3],
                              np.empty(n_tasks, np.float64))
-        shape = (n, self.n_cases)
+        shape = (n, width)
         res = BatchResult(*(o.reshape(shape) for o in outs[:6]), step_limit=self.step_limit,
                           cells=outs[6].reshape(shape))
         return res, score.reshape(shape)

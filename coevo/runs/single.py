@@ -4,13 +4,14 @@ from __future__ import annotations
 
 import time
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
 
 from coevo import limits
+from coevo.bench.bank import BANK_SIZE, bank_cases
 from coevo.compile_clock import compile_seconds
 from coevo.critters.gp import Births, GPConfig, SteadyStateGP
 from coevo.engine.trial import CAUSES
@@ -38,6 +39,47 @@ class CaseSpec:
     start: tuple[float, float, float] = (12.0, 0.984, 0.25)  # bilat-pool-1's single start
 
 
+#: how a run's fitness cases come from the train bank (``off``: the listed ``cases``)
+TRAIN_DRAWS = ("off", "per_run", "per_birth")
+
+
+@dataclass(frozen=True)
+class TrainConfig:
+    """Fitness cases drawn from the benchmark's train bank (:mod:`coevo.bench.bank`) instead
+    of the listed ``cases``: ``draw = "per_run"`` draws ``k`` distinct cases (course and
+    start) once, from the run's seed, and keeps them (the generalists study's fixed-many
+    arm); ``"per_birth"`` draws ``k`` for every newborn, the initial pool included
+    (randomised training: no two newborns need meet the same courses). ``bank``: how many
+    of the bank's courses to draw from (three starts each)."""
+
+    draw: str = "off"
+    k: int = 5
+    bank: int = BANK_SIZE
+
+    def __post_init__(self) -> None:
+        if self.draw not in TRAIN_DRAWS:
+            raise ValueError(f"train.draw must be one of {', '.join(TRAIN_DRAWS)}, not "
+                             f"{self.draw!r}")
+        if self.k < 1:
+            raise ValueError("train.k must be at least 1")
+        limits.check_max("train.k", self.k, limits.MAX_CASES)
+        if self.bank < 1:
+            raise ValueError("train.bank must be at least 1")
+        if self.draw == "per_run" and self.k > 3 * self.bank:
+            raise ValueError(f"train.k ({self.k}) is more than the bank's {3 * self.bank} "
+                             "cases")
+
+    @property
+    def on(self) -> bool:
+        return self.draw != "off"
+
+
+def case_stream(seed: int) -> np.random.Generator:
+    """The stream that draws a run's fitness cases from the train bank: the fourth child of
+    the run's ``SeedSequence`` (the GP's own three come first, unchanged)."""
+    return np.random.default_rng(np.random.SeedSequence(seed).spawn(4)[3])
+
+
 @dataclass(frozen=True)
 class EvolveConfig(GPConfig):
     """A named single-pool experiment: the GP settings plus its fitness cases and seed."""
@@ -47,6 +89,7 @@ class EvolveConfig(GPConfig):
     description: str = ""
     seed: int = 1
     cases: tuple[CaseSpec, ...] = (CaseSpec(),)
+    train: TrainConfig = field(default_factory=TrainConfig)
     summary_every: int = 1000
 
     def __post_init__(self) -> None:
@@ -75,6 +118,16 @@ def load_run(run_dir: str | Path) -> tuple[EvolveConfig, list]:
 
 
 def resolve_cases(cfg: EvolveConfig, where: str) -> list[tuple[Course, tuple]]:
+    """The run's fitness cases ``[(Course, start), ...]``: the listed ``cases``; with
+    ``train.draw = "per_run"`` the ``k`` drawn from the train bank by the run's seed; with
+    ``"per_birth"`` every case of the bank (each newborn draws ``k`` of them)."""
+    if cfg.train.on:
+        bank = [(bc.course, tuple(map(float, bc.course.starts[i])))
+                for bc, i in bank_cases(cfg.train.bank)]
+        if cfg.train.draw == "per_run":
+            pick = case_stream(cfg.seed).choice(len(bank), size=cfg.train.k, replace=False)
+            return [bank[int(j)] for j in pick]
+        return bank
     cache: dict[str, Course] = {}
     cases = []
     for i, spec in enumerate(cfg.cases):
@@ -102,7 +155,12 @@ class EvolveRun:
     def __init__(self, cfg: EvolveConfig, folder: RunFolder, cases: list | None = None):
         self.cfg, self.folder = cfg, folder
         self.cases = resolve_cases(cfg, str(folder.config)) if cases is None else cases
-        self.gp = SteadyStateGP(cfg, [(c.segments, s) for c, s in self.cases], cfg.seed)
+        per_birth = cfg.train.draw == "per_birth"
+        self.gp = SteadyStateGP(cfg, [(c.segments, s) for c, s in self.cases], cfg.seed,
+                                draw=cfg.train.k if per_birth else 0,
+                                draw_rng=case_stream(cfg.seed) if per_birth else None)
+        #: fitness cases per individual: the births table's case columns
+        self.n_case_columns = cfg.train.k if per_birth else len(self.cases)
         self._parts = 0  # births parts written (one per flush)
         self._pending: list[Births] = []  # batches since the last flush
         self.summary: list[dict] = []
@@ -209,7 +267,7 @@ class EvolveRun:
         part = part_path(self.folder.path, "births", self._parts)
         self._parts += 1
         summary = list(self.summary)
-        n_cases = len(self.cases)
+        n_cases = self.n_case_columns
         best = self.gp.member_text(self.gp.best_slot()) + "\n"
         state = {"gp": self.gp.snapshot(), "summary": summary,
                  "critter_steps": self.critter_steps, "elapsed": self.elapsed,
@@ -294,10 +352,11 @@ class EvolveKind:
         """Rough peak bytes: the births since the last summary (a row each, a program's
         text at half the size limit), held three times while a flush builds and writes its
         part, plus the pool and one batch's trials."""
-        row = 150 + 60 * len(cfg.cases) + 3 * cfg.variation.max_size + 60
+        n_cases = cfg.train.k if cfg.train.on else len(cfg.cases)
+        row = 150 + 60 * n_cases + 3 * cfg.variation.max_size + 60
         births = 3 * min(cfg.individuals, cfg.summary_every + cfg.batch_size) * row
         pool = cfg.pool_size * (40 * cfg.variation.max_size + 600)
-        batch = cfg.batch_size * len(cfg.cases) * 64 + 24 * (cfg.step_limit + 1)
+        batch = cfg.batch_size * n_cases * 64 + 24 * (cfg.step_limit + 1)
         return BASELINE + births + pool + batch, "lower individuals or pool_size"
 
     @staticmethod
