@@ -109,7 +109,7 @@ class PreparedCases:
             t_case = np.ascontiguousarray(cases, dtype=np.int64)
             if t_case.ndim != 2 or t_case.shape[0] != n:
                 raise ValueError(f"cases must be ({n}, k) case indices, got {t_case.shape}")
-            if t_case.size and not (0 <= t_case.min() and t_case.max() < self.n_cases):
+            if t_case.size and not (t_case.min() >= 0 and t_case.max() < self.n_cases):
                 raise ValueError(f"case indices must lie in [0, {self.n_cases})")
             width = t_case.shape[1]
             t_case = t_case.ravel()

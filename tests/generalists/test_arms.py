@@ -17,7 +17,6 @@ from coevo.lang.program import parse
 from coevo.runs.config import ConfigError
 from coevo.runs.single import case_stream, load_evolve_config, resolve_cases
 from coevo.world.course import course
-
 from tests.coevolution.test_remedies import config, run
 
 
