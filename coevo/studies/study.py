@@ -80,6 +80,9 @@ class Study:
     #: The screening study file this one confirms (as written), or "" (docs/benchmark.md:
     #: a confirmation runs on seeds its screening did not use).
     confirms: str = ""
+    #: ``(condition, experiment stem)`` of the named conditions bound to one experiment
+    #: (``base = "..."`` in ``[conditions.NAME]``): arms of a study that differ in kind.
+    bases: tuple[tuple[str, str], ...] = ()
 
     @property
     def grid_keys(self) -> tuple[str, ...]:
@@ -89,9 +92,22 @@ class Study:
         """The product of the experiments, the named conditions (``[conditions.NAME]``, if
         any) and the grid axes, in file order."""
         keys = self.grid_keys
-        named = self.named or (("", ()),)
+        bound = dict(self.bases)
+        free = tuple((n, ov) for n, ov in self.named if n not in bound)
+        named = free or (("", ()),)
         out = []
         for exp in self.experiments:
+            mine = tuple((n, ov) for n, ov in self.named if bound.get(n) == exp.stem)
+            if mine:  # conditions bound to this experiment (``base``), named alone
+                for cname, fixed in mine:
+                    for point in itertools.product(*(values for _, values in self.grid)):
+                        overrides = tuple(fixed) + tuple(zip(keys, point, strict=True))
+                        parts = [cname] + [f"{k}={_name_value(v)}" for k, v in
+                                           zip(keys, point, strict=True)]
+                        out.append(Condition(",".join(parts), exp, overrides))
+                continue
+            if bound and not free:  # every condition is another experiment's
+                continue
             for cname, fixed in named:
                 for point in itertools.product(*(values for _, values in self.grid)):
                     overrides = tuple(fixed) + tuple(zip(keys, point, strict=True))
@@ -338,6 +354,7 @@ def load_study(path: str | Path, *, _seen: frozenset[str] = frozenset()) -> Stud
         grid.append((key, tuple(values)))
 
     named = []
+    bases: list[tuple[str, str]] = []
     table = data.get("conditions", {})
     if not isinstance(table, dict):
         raise ConfigError(f"{where}: conditions: expected tables [conditions.NAME] of "
@@ -349,6 +366,13 @@ def load_study(path: str | Path, *, _seen: frozenset[str] = frozenset()) -> Stud
             raise ConfigError(f"{k}: a condition's name is letters, digits, . _ and -")
         if not isinstance(body, dict):
             raise ConfigError(f"{k}: expected a table of overrides, got {body!r}")
+        body = dict(body)
+        if "base" in body:
+            base = body.pop("base")
+            if not isinstance(base, str) or base.removesuffix(".toml") not in stems:
+                raise ConfigError(f"{k}.base: expected the name of one of the study's "
+                                  f"experiments ({', '.join(stems)}), got {base!r}")
+            bases.append((cname, base.removesuffix(".toml")))
         overrides = _keyed(body, f"conditions.{cname}", where)
         for key, value in overrides:
             _check_value(value, f"{k}.{key}")
@@ -367,7 +391,7 @@ def load_study(path: str | Path, *, _seen: frozenset[str] = frozenset()) -> Stud
                               f"screening study {confirms} that this study confirms (a "
                               f"confirmation runs on new seeds; {len(reused)} reused)")
     study = Study(where, name, description, experiments, seeds,
-                  tuple(sets), tuple(grid), retries, tuple(named), confirms)
+                  tuple(sets), tuple(grid), retries, tuple(named), confirms, tuple(bases))
     names = [c.name for c in study.conditions()]
     for n in names:
         if len(n) > MAX_CONDITION_NAME:
