@@ -1,0 +1,212 @@
+"""The generalists study's tables and figures (docs/generalists.md).
+
+    coevo sweep experiments/studies/generalists.toml --out DIR
+    python analysis/generalists.py DIR --out results/studies/generalists
+
+For every complete run of the study folder (any arm, either kind): every checkpoint's best
+critter scored on ``bench-v1/validation`` (the curve), the champion chosen among the last
+fifth of checkpoints on that split, and (``--split test``, the default) the champion scored
+once on ``bench-v1/test``. ``--split validation`` (a screening) reports the validation
+headline instead and never reads the test split.
+
+Writes ``headline.csv`` (one row per run: arm, seed, generalisation, survival,
+critter_trials, critter_steps, champion: the path of the run's champion program inside the
+output folder, and the champion's epoch, validation headline, worst family and seconds),
+``champions/<arm>/seed-<n>.lisp``, ``summary.{md,tex,csv}`` (per arm and per reference
+critter: median, IQR and bootstrap CI of the headline, median survival, per-family means,
+the worst family), ``tests.{md,tex,csv}`` (Mann-Whitney U, Holm over the family of every
+arm against ``randomised`` and against ``fixed``, A12), ``cost.{md,csv}`` (per arm:
+critter trials, critter-steps, compute and wall seconds), ``validation_curves.csv`` with
+``curves.{pdf,png}`` and ``headline.{pdf,png}``.
+"""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+import matplotlib as mpl
+import numpy as np
+import pandas as pd
+
+from coevo.analysis.plots import COLUMN_WIDTH, STYLE, apply_style, new_figure, save_figure
+from coevo.analysis.stats import compare, describe, write_tables
+from coevo.bench.critters import bench_critters
+from coevo.bench.generalists import champion, cost, split_scores, validation_curve
+from coevo.bench.splits import CURRENT, load_split
+from coevo.bench.studies import study_runs
+
+#: Reference critters reported as rows beside the arms.
+REFERENCES = ("wall-follower", "circler-0.05", "straight")
+#: The arms every other arm is tested against.
+BASELINES = ("randomised", "fixed")
+
+
+def measure(folder: Path, split: str) -> tuple[pd.DataFrame, pd.DataFrame]:
+    """``(runs, curves)``: one row per run (its champion, scores and cost) and one per
+    run and checkpoint (its validation headline)."""
+    val = load_split(f"{CURRENT}/validation")
+    wall = {}
+    manifest = folder / "manifest.csv"
+    if manifest.is_file():
+        m = pd.read_csv(manifest)
+        wall = dict(zip(m["run"], m["wall_seconds"], strict=True))
+    rows, curves = [], []
+    for arm, seed, path in study_runs(folder):
+        cv = validation_curve(path, val)
+        best = champion(cv)
+        curves.append(cv.drop(columns="program").assign(arm=arm, seed=seed))
+        rows.append({"arm": arm, "seed": seed, "champion_epoch": int(best["epoch"]),
+                     "validation": float(best["generalisation"]),
+                     "validation_survival": float(best["survival"]),
+                     "program": best["program"], **cost(path),
+                     "wall_seconds": wall.get(f"{arm}/seed-{seed}", np.nan)})
+    runs = pd.DataFrame(rows)
+    if split == "test":
+        scores = split_scores({f"{r.arm}/{r.seed}": r.program for r in runs.itertuples()},
+                              f"{CURRENT}/test")
+        keys = [f"{a}/{s}" for a, s in zip(runs["arm"], runs["seed"], strict=True)]
+        runs = pd.concat([runs, scores.loc[keys].reset_index(drop=True)], axis=1)
+    else:
+        runs["generalisation"] = runs["validation"]
+        runs["survival"] = runs["validation_survival"]
+    return runs, pd.concat(curves, ignore_index=True)
+
+
+def references(split: str) -> pd.DataFrame:
+    refs = {k: str(v) for k, v in bench_critters(random=0).items() if k in REFERENCES}
+    return split_scores(refs, f"{CURRENT}/{split}").reset_index(names="critter")
+
+
+def summary(runs: pd.DataFrame, refs: pd.DataFrame, seed: int) -> pd.DataFrame:
+    d = describe(runs, "generalisation", "arm", seed=seed)
+    fams = [c for c in runs.columns if c.startswith("family:")]
+    extra = []
+    for arm, g in runs.groupby("arm", sort=True):
+        means = g[fams].mean() if fams else pd.Series(dtype=float)
+        worst = means.idxmin() if len(means) else ""
+        extra.append({"arm": arm, "survival": float(g["survival"].median()),
+                      "worst family": worst.removeprefix("family:"),
+                      "worst": float(means.min()) if len(means) else np.nan,
+                      **{f.removeprefix("family:"): float(means[f]) for f in fams}})
+    out = d.merge(pd.DataFrame(extra), on="arm")
+    ref_rows = []
+    for r in refs.itertuples(index=False):
+        r = r._asdict()
+        ref_rows.append({"arm": f"({r['critter']})", "n": 1,
+                         "median": r["generalisation"], "survival": r["survival"],
+                         "worst family": r.get("worst_family", ""),
+                         "worst": r.get("worst", np.nan),
+                         **{f.removeprefix("family:"): r[f] for f in r
+                            if f.startswith("family:")}})
+    return pd.concat([out, pd.DataFrame(ref_rows)], ignore_index=True)
+
+
+def tests(runs: pd.DataFrame) -> pd.DataFrame:
+    arms = sorted(runs["arm"].unique())
+    pairs = []
+    for base in BASELINES:
+        if base in arms:
+            pairs += [(a, base) for a in arms if a != base and (base, a) not in pairs]
+    if not pairs:
+        return pd.DataFrame()
+    return compare(runs, "generalisation", "arm", pairs=pairs)
+
+
+def cost_table(runs: pd.DataFrame) -> pd.DataFrame:
+    g = runs.groupby("arm", sort=True)
+    return pd.DataFrame({"runs": g.size(), "critter_trials": g["critter_trials"].median(),
+                         "critter_steps": g["critter_steps"].median(),
+                         "compute_s": g["seconds"].median(),
+                         "wall_s": g["wall_seconds"].median()}).reset_index()
+
+
+def curve_table(curves: pd.DataFrame) -> pd.DataFrame:
+    g = curves.groupby(["arm", "epoch"])
+    return pd.DataFrame({"critter_trials": g["critter_trials"].median(),
+                         "median": g["generalisation"].median(),
+                         "q25": g["generalisation"].quantile(0.25),
+                         "q75": g["generalisation"].quantile(0.75),
+                         "n": g.size()}).reset_index()
+
+
+def _colors(arms: list[str]) -> dict[str, tuple]:
+    return {a: mpl.colormaps["tab10"](i % 10) for i, a in enumerate(arms)}
+
+
+def plot_curves(ax, cv: pd.DataFrame, colors: dict) -> None:
+    """Median and IQR over seeds of each checkpoint's validation headline, per arm,
+    against the critter trials spent."""
+    for arm, g in cv.groupby("arm", sort=True):
+        x = g["critter_trials"] / 1000.0
+        ax.plot(x, g["median"], color=colors[arm], linewidth=1.0, label=arm)
+        ax.fill_between(x, g["q25"], g["q75"], color=colors[arm], alpha=0.15, linewidth=0)
+    ax.set_xlabel("critter trials (thousands)", fontsize=STYLE["axes.labelsize"])
+    ax.set_ylabel("checkpoint's best on validation\n(generalisation)",
+                  fontsize=STYLE["axes.labelsize"])
+    ax.legend(fontsize=STYLE["legend.fontsize"], frameon=False, loc="upper left", ncol=2)
+
+
+def plot_headline(ax, runs: pd.DataFrame, refs: pd.DataFrame, split: str) -> None:
+    """Each run's champion headline by arm (median in red), references as dotted lines."""
+    arms = sorted(runs["arm"].unique())
+    rng = np.random.default_rng(0)  # jitter only
+    for i, a in enumerate(arms):
+        y = runs.loc[runs["arm"] == a, "generalisation"].to_numpy()
+        ax.scatter(i + rng.uniform(-0.15, 0.15, len(y)), y, s=6, color="black", zorder=3)
+        ax.hlines(np.median(y), i - 0.3, i + 0.3, color="tab:red", linewidth=1.5)
+    for r in refs.itertuples():
+        ax.axhline(r.generalisation, color="grey", linewidth=0.6, linestyle=":")
+        ax.text(len(arms) - 0.5, r.generalisation, r.critter, fontsize=5, va="bottom",
+                ha="right", color="grey")
+    ax.set_xticks(range(len(arms)), [a.replace("curriculum-", "curr.\n") for a in arms],
+                  fontsize=STYLE["xtick.labelsize"])
+    ax.set_ylabel(f"champion on {CURRENT}/{split}\n(generalisation)",
+                  fontsize=STYLE["axes.labelsize"])
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("study_dir")
+    ap.add_argument("--out", required=True)
+    ap.add_argument("--split", choices=("test", "validation"), default="test")
+    ap.add_argument("--seed", type=int, default=0, help="the bootstrap's seed")
+    a = ap.parse_args()
+    folder, out = Path(a.study_dir), Path(a.out)
+    out.mkdir(parents=True, exist_ok=True)
+    runs, curves = measure(folder, a.split)
+    paths = []
+    for r in runs.itertuples():
+        p = Path("champions") / r.arm / f"seed-{r.seed}.lisp"
+        (out / p).parent.mkdir(parents=True, exist_ok=True)
+        (out / p).write_text(f"; {r.arm} seed {r.seed}: champion chosen on validation "
+                             f"(checkpoint {r.champion_epoch})\n{r.program}\n")
+        paths.append(p.as_posix())
+    runs["champion"] = paths
+    first = ["arm", "seed", "generalisation", "survival", "critter_trials", "critter_steps",
+             "champion", "champion_epoch", "validation", "seconds", "wall_seconds"]
+    rest = [c for c in runs.columns if c not in first and c not in
+            ("program", "validation_survival")]
+    runs[first + rest].to_csv(out / "headline.csv", index=False)
+    refs = references(a.split)
+    write_tables(summary(runs, refs, a.seed), out / "summary")
+    t = tests(runs)
+    if len(t):
+        write_tables(t, out / "tests")
+    write_tables(cost_table(runs), out / "cost")
+    cv = curve_table(curves)
+    cv.to_csv(out / "validation_curves.csv", index=False)
+    colors = _colors(sorted(runs["arm"].unique()))
+    with mpl.rc_context(STYLE):
+        fig, axes = new_figure(COLUMN_WIDTH, 2.6)
+        plot_curves(axes[0, 0], cv, colors)
+        apply_style(axes[0, 0])
+        save_figure(fig, out / "curves")
+        fig, axes = new_figure(COLUMN_WIDTH, 2.6)
+        plot_headline(axes[0, 0], runs, refs, a.split)
+        apply_style(axes[0, 0])
+        save_figure(fig, out / "headline")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,106 @@
+"""The generalists study's measures (docs/generalists.md): for every run of any arm, its
+checkpoints (the best critter at each of its epochs), their cost in critter trials, the
+champion chosen on the validation split and its scores on the test split.
+
+Every arm is measured the same way, whatever its kind: a coevolution's checkpoints are its
+epochs' critter champions; a single-pool run's are the best programs its summary table
+keeps every ``summary_every`` individuals (the shipped arms keep 41, as a 40-epoch race
+does). The candidates for a run's champion are its last fifth of checkpoints (at least
+one); the one with the best validation headline (ties: the later) is the champion, and only
+it is scored on the test split.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import pandas as pd
+
+from coevo.bench.evaluate import evaluate_bench
+from coevo.bench.splits import CURRENT, BenchCourse, load_split
+from coevo.lang.program import parse
+from coevo.runs.folder import RunFolder
+from coevo.runs.io import read_json
+from coevo.runs.replay import read_program
+from coevo.runs.tables import read_table
+
+#: Share of a run's last checkpoints whose critters are candidates for its champion.
+LAST_SHARE = 0.2
+
+
+def checkpoints(folder: str | Path) -> pd.DataFrame:
+    """One row per checkpoint: ``epoch`` (0, 1, ...), ``critter_trials`` spent by then,
+    ``program`` (text) of its best critter. Columns in that order."""
+    run = RunFolder(folder)
+    info = read_json(run.run_json)
+    if info["kind"] == "coevolve":
+        files = run.champion_files("critter")
+        ep = read_table(run.path, "epochs")
+        births = ep.pivot_table(index="epoch", columns="pool", values="births",
+                                aggfunc="first")
+        k = int(run.read_config()["encounters"])
+        rows = [{"epoch": int(e),
+                 "critter_trials": int(births.loc[e].sum()) * k,
+                 "program": str(read_program(files[e]))} for e in sorted(files)]
+    else:
+        cfg = run.read_config()
+        train = cfg.get("train", {})
+        per = int(train.get("k", 5)) if train.get("draw", "off") != "off" \
+            else len(cfg.get("cases", [None]))
+        summ = read_table(run.path, "summary")
+        rows = [{"epoch": i, "critter_trials": int(r.individuals) * per,
+                 "program": r.best_program} for i, r in enumerate(summ.itertuples())]
+    return pd.DataFrame(rows, columns=["epoch", "critter_trials", "program"])
+
+
+def cost(folder: str | Path) -> dict:
+    """``critter_trials``, ``critter_steps`` and ``seconds`` (compute, compile left out) of
+    a complete run."""
+    run = RunFolder(folder)
+    info = read_json(run.run_json)
+    last = checkpoints(folder)["critter_trials"].iloc[-1]
+    steps = info.get("critter_steps", info.get("steps"))
+    return {"critter_trials": int(last), "critter_steps": int(steps),
+            "seconds": float(info.get("compute_seconds", info.get("seconds", math.nan)))}
+
+
+def _scores(programs: list[str], courses: list[BenchCourse]) -> pd.DataFrame:
+    """Headline and survival of each distinct program on ``courses``."""
+    distinct = list(dict.fromkeys(programs))
+    ev = evaluate_bench({f"p{i}": parse(t) for i, t in enumerate(distinct)}, courses)
+    rows = {t: ev.headlines[f"p{i}"] for i, t in enumerate(distinct)}
+    return pd.DataFrame([{"generalisation": rows[t]["generalisation"],
+                          "survival": rows[t]["survival"]} for t in programs])
+
+
+def validation_curve(folder: str | Path, courses: list[BenchCourse] | None = None
+                     ) -> pd.DataFrame:
+    """:func:`checkpoints` with each one's ``generalisation`` and ``survival`` on the
+    validation split (``courses``: its courses, loaded once by the caller)."""
+    cp = checkpoints(folder)
+    courses = load_split(f"{CURRENT}/validation") if courses is None else courses
+    return pd.concat([cp, _scores(cp["program"].tolist(), courses)], axis=1)
+
+
+def champion(curve: pd.DataFrame, last: float = LAST_SHARE) -> pd.Series:
+    """The row of ``curve`` (:func:`validation_curve`) that is the run's champion: the best
+    validation headline among the last ``last`` share of checkpoints, the later on ties."""
+    k = max(1, math.ceil(last * len(curve)))
+    tail = curve.iloc[-k:]
+    return tail.loc[tail.iloc[::-1]["generalisation"].idxmax()]
+
+
+def split_scores(programs: dict[str, str], split: str = f"{CURRENT}/test") -> pd.DataFrame:
+    """Per program (by key): ``generalisation``, ``survival``, ``worst_family`` and its
+    mean, and one ``family:<name>`` column per family, on ``split``."""
+    ev = evaluate_bench({k: parse(t) for k, t in programs.items()}, split)
+    rows = []
+    for key, h in ev.headlines.items():
+        w = h["worst_family"]
+        rows.append({"key": key, "generalisation": h["generalisation"],
+                     "survival": h["survival"], "worst_family": w,
+                     "worst": h["families"][w]["generalisation"],
+                     **{f"family:{f}": v["generalisation"] for f, v in
+                        h["families"].items()}})
+    return pd.DataFrame(rows).set_index("key")
