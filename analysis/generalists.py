@@ -1,7 +1,7 @@
 """The generalists study's tables and figures (docs/generalists.md).
 
     coevo sweep experiments/studies/generalists.toml --out DIR
-    python analysis/generalists.py DIR --out results/studies/generalists
+    python analysis/generalists.py DIR [DIR ...] --out results/studies/generalists
 
 For every complete run of the study folder (any arm, either kind): every checkpoint's best
 critter scored on ``bench-v1/validation`` (the curve), the champion chosen among the last
@@ -42,17 +42,21 @@ REFERENCES = ("wall-follower", "circler-0.05", "straight")
 BASELINES = ("randomised", "fixed")
 
 
-def measure(folder: Path, split: str) -> tuple[pd.DataFrame, pd.DataFrame]:
-    """``(runs, curves)``: one row per run (its champion, scores and cost) and one per
-    run and checkpoint (its validation headline)."""
+def measure(folders: list[Path], split: str) -> tuple[pd.DataFrame, pd.DataFrame]:
+    """``(runs, curves)``: one row per run of the study folders (its champion, scores and
+    cost) and one per run and checkpoint (its validation headline)."""
     val = load_split(f"{CURRENT}/validation")
-    wall = {}
-    manifest = folder / "manifest.csv"
-    if manifest.is_file():
-        m = pd.read_csv(manifest)
-        wall = dict(zip(m["run"], m["wall_seconds"], strict=True))
+    wall, found = {}, []
+    for folder in folders:
+        manifest = folder / "manifest.csv"
+        if manifest.is_file():
+            m = pd.read_csv(manifest)
+            wall.update(zip(m["run"], m["wall_seconds"], strict=True))
+        found += study_runs(folder)
+    if len({(a, s) for a, s, _ in found}) != len(found):
+        raise SystemExit("two study folders hold the same arm and seed")
     rows, curves = [], []
-    for arm, seed, path in study_runs(folder):
+    for arm, seed, path in found:
         cv = validation_curve(path, val)
         best = champion(cv)
         curves.append(cv.drop(columns="program").assign(arm=arm, seed=seed))
@@ -167,14 +171,14 @@ def plot_headline(ax, runs: pd.DataFrame, refs: pd.DataFrame, split: str) -> Non
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    ap.add_argument("study_dir")
+    ap.add_argument("study_dir", nargs="+", help="study folders (their arms are pooled)")
     ap.add_argument("--out", required=True)
     ap.add_argument("--split", choices=("test", "validation"), default="test")
     ap.add_argument("--seed", type=int, default=0, help="the bootstrap's seed")
     a = ap.parse_args()
-    folder, out = Path(a.study_dir), Path(a.out)
+    out = Path(a.out)
     out.mkdir(parents=True, exist_ok=True)
-    runs, curves = measure(folder, a.split)
+    runs, curves = measure([Path(d) for d in a.study_dir], a.split)
     paths = []
     for r in runs.itertuples():
         p = Path("champions") / r.arm / f"seed-{r.seed}.lisp"

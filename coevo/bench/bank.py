@@ -83,7 +83,8 @@ def load_bank(size: int = BANK_SIZE) -> list[BenchCourse]:
     return [bank_course(f, i) for f, i in bank_plan(size)]
 
 
-def bank_cases(size: int = BANK_SIZE) -> list[tuple[BenchCourse, int]]:
-    """Every ``(course, start index)`` of the bank, course by course: the cases that
-    training draws from."""
-    return [(bc, s) for bc in load_bank(size) for s in range(len(bc.course.starts))]
+def bank_cases(size: int = BANK_SIZE) -> list[tuple[Course, tuple[float, float, float]]]:
+    """Every ``(course, start)`` of the bank, course by course: the cases that training
+    draws from (the default ``train.source`` of a single-pool run)."""
+    return [(bc.course, tuple(map(float, bc.course.starts[s]))) for bc in load_bank(size)
+            for s in range(len(bc.course.starts))]

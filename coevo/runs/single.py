@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import importlib
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -11,7 +12,6 @@ import numpy as np
 import pandas as pd
 
 from coevo import limits
-from coevo.bench.bank import BANK_SIZE, bank_cases
 from coevo.compile_clock import compile_seconds
 from coevo.critters.gp import Births, GPConfig, SteadyStateGP
 from coevo.engine.trial import CAUSES
@@ -45,7 +45,8 @@ TRAIN_DRAWS = ("off", "per_run", "per_birth")
 
 @dataclass(frozen=True)
 class TrainConfig:
-    """Fitness cases drawn from the benchmark's train bank (:mod:`coevo.bench.bank`) instead
+    """Fitness cases drawn from a bank of cases (the benchmark's train bank,
+    :mod:`coevo.bench.bank`, unless ``source`` names another) instead
     of the listed ``cases``: ``draw = "per_run"`` draws ``k`` distinct cases (course and
     start) once, from the run's seed, and keeps them (the generalists study's fixed-many
     arm); ``"per_birth"`` draws ``k`` for every newborn, the initial pool included
@@ -54,7 +55,11 @@ class TrainConfig:
 
     draw: str = "off"
     k: int = 5
-    bank: int = BANK_SIZE
+    bank: int = 192
+    #: ``module:function`` giving the bank's cases, ``function(bank)`` -> ``[(Course,
+    #: start), ...]``; the benchmark's train bank by default (it lives above this layer, so
+    #: it is named, not imported: a source of your own plugs in the same way)
+    source: str = "coevo.bench.bank:bank_cases"
 
     def __post_init__(self) -> None:
         if self.draw not in TRAIN_DRAWS:
@@ -65,9 +70,6 @@ class TrainConfig:
         limits.check_max("train.k", self.k, limits.MAX_CASES)
         if self.bank < 1:
             raise ValueError("train.bank must be at least 1")
-        if self.draw == "per_run" and self.k > 3 * self.bank:
-            raise ValueError(f"train.k ({self.k}) is more than the bank's {3 * self.bank} "
-                             "cases")
 
     @property
     def on(self) -> bool:
@@ -117,13 +119,27 @@ def load_run(run_dir: str | Path) -> tuple[EvolveConfig, list]:
     return load_evolve_config(folder.read_config(), str(folder.config))
 
 
+def train_bank(train: TrainConfig, where: str) -> list[tuple[Course, tuple]]:
+    """The cases of ``train.source`` (``module:function``) for ``train.bank`` courses."""
+    mod, _, fn = train.source.partition(":")
+    try:
+        source = getattr(importlib.import_module(mod), fn)
+    except (ImportError, AttributeError, ValueError):
+        raise ConfigError(f"{where}: train.source: cannot load {train.source!r} (expected "
+                          "'module:function')") from None
+    cases = list(source(train.bank))
+    if train.draw == "per_run" and train.k > len(cases):
+        raise ConfigError(f"{where}: train.k: {train.k} distinct cases asked of a bank of "
+                          f"{len(cases)}")
+    return cases
+
+
 def resolve_cases(cfg: EvolveConfig, where: str) -> list[tuple[Course, tuple]]:
     """The run's fitness cases ``[(Course, start), ...]``: the listed ``cases``; with
     ``train.draw = "per_run"`` the ``k`` drawn from the train bank by the run's seed; with
     ``"per_birth"`` every case of the bank (each newborn draws ``k`` of them)."""
     if cfg.train.on:
-        bank = [(bc.course, tuple(map(float, bc.course.starts[i])))
-                for bc, i in bank_cases(cfg.train.bank)]
+        bank = train_bank(cfg.train, where)
         if cfg.train.draw == "per_run":
             pick = case_stream(cfg.seed).choice(len(bank), size=cfg.train.k, replace=False)
             return [bank[int(j)] for j in pick]

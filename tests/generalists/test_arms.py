@@ -87,6 +87,10 @@ def test_fixed_many_draws_one_fixed_set_per_seed():
 def test_train_options_are_checked():
     with pytest.raises(ConfigError, match="train.draw"):
         load_evolve_config(_evolve("sometimes"), "x.toml")
+    with pytest.raises(ConfigError, match="x.toml: train.source"):
+        load_evolve_config({**_evolve("per_birth"), "train": {"draw": "per_birth",
+                                                              "source": "no.such:bank"}},
+                           "x.toml")
     with pytest.raises(ConfigError, match="train.k"):
         load_evolve_config({**_evolve("per_run"), "train": {"draw": "per_run", "k": 0}},
                            "x.toml")
