@@ -23,17 +23,19 @@ from coevo.pools.selection import REPLACEMENT
 
 
 class FixedCases:
-    """The evaluator of a single pool: every newborn on the run's fixed fitness cases (the
-    cases, packed once, are the GP's)."""
+    """The evaluator of a single pool: every newborn on the run's fitness cases (the cases,
+    packed once, are the GP's: all of them, or ``draw`` of them drawn for each newborn)."""
 
     def __init__(self, gp: SteadyStateGP):
         self.gp = gp
 
     def evaluate(self, pools, me, asked: Asked, log=None) -> Told:
-        res, case_score, _ = self.gp.evaluate(asked.genomes, asked.ids[0])
+        gp = self.gp
+        res, case_score, _ = gp.evaluate(asked.genomes, asked.ids[0])
         n, c = case_score.shape
-        return Told(np.tile(np.arange(c, dtype=np.int64), (n, 1)), case_score,
-                    res.steps == self.gp.cfg.step_limit, detail=res)
+        cases = (np.asarray(gp.last_drawn, dtype=np.int64) if gp.draw  # drawn per newborn
+                 else np.tile(np.arange(c, dtype=np.int64), (n, 1)))
+        return Told(cases, case_score, res.steps == gp.cfg.step_limit, detail=res)
 
 
 class GPPool:
@@ -138,7 +140,9 @@ class SinglePool:
         return self.pool.run_many(limit)
 
 
-def single_pool(cfg: GPConfig, cases, seed) -> SinglePool:
-    """The paper's run: one GP pool (``cfg``) on ``cases`` (``[(segments, start)]``)."""
-    gp = SteadyStateGP(cfg, cases, seed)
+def single_pool(cfg: GPConfig, cases, seed, **draws) -> SinglePool:
+    """The paper's run: one GP pool (``cfg``) on ``cases`` (``[(segments, start)]``);
+    ``draws``: how each newborn draws its cases from them (``draw``, ``draw_rng``:
+    :class:`SteadyStateGP`)."""
+    gp = SteadyStateGP(cfg, cases, seed, **draws)
     return SinglePool(GPPool(gp), FixedCases(gp))

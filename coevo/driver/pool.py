@@ -176,15 +176,20 @@ class EncounterPool:
         return Asked(ids, kids, parents, rej)
 
     def admit(self, told: Told) -> np.ndarray:
-        """Which newborns enter the pool (a bool per newborn). With ``minimal_criterion``
-        (Brant and Stanley's MCC, a layout pool's option) a newborn that all the critters
-        it met survived, or none, is not admitted; otherwise every newborn is."""
+        """Which newborns enter the pool (a bool per newborn): the admission rule of the
+        pool's configuration (``cfg.admit`` of whether each critter a newborn met survived
+        it: a layout pool's ``band`` or ``minimal_criterion``); every newborn without
+        one."""
         n = len(told.scores)
-        take = np.ones(n, dtype=np.bool_)
-        if getattr(self.cfg, "minimal_criterion", False):
-            lived = told.survived.reshape(n, -1)
-            take = lived.any(axis=1) & ~lived.all(axis=1)
-        return take
+        admit = getattr(self.cfg, "admit", None)
+        if admit is None or self.cfg.admits_all:
+            return np.ones(n, dtype=np.bool_)
+        return admit(told.survived.reshape(n, -1))
+
+    @property
+    def refusal(self) -> str:
+        """The rejections' reason of a newborn :meth:`admit` refuses."""
+        return "band" if getattr(self.cfg, "band", ()) else "minimal_criterion"
 
     def tell(self, asked: Asked, told: Told) -> tuple[list[int], np.ndarray]:
         """Admit (:meth:`admit`) and insert the newborns of ``asked``: each replaces the
@@ -207,7 +212,7 @@ class EncounterPool:
         replaced = []
         for i in range(n):
             if not take[i]:
-                asked.rejections["minimal_criterion"] += 1
+                asked.rejections[self.refusal] += 1
                 replaced.append(-1)
                 self.births += 1
                 continue

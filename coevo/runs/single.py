@@ -2,9 +2,10 @@
 
 from __future__ import annotations
 
+import importlib
 import time
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
@@ -39,6 +40,49 @@ class CaseSpec:
     start: tuple[float, float, float] = (12.0, 0.984, 0.25)  # bilat-pool-1's single start
 
 
+#: how a run's fitness cases come from the train bank (``off``: the listed ``cases``)
+TRAIN_DRAWS = ("off", "per_run", "per_birth")
+
+
+@dataclass(frozen=True)
+class TrainConfig:
+    """Fitness cases drawn from a bank of cases (the benchmark's train bank,
+    :mod:`coevo.bench.bank`, unless ``source`` names another) instead
+    of the listed ``cases``: ``draw = "per_run"`` draws ``k`` distinct cases (course and
+    start) once, from the run's seed, and keeps them (the generalists study's fixed-many
+    arm); ``"per_birth"`` draws ``k`` for every newborn, the initial pool included
+    (randomised training: no two newborns need meet the same courses). ``bank``: how many
+    of the bank's courses to draw from (three starts each)."""
+
+    draw: str = "off"
+    k: int = 5
+    bank: int = 192
+    #: ``module:function`` giving the bank's cases, ``function(bank)`` -> ``[(Course,
+    #: start), ...]``; the benchmark's train bank by default (it lives above this layer, so
+    #: it is named, not imported: a source of your own plugs in the same way)
+    source: str = "coevo.bench.bank:bank_cases"
+
+    def __post_init__(self) -> None:
+        if self.draw not in TRAIN_DRAWS:
+            raise ValueError(f"train.draw must be one of {', '.join(TRAIN_DRAWS)}, not "
+                             f"{self.draw!r}")
+        if self.k < 1:
+            raise ValueError("train.k must be at least 1")
+        limits.check_max("train.k", self.k, limits.MAX_CASES)
+        if self.bank < 1:
+            raise ValueError("train.bank must be at least 1")
+
+    @property
+    def on(self) -> bool:
+        return self.draw != "off"
+
+
+def case_stream(seed: int) -> np.random.Generator:
+    """The stream that draws a run's fitness cases from the train bank: the fourth child of
+    the run's ``SeedSequence`` (the GP's own three come first, unchanged)."""
+    return np.random.default_rng(np.random.SeedSequence(seed).spawn(4)[3])
+
+
 @dataclass(frozen=True)
 class EvolveConfig(GPConfig):
     """A named single-pool experiment: the GP settings plus its fitness cases and seed."""
@@ -48,6 +92,7 @@ class EvolveConfig(GPConfig):
     description: str = ""
     seed: int = 1
     cases: tuple[CaseSpec, ...] = (CaseSpec(),)
+    train: TrainConfig = field(default_factory=TrainConfig)
     summary_every: int = 1000
 
     def __post_init__(self) -> None:
@@ -75,7 +120,31 @@ def load_run(run_dir: str | Path) -> tuple[EvolveConfig, list]:
     return load_evolve_config(folder.read_config(), str(folder.config))
 
 
+def train_bank(train: TrainConfig, where: str) -> list[tuple[Course, tuple]]:
+    """The cases of ``train.source`` (``module:function``) for ``train.bank`` courses."""
+    mod, _, fn = train.source.partition(":")
+    try:
+        source = getattr(importlib.import_module(mod), fn)
+    except (ImportError, AttributeError, ValueError):
+        raise ConfigError(f"{where}: train.source: cannot load {train.source!r} (expected "
+                          "'module:function')") from None
+    cases = list(source(train.bank))
+    if train.draw == "per_run" and train.k > len(cases):
+        raise ConfigError(f"{where}: train.k: {train.k} distinct cases asked of a bank of "
+                          f"{len(cases)}")
+    return cases
+
+
 def resolve_cases(cfg: EvolveConfig, where: str) -> list[tuple[Course, tuple]]:
+    """The run's fitness cases ``[(Course, start), ...]``: the listed ``cases``; with
+    ``train.draw = "per_run"`` the ``k`` drawn from the train bank by the run's seed; with
+    ``"per_birth"`` every case of the bank (each newborn draws ``k`` of them)."""
+    if cfg.train.on:
+        bank = train_bank(cfg.train, where)
+        if cfg.train.draw == "per_run":
+            pick = case_stream(cfg.seed).choice(len(bank), size=cfg.train.k, replace=False)
+            return [bank[int(j)] for j in pick]
+        return bank
     cache: dict[str, Course] = {}
     cases = []
     for i, spec in enumerate(cfg.cases):
@@ -104,9 +173,14 @@ class EvolveRun:
     def __init__(self, cfg: EvolveConfig, folder: RunFolder, cases: list | None = None):
         self.cfg, self.folder = cfg, folder
         self.cases = resolve_cases(cfg, str(folder.config)) if cases is None else cases
+        per_birth = cfg.train.draw == "per_birth"
         # the driver of one pool on fixed cases (coevo.driver.fixed), its pool the GP's
-        self.driver = single_pool(cfg, [(c.segments, s) for c, s in self.cases], cfg.seed)
+        self.driver = single_pool(cfg, [(c.segments, s) for c, s in self.cases], cfg.seed,
+                                  draw=cfg.train.k if per_birth else 0,
+                                  draw_rng=case_stream(cfg.seed) if per_birth else None)
         self.gp = self.driver.pool.gp
+        #: fitness cases per individual: the births table's case columns
+        self.n_case_columns = cfg.train.k if per_birth else len(self.cases)
         self._parts = 0  # births parts written (one per flush)
         self._pending: list[Births] = []  # batches since the last flush
         self.summary: list[dict] = []
@@ -213,7 +287,7 @@ class EvolveRun:
         part = part_path(self.folder.path, "births", self._parts)
         self._parts += 1
         summary = list(self.summary)
-        n_cases = len(self.cases)
+        n_cases = self.n_case_columns
         best = self.gp.member_text(self.gp.best_slot()) + "\n"
         state = {"gp": self.gp.snapshot(), "summary": summary,
                  "critter_steps": self.critter_steps, "elapsed": self.elapsed,
@@ -299,10 +373,11 @@ class EvolveKind:
         """Rough peak bytes: the births since the last summary (a row each, a program's
         text at half the size limit), held three times while a flush builds and writes its
         part, plus the pool and one batch's trials."""
-        row = 150 + 60 * len(cfg.cases) + 3 * cfg.variation.max_size + 60
+        n_cases = cfg.train.k if cfg.train.on else len(cfg.cases)
+        row = 150 + 60 * n_cases + 3 * cfg.variation.max_size + 60
         births = 3 * min(cfg.individuals, cfg.summary_every + cfg.batch_size) * row
         pool = cfg.pool_size * (40 * cfg.variation.max_size + 600)
-        batch = cfg.batch_size * len(cfg.cases) * 64 + 24 * (cfg.step_limit + 1)
+        batch = cfg.batch_size * n_cases * 64 + 24 * (cfg.step_limit + 1)
         return BASELINE + births + pool + batch, "lower individuals or pool_size"
 
     @staticmethod

@@ -39,6 +39,20 @@ def test_ask_evaluate_tell_is_the_gp_step(kw):
     assert gp.pool.keys == driver.pool.gp.pool.keys
 
 
+def test_ask_evaluate_tell_with_cases_drawn_per_newborn():
+    cfg = GPConfig(pool_size=20, individuals=60, batch_size=6)
+    cases = BILATERAL.cases
+
+    def draws():
+        return {"draw": 2, "draw_rng": np.random.default_rng(4)}
+
+    gp = SteadyStateGP(cfg, cases, 5, **draws())
+    driver = single_pool(cfg, cases, 5, **draws())
+    while not gp.done:
+        _same(gp.step(), driver.run_batch())
+        assert np.array_equal(gp.last_drawn, driver.pool.gp.last_drawn)
+
+
 def test_run_many_is_the_compiled_loop_of_the_pool():
     cfg = GPConfig(pool_size=30, individuals=200, batch_size=1)
     cases = BILATERAL.cases[:1]
