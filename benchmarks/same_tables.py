@@ -33,6 +33,15 @@ RUNS: dict[str, list[str]] = {
     "hp-min": ["hosts-parasites-min", "--set", "epochs=3",
                "--set", "virulence=0.75",
                "--set", 'critters.sampling="uniform:0.5,hall_of_fame:0.5"'],
+    # the generalists arms (trees that have them), shrunk
+    "gen-band": ["gen-curriculum-band", "--set", "epochs=2", "--set", "critters.pool_size=200",
+                 "--set", "layouts.pool_size=30"],
+    "gen-replay": ["gen-curriculum-replay", "--set", "epochs=2",
+                   "--set", "critters.pool_size=200", "--set", "layouts.pool_size=30"],
+    "gen-randomised": ["gen-randomised", "--set", "pool_size=200", "--set", "individuals=800",
+                       "--set", "summary_every=200", "--set", "train.bank=12"],
+    "gen-fixed-many": ["gen-fixed-many", "--set", "pool_size=200", "--set", "individuals=800",
+                       "--set", "summary_every=200", "--set", "train.bank=12"],
 }
 
 
@@ -99,7 +108,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--base", type=Path, help="code tree to compare against (runs it)")
     ap.add_argument("--base-out", type=Path, help="folder of the base runs (kept or reused)")
     ap.add_argument("--out", type=Path, default=Path("/tmp/same-tables"))
-    ap.add_argument("--only", nargs="*", default=list(RUNS))
+    ap.add_argument("--only", nargs="*", default=list(RUNS),
+                    help="workloads (the gen-* ones need trees with the generalists arms)")
     args = ap.parse_args(argv)
     base_out = args.base_out or args.out / "base"
     if args.base is not None:
