@@ -26,6 +26,9 @@ def species_of(cfg: CoevolveConfig) -> list[Species]:
 
 def build_pools(cfg: CoevolveConfig, species: list[Species],
                 rng: dict[str, np.random.Generator]) -> list[EncounterPool]:
+    """The run's pools, each with its species, its rules and its breeding stream (the
+    replacement stream is the run's, shared), and its record key among the pools of its
+    role."""
     pools = []
     for sp, (_, _, pc) in zip(species, cfg.named_pools(), strict=True):
         if sp.role not in ROLES:
