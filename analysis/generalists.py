@@ -16,7 +16,10 @@ output folder, and the champion's epoch, validation headline, worst family and s
 critter: median, IQR and bootstrap CI of the headline, median survival, per-family means,
 the worst family), ``tests.{md,tex,csv}`` (Mann-Whitney U, Holm over the family of every
 arm against ``randomised`` and against ``fixed``, A12), ``cost.{md,csv}`` (per arm:
-critter trials, critter-steps, compute and wall seconds), ``validation_curves.csv`` with
+critter trials, critter-steps, compute and wall seconds), ``race.{md,csv}`` (per coevolving
+arm: the critters' survival and steps in the race's last fifth of epochs, the layouts'
+segments and material, the share of newborn layouts refused), ``deaths.{md,csv}`` (per arm
+and test family: how the champions' trials end), ``validation_curves.csv`` with
 ``curves.{pdf,png}`` and ``headline.{pdf,png}``.
 """
 
@@ -32,12 +35,14 @@ import pandas as pd
 from coevo.analysis.plots import COLUMN_WIDTH, STYLE, apply_style, new_figure, save_figure
 from coevo.analysis.stats import compare, describe, write_tables
 from coevo.bench.critters import bench_critters
-from coevo.bench.generalists import champion, cost, split_scores, validation_curve
+from coevo.bench.generalists import champion, cost, race, split_scores, validation_curve
 from coevo.bench.splits import CURRENT, load_split
 from coevo.bench.studies import study_runs
 
 #: Reference critters reported as rows beside the arms.
 REFERENCES = ("wall-follower", "circler-0.05", "straight")
+#: Receives the test split's trials table of the champions (for where they die).
+TRIALS: list = []
 #: The arms every other arm is tested against.
 BASELINES = ("randomised", "fixed")
 
@@ -64,11 +69,12 @@ def measure(folders: list[Path], split: str) -> tuple[pd.DataFrame, pd.DataFrame
                      "validation": float(best["generalisation"]),
                      "validation_survival": float(best["survival"]),
                      "program": best["program"], **cost(path),
-                     "wall_seconds": wall.get(f"{arm}/seed-{seed}", np.nan)})
+                     "wall_seconds": wall.get(f"{arm}/seed-{seed}", np.nan),
+                     **{f"race_{k}": v for k, v in (race(path) or {}).items()}})
     runs = pd.DataFrame(rows)
     if split == "test":
         scores = split_scores({f"{r.arm}/{r.seed}": r.program for r in runs.itertuples()},
-                              f"{CURRENT}/test")
+                              f"{CURRENT}/test", TRIALS)
         keys = [f"{a}/{s}" for a, s in zip(runs["arm"], runs["seed"], strict=True)]
         runs = pd.concat([runs, scores.loc[keys].reset_index(drop=True)], axis=1)
     else:
@@ -115,6 +121,31 @@ def tests(runs: pd.DataFrame) -> pd.DataFrame:
     if not pairs:
         return pd.DataFrame()
     return compare(runs, "generalisation", "arm", pairs=pairs)
+
+
+def deaths_table(trials: pd.DataFrame) -> pd.DataFrame:
+    """Per arm and family: the share of the champions' test trials that end each way, and
+    their median steps (where and how the champions die)."""
+    t = trials.assign(arm=trials["program"].str.rsplit("/", n=1).str[0])
+    rows = []
+    for (arm, fam), g in t.groupby(["arm", "family"], sort=True):
+        shares = g["cause"].value_counts(normalize=True)
+        rows.append({"arm": arm, "family": fam, "trials": len(g),
+                     **{c: float(shares.get(c, 0.0)) for c in
+                        ("survived", "collision", "whiplash", "error")},
+                     "median_steps": float(g["steps"].median()),
+                     "coverage": float(g["coverage"].mean())})
+    return pd.DataFrame(rows)
+
+
+def race_table(runs: pd.DataFrame) -> pd.DataFrame:
+    """Per coevolving arm, medians over its runs of :func:`coevo.bench.generalists.race`."""
+    cols = [c for c in runs.columns if c.startswith("race_")]
+    if not cols:
+        return pd.DataFrame()
+    r = runs.dropna(subset=cols, how="all")
+    out = r.groupby("arm", sort=True)[cols].median().reset_index()
+    return out.rename(columns={c: c.removeprefix("race_") for c in cols})
 
 
 def cost_table(runs: pd.DataFrame) -> pd.DataFrame:
@@ -190,7 +221,7 @@ def main() -> None:
     first = ["arm", "seed", "generalisation", "survival", "critter_trials", "critter_steps",
              "champion", "champion_epoch", "validation", "seconds", "wall_seconds"]
     rest = [c for c in runs.columns if c not in first and c not in
-            ("program", "validation_survival")]
+            ("program", "validation_survival") and not c.startswith("race_")]
     runs[first + rest].to_csv(out / "headline.csv", index=False)
     refs = references(a.split)
     write_tables(summary(runs, refs, a.seed), out / "summary")
@@ -198,6 +229,11 @@ def main() -> None:
     if len(t):
         write_tables(t, out / "tests")
     write_tables(cost_table(runs), out / "cost")
+    rt = race_table(runs)
+    if len(rt):
+        write_tables(rt, out / "race")
+    if TRIALS:
+        write_tables(deaths_table(TRIALS[0]), out / "deaths")
     cv = curve_table(curves)
     cv.to_csv(out / "validation_curves.csv", index=False)
     colors = _colors(sorted(runs["arm"].unique()))

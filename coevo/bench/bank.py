@@ -22,6 +22,7 @@ from pathlib import Path
 
 from coevo._jitcache import ROOT, cache_base, kernel_digest
 from coevo.bench.splits import COMPOSITION, TRAIN_BASE, BenchCourse, read_course, train_course
+from coevo.world.course import Course
 
 #: Courses in the bank by default: three copies of the test split's family mix (64 each).
 BANK_SIZE = 192

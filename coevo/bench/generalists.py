@@ -91,10 +91,14 @@ def champion(curve: pd.DataFrame, last: float = LAST_SHARE) -> pd.Series:
     return tail.loc[tail.iloc[::-1]["generalisation"].idxmax()]
 
 
-def split_scores(programs: dict[str, str], split: str = f"{CURRENT}/test") -> pd.DataFrame:
+def split_scores(programs: dict[str, str], split: str = f"{CURRENT}/test",
+                 trials: list | None = None) -> pd.DataFrame:
     """Per program (by key): ``generalisation``, ``survival``, ``worst_family`` and its
-    mean, and one ``family:<name>`` column per family, on ``split``."""
+    mean, and one ``family:<name>`` column per family, on ``split``. ``trials``: a list
+    that receives the evaluation's trials table (one row per program, course and start)."""
     ev = evaluate_bench({k: parse(t) for k, t in programs.items()}, split)
+    if trials is not None:
+        trials.append(ev.trials)
     rows = []
     for key, h in ev.headlines.items():
         w = h["worst_family"]
@@ -104,3 +108,26 @@ def split_scores(programs: dict[str, str], split: str = f"{CURRENT}/test") -> pd
                      **{f"family:{f}": v["generalisation"] for f, v in
                         h["families"].items()}})
     return pd.DataFrame(rows).set_index("key")
+
+
+def race(folder: str | Path, last: float = LAST_SHARE) -> dict | None:
+    """What a coevolution's race looked like over its last ``last`` share of epochs (None
+    for a single-pool run): the critters' survival share and median steps in their
+    encounters, the layout pool's mean segments and material at the end, and the share of
+    newborn layouts refused admission."""
+    run = RunFolder(folder)
+    if read_json(run.run_json)["kind"] != "coevolve":
+        return None
+    ep = read_table(run.path, "epochs")
+    n = int(ep["epoch"].max())
+    first = n - max(1, math.ceil(last * (n + 1))) + 1
+    enc = read_table(run.path, "encounters")
+    tail = enc[enc["epoch"] >= first]
+    lay = ep[ep["pool"] == "layout"].set_index("epoch")
+    births = read_table(run.path, "births")
+    newborn = births[(births["pool"] == "layout") & (births["epoch"] >= first)]
+    return {"survival": float((tail["cause"] == "survived").mean()),
+            "median_steps": float(tail["steps"].median()),
+            "layout_segments": float(lay.loc[n, "mean_size"]),
+            "layout_material": float(lay.loc[n, "mean_material"]),
+            "refused": float((newborn["replaced"] == -1).mean()) if len(newborn) else 0.0}
