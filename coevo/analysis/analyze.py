@@ -15,6 +15,7 @@ each candidate epoch's champion on the validation split (``bench_validation_by_e
 
 from __future__ import annotations
 
+import logging
 from pathlib import Path
 
 import matplotlib as mpl
@@ -42,6 +43,8 @@ from coevo.runs.config import ConfigError
 from coevo.runs.folder import RunFolder
 from coevo.runs.io import write_text
 from coevo.runs.replay import read_program
+
+log = logging.getLogger("coevo.analysis")
 
 
 def final_champion(folder: RunFolder):
@@ -84,10 +87,13 @@ def coverage_figure(program, courses, step_limit: int = 300, cell: float = 1.0,
 
 def analyze_run(run_dir: str | Path, suite_name: str = "heldout") -> list[Path]:
     """Write the analysis of one run folder; returns the files written."""
+    from coevo.runs.consistency import check_analysis
     from coevo.runs.kinds import folder_run
 
     folder = RunFolder(run_dir)
     kind, cfg = folder_run(folder)
+    for warning in check_analysis(folder.path):
+        log.warning("%s", warning)
     out = folder.analysis
     paths: list[Path] = []
     step_limit = cfg.step_limit

@@ -155,7 +155,11 @@ def plot_strip(ax, df: pd.DataFrame, value: str, seed: int = 0):
 
 def compare_runs(paths: list[str | Path], out: str | Path, seed: int = 0) -> list[Path]:
     """The statistics and figures of the runs under ``paths``, into ``out``."""
+    from coevo.runs.consistency import check_combined, provenance_columns
+
     runs = find_runs(paths)
+    for warning in check_combined([r.path for r in runs]):
+        log.warning("%s", warning)
     cond = conditions(runs)
     kinds = set(cond["kind"])
     if len(kinds) > 1:
@@ -171,8 +175,9 @@ def compare_runs(paths: list[str | Path], out: str | Path, seed: int = 0) -> lis
     ends = pd.DataFrame(rows)
     out = Path(out)
     paths_out: list[Path] = []
-    paths_out += write_tables(cond.drop(columns=["run"]).assign(run=[str(r) for r in runs]),
-                              out / "runs")
+    prov = pd.DataFrame([provenance_columns(r.path) for r in runs])
+    paths_out += write_tables(pd.concat([cond.drop(columns=["run"]), prov], axis=1)
+                              .assign(run=[str(r) for r in runs]), out / "runs")
     measures = [c for c in ends.columns if c not in ("condition", "seed")]
     per = ends.groupby("condition")["seed"].count()
     few = per[per < MIN_REPLICATES]

@@ -25,6 +25,10 @@ STATUSES = ("pending", "running", "done", "failed")
 HEAD = ("run", "condition", "experiment", "seed", "overrides")
 TAIL = ("status", "attempts", "resumed", "wall_seconds", "worker", "started", "finished",
         "error")
+#: What each done run's ``run.json`` says produced it (:mod:`coevo.runs.provenance`): the
+#: code version, commit and dirty flag, and the resolved configuration's SHA-256 ("" for a
+#: run not done, or made before provenance was recorded).
+PROVENANCE = ("coevo", "commit", "dirty", "config_sha256")
 
 
 def override_column(key: str, taken: Iterable[str]) -> str:
@@ -65,6 +69,17 @@ class Manifest:
         self.study, self.folder = study, Path(folder)
         self.specs = {s.run_id: s for s in study.runs()}
         self.rows: dict[str, dict] = {rid: new_row(s) for rid, s in self.specs.items()}
+        self._provenance: dict[str, dict] = {}  # of done runs, read once from run.json
+
+    def provenance(self, rid: str) -> dict:
+        """The provenance columns of run ``rid`` (empty unless it is done)."""
+        from coevo.runs.consistency import provenance_columns
+
+        if self.rows[rid]["status"] != "done":
+            return dict.fromkeys(PROVENANCE, "")
+        if rid not in self._provenance:
+            self._provenance[rid] = provenance_columns(self.folder / rid)
+        return self._provenance[rid]
 
     def load_previous(self) -> None:
         """Carry over attempts, timings, workers and errors of an earlier sweep."""
@@ -88,7 +103,8 @@ class Manifest:
         return c
 
     def frame(self) -> pd.DataFrame:
-        df = pd.DataFrame([self.rows[rid] for rid in self.specs], columns=[*HEAD, *TAIL])
+        df = pd.DataFrame([{**self.rows[rid], **self.provenance(rid)} for rid in self.specs],
+                          columns=[*HEAD, *TAIL, *PROVENANCE])
         df["seed"] = df["seed"].astype("int64")
         df["attempts"] = df["attempts"].astype("int64")
         df["resumed"] = df["resumed"].astype(bool)
@@ -96,7 +112,8 @@ class Manifest:
         at = len(HEAD)
         for key in self.study.grid_keys:
             values = [dict(self.specs[rid].condition.overrides)[key] for rid in self.specs]
-            df.insert(at, override_column(key, (*HEAD, *TAIL)), axis_series(values))
+            df.insert(at, override_column(key, (*HEAD, *TAIL, *PROVENANCE)),
+                      axis_series(values))
             at += 1
         return df
 

@@ -300,7 +300,38 @@ def run_sweep(study: Study, out: str | Path | None = None, *, scheduler: str | N
     check_runs(study)  # a bad key or value: refused before the folder or any worker
     prepare_folder(study, folder)
     with _driver_lock(folder):
-        return _sweep(study, folder, scheduler, workers, progress)
+        started = _now()
+        try:
+            return _sweep(study, folder, scheduler, workers, progress)
+        finally:  # also after Ctrl-C: what drove the runs there are
+            write_provenance(study, folder, started, scheduler, workers)
+
+
+PROVENANCE = "provenance.json"  # in the study's definition folder
+
+
+def write_provenance(study: Study, folder: Path, started: str, scheduler: str | None,
+                     workers: int | None) -> Path:
+    """``study/provenance.json``: what drove this sweep (:func:`coevo.runs.provenance.
+    provenance`, its configuration hash that of the resolved definition
+    ``study/resolved.json``), the study file's SHA-256 and the cluster; each run's own
+    provenance is in its ``run.json`` and, in brief, in the manifest's columns."""
+    import hashlib
+
+    from coevo.runs.provenance import provenance
+
+    prov = provenance(folder / DEFINITION / RESOLVED, started)
+    prov["study_sha256"] = hashlib.sha256(Path(study.path).read_bytes()).hexdigest()
+    if scheduler:
+        prov["cluster"] = scheduler
+    else:
+        from dask.system import CPU_COUNT
+
+        prov["cluster"] = f"local, {workers or CPU_COUNT} worker(s)"
+    path = folder / DEFINITION / PROVENANCE
+    text = json.dumps(prov, indent=1) + "\n"
+    atomic_write(path, lambda f: f.write(text.encode()))
+    return path
 
 
 @contextlib.contextmanager

@@ -196,6 +196,12 @@ def test_local_cluster_runs_equal_coevo_run(tmp_path, references, capfd):
     assert (m["worker"].str.startswith("tcp://127.0.0.1:")).all()
     assert (m["wall_seconds"] > 0).all() and (m["error"] == "").all()
     assert pd.read_csv(out / "manifest.csv")["run"].tolist() == m["run"].tolist()
+    # issue 27: each run's provenance in brief, and what drove the sweep
+    for row in m.itertuples():
+        prov = json.loads((out / row.run / "run.json").read_text())["provenance"]
+        assert (row.coevo, row.config_sha256) == (prov["coevo"], prov["config_sha256"])
+    drove = json.loads((out / "study" / "provenance.json").read_text())
+    assert drove["cluster"] == "local, 2 worker(s)" and drove["started"] <= drove["finished"]
     assert [json.loads(o) for o in m["overrides"]] == [{"aggregate": a} for a in m["aggregate"]]
     # read back as one table, tagged with condition, override and seed
     ep = read_study(out, "epochs")
