@@ -89,6 +89,13 @@ def cmd_run(args) -> int:
     from coevo.runs.folder import RunFolder
     from coevo.runs.kinds import load_experiment, new_run
 
+    if args.dry_run:
+        from coevo.runs.dryrun import plan_run
+
+        _say_if_cold()
+        plan = plan_run(args.config, args.seed, args.set or [], args.out, force=args.force)
+        print("\n".join(plan.lines()))
+        return 0
     kind, cfg = load_experiment(args.config, args.seed, args.set or [])
     _say_if_cold()
     args.folder = RunFolder(args.out or Path("results") / f"{cfg.experiment}-seed{cfg.seed}")
@@ -317,6 +324,16 @@ def cmd_animate(args) -> int:
     return 0
 
 
+def cmd_config(args) -> int:
+    from coevo.runs import configview
+
+    if args.what == "show":
+        print(configview.show(args.target, args.set or []), end="")
+        return 0
+    print("\n".join(configview.format_diff(args.a, args.b, configview.diff(args.a, args.b))))
+    return 0
+
+
 def cmd_experiments(args) -> int:
     from coevo.runs.experiments import shipped_experiments
 
@@ -371,6 +388,10 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--force", action="store_true",
                    help="replace the run already in DIR (its tables and outputs are "
                    "deleted)")
+    r.add_argument("--dry-run", action="store_true",
+                   help="check everything (the configuration, every --set, the folder, "
+                   "the memory) and print the plan: the folder, the budget in critter "
+                   "trials and a time estimate from a short calibration; start nothing")
     r.set_defaults(fn=cmd_run)
 
     s = sub.add_parser(
@@ -500,6 +521,30 @@ def build_parser() -> argparse.ArgumentParser:
     wu.add_argument("experiments", nargs="*", metavar="EXPERIMENT",
                     help="shipped experiments (default: all)")
     wu.set_defaults(fn=cmd_warmup)
+
+    cf = sub.add_parser(
+        "config", help="print a resolved configuration, or the differences of two",
+        formatter_class=fmt,
+        description="An experiment file holds only what it changes from the defaults; "
+        "these print what a run\nwould use, every key resolved, as a run writes its "
+        "config.toml.",
+        epilog="examples:\n  coevo config show hosts-parasites-mean --set epochs=4\n"
+        "  coevo config diff hosts-parasites-mean hosts-parasites-min\n"
+        "  coevo config diff results/bilat-pool-1-seed1 bilat-repeat-1")
+    cfs = cf.add_subparsers(dest="what", required=True, metavar="show|diff")
+    show = cfs.add_parser("show", help="the resolved TOML of an experiment or a run folder",
+                          description="Print the resolved TOML of an experiment (a file or "
+                          "a shipped name, with --set overrides) or of a run folder.")
+    show.add_argument("target", metavar="EXPERIMENT",
+                      help="experiment TOML file, shipped experiment's name, or run folder")
+    show.add_argument("--set", action="append", metavar="KEY=VALUE",
+                      help="change one configuration key, as for `coevo run`; repeatable")
+    dif = cfs.add_parser("diff", help="the keys whose resolved values differ",
+                         description="Print each resolved key whose value differs between "
+                         "A and B (experiments or run\nfolders), as `key: A -> B`.")
+    dif.add_argument("a", metavar="A", help="experiment or run folder")
+    dif.add_argument("b", metavar="B", help="experiment or run folder")
+    cf.set_defaults(fn=cmd_config)
 
     ex = sub.add_parser(
         "experiments", help="list the shipped experiments", formatter_class=fmt,

@@ -40,7 +40,7 @@ ROLES = {
     ("animate", "target"): "target", ("animate", "course"): "course",
     ("animate", "out"): "out_file", ("sweep", "study"): "study",
     ("sweep", "out"): "study_out", ("sweep", "scheduler"): "address",
-    ("warmup", "experiments"): "experiment_names",
+    ("warmup", "experiments"): "experiment_names", ("config", "what"): "name",
 }
 #: out-of-range values of the numeric options (wrong types are generated from the type)
 RANGES = {
@@ -121,6 +121,7 @@ def _base(command: str, dest: str, w: dict[str, Path]) -> list[str]:
         "animate": ["animate", "(turn 0.05)", "--every", "1000", "--out", f"{new}.gif"],
         "sweep": ["sweep", str(w["study.toml"]), "--out", new],
         "experiments": ["experiments"], "warmup": ["warmup"],
+        "config": ["config", "show", "bilat-pool-1"],
     }[command]
 
 
@@ -183,6 +184,8 @@ def broken_experiments(w: dict[str, Path]) -> list[tuple[str, list[str]]]:
             f.write_text(text + "\n")
             cases.append((f"{name}: {'.'.join(map(str, path))}",
                           ["run", str(f), "--out", str(w["root"] / "new")]))
+            cases.append((f"{name}: {'.'.join(map(str, path))} (--dry-run)",
+                          ["run", str(f), "--out", str(w["root"] / "new"), "--dry-run"]))
     return cases
 
 
@@ -201,6 +204,8 @@ def broken_studies(w: dict[str, Path]) -> list[tuple[str, list[str]]]:
         f.write_text(text + "\n")
         cases.append((f"study: {'.'.join(map(str, path))}",
                       ["sweep", str(f), "--out", str(w["root"] / "new")]))
+        cases.append((f"study: {'.'.join(map(str, path))} (--check)",
+                      ["sweep", str(f), "--out", str(w["root"] / "new"), "--check"]))
     return cases
 
 

@@ -92,7 +92,7 @@ def folder_run(folder: RunFolder) -> tuple[RunKind, Any]:
     return kind, kind.load(data, str(folder.config))
 
 
-def _check_memory(kind: RunKind, cfg: Any, where: str) -> None:
+def check_run_memory(kind: RunKind, cfg: Any, where: str) -> None:
     estimate, hint = kind.memory(cfg)
     check_memory(estimate, hint, where)
 
@@ -110,7 +110,7 @@ def _hold(folder: RunFolder) -> RunLock:
     return lock
 
 
-def _not_a_runs(folder: RunFolder) -> list[str]:
+def foreign_files(folder: RunFolder) -> list[str]:
     """The names in a folder without a configuration that no run left there (its lock,
     its outputs and tables, the temporary files of a killed write are a run's): a run
     started there would write beside someone else's files."""
@@ -130,11 +130,11 @@ def new_run(kind: RunKind, cfg: Any, folder: RunFolder, force: bool = False) -> 
     is refused unless ``force``, which removes that run's outputs
     first; a folder another process is writing is refused, ``force`` or not. A run too
     large for the machine's memory is refused before the folder is made."""
-    _check_memory(kind, cfg, cfg.experiment)
+    check_run_memory(kind, cfg, cfg.experiment)
     if folder.path.exists() and not folder.path.is_dir():
         raise RunFolderError(f"{folder}: is a file, not a folder; give --out a folder path")
     if folder.path.is_dir() and not folder.is_run():
-        other = _not_a_runs(folder)
+        other = foreign_files(folder)
         if other:
             raise RunFolderError(
                 f"{folder}: holds files that are not a run's ({', '.join(other[:3])}"
@@ -164,7 +164,7 @@ def resume_run(folder: RunFolder) -> Run:
     lock = _hold(folder)  # before the config: a run just starting has none yet, but the lock
     try:
         kind, cfg = folder_run(folder)
-        _check_memory(kind, cfg, str(folder))
+        check_run_memory(kind, cfg, str(folder))
         try:
             run = kind.resume(cfg, folder)
         except json.JSONDecodeError as e:

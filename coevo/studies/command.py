@@ -40,6 +40,12 @@ def cmd_sweep(args) -> int:
         raise ConfigError(f"--scheduler {args.scheduler!r}: expected a dask scheduler's "
                           "address, [PROTOCOL://]HOST:PORT, e.g. tcp://10.0.0.5:8786")
     study = load_study(args.study)
+    if args.check:
+        from coevo.studies.check import plan_study
+
+        plan = plan_study(study, args.out, workers=args.workers)
+        print("\n".join(plan.lines()))
+        return 0
     if not logging.getLogger().isEnabledFor(logging.DEBUG):  # dask's INFO chatter
         import distributed  # noqa: F401 - its import sets its loggers' levels; then ours
 
@@ -127,6 +133,10 @@ def add_parser(subparsers) -> argparse.ArgumentParser:
                         "local cluster)")
     p.add_argument("--workers", type=int, metavar="N",
                    help="local cluster: worker processes (default: the core count)")
+    p.add_argument("--check", action="store_true",
+                   help="check every condition and the study folder, print the plan (run "
+                   "folders, conditions x seeds, the budget in critter trials, a time "
+                   "estimate from a short calibration) and start nothing")
     p.set_defaults(fn=cmd_sweep)
     return p
 

@@ -61,7 +61,7 @@ def run_state(run_dir: str | Path) -> str:
 
 # -- the study folder ------------------------------------------------------------------------
 
-def _definition(study: Study, folder: Path) -> dict:
+def definition(study: Study, folder: Path) -> dict:
     exp_dir = folder / DEFINITION / "experiments"
     return {
         "study": study.name, "description": study.description, "source": study.path,
@@ -84,7 +84,7 @@ def prepare_folder(study: Study, folder: Path) -> dict:
     by this one with any existing run defined differently. Adding seeds or grid values is
     accepted: every earlier run stays what it was."""
     folder = Path(folder)
-    new = _definition(study, folder)
+    new = definition(study, folder)
     old_path = folder / DEFINITION / RESOLVED
     if old_path.exists():
         old = json.loads(old_path.read_text())
