@@ -157,10 +157,28 @@ def cmd_warmup(args) -> int:
     return 0
 
 
+def _out_dir(value: str | None) -> Path | None:
+    """``--out DIR`` checked before any work: not a file, nor under one."""
+    from coevo.runs.config import ConfigError
+
+    if value is None:
+        return None
+    p = Path(value)
+    if p.exists() and not p.is_dir():
+        raise ConfigError(f"--out {p}: is a file, not a folder; give a folder path")
+    for parent in p.absolute().parents:
+        if parent.exists():
+            if not parent.is_dir():
+                raise ConfigError(f"--out {p}: {parent} is a file, not a folder")
+            break
+    return p
+
+
 def cmd_plot(args) -> int:
     from coevo.analysis import plot_run
 
-    for p in plot_run(args.run_dir):
+    out = _out_dir(args.out)
+    for p in plot_run(args.run_dir, out):
         print(p)
     return 0
 
@@ -168,7 +186,8 @@ def cmd_plot(args) -> int:
 def cmd_analyze(args) -> int:
     from coevo.analysis.analyze import analyze_run
 
-    for p in analyze_run(args.run_dir, args.suite):
+    out = _out_dir(args.out)
+    for p in analyze_run(args.run_dir, args.suite, out):
         print(p)
     return 0
 
@@ -212,14 +231,16 @@ def cmd_evaluate(args) -> int:
         if a not in AGGREGATORS:
             raise ConfigError(f"--aggregate: unknown aggregator {a!r}; known: "
                               f"{', '.join(AGGREGATORS.names())}")
+    out = _out_dir(args.out)
     ev = suite.evaluate(_critters_of(args.target), suite.suite_courses(args.suite),
                         aggregates=tuple(args.aggregate or ("mean", "min")))
     print(to_markdown(ev.summary))
-    if Path(args.target).is_dir():
+    if out is None and Path(args.target).is_dir():
         from coevo.runs.folder import RunFolder
 
-        for p in write_tables(ev.summary, RunFolder(args.target).analysis /
-                              f"evaluate-{args.suite}"):
+        out = RunFolder(args.target).analysis
+    if out is not None:
+        for p in write_tables(ev.summary, out / f"evaluate-{args.suite}"):
             print(p)
     return 0
 
@@ -238,6 +259,9 @@ def _evaluate_bench(args) -> int:
     if args.aggregate:
         raise ConfigError("--aggregate: not with a benchmark split (its measures are fixed: "
                           "docs/benchmark.md)")
+    if args.out:
+        raise ConfigError("--out: not with a benchmark split (its table is printed; "
+                          "--json prints it as JSON)")
     try:
         courses = load_split(args.suite)
     except BenchError as e:
@@ -274,8 +298,10 @@ def _check_seed(option: str, seed: int) -> None:
 def cmd_compare(args) -> int:
     from coevo.analysis.compare import compare_runs
 
+    from coevo.analysis.compare import default_out
+
     _check_seed("--seed", args.seed)
-    out = Path(args.out) if args.out else Path(args.dirs[0]) / "compare"
+    out = _out_dir(args.out) or default_out(args.dirs)
     for p in compare_runs(args.dirs, out, seed=args.seed):
         print(p)
     return 0
@@ -406,6 +432,7 @@ def build_parser() -> argparse.ArgumentParser:
         description="Draw a run folder's figures into DIR/figures/, as PDF and PNG, and "
         "print their paths.")
     pl.add_argument("run_dir", metavar="DIR", help="the run folder")
+    pl.add_argument("--out", metavar="OUT", help="output folder (default DIR/figures/)")
     pl.set_defaults(fn=cmd_plot)
 
     rp = sub.add_parser(
@@ -434,6 +461,7 @@ def build_parser() -> argparse.ArgumentParser:
     an.add_argument("run_dir", metavar="DIR", help="the run folder")
     an.add_argument("--suite", default="heldout", metavar="NAME",
                     help="held-out suite (default heldout)")
+    an.add_argument("--out", metavar="OUT", help="output folder (default DIR/analysis/)")
     an.set_defaults(fn=cmd_analyze)
 
     ev = sub.add_parser(
@@ -456,6 +484,9 @@ def build_parser() -> argparse.ArgumentParser:
     ev.add_argument("--aggregate", action="append", metavar="NAME",
                     help="aggregate over trials, repeatable (default mean and min; known: "
                     "mean, min, median, max, regret)")
+    ev.add_argument("--out", metavar="DIR",
+                    help="write the table (CSV, Markdown, LaTeX) to DIR/evaluate-SUITE.* "
+                    "(default: a run folder's analysis/; nothing for a program)")
     ev.add_argument("--json", action="store_true",
                     help="with a benchmark split: the headline object as JSON")
     ev.set_defaults(fn=cmd_evaluate)
@@ -474,7 +505,9 @@ def build_parser() -> argparse.ArgumentParser:
         "results/studies/aggregates/compare")
     cp.add_argument("dirs", nargs="+", metavar="DIR",
                     help="run folders, or folders holding them")
-    cp.add_argument("--out", metavar="DIR", help="output folder (default FIRST_DIR/compare)")
+    cp.add_argument("--out", metavar="DIR",
+                    help="output folder (default: a folder of its own beside the runs, "
+                    "compare-RUN+RUN..., or STUDY/compare for one folder of runs)")
     cp.add_argument("--seed", type=int, default=0, metavar="N",
                     help="seed of the bootstrap (default 0)")
     cp.set_defaults(fn=cmd_compare)

@@ -41,6 +41,7 @@ ROLES = {
     ("animate", "out"): "out_file", ("sweep", "study"): "study",
     ("sweep", "out"): "study_out", ("sweep", "scheduler"): "address",
     ("warmup", "experiments"): "experiment_names", ("config", "what"): "name",
+    ("plot", "out"): "out_dir", ("analyze", "out"): "out_dir", ("evaluate", "out"): "out_dir",
 }
 #: out-of-range values of the numeric options (wrong types are generated from the type)
 RANGES = {

@@ -41,15 +41,16 @@ from coevo.analysis.plots import (
 RUN_FIGURES = {"evolve": plot_single, "coevolve": plot_coevolution}
 
 
-def plot_run(run_dir: str | Path) -> list[Path]:
-    """Draw a run folder's figures into ``run_dir/figures``; returns the files written."""
+def plot_run(run_dir: str | Path, out: str | Path | None = None) -> list[Path]:
+    """Draw a run folder's figures into ``out`` (default ``run_dir/figures``); returns the
+    files written."""
     from coevo.runs.config import ConfigError
     from coevo.runs.folder import RunFolder
 
     kind = RunFolder(run_dir).kind()
     if kind not in RUN_FIGURES:
         raise ConfigError(f"{run_dir}: no figures for runs of kind {kind!r}")
-    return RUN_FIGURES[kind](Path(run_dir))
+    return RUN_FIGURES[kind](Path(run_dir), None if out is None else Path(out))
 
 
 __all__ = [

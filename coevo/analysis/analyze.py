@@ -85,8 +85,11 @@ def coverage_figure(program, courses, step_limit: int = 300, cell: float = 1.0,
     return fig
 
 
-def analyze_run(run_dir: str | Path, suite_name: str = "heldout") -> list[Path]:
-    """Write the analysis of one run folder; returns the files written."""
+def analyze_run(run_dir: str | Path, suite_name: str = "heldout",
+                out: str | Path | None = None) -> list[Path]:
+    """Write the analysis of one run folder into ``out`` (default ``run_dir/analysis``;
+    the champion encounters' cache stays in the run's ``analysis/``); returns the files
+    written."""
     from coevo.runs.consistency import check_analysis
     from coevo.runs.kinds import folder_run
 
@@ -94,7 +97,7 @@ def analyze_run(run_dir: str | Path, suite_name: str = "heldout") -> list[Path]:
     kind, cfg = folder_run(folder)
     for warning in check_analysis(folder.path):
         log.warning("%s", warning)
-    out = folder.analysis
+    out = folder.analysis if out is None else Path(out)
     paths: list[Path] = []
     step_limit = cfg.step_limit
     courses = suite.suite_courses(suite_name)
@@ -111,7 +114,7 @@ def analyze_run(run_dir: str | Path, suite_name: str = "heldout") -> list[Path]:
 
     if kind.name == "coevolve":
         enc = run_champion_encounters(folder.path)  # by the run's own rules
-        paths.append(out / CACHE)
+        paths.append(folder.analysis / CACHE)
         race = arms_race(enc)
         for side in ("critter", "layout"):
             p = out / f"ciao_{side}.csv"

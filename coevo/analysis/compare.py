@@ -55,6 +55,29 @@ def find_runs(paths: list[str | Path]) -> list[RunFolder]:
     return found
 
 
+def default_out(paths: list[str | Path]) -> Path:
+    """Where ``coevo compare`` writes by default: never inside a run folder. One folder
+    holding runs (a study): its ``compare/``; else beside the runs, in their common folder,
+    ``compare-A+B+C`` (``+N-more`` after three)."""
+    dirs = [Path(p) for p in paths]
+    if len(dirs) == 1 and not RunFolder(dirs[0]).is_run():
+        return dirs[0] / "compare"
+    import os
+
+    common = Path(os.path.commonpath([str(d.absolute()) for d in dirs]))
+    while RunFolder(common).is_run() and common.parent != common:
+        common = common.parent
+    names = [d.absolute().name for d in dirs]
+    name = "+".join(names[:3]) + (f"+{len(names) - 3}-more" if len(names) > 3 else "")
+    base = common
+    if not Path(paths[0]).is_absolute():  # relative, as the runs were given
+        try:
+            base = common.relative_to(Path.cwd().absolute())
+        except ValueError:
+            pass
+    return base / f"compare-{name}"
+
+
 def _flatten(d: dict, prefix: str = "") -> dict:
     out = {}
     for k, v in d.items():

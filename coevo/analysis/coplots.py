@@ -216,8 +216,9 @@ def marker_legend() -> tuple[list, list[str]]:
             ["start pose", "pose every few steps", "death (collision, whiplash or error)"])
 
 
-def plot_coevolution(run_dir: Path) -> list[Path]:
-    """Draw a host-parasite run folder's figures into ``run_dir/figures``; returns the files
+def plot_coevolution(run_dir: Path, out: Path | None = None) -> list[Path]:
+    """Draw a host-parasite run folder's figures into ``out`` (default ``run_dir/figures``);
+    returns the files
     written (``fitness.pdf``, ``fitness.png``, ``champions.pdf``, ``champions.png``).
 
     Raises ConfigError naming the run folder and what is missing (``config.toml``, the
@@ -246,7 +247,7 @@ def plot_coevolution(run_dir: Path) -> list[Path]:
                           f"{', '.join(missing)}")
     panels = champion_panels(run_dir, cfg.step_limit)  # read everything before writing anything
 
-    out = RunFolder(run_dir).figures
+    out = RunFolder(run_dir).figures if out is None else Path(out)
     paths = save_figure(fitness_figure(epochs, cfg.experiment), out / "fitness")
     shown = ", ".join(str(e) for e, _, _ in panels)
     title = (f"{cfg.experiment}: champion critter on champion layout, epochs {shown} "

@@ -270,9 +270,9 @@ def trails_figure(cases: list, trials: list, title: str, every: int = 2) -> Figu
     return fig
 
 
-def plot_single(run_dir: Path) -> list[Path]:
-    """Draw a run folder's figures into ``run_dir/figures``; returns the files written
-    (``trails.pdf``, ``trails.png``, ``fitness.pdf``, ``fitness.png``)."""
+def plot_single(run_dir: Path, out: Path | None = None) -> list[Path]:
+    """Draw a run folder's figures into ``out`` (default ``run_dir/figures``); returns the
+    files written (``trails.pdf``, ``trails.png``, ``fitness.pdf``, ``fitness.png``)."""
     from coevo.runs.folder import RunFolder
     from coevo.runs.replay import read_program, replay
     from coevo.runs.single import load_run
@@ -295,7 +295,7 @@ def plot_single(run_dir: Path) -> list[Path]:
     if abs(logged - value) > 1e-9:
         log.warning("%s: best.txt replays to %s fitness %.10g, the summary's last row "
                     "logged %.10g", run_dir, cfg.aggregate, value, logged)
-    out = folder.figures
+    out = folder.figures if out is None else Path(out)
     paths: list[Path] = []
 
     how = f"{cfg.aggregate} fitness" if len(cases) > 1 else "fitness"
