@@ -296,9 +296,7 @@ def _check_seed(option: str, seed: int) -> None:
 
 
 def cmd_compare(args) -> int:
-    from coevo.analysis.compare import compare_runs
-
-    from coevo.analysis.compare import default_out
+    from coevo.analysis.compare import compare_runs, default_out
 
     _check_seed("--seed", args.seed)
     out = _out_dir(args.out) or default_out(args.dirs)

@@ -62,6 +62,7 @@ def default_out(paths: list[str | Path]) -> Path:
     dirs = [Path(p) for p in paths]
     if len(dirs) == 1 and not RunFolder(dirs[0]).is_run():
         return dirs[0] / "compare"
+    import contextlib
     import os
 
     common = Path(os.path.commonpath([str(d.absolute()) for d in dirs]))
@@ -71,10 +72,8 @@ def default_out(paths: list[str | Path]) -> Path:
     name = "+".join(names[:3]) + (f"+{len(names) - 3}-more" if len(names) > 3 else "")
     base = common
     if not Path(paths[0]).is_absolute():  # relative, as the runs were given
-        try:
+        with contextlib.suppress(ValueError):
             base = common.relative_to(Path.cwd().absolute())
-        except ValueError:
-            pass
     return base / f"compare-{name}"
 
 
