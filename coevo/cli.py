@@ -348,6 +348,15 @@ def cmd_animate(args) -> int:
     return 0
 
 
+def cmd_report(args) -> int:
+    from coevo.report import write_report
+
+    out = _out_dir(args.out)
+    for p in write_report(args.target, out):
+        print(p)
+    return 0
+
+
 def cmd_config(args) -> int:
     from coevo.runs import configview
 
@@ -552,6 +561,20 @@ def build_parser() -> argparse.ArgumentParser:
     wu.add_argument("experiments", nargs="*", metavar="EXPERIMENT",
                     help="shipped experiments (default: all)")
     wu.set_defaults(fn=cmd_warmup)
+
+    rpt = sub.add_parser(
+        "report", help="one page (report.md and a self-contained report.html) of a run or "
+        "a study", formatter_class=fmt,
+        description="Write one page of a run folder (headline numbers, champions, figures, "
+        "held-out tables if\n`coevo analyze` wrote them, provenance, configuration) or of a "
+        "study folder (the study,\nits manifest, every run's end measures, the conditions' "
+        "statistics and tests, figures,\nprovenance): report.md and report.html (figures "
+        "embedded), into the folder unless --out.",
+        epilog="examples:\n  coevo report results/bilat-pool-1-seed1\n"
+        "  coevo report results/studies/aggregates --out /tmp/aggregates-report")
+    rpt.add_argument("target", metavar="RUN_OR_STUDY", help="a run folder or a study folder")
+    rpt.add_argument("--out", metavar="DIR", help="output folder (default: the folder itself)")
+    rpt.set_defaults(fn=cmd_report)
 
     cf = sub.add_parser(
         "config", help="print a resolved configuration, or the differences of two",
