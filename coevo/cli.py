@@ -357,6 +357,15 @@ def cmd_report(args) -> int:
     return 0
 
 
+def cmd_export(args) -> int:
+    from coevo.export.mlflow import export
+
+    for r in export(args.targets, args.tracking_uri, args.experiment):
+        state = "already there" if r.existed else "exported"
+        print(f"{r.folder}: {state}, experiment {r.experiment!r}, run {r.run_id}")
+    return 0
+
+
 def cmd_config(args) -> int:
     from coevo.runs import configview
 
@@ -575,6 +584,29 @@ def build_parser() -> argparse.ArgumentParser:
     rpt.add_argument("target", metavar="RUN_OR_STUDY", help="a run folder or a study folder")
     rpt.add_argument("--out", metavar="DIR", help="output folder (default: the folder itself)")
     rpt.set_defaults(fn=cmd_report)
+
+    xp = sub.add_parser(
+        "export", help="runs and studies into an experiment tracker (MLflow)",
+        formatter_class=fmt,
+        description="Export complete run folders, or every complete run of study folders, "
+        "to a tracker.")
+    xps = xp.add_subparsers(dest="tracker", required=True, metavar="mlflow")
+    ml = xps.add_parser(
+        "mlflow", help="into an MLflow tracking store", formatter_class=fmt,
+        description="Each run becomes an MLflow run: the configuration as parameters, the "
+        "per-epoch table as\nmetrics, the provenance as tags, config.toml, run.json, the "
+        "champions and figures as\nartifacts. A study becomes one experiment with a run "
+        "per condition and seed. Needs\nthe [mlflow] extra.",
+        epilog="example:\n  coevo export mlflow results/studies/aggregates "
+        "--tracking-uri file:/tmp/mlruns\n  then: mlflow ui --backend-store-uri "
+        "file:/tmp/mlruns")
+    ml.add_argument("targets", nargs="+", metavar="RUN_OR_STUDY",
+                    help="run folders or study folders")
+    ml.add_argument("--tracking-uri", metavar="URI",
+                    help="tracking store (default $MLFLOW_TRACKING_URI, else file:./mlruns)")
+    ml.add_argument("--experiment", metavar="NAME",
+                    help="MLflow experiment (default: each run's experiment, a study's name)")
+    xp.set_defaults(fn=cmd_export)
 
     cf = sub.add_parser(
         "config", help="print a resolved configuration, or the differences of two",

@@ -41,7 +41,7 @@ ROLES = {
     ("animate", "out"): "out_file", ("sweep", "study"): "study",
     ("sweep", "out"): "study_out", ("sweep", "scheduler"): "address",
     ("warmup", "experiments"): "experiment_names", ("config", "what"): "name",
-    ("report", "target"): "run_dir", ("report", "out"): "out_dir",
+    ("export", "tracker"): "name", ("report", "target"): "run_dir", ("report", "out"): "out_dir",
     ("plot", "out"): "out_dir", ("analyze", "out"): "out_dir", ("evaluate", "out"): "out_dir",
 }
 #: out-of-range values of the numeric options (wrong types are generated from the type)
@@ -124,6 +124,7 @@ def _base(command: str, dest: str, w: dict[str, Path]) -> list[str]:
         "sweep": ["sweep", str(w["study.toml"]), "--out", new],
         "experiments": ["experiments"], "warmup": ["warmup"],
         "config": ["config", "show", "bilat-pool-1"], "report": ["report", run],
+        "export": ["export", "mlflow", run, "--tracking-uri", f"file:{w['root']}/ml"],
     }[command]
 
 
