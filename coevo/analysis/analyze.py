@@ -57,13 +57,28 @@ def final_champion(folder: RunFolder):
     return critters[-1].stem, read_program(critters[-1])
 
 
+#: How a start and a death are marked on a coverage map.
+START_COLOR, DEATH_COLOR = "#D55E00", "#CC0000"
+
+
 def coverage_figure(program, courses, step_limit: int = 300, cell: float = 1.0,
                     title: str | None = None):
-    """One panel per course: the program's trails from every start, as a coverage map."""
+    """One panel per course, all at one scale (the largest arena's): the program's trails
+    from every start as a coverage map, each start a filled triangle along its heading,
+    each death an ``x``; the panel's title gives the mean score over its starts and the
+    trials survived. Two columns wide (a page)."""
+    from matplotlib.collections import PolyCollection
+
+    from coevo.analysis.plots import critter_triangles
+
     n = len(courses)
-    ncols = min(n, 5)
+    ncols = min(n, 4)
     nrows = -(-n // ncols)
-    fig, axes = new_figure(PAGE_WIDTH, nrows * PAGE_WIDTH / ncols * 1.05 + 0.5, nrows, ncols)
+    width = max(c.arena[2] - c.arena[0] for c in courses)
+    height = max(c.arena[3] - c.arena[1] for c in courses)
+    panel = PAGE_WIDTH / ncols
+    fig, axes = new_figure(PAGE_WIDTH, nrows * (panel * height / width + 0.5) + 0.75,
+                           nrows, ncols)
     most = max(len(c.starts) for c in courses)
     with mpl.rc_context(STYLE):
         for ax, c in zip(axes.flat, courses, strict=False):
@@ -71,14 +86,29 @@ def coverage_figure(program, courses, step_limit: int = 300, cell: float = 1.0,
                                step_limit=step_limit) for s in c.starts]
             grid = coverage_grid([t.trail for t in trials], c.arena, cell)
             plot_coverage(ax, grid, c.arena, c.segments, vmax=most)
-            cells = int((grid > 0).sum())
-            ax.set_title(f"{c.name}\n{cells} cells visited", fontsize=STYLE["legend.fontsize"])
+            ax.add_collection(PolyCollection(
+                critter_triangles(c.starts, 2.4, 1.5), facecolors=START_COLOR,
+                edgecolors="white", linewidths=0.3, zorder=6))
+            dead = np.asarray([t.trail[-1, :2] for t in trials if t.cause != "survived"])
+            if len(dead):
+                ax.plot(dead[:, 0], dead[:, 1], linestyle="none", marker="x", markersize=4,
+                        markeredgewidth=1.0, color=DEATH_COLOR, zorder=7)
+            cx, cy = (c.arena[0] + c.arena[2]) / 2, (c.arena[1] + c.arena[3]) / 2
+            ax.set_xlim(cx - width / 2 - 0.5, cx + width / 2 + 0.5)
+            ax.set_ylim(cy - height / 2 - 0.5, cy + height / 2 + 0.5)
+            ax.set_axis_off()
+            mean = float(np.mean([t.score for t in trials]))
+            lived = sum(t.cause == "survived" for t in trials)
+            ax.set_title(f"{c.name}\nscore {mean:.2f}, {lived}/{len(trials)} lived\n"
+                         f"{int((grid > 0).sum())} cells visited",
+                         fontsize=STYLE["legend.fontsize"], pad=2)
         for ax in list(axes.flat)[n:]:
             ax.set_visible(False)
-        bar = fig.colorbar(axes.flat[0].images[-1], ax=axes, location="bottom", shrink=0.4,
-                           aspect=30)
-        bar.set_label(f"trails (of the course's starts) visiting the {cell:g} x {cell:g} cell",
-                      fontsize=STYLE["axes.labelsize"])
+        bar = fig.colorbar(axes.flat[0].images[-1], ax=axes, location="bottom", shrink=0.35,
+                           aspect=25, ticks=range(1, most + 1), pad=0.02)
+        bar.set_label(f"starts whose trail visits the {cell:g} x {cell:g} cell "
+                      "(triangle: a start and its heading; x: a death)",
+                      fontsize=STYLE["legend.fontsize"])
         bar.ax.tick_params(labelsize=STYLE["xtick.labelsize"])
         if title:
             fig.suptitle(title, fontsize=STYLE["axes.labelsize"])

@@ -22,6 +22,7 @@ import pandas as pd
 from coevo.analysis.plots import (
     CASE_COLORS,
     COLUMN_WIDTH,
+    PAGE_WIDTH,
     STYLE,
     apply_style,
     new_figure,
@@ -143,8 +144,39 @@ def curves(folder: RunFolder, kind: str) -> pd.DataFrame:
     return pd.DataFrame({"x": c["epoch"], "y": c["best"]})
 
 
-def plot_bands(ax, df: pd.DataFrame, xlabel: str, ylabel: str):
-    """Median line and IQR band per condition of a tidy ``condition, seed, x, y`` frame."""
+#: Keys a condition label leaves out when another key varies too: they vary with it
+#: (each shipped experiment's name says its aggregate) and only make the labels long.
+DERIVED_KEYS = ("experiment",)
+
+
+def condition_labels(cond: pd.DataFrame) -> tuple[str, dict[str, str]]:
+    """Short labels of the conditions of a :func:`conditions` table, by what varies
+    between them: ``("aggregate", {"aggregate=mean,experiment=...": "mean", ...})``. The
+    keys in :data:`DERIVED_KEYS` are left out when another key varies; with one key left,
+    a label is its value and the key is the title; with several, ``key=value`` pairs."""
+    fixed = {"run", "seed", "kind", "condition"}
+    keys = [k for k in cond.columns if k not in fixed]
+    kept = [k for k in keys if k not in DERIVED_KEYS] or keys
+    labels = {}
+    for rec in cond.to_dict("records"):
+        if len(kept) == 1:
+            labels[rec["condition"]] = str(rec[kept[0]])
+        else:
+            labels[rec["condition"]] = ", ".join(f"{k}={rec[k]}" for k in kept) or "all"
+    title = kept[0] if len(kept) == 1 else ""
+    return title, labels
+
+
+def plot_bands(ax, df: pd.DataFrame, xlabel: str, ylabel: str,
+               labels: dict[str, str] | None = None, title: str = "",
+               legend: str = "auto"):
+    """Median line and IQR band per condition of a tidy ``condition, seed, x, y`` frame.
+
+    ``labels`` renames the conditions in the legend (default: their names), ``title``
+    heads it. ``legend``: ``"inside"`` (the best corner), ``"below"`` (under the axes, as
+    wide as the figure: long labels take no room from the plot), or ``"auto"``: below when
+    any label is longer than 18 characters or there are more than three conditions."""
+    labels = labels or {}
     for k, (cond, g) in enumerate(df.groupby("condition", sort=True)):
         q = g.groupby("x")["y"].quantile([0.25, 0.5, 0.75]).unstack()
         color = CASE_COLORS[k % len(CASE_COLORS)]
@@ -152,16 +184,31 @@ def plot_bands(ax, df: pd.DataFrame, xlabel: str, ylabel: str):
         ax.fill_between(q.index.to_numpy(), q[0.25].to_numpy(), q[0.75].to_numpy(),
                         color=color, alpha=0.25, linewidth=0)
         ax.plot(q.index.to_numpy(), q[0.5].to_numpy(), color=color, linestyle=dash,
-                label=f"{cond} (n={g['seed'].nunique()})")
+                label=f"{labels.get(cond, cond)} (n={g['seed'].nunique()})")
     ax.set_xlabel(xlabel, fontsize=STYLE["axes.labelsize"])
     ax.set_ylabel(ylabel, fontsize=STYLE["axes.labelsize"])
-    ax.legend(loc="best", fontsize=STYLE["legend.fontsize"], frameon=False,
-              title="median and IQR", title_fontsize=STYLE["legend.fontsize"])
+    names = [h.get_label() for h in ax.get_lines()]
+    if legend == "auto":
+        legend = "below" if len(names) > 3 or max(map(len, names), default=0) > 24 \
+            else "inside"
+    head = f"{title}: median, IQR band" if title else "median and IQR band"
+    if legend == "below":
+        ax.figure.legend(loc="outside lower center", fontsize=STYLE["legend.fontsize"],
+                         frameon=False, ncol=min(len(names), 2), title=head,
+                         title_fontsize=STYLE["legend.fontsize"])
+    else:
+        ax.legend(loc="best", fontsize=STYLE["legend.fontsize"], frameon=False,
+                  title=head, title_fontsize=STYLE["legend.fontsize"])
     return apply_style(ax)
 
 
-def plot_strip(ax, df: pd.DataFrame, value: str, seed: int = 0):
-    """End-of-run values per condition: a box (median, IQR) with every run as a point."""
+def plot_strip(ax, df: pd.DataFrame, value: str, seed: int = 0,
+               labels: dict[str, str] | None = None, title: str | None = None):
+    """End-of-run values per condition: a box (median, IQR) with every run as a point.
+    ``labels`` names the conditions under the boxes (default: their names); the measure
+    is the panel's title (``title``, default the measure's name), not a y label, so that
+    panels side by side do not run into each other."""
+    labels = labels or {}
     conds = sorted(df["condition"].unique())
     data = [df.loc[df["condition"] == c, value].to_numpy(dtype=float) for c in conds]
     ax.boxplot(data, positions=range(len(conds)), widths=0.5, showfliers=False,
@@ -170,8 +217,13 @@ def plot_strip(ax, df: pd.DataFrame, value: str, seed: int = 0):
     for k, d in enumerate(data):
         ax.plot(k + rng.uniform(-0.12, 0.12, len(d)), d, linestyle="none", marker="o",
                 markersize=2.5, color=CASE_COLORS[k % len(CASE_COLORS)], alpha=0.8)
-    ax.set_xticks(range(len(conds)), conds, rotation=20, ha="right")
-    ax.set_ylabel(value.replace("_", " "), fontsize=STYLE["axes.labelsize"])
+    names = [labels.get(c, c) for c in conds]
+    long = max(map(len, names), default=0) > 8
+    ax.set_xticks(range(len(conds)), names, rotation=30 if long else 0,
+                  ha="right" if long else "center")
+    ax.set_title(value.replace("_", " ") if title is None else title,
+                 fontsize=STYLE["axes.labelsize"])
+    ax.yaxis.set_major_locator(mpl.ticker.MaxNLocator(4))
     return apply_style(ax)
 
 
@@ -215,20 +267,43 @@ def compare_runs(paths: list[str | Path], out: str | Path, seed: int = 0) -> lis
         paths_out += write_tables(summary, out / f"{m}_summary")
         if ends["condition"].nunique() > 1 and not len(few):
             paths_out += write_tables(compare(ends, m), out / f"{m}_tests")
-    fig, axes = new_figure(COLUMN_WIDTH, 2.4)
-    with mpl.rc_context(STYLE):
-        plot_bands(axes[0, 0], pd.concat(curve_rows, ignore_index=True),
-                   "individuals" if kind == "evolve" else "epoch",
-                   "best fitness" if kind == "evolve" else "critters' best fitness")
-    paths_out += save_figure(fig, out / "curves")
-    fig, axes = new_figure(COLUMN_WIDTH * 2, 2.4, 1, len(measures))
-    with mpl.rc_context(STYLE):
-        for ax, m in zip(axes[0], measures, strict=True):
-            plot_strip(ax, ends, m, seed)
-    paths_out += save_figure(fig, out / "end_measures")
+    title, labels = condition_labels(cond)
+    paths_out += save_figure(curves_figure(pd.concat(curve_rows, ignore_index=True), kind,
+                                           labels, title), out / "curves")
+    paths_out += save_figure(end_measures_figure(ends, measures, labels, title, seed),
+                             out / "end_measures")
     if kind == "coevolve":
         paths_out += mean_ciao_figures(runs, cond, out)
     return paths_out
+
+
+def curves_figure(curves: pd.DataFrame, kind: str, labels: dict[str, str] | None = None,
+                  title: str = ""):
+    """The runs' progress curves, median and IQR band per condition, one column wide."""
+    fig, axes = new_figure(COLUMN_WIDTH, 2.6)
+    with mpl.rc_context(STYLE):
+        plot_bands(axes[0, 0], curves, "individuals" if kind == "evolve" else "epoch",
+                   "best fitness" if kind == "evolve" else "critters' best fitness",
+                   labels, title)
+    return fig
+
+
+def end_measures_figure(ends: pd.DataFrame, measures: list[str],
+                        labels: dict[str, str] | None = None, title: str = "",
+                        seed: int = 0):
+    """Each end measure's box and points per condition, two columns wide, at most three
+    panels a row; the conditions' key under the last row."""
+    ncols = min(3, len(measures))
+    nrows = -(-len(measures) // ncols)
+    fig, axes = new_figure(PAGE_WIDTH, 1.75 * nrows + 0.3, nrows, ncols)
+    with mpl.rc_context(STYLE):
+        for ax, m in zip(axes.flat, measures, strict=False):
+            plot_strip(ax, ends, m, seed, labels)
+        for ax in list(axes.flat)[len(measures):]:
+            ax.set_visible(False)
+        if title:
+            fig.supxlabel(title, fontsize=STYLE["axes.labelsize"])
+    return fig
 
 
 def mean_ciao_figures(runs: list[RunFolder], cond: pd.DataFrame, out: Path) -> list[Path]:

@@ -136,11 +136,13 @@ def coverage_grid(trails, arena, cell: float = 1.0) -> np.ndarray:
 
 def plot_coverage(ax, grid: np.ndarray, arena, segments=None, vmax: int | None = None):
     """A coverage map: trails visiting each cell, as a heat map under the course (cells no
-    trail visits are white). The image is ``ax.images[-1]``, for a colour bar."""
+    trail visits are white), one colour per count 1..``vmax`` (a discrete scale: a count is
+    a number of trails). The image is ``ax.images[-1]``, for a colour bar."""
     x0, y0, x1, y1 = (float(v) for v in arena)
-    cmap = mpl.colormaps["cividis"].with_extremes(under="white")
-    ax.imshow(grid, origin="lower", extent=(x0, x1, y0, y1), cmap=cmap, vmin=0.5,
-              vmax=max(1, int(grid.max()) if vmax is None else vmax),
+    top = max(1, int(grid.max()) if vmax is None else int(vmax))
+    cmap = mpl.colormaps["cividis"].resampled(top).with_extremes(under="white")
+    norm = mpl.colors.BoundaryNorm(np.arange(0.5, top + 1.0), cmap.N)
+    ax.imshow(grid, origin="lower", extent=(x0, x1, y0, y1), cmap=cmap, norm=norm,
               interpolation="nearest", zorder=0)
     if segments is not None:
         draw_course(ax, segments, arena)
