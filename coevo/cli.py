@@ -175,10 +175,32 @@ def _out_dir(value: str | None) -> Path | None:
 
 
 def cmd_plot(args) -> int:
-    from coevo.analysis import plot_run
+    from coevo.runs.config import ConfigError
 
     out = _out_dir(args.out)
-    for p in plot_run(args.run_dir, out):
+    if args.measure is None:
+        if args.by is not None:
+            raise ConfigError("--by: only with --measure (it groups the runs drawn)")
+        if len(args.run_dir) > 1:
+            raise ConfigError(f"{len(args.run_dir)} folders: several runs are drawn "
+                              "together with --measure M (`coevo plot RUN... --measure "
+                              "critter.best`)")
+        from coevo.analysis import plot_run
+
+        paths = plot_run(args.run_dir[0], out)
+    else:
+        from coevo.analysis.across import file_stem, measure_figure, measure_frame
+        from coevo.analysis.compare import default_out
+        from coevo.analysis.plots import save_figure
+        from coevo.runs.folder import RunFolder
+
+        df, kind, labels, title = measure_frame(args.run_dir, args.measure, args.by)
+        if out is None:
+            one = len(args.run_dir) == 1 and RunFolder(args.run_dir[0]).is_run()
+            out = RunFolder(args.run_dir[0]).figures if one else default_out(args.run_dir)
+        paths = save_figure(measure_figure(df, args.measure, kind, labels, title),
+                            out / file_stem(args.measure))
+    for p in paths:
         print(p)
     return 0
 
@@ -444,11 +466,26 @@ def build_parser() -> argparse.ArgumentParser:
     s.set_defaults(fn=cmd_resume)
 
     pl = sub.add_parser(
-        "plot", help="draw a run's figures", formatter_class=fmt,
+        "plot", help="draw a run's figures, or a measure across runs", formatter_class=fmt,
         description="Draw a run folder's figures into DIR/figures/, as PDF and PNG, and "
-        "print their paths.")
-    pl.add_argument("run_dir", metavar="DIR", help="the run folder")
+        "print their paths.\nWith --measure M: the measure at every epoch of every run "
+        "at or under the DIRs, as\nthe median and interquartile band of each condition "
+        "(the configuration keys that\ndiffer, or --by KEY), into measure-M.pdf/.png (a "
+        "run's figures/, else a folder of\nits own beside the runs, as compare's).",
+        epilog="examples:\n  coevo plot results/bilat-pool-1-seed1\n"
+        "  coevo plot results/studies/aggregates --measure critter.best\n"
+        "  coevo plot results/a-seed1 results/b-seed1 --measure encounters.steps --by "
+        "aggregate")
+    pl.add_argument("run_dir", nargs="+", metavar="DIR",
+                    help="the run folder (with --measure: run folders, or folders of them)")
     pl.add_argument("--out", metavar="OUT", help="output folder (default DIR/figures/)")
+    pl.add_argument("--measure", metavar="M",
+                    help="a per-epoch measure: POOL.COLUMN of a coevolution's epochs table "
+                    "(critter.best, layout.mean), encounters.steps|cells|survived, or a "
+                    "column of a single pool's summary (best_fitness)")
+    pl.add_argument("--by", metavar="KEY",
+                    help="with --measure: group the runs by this configuration key "
+                    "(default: by every key that differs)")
     pl.set_defaults(fn=cmd_plot)
 
     rp = sub.add_parser(
