@@ -42,7 +42,8 @@ ROLES = {
     ("sweep", "out"): "study_out", ("sweep", "scheduler"): "address",
     ("warmup", "experiments"): "experiment_names", ("config", "what"): "name",
     ("export", "tracker"): "name", ("report", "target"): "run_dir", ("report", "out"): "out_dir",
-    ("plot", "out"): "out_dir", ("plot", "measure"): "name", ("plot", "by"): "name", ("analyze", "out"): "out_dir", ("evaluate", "out"): "out_dir",
+    ("plot", "out"): "out_dir", ("plot", "measure"): "name", ("plot", "by"): "name",
+    ("analyze", "out"): "out_dir", ("evaluate", "out"): "out_dir",
 }
 #: out-of-range values of the numeric options (wrong types are generated from the type)
 RANGES = {
