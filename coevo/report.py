@@ -198,24 +198,29 @@ def study_page(folder: str | Path, out: Path, seed: int = 0) -> Page:
     ends = pd.DataFrame(rows)
     sections.append(Section("Runs", ["Each complete run's end measures:",
                                      Table("runs", ends)]))
-    compare_out = out / "compare"
-    compare_runs([str(p) for p in complete], compare_out, seed=seed)
-    measures = [c for c in ends.columns if c not in ("condition", "seed")]
+    kinds = sorted(set(cond["kind"]))  # a study's arms may be of different kinds
     tables: list[Any] = []
-    for m in measures:
-        s = compare_out / f"{m}_summary.csv"
-        if s.is_file():
-            tables.append(Table(f"summary-{m}", pd.read_csv(s), f"{m}: medians, IQR, "
-                                "bootstrap 95 % intervals"))
-        t = compare_out / f"{m}_tests.csv"
-        if t.is_file():
-            tables.append(Table(f"tests-{m}", pd.read_csv(t), f"{m}: Mann-Whitney U, "
-                                "Holm-corrected, A12"))
-    if not any(tb.id.startswith("tests-") for tb in tables):
+    figures: list[Figure] = []
+    for kind in kinds:
+        sub = "compare" if len(kinds) == 1 else f"compare/{kind}"
+        compare_out = out / sub
+        members = [str(p) for p, k in zip(complete, cond["kind"], strict=True) if k == kind]
+        compare_runs(members, compare_out, seed=seed)
+        suffix = "" if len(kinds) == 1 else f"-{kind}"
+        for m in [c for c in ends.columns if c not in ("condition", "seed")]:
+            s = compare_out / f"{m}_summary.csv"
+            if s.is_file():
+                tables.append(Table(f"summary-{m}{suffix}", pd.read_csv(s), f"{m}: "
+                                    "medians, IQR, bootstrap 95 % intervals"))
+            t = compare_out / f"{m}_tests.csv"
+            if t.is_file():
+                tables.append(Table(f"tests-{m}{suffix}", pd.read_csv(t), f"{m}: "
+                                    "Mann-Whitney U, Holm-corrected, A12"))
+        figures += _figures(list(compare_out.glob("*.png")), sub)
+    if not any(isinstance(tb, Table) and tb.id.startswith("tests-") for tb in tables):
         tables.append("No tests: they need two conditions with at least two runs each.")
     sections.append(Section("Conditions compared", tables))
-    sections.append(Section("Figures", _figures(list(compare_out.glob("*.png")),
-                                                "compare")))
+    sections.append(Section("Figures", figures))
     prov = folder / DEFINITION / PROVENANCE
     sections.append(Section("Provenance", [
         "What drove the sweep (each run's own is in its run.json):",
