@@ -7,7 +7,8 @@ client). Each complete run folder becomes one MLflow run:
   tables by index, ``cases.0.course``), values as TOML writes them;
 * metrics: every numeric column of the per-epoch table (a coevolution's ``epochs``, as
   ``critter.best``, ``layout.mean``, ... at step = epoch) or of a single pool's ``summary``
-  (at step = individuals), and the end measures of ``coevo compare`` (``end.critter_best``);
+  (at step = individuals), identifiers (``*_id``) left out, and the end measures of
+  ``coevo compare`` (``end.critter_best``);
 * tags: the provenance of ``run.json`` (``coevo.version``, ``coevo.commit``, ``python``,
   ``package.numpy``, ``host``, ``command``, ...), the run's kind, seed and folder;
 * artifacts: ``config.toml``, ``run.json``, the champions (``best.txt`` or ``champions/``)
@@ -105,13 +106,13 @@ def metrics(folder: RunFolder, kind: str) -> list[tuple[str, float, int]]:
         df = read_table(folder.path, "epochs")
         for rec in df.to_dict("records"):
             for c, v in rec.items():
-                if c not in ("pool", "epoch") and _number(v):
+                if c not in ("pool", "epoch") and not c.endswith("_id") and _number(v):
                     out.append((f"{rec['pool']}.{c}", float(v), int(rec["epoch"])))
     else:
         df = read_table(folder.path, "summary")
         for rec in df.to_dict("records"):
             for c, v in rec.items():
-                if c != "individuals" and _number(v):
+                if c != "individuals" and not c.endswith("_id") and _number(v):
                     out.append((c, float(v), int(rec["individuals"])))
     return out
 

@@ -15,6 +15,7 @@ import json
 from collections.abc import Iterable
 from pathlib import Path
 
+from coevo.runs.folder import RunFolder
 from coevo.runs.provenance import checkout, config_digest
 
 #: The provenance keys that say which code made a run.
@@ -25,7 +26,7 @@ def read_provenance(run_dir: str | Path) -> dict | None:
     """The ``provenance`` object of a run's ``run.json`` (None: no run.json, a run not
     complete, or one written before provenance was recorded)."""
     try:
-        data = json.loads((Path(run_dir) / "run.json").read_text())
+        data = json.loads(RunFolder(run_dir).run_json.read_text())
     except (OSError, ValueError):
         return None
     prov = data.get("provenance") if isinstance(data, dict) else None
@@ -60,7 +61,7 @@ def stale_config(run_dir: str | Path, prov: dict | None = None) -> str | None:
     prov = read_provenance(run_dir) if prov is None else prov
     if not prov or not prov.get("config_sha256"):
         return None
-    now = config_digest(Path(run_dir) / "config.toml")
+    now = config_digest(RunFolder(run_dir).config)
     if now is not None and now != prov["config_sha256"]:
         return (f"{run_dir}: config.toml has changed since the run (its SHA-256 is not the "
                 "one run.json recorded): the tables were made with another configuration")
