@@ -82,8 +82,48 @@ def _headline(folder: RunFolder, kind: str, info: dict) -> pd.DataFrame:
                                    "compile_seconds", "status") if k in info]
     if isinstance(info.get("births"), dict):
         rows += [(f"births ({pool})", n) for pool, n in info["births"].items()]
-    rows += list(end_measures(folder, kind).items())
+    try:
+        rows += list(end_measures(folder, kind).items())
+    except FileNotFoundError as e:  # a folder kept without its large tables
+        rows.append(("end measures", f"not all available ({e})"))
+        rows += _last_progress(folder, kind)
     return pd.DataFrame(rows, columns=["measure", "value"])
+
+
+def _last_progress(folder: RunFolder, kind: str) -> list[tuple[str, Any]]:
+    """The last row of the progress table (a coevolution's last epoch per pool, a single
+    pool's last summary), when the end measures cannot all be had."""
+    from coevo.runs.tables import read_table
+
+    try:
+        if kind == "coevolve":
+            ep = read_table(folder.path, "epochs")
+            last = ep[ep["epoch"] == ep["epoch"].max()]
+            return [(f"{r['pool']}_{c}", float(r[c])) for r in last.to_dict("records")
+                    for c in ("best", "median", "mean")]
+        s = read_table(folder.path, "summary").sort_values("individuals").iloc[-1]
+        return [(c, float(s[c])) for c in ("best_fitness", "mean_fitness")]
+    except (FileNotFoundError, KeyError):
+        return []
+
+
+def _compact_json(text: str) -> str:
+    """A course file's JSON with each segment and start on one line."""
+    try:
+        data = json.loads(text)
+    except ValueError:
+        return text
+    lines = ["{"]
+    items = list(data.items())
+    for i, (k, v) in enumerate(items):
+        comma = "," if i < len(items) - 1 else ""
+        if isinstance(v, list) and v and all(isinstance(x, list) for x in v):
+            rows = [f"  {json.dumps(x)}" for x in v]
+            lines += [f" {json.dumps(k)}: ["] + [r + "," for r in rows[:-1]] + [rows[-1],
+                                                                                f" ]{comma}"]
+        else:
+            lines.append(f" {json.dumps(k)}: {json.dumps(v)}{comma}")
+    return "\n".join([*lines, "}"])
 
 
 def _provenance_table(prov: dict | None) -> pd.DataFrame:
@@ -111,7 +151,7 @@ def _champions(folder: RunFolder, kind: str) -> list[Any]:
         if layouts:
             last = layouts[-1]
             blocks += [f"Final champion layout ({last.stem}, a course file):",
-                       Pre(last.read_text(encoding="utf-8").strip())]
+                       Pre(_compact_json(last.read_text(encoding="utf-8")))]
     return blocks
 
 

@@ -169,7 +169,7 @@ def condition_labels(cond: pd.DataFrame) -> tuple[str, dict[str, str]]:
 
 def plot_bands(ax, df: pd.DataFrame, xlabel: str, ylabel: str,
                labels: dict[str, str] | None = None, title: str = "",
-               legend: str = "auto"):
+               legend: str = "inside"):
     """Median line and IQR band per condition of a tidy ``condition, seed, x, y`` frame.
 
     ``labels`` renames the conditions in the legend (default: their names), ``title``
@@ -284,7 +284,7 @@ def curves_figure(curves: pd.DataFrame, kind: str, labels: dict[str, str] | None
     with mpl.rc_context(STYLE):
         plot_bands(axes[0, 0], curves, "individuals" if kind == "evolve" else "epoch",
                    "best fitness" if kind == "evolve" else "critters' best fitness",
-                   labels, title)
+                   labels, title, legend="auto")
     return fig
 
 
