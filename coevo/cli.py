@@ -86,14 +86,17 @@ def _say_if_cold() -> None:
 
 
 def cmd_run(args) -> int:
+    from coevo.runs.dryrun import check_calibration
     from coevo.runs.folder import RunFolder
     from coevo.runs.kinds import load_experiment, new_run
 
+    calibration = check_calibration(args.calibrate, args.dry_run, "--dry-run")
     if args.dry_run:
         from coevo.runs.dryrun import plan_run
 
         _say_if_cold()
-        plan = plan_run(args.config, args.seed, args.set or [], args.out, force=args.force)
+        plan = plan_run(args.config, args.seed, args.set or [], args.out, force=args.force,
+                        calibration=calibration)
         print("\n".join(plan.lines()))
         return 0
     kind, cfg = load_experiment(args.config, args.seed, args.set or [])
@@ -456,6 +459,9 @@ def build_parser() -> argparse.ArgumentParser:
                    help="check everything (the configuration, every --set, the folder, "
                    "the memory) and print the plan: the folder, the budget in critter "
                    "trials and a time estimate from a short calibration; start nothing")
+    r.add_argument("--calibrate", type=float, metavar="SECONDS",
+                   help="with --dry-run: about how long to calibrate a coevolution's time "
+                   "estimate (default 2; 0: no estimate)")
     r.set_defaults(fn=cmd_run)
 
     s = sub.add_parser(

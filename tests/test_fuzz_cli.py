@@ -53,6 +53,7 @@ RANGES = {
     ("animate", "sensor_noise"): ["-1", "nan", "inf"],
     ("animate", "motor_noise"): ["-0.5", "nan", "-inf"],
     ("sweep", "workers"): ["0", "-1", "1000000"],
+    ("run", "calibrate"): ["-1", "nan", "inf", "1e9"], ("sweep", "calibrate"): ["-1", "nan"],
 }
 WRONG_TYPE = {int: ["abc", "1.5", "", "0x10"], float: ["abc", "", "1e", "1,5"]}
 

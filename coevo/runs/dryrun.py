@@ -31,6 +31,22 @@ CALIBRATION_SECONDS = 2.0
 EVOLVE_CALIBRATION = 3000
 
 
+def check_calibration(seconds: float | None, checking: bool, flag: str) -> float:
+    """``--calibrate SECONDS``: finite and >= 0 (0: no time estimate), only with ``flag``."""
+    import math
+
+    from coevo.runs.config import ConfigError
+
+    if seconds is None:
+        return CALIBRATION_SECONDS
+    if not checking:
+        raise ConfigError(f"--calibrate: only with {flag} (it times the plan's estimate)")
+    if not (math.isfinite(seconds) and 0 <= seconds <= 600):
+        raise ConfigError(f"--calibrate {seconds}: seconds of calibration, 0 (no time "
+                          "estimate) to 600")
+    return seconds
+
+
 def trials(kind: str, cfg: Any) -> int:
     """The critter trials a complete run of ``cfg`` plays.
 
@@ -151,7 +167,6 @@ class Plan:
     runs: list[PlannedRun]
     conditions: list[str]
     seeds: list[int]
-    unit: str
     step_limits: dict[str, int] = field(default_factory=dict)  # per condition
     calibrations: dict[str, Calibration] = field(default_factory=dict)  # per condition
     workers: int = 1
@@ -222,7 +237,7 @@ def plan_run(config: str | Path, seed: int | None, sets: list[str], out: str | P
     name = cfg.experiment
     plan = Plan(name, kind.name, [PlannedRun(str(folder), name, cfg.seed, action,
                                              trials(kind.name, cfg))],
-                [name], [cfg.seed], "", {name: cfg.step_limit})
+                [name], [cfg.seed], {name: cfg.step_limit})
     if calibration > 0:
         plan.calibrations[name] = calibrate(kind, cfg, calibration)
     return plan

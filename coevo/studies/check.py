@@ -43,7 +43,7 @@ def plan_study(study: Study, out: str | Path | None, workers: int | None = None,
 
         workers = CPU_COUNT
     conditions = list(dict.fromkeys(c.name for c in study.conditions()))
-    return Plan(study.name, "/".join(sorted(kinds)), runs, conditions, list(study.seeds), "",
+    return Plan(study.name, "/".join(sorted(kinds)), runs, conditions, list(study.seeds),
                 steps, cals if calibration > 0 else {}, workers)
 
 

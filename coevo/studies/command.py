@@ -39,11 +39,14 @@ def cmd_sweep(args) -> int:
     if args.scheduler and not _ADDRESS.match(args.scheduler):
         raise ConfigError(f"--scheduler {args.scheduler!r}: expected a dask scheduler's "
                           "address, [PROTOCOL://]HOST:PORT, e.g. tcp://10.0.0.5:8786")
+    from coevo.runs.dryrun import check_calibration
+
+    calibration = check_calibration(args.calibrate, args.check, "--check")
     study = load_study(args.study)
     if args.check:
         from coevo.studies.check import plan_study
 
-        plan = plan_study(study, args.out, workers=args.workers)
+        plan = plan_study(study, args.out, workers=args.workers, calibration=calibration)
         print("\n".join(plan.lines()))
         return 0
     if not logging.getLogger().isEnabledFor(logging.DEBUG):  # dask's INFO chatter
@@ -137,6 +140,9 @@ def add_parser(subparsers) -> argparse.ArgumentParser:
                    help="check every condition and the study folder, print the plan (run "
                    "folders, conditions x seeds, the budget in critter trials, a time "
                    "estimate from a short calibration) and start nothing")
+    p.add_argument("--calibrate", type=float, metavar="SECONDS",
+                   help="with --check: about how long to calibrate each coevolution "
+                   "condition's time estimate (default 2; 0: no estimate)")
     p.set_defaults(fn=cmd_sweep)
     return p
 

@@ -60,6 +60,17 @@ def test_dry_run_prints_the_plan_and_writes_nothing(tmp_path, capsys, nothing_st
     assert not (tmp_path / "sub").exists()
 
 
+def test_calibrate_0_skips_the_estimate_and_needs_a_check(tmp_path, capsys, nothing_starts):
+    argv = ["run", "bilat-pool-1", "--out", str(tmp_path / "r"), *_sets(TINY_EVOLVE)]
+    assert main([*argv, "--dry-run", "--calibrate", "0"]) == 0
+    text = capsys.readouterr().out
+    assert "budget: 30 critter trials" in text and "time:" not in text
+    assert main([*argv, "--calibrate", "1"]) == 2
+    assert "only with --dry-run" in capsys.readouterr().err
+    assert main(["sweep", "no-such.toml", "--calibrate", "1"]) == 2
+    assert "only with --check" in capsys.readouterr().err
+
+
 def test_dry_run_refuses_what_the_run_would(tmp_path, capsys, nothing_starts):
     held = tmp_path / "held"
     (held).mkdir()
