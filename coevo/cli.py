@@ -86,9 +86,19 @@ def _say_if_cold() -> None:
 
 
 def cmd_run(args) -> int:
+    from coevo.runs.dryrun import check_calibration
     from coevo.runs.folder import RunFolder
     from coevo.runs.kinds import load_experiment, new_run
 
+    calibration = check_calibration(args.calibrate, args.dry_run, "--dry-run")
+    if args.dry_run:
+        from coevo.runs.dryrun import plan_run
+
+        _say_if_cold()
+        plan = plan_run(args.config, args.seed, args.set or [], args.out, force=args.force,
+                        calibration=calibration)
+        print("\n".join(plan.lines()))
+        return 0
     kind, cfg = load_experiment(args.config, args.seed, args.set or [])
     _say_if_cold()
     args.folder = RunFolder(args.out or Path("results") / f"{cfg.experiment}-seed{cfg.seed}")
@@ -150,10 +160,50 @@ def cmd_warmup(args) -> int:
     return 0
 
 
-def cmd_plot(args) -> int:
-    from coevo.analysis import plot_run
+def _out_dir(value: str | None) -> Path | None:
+    """``--out DIR`` checked before any work: not a file, nor under one."""
+    from coevo.runs.config import ConfigError
 
-    for p in plot_run(args.run_dir):
+    if value is None:
+        return None
+    p = Path(value)
+    if p.exists() and not p.is_dir():
+        raise ConfigError(f"--out {p}: is a file, not a folder; give a folder path")
+    for parent in p.absolute().parents:
+        if parent.exists():
+            if not parent.is_dir():
+                raise ConfigError(f"--out {p}: {parent} is a file, not a folder")
+            break
+    return p
+
+
+def cmd_plot(args) -> int:
+    from coevo.runs.config import ConfigError
+
+    out = _out_dir(args.out)
+    if args.measure is None:
+        if args.by is not None:
+            raise ConfigError("--by: only with --measure (it groups the runs drawn)")
+        if len(args.run_dir) > 1:
+            raise ConfigError(f"{len(args.run_dir)} folders: several runs are drawn "
+                              "together with --measure M (`coevo plot RUN... --measure "
+                              "critter.best`)")
+        from coevo.analysis import plot_run
+
+        paths = plot_run(args.run_dir[0], out)
+    else:
+        from coevo.analysis.across import file_stem, measure_figure, measure_frame
+        from coevo.analysis.compare import default_out
+        from coevo.analysis.plots import save_figure
+        from coevo.runs.folder import RunFolder
+
+        df, kind, labels, title = measure_frame(args.run_dir, args.measure, args.by)
+        if out is None:
+            one = len(args.run_dir) == 1 and RunFolder(args.run_dir[0]).is_run()
+            out = RunFolder(args.run_dir[0]).figures if one else default_out(args.run_dir)
+        paths = save_figure(measure_figure(df, args.measure, kind, labels, title),
+                            out / file_stem(args.measure))
+    for p in paths:
         print(p)
     return 0
 
@@ -161,7 +211,8 @@ def cmd_plot(args) -> int:
 def cmd_analyze(args) -> int:
     from coevo.analysis.analyze import analyze_run
 
-    for p in analyze_run(args.run_dir, args.suite):
+    out = _out_dir(args.out)
+    for p in analyze_run(args.run_dir, args.suite, out):
         print(p)
     return 0
 
@@ -205,14 +256,16 @@ def cmd_evaluate(args) -> int:
         if a not in AGGREGATORS:
             raise ConfigError(f"--aggregate: unknown aggregator {a!r}; known: "
                               f"{', '.join(AGGREGATORS.names())}")
+    out = _out_dir(args.out)
     ev = suite.evaluate(_critters_of(args.target), suite.suite_courses(args.suite),
                         aggregates=tuple(args.aggregate or ("mean", "min")))
     print(to_markdown(ev.summary))
-    if Path(args.target).is_dir():
+    if out is None and Path(args.target).is_dir():
         from coevo.runs.folder import RunFolder
 
-        for p in write_tables(ev.summary, RunFolder(args.target).analysis /
-                              f"evaluate-{args.suite}"):
+        out = RunFolder(args.target).analysis
+    if out is not None:
+        for p in write_tables(ev.summary, out / f"evaluate-{args.suite}"):
             print(p)
     return 0
 
@@ -231,6 +284,9 @@ def _evaluate_bench(args) -> int:
     if args.aggregate:
         raise ConfigError("--aggregate: not with a benchmark split (its measures are fixed: "
                           "docs/benchmark.md)")
+    if args.out:
+        raise ConfigError("--out: not with a benchmark split (its table is printed; "
+                          "--json prints it as JSON)")
     try:
         courses = load_split(args.suite)
     except BenchError as e:
@@ -265,10 +321,10 @@ def _check_seed(option: str, seed: int) -> None:
 
 
 def cmd_compare(args) -> int:
-    from coevo.analysis.compare import compare_runs
+    from coevo.analysis.compare import compare_runs, default_out
 
     _check_seed("--seed", args.seed)
-    out = Path(args.out) if args.out else Path(args.dirs[0]) / "compare"
+    out = _out_dir(args.out) or default_out(args.dirs)
     for p in compare_runs(args.dirs, out, seed=args.seed):
         print(p)
     return 0
@@ -314,6 +370,34 @@ def cmd_animate(args) -> int:
     title = f"{name} on {c.name}" + (" (noisy)" if noisy else "")
     _, anim = trial_animation(trial, c, title, every=args.every)
     print(save_animation(anim, out))
+    return 0
+
+
+def cmd_report(args) -> int:
+    from coevo.report import write_report
+
+    out = _out_dir(args.out)
+    for p in write_report(args.target, out):
+        print(p)
+    return 0
+
+
+def cmd_export(args) -> int:
+    from coevo.export.mlflow import export
+
+    for r in export(args.targets, args.tracking_uri, args.experiment):
+        state = "already there" if r.existed else "exported"
+        print(f"{r.folder}: {state}, experiment {r.experiment!r}, run {r.run_id}")
+    return 0
+
+
+def cmd_config(args) -> int:
+    from coevo.runs import configview
+
+    if args.what == "show":
+        print(configview.show(args.target, args.set or []), end="")
+        return 0
+    print("\n".join(configview.format_diff(args.a, args.b, configview.diff(args.a, args.b))))
     return 0
 
 
@@ -371,6 +455,13 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--force", action="store_true",
                    help="replace the run already in DIR (its tables and outputs are "
                    "deleted)")
+    r.add_argument("--dry-run", action="store_true",
+                   help="check everything (the configuration, every --set, the folder, "
+                   "the memory) and print the plan: the folder, the budget in critter "
+                   "trials and a time estimate from a short calibration; start nothing")
+    r.add_argument("--calibrate", type=float, metavar="SECONDS",
+                   help="with --dry-run: about how long to calibrate a coevolution's time "
+                   "estimate (default 2; 0: no estimate)")
     r.set_defaults(fn=cmd_run)
 
     s = sub.add_parser(
@@ -381,10 +472,26 @@ def build_parser() -> argparse.ArgumentParser:
     s.set_defaults(fn=cmd_resume)
 
     pl = sub.add_parser(
-        "plot", help="draw a run's figures", formatter_class=fmt,
+        "plot", help="draw a run's figures, or a measure across runs", formatter_class=fmt,
         description="Draw a run folder's figures into DIR/figures/, as PDF and PNG, and "
-        "print their paths.")
-    pl.add_argument("run_dir", metavar="DIR", help="the run folder")
+        "print their paths.\nWith --measure M: the measure at every epoch of every run "
+        "at or under the DIRs, as\nthe median and interquartile band of each condition "
+        "(the configuration keys that\ndiffer, or --by KEY), into measure-M.pdf/.png (a "
+        "run's figures/, else a folder of\nits own beside the runs, as compare's).",
+        epilog="examples:\n  coevo plot results/bilat-pool-1-seed1\n"
+        "  coevo plot results/studies/aggregates --measure critter.best\n"
+        "  coevo plot results/a-seed1 results/b-seed1 --measure encounters.steps --by "
+        "aggregate")
+    pl.add_argument("run_dir", nargs="+", metavar="DIR",
+                    help="the run folder (with --measure: run folders, or folders of them)")
+    pl.add_argument("--out", metavar="OUT", help="output folder (default DIR/figures/)")
+    pl.add_argument("--measure", metavar="M",
+                    help="a per-epoch measure: POOL.COLUMN of a coevolution's epochs table "
+                    "(critter.best, layout.mean), encounters.steps|cells|survived, or a "
+                    "column of a single pool's summary (best_fitness)")
+    pl.add_argument("--by", metavar="KEY",
+                    help="with --measure: group the runs by this configuration key "
+                    "(default: by every key that differs)")
     pl.set_defaults(fn=cmd_plot)
 
     rp = sub.add_parser(
@@ -413,6 +520,7 @@ def build_parser() -> argparse.ArgumentParser:
     an.add_argument("run_dir", metavar="DIR", help="the run folder")
     an.add_argument("--suite", default="heldout", metavar="NAME",
                     help="held-out suite (default heldout)")
+    an.add_argument("--out", metavar="OUT", help="output folder (default DIR/analysis/)")
     an.set_defaults(fn=cmd_analyze)
 
     ev = sub.add_parser(
@@ -435,6 +543,9 @@ def build_parser() -> argparse.ArgumentParser:
     ev.add_argument("--aggregate", action="append", metavar="NAME",
                     help="aggregate over trials, repeatable (default mean and min; known: "
                     "mean, min, median, max, regret)")
+    ev.add_argument("--out", metavar="DIR",
+                    help="write the table (CSV, Markdown, LaTeX) to DIR/evaluate-SUITE.* "
+                    "(default: a run folder's analysis/; nothing for a program)")
     ev.add_argument("--json", action="store_true",
                     help="with a benchmark split: the headline object as JSON")
     ev.set_defaults(fn=cmd_evaluate)
@@ -453,7 +564,9 @@ def build_parser() -> argparse.ArgumentParser:
         "results/studies/aggregates/compare")
     cp.add_argument("dirs", nargs="+", metavar="DIR",
                     help="run folders, or folders holding them")
-    cp.add_argument("--out", metavar="DIR", help="output folder (default FIRST_DIR/compare)")
+    cp.add_argument("--out", metavar="DIR",
+                    help="output folder (default: a folder of its own beside the runs, "
+                    "compare-RUN+RUN..., or STUDY/compare for one folder of runs)")
     cp.add_argument("--seed", type=int, default=0, metavar="N",
                     help="seed of the bootstrap (default 0)")
     cp.set_defaults(fn=cmd_compare)
@@ -500,6 +613,67 @@ def build_parser() -> argparse.ArgumentParser:
     wu.add_argument("experiments", nargs="*", metavar="EXPERIMENT",
                     help="shipped experiments (default: all)")
     wu.set_defaults(fn=cmd_warmup)
+
+    rpt = sub.add_parser(
+        "report", help="one page (report.md and a self-contained report.html) of a run or "
+        "a study", formatter_class=fmt,
+        description="Write one page of a run folder (headline numbers, champions, figures, "
+        "held-out tables if\n`coevo analyze` wrote them, provenance, configuration) or of a "
+        "study folder (the study,\nits manifest, every run's end measures, the conditions' "
+        "statistics and tests, figures,\nprovenance): report.md and report.html (figures "
+        "embedded), into the folder unless --out.",
+        epilog="examples:\n  coevo report results/bilat-pool-1-seed1\n"
+        "  coevo report results/studies/aggregates --out /tmp/aggregates-report")
+    rpt.add_argument("target", metavar="RUN_OR_STUDY", help="a run folder or a study folder")
+    rpt.add_argument("--out", metavar="DIR", help="output folder (default: the folder itself)")
+    rpt.set_defaults(fn=cmd_report)
+
+    xp = sub.add_parser(
+        "export", help="runs and studies into an experiment tracker (MLflow)",
+        formatter_class=fmt,
+        description="Export complete run folders, or every complete run of study folders, "
+        "to a tracker.")
+    xps = xp.add_subparsers(dest="tracker", required=True, metavar="mlflow")
+    ml = xps.add_parser(
+        "mlflow", help="into an MLflow tracking store", formatter_class=fmt,
+        description="Each run becomes an MLflow run: the configuration as parameters, the "
+        "per-epoch table as\nmetrics, the provenance as tags, config.toml, run.json, the "
+        "champions and figures as\nartifacts. A study becomes one experiment with a run "
+        "per condition and seed. Needs\nthe [mlflow] extra.",
+        epilog="example:\n  coevo export mlflow results/studies/aggregates "
+        "--tracking-uri file:/tmp/mlruns\n  then: mlflow ui --backend-store-uri "
+        "file:/tmp/mlruns")
+    ml.add_argument("targets", nargs="+", metavar="RUN_OR_STUDY",
+                    help="run folders or study folders")
+    ml.add_argument("--tracking-uri", metavar="URI",
+                    help="tracking store (default $MLFLOW_TRACKING_URI, else file:./mlruns)")
+    ml.add_argument("--experiment", metavar="NAME",
+                    help="MLflow experiment (default: each run's experiment, a study's name)")
+    xp.set_defaults(fn=cmd_export)
+
+    cf = sub.add_parser(
+        "config", help="print a resolved configuration, or the differences of two",
+        formatter_class=fmt,
+        description="An experiment file holds only what it changes from the defaults; "
+        "these print what a run\nwould use, every key resolved, as a run writes its "
+        "config.toml.",
+        epilog="examples:\n  coevo config show hosts-parasites-mean --set epochs=4\n"
+        "  coevo config diff hosts-parasites-mean hosts-parasites-min\n"
+        "  coevo config diff results/bilat-pool-1-seed1 bilat-repeat-1")
+    cfs = cf.add_subparsers(dest="what", required=True, metavar="show|diff")
+    show = cfs.add_parser("show", help="the resolved TOML of an experiment or a run folder",
+                          description="Print the resolved TOML of an experiment (a file or "
+                          "a shipped name, with --set overrides) or of a run folder.")
+    show.add_argument("target", metavar="EXPERIMENT",
+                      help="experiment TOML file, shipped experiment's name, or run folder")
+    show.add_argument("--set", action="append", metavar="KEY=VALUE",
+                      help="change one configuration key, as for `coevo run`; repeatable")
+    dif = cfs.add_parser("diff", help="the keys whose resolved values differ",
+                         description="Print each resolved key whose value differs between "
+                         "A and B (experiments or run\nfolders), as `key: A -> B`.")
+    dif.add_argument("a", metavar="A", help="experiment or run folder")
+    dif.add_argument("b", metavar="B", help="experiment or run folder")
+    cf.set_defaults(fn=cmd_config)
 
     ex = sub.add_parser(
         "experiments", help="list the shipped experiments", formatter_class=fmt,

@@ -40,7 +40,10 @@ ROLES = {
     ("animate", "target"): "target", ("animate", "course"): "course",
     ("animate", "out"): "out_file", ("sweep", "study"): "study",
     ("sweep", "out"): "study_out", ("sweep", "scheduler"): "address",
-    ("warmup", "experiments"): "experiment_names",
+    ("warmup", "experiments"): "experiment_names", ("config", "what"): "name",
+    ("export", "tracker"): "name", ("report", "target"): "run_dir", ("report", "out"): "out_dir",
+    ("plot", "out"): "out_dir", ("plot", "measure"): "name", ("plot", "by"): "name",
+    ("analyze", "out"): "out_dir", ("evaluate", "out"): "out_dir",
 }
 #: out-of-range values of the numeric options (wrong types are generated from the type)
 RANGES = {
@@ -50,6 +53,7 @@ RANGES = {
     ("animate", "sensor_noise"): ["-1", "nan", "inf"],
     ("animate", "motor_noise"): ["-0.5", "nan", "-inf"],
     ("sweep", "workers"): ["0", "-1", "1000000"],
+    ("run", "calibrate"): ["-1", "nan", "inf", "1e9"], ("sweep", "calibrate"): ["-1", "nan"],
 }
 WRONG_TYPE = {int: ["abc", "1.5", "", "0x10"], float: ["abc", "", "1e", "1,5"]}
 
@@ -121,6 +125,8 @@ def _base(command: str, dest: str, w: dict[str, Path]) -> list[str]:
         "animate": ["animate", "(turn 0.05)", "--every", "1000", "--out", f"{new}.gif"],
         "sweep": ["sweep", str(w["study.toml"]), "--out", new],
         "experiments": ["experiments"], "warmup": ["warmup"],
+        "config": ["config", "show", "bilat-pool-1"], "report": ["report", run],
+        "export": ["export", "mlflow", run, "--tracking-uri", f"file:{w['root']}/ml"],
     }[command]
 
 
@@ -183,6 +189,8 @@ def broken_experiments(w: dict[str, Path]) -> list[tuple[str, list[str]]]:
             f.write_text(text + "\n")
             cases.append((f"{name}: {'.'.join(map(str, path))}",
                           ["run", str(f), "--out", str(w["root"] / "new")]))
+            cases.append((f"{name}: {'.'.join(map(str, path))} (--dry-run)",
+                          ["run", str(f), "--out", str(w["root"] / "new"), "--dry-run"]))
     return cases
 
 
@@ -201,6 +209,8 @@ def broken_studies(w: dict[str, Path]) -> list[tuple[str, list[str]]]:
         f.write_text(text + "\n")
         cases.append((f"study: {'.'.join(map(str, path))}",
                       ["sweep", str(f), "--out", str(w["root"] / "new")]))
+        cases.append((f"study: {'.'.join(map(str, path))} (--check)",
+                      ["sweep", str(f), "--out", str(w["root"] / "new"), "--check"]))
     return cases
 
 
