@@ -7,6 +7,10 @@ The curated public API::
     trial = coevo.simulate(prog, course.segments, start=course.starts[0], step_limit=300)
     batch = coevo.simulate_batch(programs, course)     # programs x cases, both cores
     coevo.read_table("results/hosts-parasites-mean-seed1", "epochs")   # a run's tables
+    coevo.run_experiment("bilat-pool-1", "runs/pool1", sets=["individuals=2000"])
+    coevo.evaluate_bench([prog], "bench-v1/test")      # the generalisation benchmark
+
+A step-by-step walk through these is docs/tutorial.md (its code is run by the tests).
 
 Layouts (``Layout``, ``LayoutConfig``, ``check_layout``) and ``read_table`` load on first use,
 so ``import coevo`` does not pull in pandas.
@@ -28,6 +32,8 @@ _LAZY = {
     "check_layout": ("coevo.layouts.validity", "check_layout"),
     "read_table": ("coevo.runs.tables", "read_table"),
     "read_study": ("coevo.studies.read", "read_study"),
+    "run_experiment": ("coevo.runs.kinds", "run_experiment"),
+    "evaluate_bench": ("coevo.bench.evaluate", "evaluate_bench"),
 }
 
 
@@ -58,10 +64,12 @@ __all__ = [
     "Trial",
     "check_layout",
     "course",
+    "evaluate_bench",
     "load_course",
     "parse",
     "read_study",
     "read_table",
+    "run_experiment",
     "simulate",
     "simulate_batch",
 ]

@@ -183,3 +183,18 @@ def close_run(run: Run) -> None:
     lock = getattr(run, "lock", None)
     if lock is not None:
         lock.release()
+
+
+def run_experiment(experiment: str | Path, out: str | Path, *, seed: int | None = None,
+                   sets: list[str] | tuple[str, ...] = (), force: bool = False) -> Path:
+    """Run an experiment (a shipped name or a TOML path) to its end into the folder ``out``,
+    as ``coevo run EXPERIMENT --out OUT [--seed N] [--set K=V ...] [--force]`` does, without
+    progress output; returns the run folder's path (read it with ``coevo.read_table``)."""
+    kind, cfg = load_experiment(experiment, seed, list(sets))
+    folder = RunFolder(Path(out))
+    run = new_run(kind, cfg, folder, force=force)
+    try:
+        run.run()
+    finally:
+        close_run(run)
+    return folder.path
