@@ -1,0 +1,2 @@
+; band-20-40 seed 8001: champion chosen on validation (checkpoint 34)
+(look-for-obstacle (+ (+ (iflte (iflte (% (- 2 0.01) 0.5) (look-for-obstacle (% 0.01 0.5)) (turn (- (* 0.5 0.01) (* 0.5 2))) (* 2 0.1)) (look-for-obstacle (abs 2)) (turn (- (* (iflte (look-for-obstacle (% (abs 2) (% (abs 0.5) 2))) (iflte 0.5 0.01 (% 0 0.5) 0.5) (look-for-obstacle 0) (% 0.01 0)) 0.01) (look-for-obstacle 0))) (* (turn (* 0.01 0.5)) 0.01)) (+ 0.5 0.5)) (% (- (+ 0 2) (% 0.01 0.5)) (iflte (% 0 0.5) (look-for-obstacle 0) (+ 0.01 0.01) 2))))

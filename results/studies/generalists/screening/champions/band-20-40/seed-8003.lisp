@@ -1,0 +1,2 @@
+; band-20-40 seed 8003: champion chosen on validation (checkpoint 40)
+(turn (iflte (look-for-obstacle 0.01) 0.5 (iflte (look-for-obstacle (look-for-obstacle (+ 0.01 0.01))) (look-for-obstacle 0) (look-for-obstacle 0.5) 0) (- (look-for-obstacle (iflte (look-for-obstacle 2) (* (iflte (look-for-obstacle 0) (* 0 (look-for-obstacle (turn (abs 0)))) (look-for-obstacle (- (* (iflte 0 0.1 0 0.5) 0.01) 0)) (* (turn (abs 0.01)) (abs 0))) 0.01) (iflte 0.01 0.01 0.1 0) (- 0.1 0))) (+ 0.1 2))))

@@ -1,0 +1,2 @@
+; band-20-40 seed 8005: champion chosen on validation (checkpoint 36)
+(- (look-for-obstacle 0.01) (% (- (* (+ 0.1 0.5) (* (- 0.5 0.5) 0.01)) (+ (turn (* (look-for-obstacle 0.01) (turn (- (* (turn (- 0.5 0.5)) (look-for-obstacle 0.01)) (iflte (look-for-obstacle 0.01) (% (abs (look-for-obstacle 0.01)) (turn (+ 0.1 (abs 0.5)))) (look-for-obstacle (* (* 0.01 0.01) 0.01)) 0))))) (turn (* 0.01 0.01)))) (% (abs (look-for-obstacle 0.01)) (+ (- (turn 0) 0.1) (turn 0.01)))))

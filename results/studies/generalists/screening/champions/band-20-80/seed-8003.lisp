@@ -1,0 +1,2 @@
+; band-20-80 seed 8003: champion chosen on validation (checkpoint 40)
+(- (+ (% (turn (* (- (+ 0 0.5) (abs (look-for-obstacle 0.1))) (* (+ (+ 0.01 0.01) (- 0.1 0)) (+ (look-for-obstacle 0.01) (look-for-obstacle 0))))) (iflte (+ 0 (+ 0 0.5)) (- 0.1 0.01) (% 0.01 0) (look-for-obstacle (turn 0.01)))) (- (* (look-for-obstacle 0.01) (* (+ (+ 0.01 0.01) (- 0.1 0)) (abs (+ 0.1 0.01)))) (% (abs (+ 0 (abs 0))) (abs 2)))) (* (+ 0.01 0.1) (look-for-obstacle 0.01)))

@@ -1,0 +1,2 @@
+; band-20-80 seed 8006: champion chosen on validation (checkpoint 40)
+(look-for-obstacle (turn (* 0.5 (- (look-for-obstacle (abs (* 0.1 0.1))) (iflte (look-for-obstacle (- (% 2 0) (- (- 2 0.01) (+ 0.01 2)))) (+ (+ 0 (iflte (- (look-for-obstacle 0) (iflte (* 0.1 (iflte 0 0 (look-for-obstacle 2) 0.01)) 0 0.01 (+ (% (* (look-for-obstacle 0.01) 0) (abs 0.5)) 0.01))) 0.01 (abs (+ 0.1 0.5)) (% (- (* 0.1 (- (look-for-obstacle 0) (* 0.1 0.1))) 0.01) 2))) 0.01) (% (- (* 0.1 (- (look-for-obstacle 0) (* 0.1 0.1))) 0.01) 2) (iflte 0.5 2 0.1 2))))))

@@ -1,0 +1,2 @@
+; coevolution seed 8001: champion chosen on validation (checkpoint 36)
+(abs (iflte (+ (abs (% 0.01 2)) (look-for-obstacle (% (- (+ 0 2) (iflte 2 0.01 0.1 0.1)) (iflte (% 0 0.5) (look-for-obstacle 0.01) (iflte 2 0.01 0.1 0.1) 0.1)))) (look-for-obstacle (% 0.01 0.5)) (turn (% 2 2)) (- (iflte (+ (% 0.01 2) (look-for-obstacle (* 0.5 2))) (- 0.5 0.01) (* (% 0.01 0.5) (+ (- (* 0.5 0.01) 0.5) (* (abs (% 0 (abs 0.5))) (abs 0.5)))) (turn 0.5)) (* 0.5 2))))

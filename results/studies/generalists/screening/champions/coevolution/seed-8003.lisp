@@ -1,0 +1,2 @@
+; coevolution seed 8003: champion chosen on validation (checkpoint 36)
+(* (iflte 0.01 (* (look-for-obstacle 0) (+ (- (+ (look-for-obstacle (abs 2)) 0) (- 0.5 0)) (* (look-for-obstacle 0) (look-for-obstacle 0)))) (iflte 0.01 (* 0 (turn (% 0.5 0.1))) 0 (+ (* (look-for-obstacle 0.5) 0.01) (abs (look-for-obstacle 2)))) (+ 0.5 2)) (iflte (look-for-obstacle (+ 0.01 2)) 2 (- 0.5 (look-for-obstacle (- 2 0))) (look-for-obstacle 2)))

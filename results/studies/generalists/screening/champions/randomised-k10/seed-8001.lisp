@@ -1,0 +1,2 @@
+; randomised-k10 seed 8001: champion chosen on validation (checkpoint 40)
+(look-for-obstacle (+ (iflte (iflte (% 0 0.5) (abs 0.5) (iflte 2 0.01 0.1 0.1) (% 0.1 0.1)) (look-for-obstacle (abs 2)) (turn (% 2 2)) (- (% (iflte (look-for-obstacle (* 0 0)) (% (* (* 0 0) 0) 0.5) (iflte 2 (look-for-obstacle (% 0.01 0.01)) (* 0.5 0) (% 0 0)) (+ (look-for-obstacle 0.5) (iflte 0 0.01 0.1 0.01))) (- (abs (iflte 0.01 0.5 0 0.5)) (% 0.01 0.01))) (* 0.5 2))) (% (- (+ 0 2) (% 0.01 0.5)) (iflte (% 2 0.1) (abs 2) (look-for-obstacle (look-for-obstacle 0.5)) (% 0.01 2)))))

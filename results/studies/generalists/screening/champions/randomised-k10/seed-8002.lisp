@@ -1,0 +1,2 @@
+; randomised-k10 seed 8002: champion chosen on validation (checkpoint 40)
+(- 0.1 (* (* 0.1 (iflte 0.5 0.1 0.1 0.01)) (iflte (+ 0.1 0.01) (look-for-obstacle 0) (% (* (* (- 2 0) (iflte 0.5 0.1 0.1 0.01)) (turn (look-for-obstacle 0))) (% (iflte (turn 0) (+ 0.01 0.1) (* 0.1 0.5) (* 0.01 0.01)) (- (look-for-obstacle 0.01) (+ 0.01 0.01)))) (iflte (iflte (iflte 0.1 0.1 0.5 0.5) (- 0.5 0.5) (* 0.01 2) (* 2 2)) (* (- 0.01 0.5) (% 0.01 0.5)) (- (abs 0.1) (* 0.01 0.5)) (turn (look-for-obstacle 0))))))

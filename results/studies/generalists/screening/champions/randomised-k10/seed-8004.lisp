@@ -1,0 +1,2 @@
+; randomised-k10 seed 8004: champion chosen on validation (checkpoint 40)
+(+ (iflte (abs (% 0.5 0.5)) 0.5 (look-for-obstacle 0.01) (iflte 0.5 (look-for-obstacle (+ 0.5 0.5)) (turn (look-for-obstacle 2)) (iflte (% 0.5 (look-for-obstacle (% (abs (+ 0 0)) (% (- (iflte 0 2 0 0.01) (look-for-obstacle (% (* (- 2 0) (- 0 0.5)) (% 0 (turn 0))))) (+ (% 2 0) (* 0.01 0.5)))))) (look-for-obstacle 0.01) 0 (iflte 0.5 2 0.5 0.5)))) (+ (* (look-for-obstacle (- (% 0 0.5) (+ 0.1 0))) 2) 2))

@@ -1,0 +1,2 @@
+; randomised-k10 seed 8009: champion chosen on validation (checkpoint 40)
+(iflte (look-for-obstacle 0) 0.5 (look-for-obstacle (turn (% 0.01 2))) (iflte (turn 0.01) (turn (+ 0.1 0.5)) 0.5 (+ (abs (+ (look-for-obstacle (turn (turn (% (% 0.1 0.01) 0.1)))) (turn (iflte (look-for-obstacle 0) 0.5 (look-for-obstacle (turn (% 0.01 2))) (iflte (turn 0.01) (turn (* 0 2)) 0.5 (iflte 0.01 0.01 0.01 0)))))) (+ (look-for-obstacle 0.01) (+ 0 0)))))

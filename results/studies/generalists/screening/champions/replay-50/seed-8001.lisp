@@ -1,0 +1,2 @@
+; replay-50 seed 8001: champion chosen on validation (checkpoint 34)
+(look-for-obstacle (+ (iflte (abs 0.5) (look-for-obstacle (% (- 0 (abs (% 0.1 2))) (abs 2))) (turn (% (abs (% 0.1 2)) 2)) (- (- (+ 0 2) 0.01) (iflte (look-for-obstacle 0.01) (* 2 0.1) 2 (turn 0.5)))) (* 0.01 (+ (abs (* 0 2)) (look-for-obstacle (- (+ (abs 0.01) (abs (+ 0.5 0.5))) (abs (look-for-obstacle (- (look-for-obstacle 0.01) (% 0.01 0.5))))))))))

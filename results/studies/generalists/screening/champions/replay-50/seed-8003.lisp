@@ -1,0 +1,2 @@
+; replay-50 seed 8003: champion chosen on validation (checkpoint 34)
+(turn (* (* (% (look-for-obstacle 2) (look-for-obstacle (% (* (iflte (abs 0.5) (look-for-obstacle 0) (abs 0.5) (abs 0.5)) (- 2 0.01)) (- (abs 0.01) (% 0.5 (iflte (look-for-obstacle (iflte 0 0.01 2 0.5)) (- 2 (abs 0.5)) (% 0.5 (iflte (abs 2) (look-for-obstacle 0) (- 0 0.1) (% (* (abs 2) (- 2 0.01)) (abs 0.5)))) 0.01)))))) (- 0.1 (abs (look-for-obstacle 0)))) (- (turn (* 0.1 0.01)) (abs (- 0.1 (abs (look-for-obstacle 0)))))))

@@ -1,0 +1,2 @@
+; replay-50 seed 8008: champion chosen on validation (checkpoint 37)
+(+ 0.01 (- (turn (look-for-obstacle 0.01)) (% (* 0.01 0.1) (+ (% (iflte (* 0 2) 2 (abs 2) (% (- (* 0.1 0) (+ (iflte (* 0 2) 2 (- 0.01 (look-for-obstacle 0)) (% 0 0.01)) (iflte 2 2 0.01 (turn (abs (iflte 0 (abs 2) 0.1 0.01)))))) (* 0.01 0.5))) (* 0.01 0.5)) (+ (% (- (* 0.1 0) (+ (iflte (* 0.1 2) 2 (abs 2) (turn (turn (* 0.01 0.1)))) (iflte (look-for-obstacle (abs (+ (% (* 0.01 0.5) 0.5) (turn (* 0.01 0.1))))) (* 0.01 0.5) 2 (turn 0.01)))) (look-for-obstacle (look-for-obstacle 0))) (% 0.01 0.1))))))

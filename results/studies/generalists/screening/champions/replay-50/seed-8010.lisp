@@ -1,0 +1,2 @@
+; replay-50 seed 8010: champion chosen on validation (checkpoint 40)
+(turn (iflte (* (abs 0.1) (* 0 0.01)) (- (abs 0.5) (iflte 0 0.1 0.5 (+ (look-for-obstacle (+ 2 0.5)) (* 0 (abs (* (iflte 0.5 0.1 0.1 0.5) (- 2 2))))))) (iflte (turn (* (- (look-for-obstacle (turn (* 0.01 0.1))) 0) (+ (% 0.01 2) (* (- 0 (% 0.01 0)) (+ (turn (* 0.01 0.1)) (look-for-obstacle 2)))))) (look-for-obstacle (turn (* 0.01 0.1))) (- 2 2) (turn 0.01)) (abs (% (* 0 0.1) (+ 0 0)))))

@@ -1,0 +1,2 @@
+; replay-90 seed 8003: champion chosen on validation (checkpoint 38)
+(iflte (iflte (abs (- 0 0.1)) (* (abs 0.1) (abs (abs 0.5))) 0.01 0.1) (look-for-obstacle 0.01) (iflte (* (- (turn (* 0.1 0.01)) (abs (look-for-obstacle 0))) (- 2 0.01)) (* 0 (turn (- (* (- (turn 0.01) (+ (* 2 0.5) 0.1)) (iflte 0.1 2 0 0.5)) (+ 0.1 0.5)))) (look-for-obstacle (iflte 0.1 0.01 (iflte 0.5 (% (+ 0 0.1) (- 0.01 (abs (turn (- 2 0.5))))) (* 0.1 0.01) (+ 0 0.1)) 0.01)) (iflte 0.01 (* (look-for-obstacle 0) 0.5) (iflte 0.01 (* 0 (turn (% 0 0))) (+ 2 0.1) (% (+ 0 0.1) (- 0.01 0.1))) 0.1)) 0.1)

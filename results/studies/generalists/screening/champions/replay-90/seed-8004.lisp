@@ -1,0 +1,2 @@
+; replay-90 seed 8004: champion chosen on validation (checkpoint 35)
+(* (- (* (iflte (% 0.01 2) (abs 2) (iflte (% 0 0.5) (abs 0) (abs 0.01) (abs 0)) (look-for-obstacle (iflte (- (+ (* 2 0.01) 0) 0.1) 0 (+ 2 0.1) 0.01))) (% 0.01 2)) (look-for-obstacle (abs 0.1))) (turn (abs (% (turn (look-for-obstacle 0.01)) (abs (% (% (abs 0.1) (abs 0.01)) (+ (abs (% (% (abs 0.1) (abs 0.01)) (+ (- 0.1 2) (- (+ (* 2 0.01) 0) 0.1)))) (- 0.01 0.1))))))))

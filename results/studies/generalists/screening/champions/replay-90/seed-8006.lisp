@@ -1,0 +1,2 @@
+; replay-90 seed 8006: champion chosen on validation (checkpoint 33)
+(- (turn (* (look-for-obstacle 2) (+ (* (look-for-obstacle 2) (iflte (turn (* 0.1 (* 2 0))) (+ (+ (* 0.01 2) (abs (abs 0.5))) 0) (abs (+ 0.1 0.5)) (look-for-obstacle (- (look-for-obstacle (abs (turn (* 0.01 0.1)))) (turn (+ (turn (turn (* 0.01 0.1))) (look-for-obstacle (iflte 0.01 (* 0.01 2) 0.01 0.1)))))))) 0))) (look-for-obstacle (+ (look-for-obstacle (* (% 2 0.5) (- 2 0.01))) (abs (turn (* 0.01 0.1))))))

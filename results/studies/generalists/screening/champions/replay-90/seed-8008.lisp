@@ -1,0 +1,2 @@
+; replay-90 seed 8008: champion chosen on validation (checkpoint 34)
+(* (look-for-obstacle (look-for-obstacle 0.01)) (- (turn (* (look-for-obstacle 2) (+ (look-for-obstacle (* (look-for-obstacle 2) (% 2 2))) (look-for-obstacle 0)))) (look-for-obstacle (* (look-for-obstacle (+ (iflte (+ 2 0.1) (look-for-obstacle 0) (abs (turn (+ (iflte (- (abs 0.01) (% 0 (+ (- 2 2) (% 0.5 2)))) (* 0.1 0.1) (+ 0 0.5) (look-for-obstacle 0.01)) (iflte (look-for-obstacle 0) (* (abs 0.01) 0.5) (+ 2 0.1) (turn 0.01))))) (- 0.01 2)) (% 0.01 0.5))) (% 2 2)))))

@@ -1,0 +1,2 @@
+; replay-90 seed 8010: champion chosen on validation (checkpoint 40)
+(iflte (abs 0.5) (look-for-obstacle (* (look-for-obstacle (abs 0.01)) 0.1)) (turn (* (* 0.01 (- 0 2)) (% 0.5 0.01))) (% (abs (abs (- (* 0.01 (% (abs (- (* 0.01 (% (% (% (look-for-obstacle (iflte (+ (look-for-obstacle 0.01) 0.5) (* (* 0.01 (- 0 2)) (% 0.5 0.01)) (turn (look-for-obstacle (* 0 0.5))) (% 0 0.5))) (turn (look-for-obstacle 0.01))) 0.1) (turn (turn (* 0.01 (look-for-obstacle 0.01)))))) 0.01)) (turn (* (turn (* 0.01 0.1)) (- (look-for-obstacle 0.01) 2))))) 0.01))) 0.5))
