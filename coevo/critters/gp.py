@@ -168,6 +168,9 @@ class GPSnapshot:
 class SteadyStateGP:
     """One steady-state GP run over fixed fitness cases; ``step()`` does one batch."""
 
+    #: how the fitness cases are packed for the engine (a subclass may need more of a trial)
+    cases_type: type[PreparedCases] = PreparedCases
+
     def __init__(self, cfg: GPConfig, cases: Sequence, seed: int | np.random.SeedSequence,
                  *, draw: int = 0, draw_rng: np.random.Generator | None = None):
         """``draw`` > 0: each newborn (the initial pool included) is evaluated on ``draw``
@@ -202,7 +205,7 @@ class SteadyStateGP:
         noise_seed = seed.entropy if isinstance(seed, np.random.SeedSequence) else seed
         if not isinstance(noise_seed, int | np.integer):
             noise_seed = 0
-        self._prepared = PreparedCases(self.cases, cfg.step_limit, cfg.cell,
+        self._prepared = self.cases_type(self.cases, cfg.step_limit, cfg.cell,
                                        sensor_noise=cfg.noise.sensor,
                                        motor_noise=cfg.noise.motor, seed=int(noise_seed))
 

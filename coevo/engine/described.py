@@ -58,7 +58,8 @@ def _run_range(w, stride, deal, cop, cia, cfa, code_off, segs, seg_off, grid, t_
     scratch = ne.new_scratch(max_segs + 2 * pad, steps)
     n_tasks = t_prog.shape[0]
     shared = deal.shape[0] > 0
-    b = ne._fetch_add(deal, pad, 1) if shared else w
+    step = np.int64(stride)  # the prange index may be unsigned: keep b an int64
+    b = ne._fetch_add(deal, pad, 1) if shared else np.int64(w)
     while b < n_tasks:
         i = b
         p = t_prog[i]
@@ -82,7 +83,7 @@ def _run_range(w, stride, deal, cop, cia, cfa, code_off, segs, seg_off, grid, t_
         end[i, 0] = trail[n, 0]
         end[i, 1] = trail[n, 1]
         end[i, 2] = trail[n, 2]
-        b = ne._fetch_add(deal, pad, 1) if shared else b + stride
+        b = ne._fetch_add(deal, pad, 1) if shared else b + step
 
 
 @nb.njit(**_JIT)

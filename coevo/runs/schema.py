@@ -214,6 +214,26 @@ TABLES: dict[tuple[str, str], Table] = {(t.kind, t.name): t for t in (
         ("mean_size", "float64", "mean program nodes in the pool"),
         ("best_program", "str", "the best program, Lisp text"),
         ("best_case{k}_score", "float64", "the best's score on fitness case k"))),
+    Table("evolve", "archive", "one elite of a MAP-Elites run's archive (pool = "
+          "\"map_elites\"), at the last checkpoint", _cols(
+        ("cell", "int64", "the archive's cell index (pyribs' integer index)"),
+        ("index_0", "int64", "the cell's index along the first measure"),
+        ("index_1", "int64", "the cell's index along the second measure"),
+        ("measure_0", "float64", "the elite's first measure (map_elites.measures[0])"),
+        ("measure_1", "float64", "the elite's second measure (map_elites.measures[1])"),
+        ("fitness", "float64", "the elite's fitness"),
+        ("id", "int64", "the elite's individual id (the births table's)"),
+        ("program", "str", "the elite's program, Lisp text"))),
+    Table("evolve", "archive_history", "a novelty or MAP-Elites run's archive every "
+          "summary_every individuals", _cols(
+        ("individuals", "int64", "individuals evaluated so far"),
+        ("members", "int64", "archive members: elites (MAP-Elites) or archived "
+         "descriptors (novelty)"),
+        ("coverage", "float64", "share of the archive's cells filled (NaN for novelty)"),
+        ("qd_score", "float64", "sum of the elites' fitness (NaN for novelty)"),
+        ("best_fitness", "float64", "the best fitness in the pool (the elites)"),
+        ("mean_fitness", "float64", "the pool's mean fitness"),
+        ("mean_novelty", "float64", "the pool's mean novelty (NaN for MAP-Elites)"))),
     Table("coevolve", "births", "one newborn of either pool (epoch 0: the initial pools)",
           _cols(
         ("pool", "str", "critter or layout"),

@@ -13,6 +13,13 @@ import pandas as pd
 from coevo import limits
 from coevo.bench.bank import BANK_SIZE, bank_cases
 from coevo.compile_clock import compile_seconds
+from coevo.critters.diversity import (
+    POOLS,
+    MapElitesConfig,
+    MapElitesGP,
+    NoveltyConfig,
+    NoveltyGP,
+)
 from coevo.critters.gp import Births, GPConfig, SteadyStateGP
 from coevo.engine.trial import CAUSES
 from coevo.lang.program import Printer
@@ -29,6 +36,8 @@ from coevo.world.course import Course, CourseError, check_pose, course
 
 BIRTHS = table("evolve", "births")
 SUMMARY = table("evolve", "summary")
+ARCHIVE = table("evolve", "archive")
+ARCHIVE_HISTORY = table("evolve", "archive_history")
 
 
 @dataclass(frozen=True)
@@ -80,6 +89,12 @@ def case_stream(seed: int) -> np.random.Generator:
     return np.random.default_rng(np.random.SeedSequence(seed).spawn(4)[3])
 
 
+def pool_stream(seed: int) -> np.random.Generator:
+    """The stream of a novelty or MAP-Elites pool's own draws (the archive's): the fifth
+    child of the run's ``SeedSequence`` (the GP's three and the case stream come first)."""
+    return np.random.default_rng(np.random.SeedSequence(seed).spawn(5)[4])
+
+
 @dataclass(frozen=True)
 class EvolveConfig(GPConfig):
     """A named single-pool experiment: the GP settings plus its fitness cases and seed."""
@@ -91,11 +106,18 @@ class EvolveConfig(GPConfig):
     cases: tuple[CaseSpec, ...] = (CaseSpec(),)
     train: TrainConfig = field(default_factory=TrainConfig)
     summary_every: int = 1000
+    #: the pool: the paper's steady-state GP, novelty search (``[novelty]``) or MAP-Elites
+    #: (``[map_elites]``): docs/diversity.md
+    pool: str = "steady_state"
+    novelty: NoveltyConfig = field(default_factory=NoveltyConfig)
+    map_elites: MapElitesConfig = field(default_factory=MapElitesConfig)
 
     def __post_init__(self) -> None:
         super().__post_init__()
         if self.kind != "evolve":
             raise ValueError(f"kind must be 'evolve' here, got {self.kind!r}")
+        if self.pool not in POOLS:
+            raise ValueError(f"pool must be one of {', '.join(POOLS)}, not {self.pool!r}")
         if self.summary_every < 1:
             raise ValueError("summary_every must be at least 1")
         if not self.cases:
@@ -140,6 +162,21 @@ def resolve_cases(cfg: EvolveConfig, where: str) -> list[tuple[Course, tuple]]:
     return cases
 
 
+def make_gp(cfg: EvolveConfig, cases: list) -> SteadyStateGP:
+    """The run's pool on ``cases`` (``[(Course, start), ...]``), as ``cfg.pool`` says."""
+    per_birth = cfg.train.draw == "per_birth"
+    draw = {"draw": cfg.train.k if per_birth else 0,
+            "draw_rng": case_stream(cfg.seed) if per_birth else None}
+    packed = [(c.segments, s) for c, s in cases]
+    if cfg.pool == "novelty":
+        return NoveltyGP(cfg, packed, cfg.seed, novelty=cfg.novelty,
+                         pool_rng=pool_stream(cfg.seed), **draw)
+    if cfg.pool == "map_elites":
+        return MapElitesGP(cfg, packed, cfg.seed, elites=cfg.map_elites,
+                           pool_rng=pool_stream(cfg.seed), **draw)
+    return SteadyStateGP(cfg, packed, cfg.seed, **draw)
+
+
 class EvolveRun:
     """Drives a :class:`SteadyStateGP` and keeps its run folder up to date.
 
@@ -155,12 +192,11 @@ class EvolveRun:
     def __init__(self, cfg: EvolveConfig, folder: RunFolder, cases: list | None = None):
         self.cfg, self.folder = cfg, folder
         self.cases = resolve_cases(cfg, str(folder.config)) if cases is None else cases
-        per_birth = cfg.train.draw == "per_birth"
-        self.gp = SteadyStateGP(cfg, [(c.segments, s) for c, s in self.cases], cfg.seed,
-                                draw=cfg.train.k if per_birth else 0,
-                                draw_rng=case_stream(cfg.seed) if per_birth else None)
+        self.gp = make_gp(cfg, self.cases)
+        #: the archive every summary (novelty and MAP-Elites pools)
+        self.history: list[dict] = []
         #: fitness cases per individual: the births table's case columns
-        self.n_case_columns = cfg.train.k if per_birth else len(self.cases)
+        self.n_case_columns = cfg.train.k if cfg.train.draw == "per_birth" else len(self.cases)
         self._parts = 0  # births parts written (one per flush)
         self._pending: list[Births] = []  # batches since the last flush
         self.summary: list[dict] = []
@@ -207,6 +243,7 @@ class EvolveRun:
         state = read_json(ck)
         self.gp.load_state(state["gp"])
         self.summary = state["summary"]
+        self.history = state.get("archive_history", [])
         self.critter_steps = state["critter_steps"]
         self.elapsed = state["elapsed"]
         self._next_summary = state["next_summary"]
@@ -272,11 +309,19 @@ class EvolveRun:
         state = {"gp": self.gp.snapshot(), "summary": summary,
                  "critter_steps": self.critter_steps, "elapsed": self.elapsed,
                  "next_summary": self._next_summary, "births_parts": self._parts}
+        history = list(self.history)
+        elites = self.gp.elites() if isinstance(self.gp, MapElitesGP) else None
+        if self.cfg.pool != "steady_state":
+            state["archive_history"] = history
         folder = self.folder
 
         def write() -> None:  # snapshots: nothing here changes after this flush
             write_rows(part, BIRTHS, self._births_columns(batches), n_cases)
             write_rows(folder.table("summary"), SUMMARY, summary, n_cases)
+            if history:
+                write_rows(folder.table("archive_history"), ARCHIVE_HISTORY, history)
+            if elites is not None:
+                write_rows(folder.table("archive"), ARCHIVE, elites)
             write_text(folder.best, best)
             state["gp"] = state["gp"].state(self._printer)  # the programs printed here
             write_checkpoint(folder.checkpoint, state)
@@ -307,6 +352,8 @@ class EvolveRun:
             due = self.gp.born >= self._next_summary or self.gp.done
             if due:
                 self.summary.append(self._summary_row())
+                if self.cfg.pool != "steady_state":
+                    self.history.append(self.gp.history_row())
                 while self._next_summary <= self.gp.born:
                     self._next_summary += self.cfg.summary_every
                 self._flush()
@@ -341,7 +388,7 @@ class EvolveKind:
     """The paper's runs: one pool of critters on fixed fitness cases."""
 
     name = "evolve"
-    tables = ("births", "summary")
+    tables = ("births", "summary", "archive", "archive_history")
 
     @staticmethod
     def load(data: dict, where: str) -> EvolveConfig:
