@@ -205,9 +205,11 @@ def cache_dir(module: str) -> Path:
 
 
 #: the modules that hold the heavy kernels (the engine's task runners, the fused births loop,
-#: the records, the layouts' breeding): a version whose cache lacks any of them is cold
+#: the records, the layouts' breeding, the described trials): a version whose cache lacks
+#: any of them is cold
 KEY_MODULES = ("coevo.engine.numba_engine", "coevo.critters.compiled",
-               "coevo.coevolution.records", "coevo.layouts.compiled")
+               "coevo.coevolution.records", "coevo.layouts.compiled",
+               "coevo.engine.described")
 
 
 def uncompiled_modules() -> list[str]:

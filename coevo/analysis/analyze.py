@@ -11,6 +11,8 @@ epoch's champion critter on the held-out suite (``heldout_by_epoch.csv``,
 ``heldout_by_epoch.pdf/.png``). For every run, the benchmark (docs/benchmark.md): the
 champion chosen on the validation split, on the test split (``bench.csv/.md/.tex``), and
 each candidate epoch's champion on the validation split (``bench_validation_by_epoch.csv``).
+For a novelty or MAP-Elites run, its archive (:mod:`coevo.analysis.archive`:
+``archive.pdf/.png``, the elites' fitness over the grid; ``archive_history.pdf/.png``).
 """
 
 from __future__ import annotations
@@ -22,6 +24,7 @@ import numpy as np
 import pandas as pd
 
 from coevo.analysis import suite
+from coevo.analysis.archive import archive_figures
 from coevo.analysis.plots import PAGE_WIDTH, STYLE, new_figure, save_figure
 from coevo.analysis.raceplots import (
     ciao_figure,
@@ -102,6 +105,7 @@ def analyze_run(run_dir: str | Path, suite_name: str = "heldout") -> list[Path]:
                          out / "coverage")
 
     paths += _bench(folder, out)
+    paths += archive_figures(folder.path, out)  # novelty and MAP-Elites runs only
 
     if kind.name == "coevolve":
         enc = run_champion_encounters(folder.path)  # by the run's own rules

@@ -11,6 +11,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
+from coevo.analysis.archive import archive_figures
 from coevo.cli import main
 from coevo.critters.diversity import MapElitesGP, NoveltyGP, novelty
 from coevo.critters.gp import SteadyStateGP
@@ -165,3 +166,25 @@ def test_a_resumed_run_gives_the_same_tables(tmp_path, pool):
         arch = read_table(full, "archive")
         assert summ["best_fitness"].iloc[-1] == arch["fitness"].max()
         assert hist["members"].iloc[-1] == len(arch)
+        assert hist["coverage"].iloc[-1] == len(arch) / 30
+    # the archive's figures (what coevo analyze draws for these runs)
+    drawn = {p.name for p in archive_figures(full, tmp_path / "fig")}
+    assert {"archive_history.pdf", "archive_history.png"} <= drawn
+    assert ("archive.png" in drawn) == (pool == "map_elites")
+
+
+@pytest.mark.parametrize(("name", "pool"), [("gen-novelty", "novelty"),
+                                            ("gen-map-elites", "map_elites")])
+def test_shipped_arms_spend_the_common_budget(name, pool):
+    from coevo.runs.config import read_toml
+
+    cfg, cases = load_evolve_config(read_toml(ROOT / "coevo" / "experiments" /
+                                              f"{name}.toml"), name)
+    rand, _ = load_evolve_config(read_toml(ROOT / "coevo" / "experiments" /
+                                           "gen-randomised.toml"), "gen-randomised")
+    assert cfg.pool == pool and cfg.experiment == name
+    assert cfg.individuals * cfg.train.k == 225_500 == rand.individuals * rand.train.k
+    assert cfg.individuals // cfg.summary_every + 0 == 41
+    for key in ("pool_size", "tournament_size", "score", "batch_size", "train", "generator",
+                "variation", "step_limit", "aggregate"):
+        assert getattr(cfg, key) == getattr(rand, key), key

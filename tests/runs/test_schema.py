@@ -28,13 +28,21 @@ def runs(tmp_path_factory) -> dict[str, tuple[Path, int]]:
     assert main(["run", str(EXP / "hosts-parasites-mean.toml"), "--out", str(co),
                  "--set", "critters.pool_size=20", "--set", "layouts.pool_size=6",
                  "--set", "epochs=2", "--set", "critters.batch_size=7"]) == 0
-    return {"evolve": (single, 3), "coevolve": (co, 0)}
+    elites = tmp / "elites"  # a MAP-Elites pool writes the archive's tables too
+    assert main(["run", str(EXP / "bilat-repeat-1.toml"), "--out", str(elites),
+                 "--set", "pool_size=20", "--set", "individuals=60",
+                 "--set", "summary_every=20", "--set", "pool=map_elites"]) == 0
+    return {"evolve": (single, 3), "coevolve": (co, 0), "map_elites": (elites, 3)}
+
+
+#: tables that only some runs of a kind write, and the run of the fixture that does
+ONLY = {("evolve", "archive"): "map_elites", ("evolve", "archive_history"): "map_elites"}
 
 
 @pytest.mark.parametrize("key", sorted(TABLES), ids=lambda k: "/".join(k))
 def test_declared_columns_are_what_a_run_writes(runs, key):
     kind, name = key
-    folder, n_cases = runs[kind]
+    folder, n_cases = runs[ONLY.get(key, kind)]
     df = read_table(folder, name)
     t = table(kind, name)
     assert list(df.columns) == t.names(n_cases)
@@ -50,7 +58,10 @@ def test_every_kind_declares_the_tables_it_writes(runs):
         assert sorted(kind.tables) == sorted(t.name for t in tables_of(name))
         folder, _ = runs[name]
         written = sorted(p.name.removesuffix(".parquet") for p in folder.glob("*.parquet"))
-        assert written == sorted(kind.tables)
+        assert written == sorted(t for t in kind.tables if (name, t) not in ONLY)
+        for (k, t), run in ONLY.items():
+            if k == name:
+                assert runs[run][0].joinpath(f"{t}.parquet").exists(), t
 
 
 def test_writer_refuses_rows_that_do_not_match():
