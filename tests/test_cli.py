@@ -287,7 +287,9 @@ def test_shipped_experiments_are_package_data():
 
     names = {"bilat-pool-1", "bilat-repeat-1", "bilat-repeat-min", "hosts-parasites-mean",
              "hosts-parasites-min", "bilat-noise-low", "bilat-noise-high",
-             "bilat-repeat-noise-low", "bilat-repeat-noise-high", "hosts-parasites-moving"}
+             "bilat-repeat-noise-low", "bilat-repeat-noise-high", "hosts-parasites-moving",
+             "gen-fixed", "gen-fixed-many", "gen-randomised", "gen-coevolution",
+             "gen-curriculum-band", "gen-curriculum-replay", "gen-novelty", "gen-map-elites"}
     assert set(shipped()) == names
     folder = resources.files("coevo") / "experiments"
     assert {p.name for p in folder.iterdir() if p.name.endswith(".toml")} == \

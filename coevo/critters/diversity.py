@@ -31,11 +31,11 @@ from scipy.spatial.distance import cdist
 from coevo.critters.gp import Births, GPConfig, GPSnapshot, SteadyStateGP
 from coevo.critters.species import breed_unique
 from coevo.engine.described import DESCRIPTOR_RANGES, DESCRIPTORS, DescribedCases
-from coevo.engine.scores import CODE_PAPER, score_of
+from coevo.engine.scores import CODE_PAPER, SCORES, score_of
 from coevo.lang.program import Program
 from coevo.pools import kernels
-from coevo.pools.aggregators import aggregate_rows
-from coevo.pools.selection import SELECTION
+from coevo.pools.aggregators import AGGREGATORS, aggregate_rows
+from coevo.pools.selection import REPLACEMENT, SELECTION
 
 #: what a run's pool is: the paper's steady-state GP, or one of this module's
 POOLS = ("steady_state", "novelty", "map_elites")
@@ -134,6 +134,9 @@ class _Described(SteadyStateGP):
                  draw: int = 0, draw_rng: np.random.Generator | None = None):
         super().__init__(cfg, cases, seed, draw=draw, draw_rng=draw_rng)
         self._cols = np.array([DESCRIPTORS.index(d) for d in descriptors], dtype=np.int64)
+        self._agg = AGGREGATORS[cfg.aggregate]
+        self._score_code = SCORES[cfg.score].code
+        self._replacement = REPLACEMENT[cfg.replacement]
         self.last_descriptors = np.zeros((0, len(self._cols)))
 
     def _compiled_loop(self) -> bool:
@@ -146,11 +149,11 @@ class _Described(SteadyStateGP):
         if self.draw:
             drawn = self.rng_draw.integers(self.n_cases, size=(len(programs), self.draw))
             self.last_drawn = drawn
-        res, paper, _, desc = self._prepared.run_described(programs, ids, drawn)
+        res, paper, _, desc = self.prepared.run_described(programs, ids, drawn)
         self.last_descriptors = desc[:, :, self._cols].mean(axis=1)
-        score = paper if self._score.code == CODE_PAPER else score_of(self.cfg.score, res,
+        score = paper if self._score_code == CODE_PAPER else score_of(self.cfg.score, res,
                                                                       self.cfg.cell)
-        return res, score, aggregate_rows(self._aggregate, score)
+        return res, score, aggregate_rows(self._agg, score)
 
 
 class NoveltyGP(_Described):
@@ -182,7 +185,7 @@ class NoveltyGP(_Described):
     def refresh(self) -> None:
         """Every member's novelty against the archive and the pool as they are now."""
         self.novelty = novelty(self.desc, self._reference(), self.ncfg.k, exclude_self=True)
-        self.selection = self._value(np.array(self._pool.fitness), self.novelty)
+        self.selection = self._value(np.array(self.pool.fitness), self.novelty)
         self.since_refresh = 0
 
     def _offer(self, desc: np.ndarray, nov: np.ndarray, ids: np.ndarray) -> None:
@@ -229,10 +232,10 @@ class NoveltyGP(_Described):
         replaced = np.full(n, -1, dtype=np.int64)
         sel = self.selection
         if_better = self.cfg.insertion == "if_better"
-        size, code = self.cfg.replacement_size, self._replace_code
+        size, code = self.cfg.replacement_size, self._replacement.code
         for k in range(n):
             if code is None:
-                slot = self._replace(self.rng_replace, sel, size)
+                slot = self._replacement(self.rng_replace, sel, size)
             else:
                 slot = kernels.replace_slot(self.rng_replace, sel, size, code)
             if if_better and not kv[k] > sel[slot]:
@@ -253,7 +256,7 @@ class NoveltyGP(_Described):
 
     def history_row(self) -> dict:
         """The archive and the pool now (a row of the ``archive_history`` table)."""
-        f = self._pool.fitness
+        f = self.pool.fitness
         return {"individuals": self.born, "members": len(self.archive_ids),
                 "coverage": float("nan"), "qd_score": float("nan"),
                 "best_fitness": float(f.max()), "mean_fitness": float(f.mean()),
@@ -262,10 +265,10 @@ class NoveltyGP(_Described):
     # -- state -------------------------------------------------------------------------
     def snapshot(self) -> GPSnapshot:
         snap = super().snapshot()
-        snap._state["novelty"] = {
+        snap.add("novelty", {
             "desc": self.desc.tolist(), "novelty": self.novelty.tolist(),
             "selection": self.selection.tolist(), "archive": self.archive.tolist(),
-            "archive_ids": list(self.archive_ids), "since_refresh": self.since_refresh}
+            "archive_ids": list(self.archive_ids), "since_refresh": self.since_refresh})
         return snap
 
     def load_state(self, state: dict) -> None:
@@ -314,7 +317,7 @@ class MapElitesGP(_Described):
         replaced)`` per newborn (the elite it displaced, -1 for a new cell)."""
         n = len(ids)
         cells = np.asarray(self.archive.index_of(meas), dtype=np.int64)
-        before = {int(c): int(self._pool.ids[self.slot_of_cell[int(c)]])
+        before = {int(c): int(self.pool.ids[self.slot_of_cell[int(c)]])
                   for c in np.unique(cells) if int(c) in self.slot_of_cell}
         self.archive.add(solution=ids.astype(np.float64).reshape(-1, 1), objective=fit,
                          measures=meas)
@@ -335,13 +338,13 @@ class MapElitesGP(_Described):
             if c in self.slot_of_cell:
                 slot = self.slot_of_cell[c]
                 replaced[k] = before[c]
-                self._pool.replace(slot, kids[k], ident, float(fit[k]))
+                self.pool.replace(slot, kids[k], ident, float(fit[k]))
                 self.case_score[slot] = case_score[k]
                 self.measures[slot] = meas[k]
             else:
-                self.slot_of_cell[c] = len(self._pool)
+                self.slot_of_cell[c] = len(self.pool)
                 self.cell_of_slot.append(c)
-                self._pool.add(kids[k], ident, float(fit[k]))
+                self.pool.add(kids[k], ident, float(fit[k]))
                 self.case_score.append(case_score[k])
                 self.measures = np.concatenate([self.measures, meas[k:k + 1]])
         return inserted, replaced
@@ -384,13 +387,13 @@ class MapElitesGP(_Described):
         grid = np.asarray(self.archive.int_to_grid_index(cells), dtype=np.int64).reshape(-1, 2)
         return {"cell": cells, "index_0": grid[:, 0].copy(), "index_1": grid[:, 1].copy(),
                 "measure_0": self.measures[:, 0].copy(), "measure_1": self.measures[:, 1].copy(),
-                "fitness": np.array(self._pool.fitness), "id": np.asarray(self._pool.ids,
+                "fitness": np.array(self.pool.fitness), "id": np.asarray(self.pool.ids,
                                                                           dtype=np.int64),
-                "program": [self.member_text(s) for s in range(len(self._pool))]}
+                "program": [self.member_text(s) for s in range(len(self.pool))]}
 
     def history_row(self) -> dict:
         st = self.archive.stats
-        f = self._pool.fitness
+        f = self.pool.fitness
         return {"individuals": self.born, "members": int(st.num_elites),
                 "coverage": float(st.coverage), "qd_score": float(f.sum()),
                 "best_fitness": float(f.max()), "mean_fitness": float(f.mean()),
@@ -399,8 +402,8 @@ class MapElitesGP(_Described):
     # -- state -------------------------------------------------------------------------
     def snapshot(self) -> GPSnapshot:
         snap = super().snapshot()
-        snap._state["map_elites"] = {"cells": list(self.cell_of_slot),
-                                     "measures": self.measures.tolist()}
+        snap.add("map_elites", {"cells": list(self.cell_of_slot),
+                                "measures": self.measures.tolist()})
         return snap
 
     def load_state(self, state: dict) -> None:
@@ -411,8 +414,8 @@ class MapElitesGP(_Described):
         self.measures = np.asarray(s["measures"], dtype=np.float64).reshape(-1, 2)
         self.archive.clear()
         if self.cell_of_slot:  # one elite per cell: pyribs holds what it held
-            self.archive.add(solution=np.asarray(self._pool.ids, np.float64).reshape(-1, 1),
-                             objective=np.array(self._pool.fitness), measures=self.measures)
+            self.archive.add(solution=np.asarray(self.pool.ids, np.float64).reshape(-1, 1),
+                             objective=np.array(self.pool.fitness), measures=self.measures)
 
     def _streams(self) -> tuple[np.random.Generator, ...]:
         return (*super()._streams(), self.rng_pool)

@@ -152,6 +152,10 @@ class GPSnapshot:
     def __init__(self, state: dict, slots: list[int], store: tuple | None):
         self._state, self._slots, self._store = state, slots, store
 
+    def add(self, key: str, value) -> None:
+        """One more entry of the state (a subclass's own, JSON-serialisable)."""
+        self._state[key] = value
+
     def state(self, printer: Printer | None = None) -> dict:
         """The state, every program as its text (printed by ``printer``, default the
         calling thread's shared one: a printer belongs to one thread)."""
@@ -212,6 +216,11 @@ class SteadyStateGP:
     @property
     def done(self) -> bool:
         return self.born >= self.cfg.individuals
+
+    @property
+    def prepared(self) -> PreparedCases:
+        """The fitness cases as packed for the engine (a :attr:`cases_type`)."""
+        return self._prepared
 
     @property
     def pool(self) -> Pool[Program]:

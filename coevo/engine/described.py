@@ -23,6 +23,8 @@ from __future__ import annotations
 
 import numba as nb
 import numpy as np
+from numba.core import cgutils, types
+from numba.extending import intrinsic
 
 from coevo.engine import numba_engine as ne
 from coevo.engine.batch import SERIAL_BELOW, BatchResult, pack_programs
@@ -30,6 +32,25 @@ from coevo.engine.prepared import PreparedCases, trial_scores
 from coevo.engine.trial import STEP_LENGTH, Trial
 
 _JIT = {"cache": True, "nogil": True, "error_model": "numpy"}
+
+
+@intrinsic
+def _fetch_add(typingctx, arr, idx, val):
+    """``arr[idx] += val`` as one atomic read-modify-write; returns the value before (the
+    task runners' shared counter; numba_engine's own twin)."""
+    if not (isinstance(arr, types.Array) and arr.dtype == types.int64
+            and isinstance(idx, types.Integer) and isinstance(val, types.Integer)):
+        return None
+    sig = types.int64(arr, idx, val)
+
+    def codegen(context, builder, sig, args):
+        aryty = sig.args[0]
+        ary = context.make_array(aryty)(context, builder, args[0])
+        ptr = cgutils.get_item_pointer(context, builder, aryty, ary, [args[1]])
+        v = context.cast(builder, args[2], sig.args[2], types.int64)
+        return builder.atomic_rmw("add", ptr, v, "seq_cst")
+
+    return sig, codegen
 
 #: names of the descriptor vector's entries, in order
 DESCRIPTORS: tuple[str, ...] = ("survival", "coverage", "balance", "left", "right",
@@ -59,7 +80,7 @@ def _run_range(w, stride, deal, cop, cia, cfa, code_off, segs, seg_off, grid, t_
     n_tasks = t_prog.shape[0]
     shared = deal.shape[0] > 0
     step = np.int64(stride)  # the prange index may be unsigned: keep b an int64
-    b = ne._fetch_add(deal, pad, 1) if shared else np.int64(w)
+    b = _fetch_add(deal, pad, 1) if shared else np.int64(w)
     while b < n_tasks:
         i = b
         p = t_prog[i]
@@ -83,7 +104,7 @@ def _run_range(w, stride, deal, cop, cia, cfa, code_off, segs, seg_off, grid, t_
         end[i, 0] = trail[n, 0]
         end[i, 1] = trail[n, 1]
         end[i, 2] = trail[n, 2]
-        b = ne._fetch_add(deal, pad, 1) if shared else b + step
+        b = _fetch_add(deal, pad, 1) if shared else b + step
 
 
 @nb.njit(**_JIT)
@@ -173,8 +194,12 @@ class DescribedCases(PreparedCases):
             max_code = int(cop.shape[0])
         else:
             cop, cia, cfa, code_off, max_code = pack_programs(programs)
-        if cases is None:
-            t_prog, t_course, t_pose, t_origin = self._task_arrays(n)
+        if cases is None:  # every program on every case
+            t_prog = np.repeat(np.arange(n, dtype=np.int64), self.n_cases)
+            every = np.tile(np.arange(self.n_cases, dtype=np.int64), n)
+            t_course = np.ascontiguousarray(self.course[every])
+            t_pose = np.ascontiguousarray(self.pose[every])
+            t_origin = np.ascontiguousarray(self.origin[every])
             t_case = None
             width = self.n_cases
         else:
