@@ -220,10 +220,23 @@ class NoveltyGP(_Described):
         n = min(self.cfg.batch_size, self.cfg.individuals - self.born)
         if limit is not None:
             n = max(1, min(n, limit))
+        kids, parents = self.ask(n)
+        res, case_score, fit = self._evaluate(kids, self.born)
+        return self.tell(kids, parents, res, case_score, fit, self.last_descriptors)
+
+    def ask(self, n: int) -> tuple[list[Program], np.ndarray]:
+        """``n`` children (new to the pool) and their parents' ids, parents chosen on the
+        selection value."""
         kids, parents, _ = self.species.breed(self.rng_breed, self.pool, n,
                                               fitness=self.selection)
-        res, case_score, fit = self._evaluate(kids, self.born)
-        kd = self.last_descriptors
+        return kids, parents
+
+    def tell(self, kids: list[Program], parents: np.ndarray, res, case_score: np.ndarray,
+             fit: np.ndarray, kd: np.ndarray) -> Births:
+        """Insert evaluated children (``res``: their trials, ``kd``: their descriptors):
+        their novelty, the archive's rule, then the replacement rule on the selection
+        value."""
+        n = len(kids)
         kn = novelty(kd, self._reference(), self.ncfg.k)
         kv = self._value(fit, kn)
         ids = np.arange(self.born, self.born + n)
@@ -369,13 +382,23 @@ class MapElitesGP(_Described):
         n = min(self.cfg.batch_size, self.cfg.individuals - self.born)
         if limit is not None:
             n = max(1, min(n, limit))
-        c = self.cfg
-        kids, parents = breed_unique(self.rng_breed, self.pool, n, self._select,
-                                     c.tournament_size, c.variation, c.generator,
-                                     c.max_breed_tries)
+        kids, parents = self.ask(n)
         res, case_score, fit = self._evaluate(kids, self.born)
+        return self.tell(kids, parents, res, case_score, fit, self.last_descriptors)
+
+    def ask(self, n: int) -> tuple[list[Program], np.ndarray]:
+        """``n`` children (new to the pool) of parents drawn from the elites, and the
+        parents' ids."""
+        c = self.cfg
+        return breed_unique(self.rng_breed, self.pool, n, self._select, c.tournament_size,
+                            c.variation, c.generator, c.max_breed_tries)
+
+    def tell(self, kids: list[Program], parents: np.ndarray, res, case_score: np.ndarray,
+             fit: np.ndarray, meas: np.ndarray) -> Births:
+        """Offer evaluated children (``meas``: their two measures) to the archive."""
+        n = len(kids)
         ids = np.arange(self.born, self.born + n)
-        inserted, replaced = self._offer(kids, ids, fit, self.last_descriptors, case_score)
+        inserted, replaced = self._offer(kids, ids, fit, meas, case_score)
         self.born += n
         return Births(ids, parents, kids, case_score, res.steps, res.cause, res.cells, fit,
                       inserted, replaced, res.critter_steps)
