@@ -22,6 +22,7 @@ from pathlib import Path
 
 from coevo._jitcache import ROOT, cache_base, kernel_digest
 from coevo.bench.splits import COMPOSITION, TRAIN_BASE, BenchCourse, read_course, train_course
+from coevo.world.course import Course
 
 #: Courses in the bank by default: three copies of the test split's family mix (64 each).
 BANK_SIZE = 192
@@ -83,7 +84,8 @@ def load_bank(size: int = BANK_SIZE) -> list[BenchCourse]:
     return [bank_course(f, i) for f, i in bank_plan(size)]
 
 
-def bank_cases(size: int = BANK_SIZE) -> list[tuple[BenchCourse, int]]:
-    """Every ``(course, start index)`` of the bank, course by course: the cases that
-    training draws from."""
-    return [(bc, s) for bc in load_bank(size) for s in range(len(bc.course.starts))]
+def bank_cases(size: int = BANK_SIZE) -> list[tuple[Course, tuple[float, float, float]]]:
+    """Every ``(course, start)`` of the bank, course by course: the cases that training
+    draws from (the default ``train.source`` of a single-pool run)."""
+    return [(bc.course, tuple(map(float, bc.course.starts[s]))) for bc in load_bank(size)
+            for s in range(len(bc.course.starts))]
