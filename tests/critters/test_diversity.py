@@ -167,6 +167,13 @@ def test_a_resumed_run_gives_the_same_tables(tmp_path, pool):
         assert summ["best_fitness"].iloc[-1] == arch["fitness"].max()
         assert hist["members"].iloc[-1] == len(arch)
         assert hist["coverage"].iloc[-1] == len(arch) / 30
+    # the generalists measures read these runs as any single-pool run: a checkpoint per
+    # summary row, its best program, the trials spent (k = 2 cases a newborn)
+    from coevo.bench.generalists import checkpoints
+
+    cp = checkpoints(full)
+    assert cp["program"].tolist() == summ["best_program"].tolist()
+    assert cp["critter_trials"].tolist() == (summ["individuals"] * 2).tolist()
     # the archive's figures (what coevo analyze draws for these runs)
     drawn = {p.name for p in archive_figures(full, tmp_path / "fig")}
     assert {"archive_history.pdf", "archive_history.png"} <= drawn
