@@ -97,17 +97,23 @@ def test_each_sampling_rule_drives_a_coevolution(tmp_path, name):
         assert set(met) <= champions
 
 
-@pytest.mark.parametrize("name", ["evolve", "coevolve"])
+@pytest.mark.parametrize("name", ["evolve", "coevolve", "evolve:map_elites"])
 def test_each_run_kind_runs_resumes_and_replays(tmp_path, name, capsys):
     assert RUN_KINDS.names() == [] or set(RUN_KINDS.names()) == {"evolve", "coevolve"}
+    name, _, pool = name.partition(":")  # a single-pool run's pool writes its archive too
     exp = {"evolve": ["bilat-repeat-1.toml", "--set", "pool_size=20", "--set",
                       "individuals=40", "--set", "summary_every=20"],
            "coevolve": ["hosts-parasites-min.toml", "--set", "critters.pool_size=16",
                         "--set", "layouts.pool_size=5", "--set", "epochs=1"]}[name]
+    if pool:
+        exp += ["--set", f"pool={pool}"]
     out = tmp_path / name
     assert main(["run", str(EXP / exp[0]), "--out", str(out), *exp[1:]]) == 0
     kind = run_kind(name)
     for t in kind.tables:
+        if t.startswith("archive") and not pool:  # the archive of a novelty or MAP-Elites pool
+            assert not (out / f"{t}.parquet").exists()
+            continue
         assert len(read_table(out, t)) > 0
     assert main(["resume", str(out)]) == 0  # complete: nothing to do
     capsys.readouterr()
