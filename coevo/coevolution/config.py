@@ -1,8 +1,10 @@
-"""Configuration of a host-parasite run: two pools, encounters, aggregate, virulence."""
+"""Configuration of a host-parasite run: its pools (two, or more: ``docs/driver.md``),
+encounters, aggregate, virulence."""
 
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
@@ -15,6 +17,7 @@ from coevo.engine.trial import CELL, STEP_LIMIT
 from coevo.layouts.genome import LayoutConfig
 from coevo.pools.aggregators import AGGREGATORS
 from coevo.pools.config import PoolConfig
+from coevo.registry import Registry
 
 
 def _check_meeting(cfg) -> None:
@@ -33,10 +36,10 @@ def _check_meeting(cfg) -> None:
 
 @dataclass(frozen=True)
 class MeetingConfig:
-    """How a pool of a coevolution meets the other. ``births_per_epoch`` 0 means
-    ``pool_size``; the two pools' births per epoch set the ratio at which their batches
-    alternate. ``sampling`` names how this pool's newborns draw opponents from the other
-    pool (``sampling_size``: the tournament of the fitness-biased rule).
+    """How a pool of a coevolution meets the others. ``births_per_epoch`` 0 means
+    ``pool_size``; the pools' births per epoch set the ratio at which their batches
+    alternate. ``sampling`` names how this pool's newborns draw opponents from each pool of
+    the other role (``sampling_size``: the tournament of the fitness-biased rule).
 
     Remedies for a disengaged race (docs/coevolution.md, "Keeping the race engaged"), all off by
     default: ``aggregate`` overrides the run's aggregate for this pool (e.g. ``"regret"``
@@ -114,9 +117,48 @@ class LayoutPoolConfig(PoolConfig, MeetingConfig):
         return not (self.band or self.minimal_criterion)
 
 
+#: species name -> the configuration class of a pool of that species in a coevolution
+#: (what a ``[pools.NAME]`` table with ``species = "..."`` is read into)
+POOL_CONFIGS: Registry = Registry("pool configuration")
+POOL_CONFIGS.register("critter")(CritterPoolConfig)
+POOL_CONFIGS.register("layout")(LayoutPoolConfig)
+
+
+@dataclass(frozen=True)
+class NamedPool:
+    """A ``[pools.NAME]`` table: its ``species`` (a name registered in
+    :data:`POOL_CONFIGS` and :data:`~coevo.pools.species.SPECIES`) and that species' pool
+    configuration, read from the table's other keys."""
+
+    species: str
+    cfg: Any
+
+    @staticmethod
+    def config_select(data: dict) -> tuple[type, dict, str]:
+        """How the configuration reader builds one: the class its ``species`` key names,
+        the other keys, and the key that chose it."""
+        species = data.get("species")
+        if species not in POOL_CONFIGS:
+            raise ValueError(f"species: expected one of {', '.join(POOL_CONFIGS.names())}, "
+                             f"got {species!r}")
+        return POOL_CONFIGS[species], {k: v for k, v in data.items() if k != "species"}, \
+            "species"
+
+    def config_table(self) -> tuple[dict, Any]:
+        """The table it is written back as: ``species``, then the configuration's keys."""
+        return {"species": self.species}, self.cfg
+
+
 @dataclass(frozen=True)
 class CoevolveConfig:
-    """A named host-parasite experiment."""
+    """A named host-parasite experiment.
+
+    Its pools are ``critters`` (named ``critter``) and ``layouts`` (named ``layout``), then
+    any ``[pools.NAME]`` tables in their order, each with a ``species`` (``critter`` or
+    ``layout``) and that species' pool keys: a third pool is configuration only
+    (``docs/driver.md``). Every layout pool plays in the arena and from the starts of
+    ``layouts.genome`` (one evaluator plays them all).
+    """
 
     experiment: str = "unnamed"
     kind: str = "coevolve"
@@ -132,8 +174,25 @@ class CoevolveConfig:
     noise: NoiseConfig = field(default_factory=NoiseConfig)  # sensor and motor noise
     critters: CritterPoolConfig = field(default_factory=CritterPoolConfig)
     layouts: LayoutPoolConfig = field(default_factory=LayoutPoolConfig)
+    pools: dict[str, NamedPool] = field(default_factory=dict)  # more pools, by name
+
+    def named_pools(self) -> list[tuple[str, str, Any]]:
+        """Every pool of the run as ``(name, species, configuration)``, in order (the
+        order of tables, draws and schedule ties)."""
+        return [("critter", "critter", self.critters), ("layout", "layout", self.layouts),
+                *((name, p.species, p.cfg) for name, p in self.pools.items())]
 
     def __post_init__(self) -> None:
+        for name in self.pools:
+            if name in ("critter", "layout") or not name.isidentifier():
+                raise ValueError(f"pools.{name}: a pool's name is an identifier other than "
+                                 "critter and layout (the pools of [critters], [layouts])")
+        for name, _, pcfg in self.named_pools()[2:]:
+            g, base = getattr(pcfg, "genome", None), self.layouts.genome
+            if g is not None and (g.arena, g.starts, g.random_starts) != (
+                    base.arena, base.starts, base.random_starts):
+                raise ValueError(f"pools.{name}.genome: arena, starts and random_starts "
+                                 "must be those of layouts.genome")
         if self.kind != "coevolve":
             raise ValueError(f"kind must be 'coevolve' here, got {self.kind!r}")
         if self.epochs < 0 or self.encounters < 1 or self.step_limit < 1:

@@ -7,8 +7,10 @@ from collections.abc import Callable
 from pathlib import Path
 
 from coevo.coevolution.config import CoevolveConfig
-from coevo.coevolution.loop import Coevolution, EpochLog
 from coevo.compile_clock import compile_seconds
+from coevo.driver.compose import Coevolution
+from coevo.driver.driver import EpochLog
+from coevo.runs.checkpoint import pack_driver, unpack_driver
 from coevo.runs.config import ConfigError, dump_toml, from_dict, to_dict
 from coevo.runs.folder import RunFolder, write_checkpoint
 from coevo.runs.io import OrderedWriter, read_json, write_json, write_text
@@ -16,7 +18,7 @@ from coevo.runs.memory import BASELINE
 from coevo.runs.protocol import RUN_KINDS
 from coevo.runs.provenance import now, provenance
 from coevo.runs.replay import format_replay, noise_note, read_program, replay
-from coevo.runs.schema import table
+from coevo.runs.schema import ENCOUNTERS_OF_POOLS, table
 from coevo.runs.tables import drop_parts_after, read_table, write_part
 
 TABLES = ("births", "encounters", "epochs", "rejections")
@@ -27,7 +29,8 @@ def load_coevolve_config(data: dict, where: str) -> CoevolveConfig:
 
 
 class CoevolveRun:
-    """Drives a :class:`Coevolution` and writes its folder.
+    """Drives a :class:`Coevolution` (the driver configured with the run's pools and the
+    encounters evaluator) and writes its folder.
 
     After each epoch: that epoch's part of every table, its champions, then the checkpoint
     (each file atomically, the checkpoint last). A run killed at any moment resumes from its
@@ -67,7 +70,7 @@ class CoevolveRun:
         last = -1
         if ck.exists():
             state = read_json(ck)
-            self.loop.load_state(state["loop"])
+            self.loop.load(unpack_driver(state["loop"]))
             self.critter_steps = state["critter_steps"]
             self.elapsed = state["elapsed"]
             last = self.loop.epochs_done
@@ -85,15 +88,17 @@ class CoevolveRun:
         snapshots."""
         self._writer.wait()
         e, out = log.epoch, self.folder.path
+        encounters = (ENCOUNTERS_OF_POOLS if self.loop.encounters.pool_columns
+                      else table("coevolve", "encounters"))
         parts = [(table("coevolve", "births"), log.births.columns()),
-                 (table("coevolve", "encounters"), log.encounters.columns()),
+                 (encounters, log.encounters.columns()),
                  (table("coevolve", "epochs"), log.stats),
                  (table("coevolve", "rejections"),
                   [{"pool": pool, "epoch": e, "reason": r, "count": int(c)}
                    for pool, counts in log.rejections.items()
                    for r, c in sorted(counts.items())])]
         champions = []
-        for side in self.loop.sides:
+        for side in self.loop.pools:
             ident, genome = log.champions[side.name]
             suffix, text = side.species.champion_file(genome, ident, e, self.cfg.experiment)
             champions.append((self.folder.champion(side.name, e, suffix), text))
@@ -106,7 +111,7 @@ class CoevolveRun:
                 write_part(out, tab, e, rows)
             for path, text in champions:
                 write_text(path, text)
-            write_checkpoint(checkpoint, {"loop": Coevolution.pack(snapshot),
+            write_checkpoint(checkpoint, {"loop": pack_driver(snapshot),
                                           "critter_steps": critter_steps, "elapsed": elapsed})
 
         self._writer.submit(write)
@@ -174,15 +179,19 @@ class CoevolveKind:
     def memory(cfg: CoevolveConfig) -> tuple[int, str]:
         """Rough peak bytes: one epoch's table rows as Python dicts (about 1.2 KB per
         encounter, 1 KB plus the genome per birth), the encounters recorded on living
-        members (about 10 epochs' worth, two sides), twice while the checkpoint is written,
-        and the pools."""
-        c, lay = cfg.critters, cfg.layouts
-        births = c.epoch_births + lay.epoch_births
-        played = births * cfg.encounters
+        members (about 10 epochs' worth, both sides), twice while the checkpoint is written,
+        and the pools (every pool of the run)."""
+        c = cfg.critters
+        named = [p for _, _, p in cfg.named_pools()]
+        hosts = [hasattr(p, "variation") for p in named]  # critter pools (programs)
+        births = sum(p.epoch_births for p in named)
+        # a newborn meets ``encounters`` opponents of every pool of the other role
+        played = cfg.encounters * sum(
+            p.epoch_births * (hosts.count(not h)) for p, h in zip(named, hosts, strict=True))
         epoch = played * 1200 + births * (1000 + 6 * c.variation.max_size)
         records = 3 * 2 * played * min(cfg.epochs + 1, 10) * 110
-        pools = (c.pool_size * (40 * c.variation.max_size + 600)
-                 + lay.pool_size * (200 * lay.genome.max_segments + 2000))
+        pools = sum(p.pool_size * (40 * p.variation.max_size + 600) if hasattr(p, "variation")
+                    else p.pool_size * (200 * p.genome.max_segments + 2000) for p in named)
         return (BASELINE + epoch + records + pools,
                 "lower critters.pool_size, layouts.pool_size, births_per_epoch or encounters")
 

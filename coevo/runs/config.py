@@ -28,6 +28,15 @@ def _type_name(tp) -> str:
 def _convert(tp, value, where: str):
     """Check/convert one TOML value to the annotated type ``tp``."""
     origin = typing.get_origin(tp)
+    select = getattr(tp, "config_select", None)
+    if select is not None:  # a table whose class one of its keys chooses
+        if not isinstance(value, dict):
+            raise ConfigError(f"{where}: expected a table, got {type(value).__name__}")
+        try:
+            cls, rest, key = select(value)
+        except ValueError as e:
+            raise ConfigError(f"{where}: {e}") from None
+        return tp(value[key], from_dict(cls, rest, where))
     if dataclasses.is_dataclass(tp):
         if not isinstance(value, dict):
             raise ConfigError(f"{where}: expected a table, got {type(value).__name__}")
@@ -45,6 +54,11 @@ def _convert(tp, value, where: str):
             except ConfigError as e:
                 errors.append(str(e))
         raise ConfigError(errors[0] if errors else f"{where}: bad value {value!r}")
+    if origin is dict:
+        _, vt = typing.get_args(tp)
+        if not isinstance(value, dict):
+            raise ConfigError(f"{where}: expected a table, got {type(value).__name__}")
+        return {k: _convert(vt, v, _join(where, k)) for k, v in value.items()}
     if origin is tuple:
         args = typing.get_args(tp)
         if not isinstance(value, list | tuple):
@@ -110,8 +124,14 @@ def from_dict(cls, data: dict, where: str):
 def to_dict(obj) -> dict:
     """A dataclass as TOML-ready nested dicts (tuples become lists)."""
     def conv(v):
+        table = getattr(v, "config_table", None)
+        if table is not None:  # see config_select in _convert
+            head, body = table()
+            return {**head, **conv(body)}
         if dataclasses.is_dataclass(v):
             return {f.name: conv(getattr(v, f.name)) for f in dataclasses.fields(v)}
+        if isinstance(v, dict):
+            return {k: conv(x) for k, x in v.items()}
         if isinstance(v, tuple | list):
             return [conv(x) for x in v]
         return v
@@ -195,7 +215,7 @@ def dump_toml(data: dict) -> str:
     def emit(table: dict, prefix: str) -> None:
         subs, arrays = [], []
         for k, v in table.items():
-            if v is None:
+            if v is None or (isinstance(v, dict) and not v):  # an empty table: no key
                 continue
             if isinstance(v, dict):
                 subs.append((k, v))

@@ -21,6 +21,8 @@ from coevo.critters.diversity import (
     NoveltyGP,
 )
 from coevo.critters.gp import Births, GPConfig, SteadyStateGP
+from coevo.driver.diverse import diverse_pool
+from coevo.driver.fixed import single_pool
 from coevo.engine.trial import CAUSES
 from coevo.lang.program import Printer
 from coevo.runs.config import ConfigError, dump_toml, from_dict, to_dict
@@ -178,23 +180,34 @@ def resolve_cases(cfg: EvolveConfig, where: str) -> list[tuple[Course, tuple]]:
     return cases
 
 
+def _draws(cfg: EvolveConfig) -> dict:
+    per_birth = cfg.train.draw == "per_birth"
+    return {"draw": cfg.train.k if per_birth else 0,
+            "draw_rng": case_stream(cfg.seed) if per_birth else None}
+
+
 def make_gp(cfg: EvolveConfig, cases: list) -> SteadyStateGP:
     """The run's pool on ``cases`` (``[(Course, start), ...]``), as ``cfg.pool`` says."""
-    per_birth = cfg.train.draw == "per_birth"
-    draw = {"draw": cfg.train.k if per_birth else 0,
-            "draw_rng": case_stream(cfg.seed) if per_birth else None}
     packed = [(c.segments, s) for c, s in cases]
     if cfg.pool == "novelty":
         return NoveltyGP(cfg, packed, cfg.seed, novelty=cfg.novelty,
-                         pool_rng=pool_stream(cfg.seed), **draw)
+                         pool_rng=pool_stream(cfg.seed), **_draws(cfg))
     if cfg.pool == "map_elites":
         return MapElitesGP(cfg, packed, cfg.seed, elites=cfg.map_elites,
-                           pool_rng=pool_stream(cfg.seed), **draw)
-    return SteadyStateGP(cfg, packed, cfg.seed, **draw)
+                           pool_rng=pool_stream(cfg.seed), **_draws(cfg))
+    return SteadyStateGP(cfg, packed, cfg.seed, **_draws(cfg))
+
+
+def make_driver(cfg: EvolveConfig, cases: list):
+    """The driver of the run's one pool (:func:`make_gp`'s) on ``cases``."""
+    if cfg.pool == "steady_state":
+        return single_pool(cfg, [(c.segments, s) for c, s in cases], cfg.seed, **_draws(cfg))
+    return diverse_pool(make_gp(cfg, cases))
 
 
 class EvolveRun:
-    """Drives a :class:`SteadyStateGP` and keeps its run folder up to date.
+    """Drives a one-pool driver (a :class:`~coevo.critters.gp.SteadyStateGP` on fixed
+    cases: :mod:`coevo.driver.fixed`) and keeps its run folder up to date.
 
     Every ``summary_every`` individuals it writes the births since the last summary as one
     more part of the births table (``births.parquet/part-NNNNN.parquet``, as a coevolution
@@ -208,7 +221,10 @@ class EvolveRun:
     def __init__(self, cfg: EvolveConfig, folder: RunFolder, cases: list | None = None):
         self.cfg, self.folder = cfg, folder
         self.cases = resolve_cases(cfg, str(folder.config)) if cases is None else cases
-        self.gp = make_gp(cfg, self.cases)
+        # the driver of one pool on fixed cases (coevo.driver.fixed), its pool the GP's; a
+        # novelty or MAP-Elites pool behind the same contract (coevo.driver.diverse)
+        self.driver = make_driver(cfg, self.cases)
+        self.gp = self.driver.pool.gp
         #: the archive every summary (novelty and MAP-Elites pools)
         self.history: list[dict] = []
         #: fitness cases per individual: the births table's case columns
@@ -356,9 +372,10 @@ class EvolveRun:
         batches = 0
         while not self.gp.done:
             t0, c0 = time.perf_counter(), compile_seconds()
-            # up to the next summary in one compiled call where the run allows it (the
-            # same births); batch by batch when asked to stop after a number of batches
-            step = self.gp.step if stop_after is not None else self.gp.step_many
+            # up to the next summary in the pool's compiled loop where the run allows it
+            # (the same births); batch by batch (ask, evaluate, tell) when asked to stop
+            # after a number of batches
+            step = self.driver.run_batch if stop_after is not None else self.driver.run_many
             b = step(limit=self._next_summary - self.gp.born)
             compiling = compile_seconds() - c0  # left out of the run's clock
             self.compile_seconds += compiling

@@ -39,7 +39,16 @@ def cmd_sweep(args) -> int:
     if args.scheduler and not _ADDRESS.match(args.scheduler):
         raise ConfigError(f"--scheduler {args.scheduler!r}: expected a dask scheduler's "
                           "address, [PROTOCOL://]HOST:PORT, e.g. tcp://10.0.0.5:8786")
+    from coevo.runs.dryrun import check_calibration
+
+    calibration = check_calibration(args.calibrate, args.check, "--check")
     study = load_study(args.study)
+    if args.check:
+        from coevo.studies.check import plan_study
+
+        plan = plan_study(study, args.out, workers=args.workers, calibration=calibration)
+        print("\n".join(plan.lines()))
+        return 0
     if not logging.getLogger().isEnabledFor(logging.DEBUG):  # dask's INFO chatter
         import distributed  # noqa: F401 - its import sets its loggers' levels; then ours
 
@@ -127,6 +136,13 @@ def add_parser(subparsers) -> argparse.ArgumentParser:
                         "local cluster)")
     p.add_argument("--workers", type=int, metavar="N",
                    help="local cluster: worker processes (default: the core count)")
+    p.add_argument("--check", action="store_true",
+                   help="check every condition and the study folder, print the plan (run "
+                   "folders, conditions x seeds, the budget in critter trials, a time "
+                   "estimate from a short calibration) and start nothing")
+    p.add_argument("--calibrate", type=float, metavar="SECONDS",
+                   help="with --check: about how long to calibrate each coevolution "
+                   "condition's time estimate (default 2; 0: no estimate)")
     p.set_defaults(fn=cmd_sweep)
     return p
 

@@ -61,7 +61,7 @@ def run_state(run_dir: str | Path) -> str:
 
 # -- the study folder ------------------------------------------------------------------------
 
-def _definition(study: Study, folder: Path) -> dict:
+def definition(study: Study, folder: Path) -> dict:
     exp_dir = folder / DEFINITION / "experiments"
     return {
         "study": study.name, "description": study.description, "source": study.path,
@@ -84,7 +84,7 @@ def prepare_folder(study: Study, folder: Path) -> dict:
     by this one with any existing run defined differently. Adding seeds or grid values is
     accepted: every earlier run stays what it was."""
     folder = Path(folder)
-    new = _definition(study, folder)
+    new = definition(study, folder)
     old_path = folder / DEFINITION / RESOLVED
     if old_path.exists():
         old = json.loads(old_path.read_text())
@@ -300,7 +300,38 @@ def run_sweep(study: Study, out: str | Path | None = None, *, scheduler: str | N
     check_runs(study)  # a bad key or value: refused before the folder or any worker
     prepare_folder(study, folder)
     with _driver_lock(folder):
-        return _sweep(study, folder, scheduler, workers, progress)
+        started = _now()
+        try:
+            return _sweep(study, folder, scheduler, workers, progress)
+        finally:  # also after Ctrl-C: what drove the runs there are
+            write_provenance(study, folder, started, scheduler, workers)
+
+
+PROVENANCE = "provenance.json"  # in the study's definition folder
+
+
+def write_provenance(study: Study, folder: Path, started: str, scheduler: str | None,
+                     workers: int | None) -> Path:
+    """``study/provenance.json``: what drove this sweep (:func:`coevo.runs.provenance.
+    provenance`, its configuration hash that of the resolved definition
+    ``study/resolved.json``), the study file's SHA-256 and the cluster; each run's own
+    provenance is in its ``run.json`` and, in brief, in the manifest's columns."""
+    import hashlib
+
+    from coevo.runs.provenance import provenance
+
+    prov = provenance(folder / DEFINITION / RESOLVED, started)
+    prov["study_sha256"] = hashlib.sha256(Path(study.path).read_bytes()).hexdigest()
+    if scheduler:
+        prov["cluster"] = scheduler
+    else:
+        from dask.system import CPU_COUNT
+
+        prov["cluster"] = f"local, {workers or CPU_COUNT} worker(s)"
+    path = folder / DEFINITION / PROVENANCE
+    text = json.dumps(prov, indent=1) + "\n"
+    atomic_write(path, lambda f: f.write(text.encode()))
+    return path
 
 
 @contextlib.contextmanager

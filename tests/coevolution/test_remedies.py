@@ -12,10 +12,12 @@ import pytest
 
 from coevo.cli import main
 from coevo.coevolution.config import CoevolveConfig
-from coevo.coevolution.loop import Coevolution, Side
 from coevo.coevolution.sampling import Sampler, shared_sample
+from coevo.driver.compose import Coevolution
+from coevo.driver.pool import EncounterPool as Side
 from coevo.layouts.validity import check_layout
 from coevo.pools import AGGREGATORS
+from coevo.runs.checkpoint import pack_driver, unpack_driver
 from coevo.runs.coevolve import load_coevolve_config
 from coevo.runs.config import read_toml
 from coevo.runs.tables import read_table
@@ -101,7 +103,7 @@ def test_random_starts_are_the_layouts_own_and_valid():
     assert len({(r.start_x, r.start_y) for r in enc.itertuples()}) > 10
     # the checkpoint keeps them
     again = Coevolution(cfg)
-    again.load_state(loop.state())
+    again.load(unpack_driver(pack_driver(loop.snapshot())))
     assert all(np.array_equal(a.starts, b.starts) for a, b in
                zip(again.sides[1].pool.genomes, lays.pool.genomes, strict=True))
 
@@ -136,10 +138,11 @@ def test_regret_is_the_layouts_aggregate():
 
 
 def test_shared_fitness_shares_each_opponent():
-    side = Side(species=None, cfg=None, pool=None, sampler=Sampler("uniform", 7))
+    side = Side(species=None, cfg=None, pool=None, sampler=Sampler("uniform", 7),
+                aggregate=None)
     # member 0 alone scores against opponent 10; members 0 and 1 share opponent 11
     side.records = [[(10, 0.5), (11, 0.5)], [(11, 0.5)], [(12, 0.0)]]
-    got = Coevolution.shared_fitness(side)
+    got = side.shared_fitness()
     assert got.tolist() == pytest.approx([(1.0 + 0.5) / 2, 0.5, 0.0])
 
 
