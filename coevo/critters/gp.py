@@ -152,6 +152,10 @@ class GPSnapshot:
     def __init__(self, state: dict, slots: list[int], store: tuple | None):
         self._state, self._slots, self._store = state, slots, store
 
+    def add(self, key: str, value) -> None:
+        """One more entry of the state (a subclass's own, JSON-serialisable)."""
+        self._state[key] = value
+
     def state(self, printer: Printer | None = None) -> dict:
         """The state, every program as its text (printed by ``printer``, default the
         calling thread's shared one: a printer belongs to one thread)."""
@@ -167,6 +171,9 @@ class GPSnapshot:
 
 class SteadyStateGP:
     """One steady-state GP run over fixed fitness cases; ``step()`` does one batch."""
+
+    #: how the fitness cases are packed for the engine (a subclass may need more of a trial)
+    cases_type: type[PreparedCases] = PreparedCases
 
     def __init__(self, cfg: GPConfig, cases: Sequence, seed: int | np.random.SeedSequence,
                  *, draw: int = 0, draw_rng: np.random.Generator | None = None):
@@ -202,13 +209,18 @@ class SteadyStateGP:
         noise_seed = seed.entropy if isinstance(seed, np.random.SeedSequence) else seed
         if not isinstance(noise_seed, int | np.integer):
             noise_seed = 0
-        self._prepared = PreparedCases(self.cases, cfg.step_limit, cfg.cell,
+        self._prepared = self.cases_type(self.cases, cfg.step_limit, cfg.cell,
                                        sensor_noise=cfg.noise.sensor,
                                        motor_noise=cfg.noise.motor, seed=int(noise_seed))
 
     @property
     def done(self) -> bool:
         return self.born >= self.cfg.individuals
+
+    @property
+    def prepared(self) -> PreparedCases:
+        """The fitness cases as packed for the engine (a :attr:`cases_type`)."""
+        return self._prepared
 
     @property
     def pool(self) -> Pool[Program]:
