@@ -179,7 +179,8 @@ def plot_curves(ax, cv: pd.DataFrame, colors: dict) -> None:
     ax.set_xlabel("critter trials (thousands)", fontsize=STYLE["axes.labelsize"])
     ax.set_ylabel("checkpoint's best on validation\n(generalisation)",
                   fontsize=STYLE["axes.labelsize"])
-    ax.legend(fontsize=STYLE["legend.fontsize"], frameon=False, loc="upper left", ncol=2)
+    ax.legend(fontsize=STYLE["legend.fontsize"], frameon=False, loc="upper center",
+              bbox_to_anchor=(0.5, -0.22), ncol=3)  # below the axes: the curves stay clear
 
 
 def plot_headline(ax, runs: pd.DataFrame, refs: pd.DataFrame, split: str) -> None:
@@ -238,7 +239,7 @@ def main() -> None:
     cv.to_csv(out / "validation_curves.csv", index=False)
     colors = _colors(sorted(runs["arm"].unique()))
     with mpl.rc_context(STYLE):
-        fig, axes = new_figure(COLUMN_WIDTH, 2.6)
+        fig, axes = new_figure(COLUMN_WIDTH, 3.4)
         plot_curves(axes[0, 0], cv, colors)
         apply_style(axes[0, 0])
         save_figure(fig, out / "curves")
