@@ -20,7 +20,9 @@ critter trials, critter-steps, compute and wall seconds), ``race.{md,csv}`` (per
 arm: the critters' survival and steps in the race's last fifth of epochs, the layouts'
 segments and material, the share of newborn layouts refused), ``deaths.{md,csv}`` (per arm
 and test family: how the champions' trials end), ``validation_curves.csv`` with
-``curves.{pdf,png}`` and ``headline.{pdf,png}``.
+``curves.{pdf,png}`` and ``headline.{pdf,png}``; and the champion rule's sensitivity,
+``pool_top.csv`` with ``pool_top_summary`` and ``pool_top_tests`` (the champion chosen on
+validation among the 20 fittest of each run's final pool instead).
 """
 
 from __future__ import annotations
@@ -35,7 +37,15 @@ import pandas as pd
 from coevo.analysis.plots import COLUMN_WIDTH, STYLE, apply_style, new_figure, save_figure
 from coevo.analysis.stats import compare, describe, write_tables
 from coevo.bench.critters import bench_critters
-from coevo.bench.generalists import champion, cost, race, split_scores, validation_curve
+from coevo.bench.generalists import (
+    champion,
+    cost,
+    final_pool,
+    race,
+    scores_on,
+    split_scores,
+    validation_curve,
+)
 from coevo.bench.splits import CURRENT, load_split
 from coevo.bench.studies import study_runs
 
@@ -81,6 +91,30 @@ def measure(folders: list[Path], split: str) -> tuple[pd.DataFrame, pd.DataFrame
         runs["generalisation"] = runs["validation"]
         runs["survival"] = runs["validation_survival"]
     return runs, pd.concat(curves, ignore_index=True)
+
+
+def pool_top(folders: list[Path], split: str, top: int, val) -> pd.DataFrame:
+    """The sensitivity of the champion rule: per run, the champion chosen on validation
+    among the ``top`` fittest of the final pool instead of the last checkpoints' bests,
+    scored on ``split``."""
+    rows = []
+    for folder in folders:
+        for arm, seed, path in study_runs(folder):
+            progs = final_pool(path, top)
+            sc = scores_on(progs, val)
+            best = sc.iloc[::-1]["generalisation"].idxmax()
+            rows.append({"arm": arm, "seed": seed, "validation": sc.loc[best, "generalisation"],
+                         "program": progs[best]})
+    out = pd.DataFrame(rows)
+    if split == "test":
+        scores = split_scores({f"{r.arm}/{r.seed}": r.program for r in out.itertuples()},
+                              f"{CURRENT}/test")
+        keys = [f"{a}/{s}" for a, s in zip(out["arm"], out["seed"], strict=True)]
+        out["generalisation"] = scores.loc[keys, "generalisation"].to_numpy()
+        out["survival"] = scores.loc[keys, "survival"].to_numpy()
+    else:
+        out["generalisation"] = out["validation"]
+    return out
 
 
 def references(split: str) -> pd.DataFrame:
@@ -207,6 +241,9 @@ def main() -> None:
     ap.add_argument("--out", required=True)
     ap.add_argument("--split", choices=("test", "validation"), default="test")
     ap.add_argument("--seed", type=int, default=0, help="the bootstrap's seed")
+    ap.add_argument("--pool-top", type=int, default=20,
+                    help="candidates of the champion rule's sensitivity table: the N fittest "
+                         "of each run's final pool (0: skip)")
     a = ap.parse_args()
     out = Path(a.out)
     out.mkdir(parents=True, exist_ok=True)
@@ -235,6 +272,14 @@ def main() -> None:
         write_tables(rt, out / "race")
     if TRIALS:
         write_tables(deaths_table(TRIALS[0]), out / "deaths")
+    if a.pool_top:
+        pt = pool_top([Path(d) for d in a.study_dir], a.split, a.pool_top,
+                      load_split(f"{CURRENT}/validation"))
+        pt.drop(columns="program").to_csv(out / "pool_top.csv", index=False)
+        write_tables(describe(pt, "generalisation", "arm", seed=a.seed), out / "pool_top_summary")
+        t2 = tests(pt)
+        if len(t2):
+            write_tables(t2, out / "pool_top_tests")
     cv = curve_table(curves)
     cv.to_csv(out / "validation_curves.csv", index=False)
     colors = _colors(sorted(runs["arm"].unique()))

@@ -65,7 +65,7 @@ def cost(folder: str | Path) -> dict:
             "seconds": float(info.get("compute_seconds", info.get("seconds", math.nan)))}
 
 
-def _scores(programs: list[str], courses: list[BenchCourse]) -> pd.DataFrame:
+def scores_on(programs: list[str], courses: list[BenchCourse]) -> pd.DataFrame:
     """Headline and survival of each distinct program on ``courses``."""
     distinct = list(dict.fromkeys(programs))
     ev = evaluate_bench({f"p{i}": parse(t) for i, t in enumerate(distinct)}, courses)
@@ -80,7 +80,7 @@ def validation_curve(folder: str | Path, courses: list[BenchCourse] | None = Non
     validation split (``courses``: its courses, loaded once by the caller)."""
     cp = checkpoints(folder)
     courses = load_split(f"{CURRENT}/validation") if courses is None else courses
-    return pd.concat([cp, _scores(cp["program"].tolist(), courses)], axis=1)
+    return pd.concat([cp, scores_on(cp["program"].tolist(), courses)], axis=1)
 
 
 def champion(curve: pd.DataFrame, last: float = LAST_SHARE) -> pd.Series:
@@ -131,3 +131,24 @@ def race(folder: str | Path, last: float = LAST_SHARE) -> dict | None:
             "layout_segments": float(lay.loc[n, "mean_size"]),
             "layout_material": float(lay.loc[n, "mean_material"]),
             "refused": float((newborn["replaced"] == -1).mean()) if len(newborn) else 0.0}
+
+
+def final_pool(folder: str | Path, top: int = 20) -> list[str]:
+    """The programs of the ``top`` fittest critters of a complete run's final pool (from
+    its last checkpoint; ties: the earlier slot): a wider set of candidates than the
+    checkpoints' bests, for a run whose best is a lucky draw (cases drawn per newborn)."""
+    import numpy as np
+
+    from coevo.runs.checkpoint import unpack_array
+
+    run = RunFolder(folder)
+    state = read_json(run.checkpoint)
+    if "gp" in state:
+        programs, fitness = state["gp"]["programs"], np.asarray(state["gp"]["fitness"])
+    else:
+        side = state["loop"]["sides"]["critter"]
+        programs, fitness = side["genomes"], side["fitness"]
+        fitness = (unpack_array(fitness, "<f8") if isinstance(fitness, str)
+                   else np.asarray(fitness, dtype=np.float64))
+    order = np.argsort(-fitness, kind="stable")[:top]
+    return [programs[i] for i in order.tolist()]

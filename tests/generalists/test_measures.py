@@ -47,3 +47,16 @@ def test_the_champion_is_the_best_of_the_last_fifth_the_later_on_ties():
     curve.loc[8, "generalisation"] = 0.6
     assert champion(curve)["epoch"] == 8
     assert champion(curve.iloc[:3])["epoch"] == 2  # at least one candidate: the last
+
+
+def test_final_pool_gives_the_fittest_of_the_last_checkpoint(runs):
+    from coevo.bench.generalists import final_pool
+    from coevo.runs.folder import RunFolder
+    from coevo.runs.io import read_json
+
+    top = final_pool(runs / "rand", 5)
+    gp = read_json(RunFolder(runs / "rand").checkpoint)["gp"]
+    best = max(range(len(gp["fitness"])), key=lambda i: (gp["fitness"][i], -i))
+    assert len(top) == 5 and top[0] == gp["programs"][best]
+    race = final_pool(runs / "band", 3)
+    assert len(race) == 3 and all(isinstance(p, str) and p for p in race)
