@@ -228,12 +228,3 @@ def heldout_epoch_figure(by_epoch: pd.DataFrame, title: str):
                      fontsize=STYLE["axes.labelsize"])
         apply_style(ax)
     return fig
-
-
-def grid_cells(trail: np.ndarray, arena, cell: float = 1.0) -> int:
-    """The pinned ``cells`` count of one trail (distinct grid cells of its poses)."""
-    x0, y0 = float(arena[0]), float(arena[1])
-    t = np.asarray(trail).reshape(-1, 3)
-    keys = set(zip(np.floor((t[:, 0] - x0) / cell).tolist(),
-                   np.floor((t[:, 1] - y0) / cell).tolist(), strict=True))
-    return len(keys)
