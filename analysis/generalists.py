@@ -22,7 +22,9 @@ segments and material, the share of newborn layouts refused), ``deaths.{md,csv}`
 and test family: how the champions' trials end), ``validation_curves.csv`` with
 ``curves.{pdf,png}`` and ``headline.{pdf,png}``; and the champion rule's sensitivity,
 ``pool_top.csv`` with ``pool_top_summary`` and ``pool_top_tests`` (the champion chosen on
-validation among the 20 fittest of each run's final pool instead).
+validation among the 20 fittest of each run's final pool instead); for the diversity
+arms, ``archive_coverage.csv`` (cells filled per checkpoint) and ``archive_cells.csv`` with
+``archive.{pdf,png}`` (the MAP-Elites archives over all runs).
 """
 
 from __future__ import annotations
@@ -115,6 +117,51 @@ def pool_top(folders: list[Path], split: str, top: int, val) -> pd.DataFrame:
     else:
         out["generalisation"] = out["validation"]
     return out
+
+
+def archives(folders: list[Path], out: Path) -> None:
+    """The MAP-Elites arm's archives over all its runs: per checkpoint the median and IQR
+    of the share of cells filled (``archive_coverage.csv``), per cell how many runs filled
+    it and the median elite fitness there (``archive_cells.csv``, drawn as
+    ``archive.{pdf,png}``); the novelty arm's archive size per checkpoint beside."""
+    from coevo.analysis.archive import archive_figure
+    from coevo.runs.folder import RunFolder
+    from coevo.runs.tables import read_table
+
+    hist, cells, shape, measures = [], [], None, None
+    for folder in folders:
+        for arm, seed, path in study_runs(folder):
+            cfg = RunFolder(path).read_config()
+            pool = cfg.get("pool", "steady_state")
+            if pool == "steady_state":
+                continue
+            h = read_table(path, "archive_history").assign(arm=arm, seed=seed)
+            hist.append(h)
+            if pool == "map_elites":
+                me = cfg.get("map_elites", {})
+                shape = tuple(int(c) for c in me.get("cells", (20, 20)))
+                measures = tuple(me.get("measures", ("coverage", "balance")))
+                cells.append(read_table(path, "archive").assign(seed=seed))
+    if not hist:
+        return
+    h = pd.concat(hist, ignore_index=True)
+    g = h.groupby(["arm", "individuals"])
+    pd.DataFrame({"coverage_median": g["coverage"].median(),
+                  "coverage_q25": g["coverage"].quantile(0.25),
+                  "coverage_q75": g["coverage"].quantile(0.75),
+                  "members_median": g["members"].median(),
+                  "best_fitness_median": g["best_fitness"].median(),
+                  "runs": g.size()}).reset_index().to_csv(out / "archive_coverage.csv",
+                                                           index=False)
+    if cells:
+        c = pd.concat(cells, ignore_index=True)
+        per = c.groupby(["index_0", "index_1"]).agg(runs=("seed", "size"),
+                                                    fitness=("fitness", "median"))
+        per = per.reset_index()
+        per.to_csv(out / "archive_cells.csv", index=False)
+        n = c["seed"].nunique()
+        save_figure(archive_figure(per, measures, shape,
+                                   f"map-elites, median over {n} runs"), out / "archive")
 
 
 def references(split: str) -> pd.DataFrame:
@@ -280,6 +327,7 @@ def main() -> None:
         t2 = tests(pt)
         if len(t2):
             write_tables(t2, out / "pool_top_tests")
+    archives([Path(d) for d in a.study_dir], out)
     cv = curve_table(curves)
     cv.to_csv(out / "validation_curves.csv", index=False)
     colors = _colors(sorted(runs["arm"].unique()))
