@@ -173,7 +173,8 @@ def compare(df: pd.DataFrame, value: str, by: str | Sequence[str] = "condition",
     the values joined by ``" / "``); default every pair, in sorted order. One row per pair:
     a, b, n_a, n_b, median_a, median_b, U (``a``'s statistic), p, p_holm, reject
     (``p_holm <= alpha``), A12 (``a`` over ``b``) and its magnitude. The family is the pairs
-    of this call: the correction is only as honest as the family is complete.
+    of this call: the correction is only as honest as the family is complete. The test is
+    exact (no resampling), so unlike :func:`describe` it takes no seed.
     """
     cols, groups = _groups(df, value, by)
     data = {_label(k, cols): x for k, x in groups}
