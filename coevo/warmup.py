@@ -21,7 +21,8 @@ from coevo.compile_clock import CLOCK
 TINY: dict[str, list[str]] = {
     "coevolve": ["critters.pool_size=12", "layouts.pool_size=4", "epochs=1",
                  "critters.batch_size=6", "layouts.batch_size=2"],
-    "evolve": ["pool_size=12", "individuals=24", "summary_every=12"],
+    # a bank of two courses: the same kernels as the full train bank, without making it
+    "evolve": ["pool_size=12", "individuals=24", "summary_every=12", "train.bank=2"],
 }
 
 #: a measured estimate for the line said before a cold start (benchmarks/startup.py)

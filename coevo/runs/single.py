@@ -143,15 +143,31 @@ def load_run(run_dir: str | Path) -> tuple[EvolveConfig, list]:
     return load_evolve_config(folder.read_config(), str(folder.config))
 
 
-def train_bank(train: TrainConfig, where: str) -> list[tuple[Course, tuple]]:
-    """The cases of ``train.source`` (``module:function``) for ``train.bank`` courses."""
+def train_source(train: TrainConfig, where: str):
+    """The function ``train.source`` (``module:function``) names; ConfigError if none."""
     mod, _, fn = train.source.partition(":")
     try:
-        source = getattr(importlib.import_module(mod), fn)
+        return getattr(importlib.import_module(mod), fn)
     except (ImportError, AttributeError, ValueError):
         raise ConfigError(f"{where}: train.source: cannot load {train.source!r} (expected "
                           "'module:function')") from None
-    cases = list(source(train.bank))
+
+
+def check_evolve_config(data: dict, where: str) -> EvolveConfig:
+    """The config, checked as a run would check it before any work: the listed cases'
+    courses resolved, a train bank's source loaded (its courses are made only when a run
+    starts: a bank can take minutes to make the first time on a machine)."""
+    cfg = from_dict(EvolveConfig, data, where)
+    if cfg.train.on:
+        train_source(cfg.train, where)
+    else:
+        resolve_cases(cfg, where)
+    return cfg
+
+
+def train_bank(train: TrainConfig, where: str) -> list[tuple[Course, tuple]]:
+    """The cases of ``train.source`` (``module:function``) for ``train.bank`` courses."""
+    cases = list(train_source(train, where)(train.bank))
     if train.draw == "per_run" and train.k > len(cases):
         raise ConfigError(f"{where}: train.k: {train.k} distinct cases asked of a bank of "
                           f"{len(cases)}")
@@ -425,7 +441,7 @@ class EvolveKind:
 
     @staticmethod
     def load(data: dict, where: str) -> EvolveConfig:
-        return load_evolve_config(data, where)[0]
+        return check_evolve_config(data, where)
 
     @staticmethod
     def memory(cfg: EvolveConfig) -> tuple[int, str]:

@@ -184,11 +184,12 @@ def test_a_resumed_run_gives_the_same_tables(tmp_path, pool):
                                             ("gen-map-elites", "map_elites")])
 def test_shipped_arms_spend_the_common_budget(name, pool):
     from coevo.runs.config import read_toml
+    from coevo.runs.single import check_evolve_config
 
-    cfg, cases = load_evolve_config(read_toml(ROOT / "coevo" / "experiments" /
-                                              f"{name}.toml"), name)
-    rand, _ = load_evolve_config(read_toml(ROOT / "coevo" / "experiments" /
-                                           "gen-randomised.toml"), "gen-randomised")
+    cfg = check_evolve_config(read_toml(ROOT / "coevo" / "experiments" / f"{name}.toml"),
+                              name)
+    rand = check_evolve_config(read_toml(ROOT / "coevo" / "experiments" /
+                                         "gen-randomised.toml"), "gen-randomised")
     assert cfg.pool == pool and cfg.experiment == name
     assert cfg.individuals * cfg.train.k == 225_500 == rand.individuals * rand.train.k
     assert cfg.individuals // cfg.summary_every + 0 == 41

@@ -139,3 +139,19 @@ def test_a_replay_buffer_replays_at_the_configured_rate():
     share = np.mean([row[0][1] in top for row in rows])
     # replayed with probability 0.3; a uniform draw lands in the buffer a tenth of the time
     assert share == pytest.approx(0.3 + 0.7 * 0.1, abs=0.02)
+
+
+def test_loading_a_bank_experiment_makes_no_course(tmp_path, monkeypatch):
+    """Checking a configuration (a sweep's check, a dry run, config show) must not make
+    the train bank: that takes minutes on a fresh machine; a run makes what it draws."""
+    from coevo.bench.bank import bank_dir
+    from coevo.runs.kinds import load_experiment
+    from coevo.warmup import TINY
+
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path / "cache"))
+    monkeypatch.delenv("NUMBA_CACHE_DIR", raising=False)
+    for name in ("gen-randomised", "gen-fixed-many", "gen-novelty", "gen-map-elites"):
+        kind, cfg = load_experiment(name)
+        assert cfg.train.bank == 192
+    assert not bank_dir().exists()
+    assert "train.bank=2" in TINY["evolve"]  # the warm-up draws from two courses only
