@@ -182,8 +182,7 @@ def summary(runs: pd.DataFrame, refs: pd.DataFrame, seed: int) -> pd.DataFrame:
                       **{f.removeprefix("family:"): float(means[f]) for f in fams}})
     out = d.merge(pd.DataFrame(extra), on="arm")
     ref_rows = []
-    for r in refs.itertuples(index=False):
-        r = r._asdict()
+    for r in refs.to_dict("records"):  # not itertuples: "family:ring" is no identifier
         ref_rows.append({"arm": f"({r['critter']})", "n": 1,
                          "median": r["generalisation"], "survival": r["survival"],
                          "worst family": r.get("worst_family", ""),
@@ -272,12 +271,17 @@ def plot_headline(ax, runs: pd.DataFrame, refs: pd.DataFrame, split: str) -> Non
         y = runs.loc[runs["arm"] == a, "generalisation"].to_numpy()
         ax.scatter(i + rng.uniform(-0.15, 0.15, len(y)), y, s=6, color="black", zorder=3)
         ax.hlines(np.median(y), i - 0.3, i + 0.3, color="tab:red", linewidth=1.5)
-    for r in refs.itertuples():
+    shown: list[tuple[float, str]] = []  # references close together share one label
+    for r in refs.sort_values("generalisation").itertuples():
         ax.axhline(r.generalisation, color="grey", linewidth=0.6, linestyle=":")
-        ax.text(len(arms) - 0.5, r.generalisation, r.critter, fontsize=5, va="bottom",
-                ha="right", color="grey")
-    ax.set_xticks(range(len(arms)), [a.replace("curriculum-", "curr.\n") for a in arms],
-                  fontsize=STYLE["xtick.labelsize"])
+        if shown and r.generalisation - shown[-1][0] < 0.03:
+            shown[-1] = (shown[-1][0], f"{shown[-1][1]}, {r.critter}")
+        else:
+            shown.append((r.generalisation, r.critter))
+    for y, text in shown:
+        ax.text(len(arms) - 0.5, y, text, fontsize=5, va="bottom", ha="right", color="grey")
+    ax.set_xticks(range(len(arms)), arms, fontsize=STYLE["xtick.labelsize"], rotation=35,
+                  ha="right", rotation_mode="anchor")
     ax.set_ylabel(f"champion on {CURRENT}/{split}\n(generalisation)",
                   fontsize=STYLE["axes.labelsize"])
 
@@ -291,9 +295,19 @@ def main() -> None:
     ap.add_argument("--pool-top", type=int, default=20,
                     help="candidates of the champion rule's sensitivity table: the N fittest "
                          "of each run's final pool (0: skip)")
+    ap.add_argument("--redraw", action="store_true",
+                    help="only redraw the figures from the tables already in --out")
     a = ap.parse_args()
     out = Path(a.out)
     out.mkdir(parents=True, exist_ok=True)
+    if a.redraw:
+        summ = pd.read_csv(out / "summary.csv")
+        ref = summ[summ["arm"].str.startswith("(")]
+        refs = pd.DataFrame({"critter": ref["arm"].str.strip("()"),
+                             "generalisation": ref["median"]})
+        figures(pd.read_csv(out / "headline.csv"), refs,
+                pd.read_csv(out / "validation_curves.csv"), a.split, out)
+        return
     runs, curves = measure([Path(d) for d in a.study_dir], a.split)
     paths = []
     for r in runs.itertuples():
@@ -330,6 +344,12 @@ def main() -> None:
     archives([Path(d) for d in a.study_dir], out)
     cv = curve_table(curves)
     cv.to_csv(out / "validation_curves.csv", index=False)
+    figures(runs, refs, cv, a.split, out)
+
+
+def figures(runs: pd.DataFrame, refs: pd.DataFrame, cv: pd.DataFrame, split: str,
+            out: Path) -> None:
+    """``curves`` and ``headline``, PDF and PNG, one column wide."""
     colors = _colors(sorted(runs["arm"].unique()))
     with mpl.rc_context(STYLE):
         fig, axes = new_figure(COLUMN_WIDTH, 3.4)
@@ -337,7 +357,7 @@ def main() -> None:
         apply_style(axes[0, 0])
         save_figure(fig, out / "curves")
         fig, axes = new_figure(COLUMN_WIDTH, 2.6)
-        plot_headline(axes[0, 0], runs, refs, a.split)
+        plot_headline(axes[0, 0], runs, refs, split)
         apply_style(axes[0, 0])
         save_figure(fig, out / "headline")
 

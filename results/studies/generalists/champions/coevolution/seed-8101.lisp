@@ -1,0 +1,2 @@
+; coevolution seed 8101: champion chosen on validation (checkpoint 35)
+(turn (* (- (iflte (abs 0) (look-for-obstacle 0.1) (- (iflte (look-for-obstacle 0.5) (% (turn (- 0 (turn (* 0.5 0.01)))) (abs 2)) (look-for-obstacle (abs 0.1)) (look-for-obstacle 2)) (turn (- 0 (turn (* 0.5 0.01))))) (* 0.01 (look-for-obstacle 0.01))) (turn (- 0 (turn (look-for-obstacle 2))))) (- (abs (look-for-obstacle (- 0 0.1))) 0.5)))

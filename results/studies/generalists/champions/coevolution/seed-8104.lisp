@@ -1,0 +1,2 @@
+; coevolution seed 8104: champion chosen on validation (checkpoint 39)
+(+ (- 2 0.01) (iflte 2 (iflte (+ 0.5 0.1) (abs (look-for-obstacle 0.01)) (turn (- (- (* (turn 0) (+ 2 0.5)) (look-for-obstacle (+ 0.01 (- (- (look-for-obstacle 0.5) (abs (abs (look-for-obstacle 0.01)))) (look-for-obstacle (look-for-obstacle (* 0.5 0.01))))))) (look-for-obstacle (+ 2 0.01)))) (look-for-obstacle (- (- (* 0.01 (- (* 0.1 0.01) (look-for-obstacle (% 2 (look-for-obstacle 0))))) (look-for-obstacle (+ 0.01 (* (- 0 0.5) (+ (+ 2 0.1) 0.01))))) (look-for-obstacle (+ (turn 0) 0.01))))) 0 (abs 0)))

@@ -1,0 +1,2 @@
+; coevolution seed 8106: champion chosen on validation (checkpoint 32)
+(turn (- (% (- 0.1 (+ 0.01 (iflte 0.5 (look-for-obstacle (iflte (iflte 0 0.5 2 0.1) (% 0.5 0.1) (look-for-obstacle (% (abs (abs 0.01)) (+ 0.5 (abs (+ 0.01 0))))) (% 0.5 0.1))) 0.01 (abs (iflte 2 2 0.1 0.01))))) (+ (iflte 0 0.5 2 0.1) (iflte 0.5 0.5 2 (turn (look-for-obstacle (look-for-obstacle (+ (iflte 0 0.5 2 0.1) (iflte 0.5 0.5 2 (turn (look-for-obstacle (look-for-obstacle (* 0 2)))))))))))) (look-for-obstacle 2)))

@@ -1,0 +1,2 @@
+; coevolution seed 8117: champion chosen on validation (checkpoint 40)
+(turn (* (iflte 0.01 0.5 (- 0.5 2) (% 0.5 0.5)) (look-for-obstacle (+ (- 0 0.01) (iflte (look-for-obstacle (look-for-obstacle 2)) (* 0.01 (* 0 (* 0.1 0.1))) (% (* (abs 0.5) (* 0 0.1)) (* (iflte 0.01 0.5 (- 0 0.01) 0) (look-for-obstacle (+ (- 0 0.01) (iflte (look-for-obstacle (* 0.1 0.1)) (% 0 0.5) (% 2 0.1) (turn 0.01)))))) (iflte (look-for-obstacle 2) (- 0.5 0.1) (abs 0.5) (iflte (look-for-obstacle (abs 0.5)) (* 2 2) (abs 0.5) (iflte (look-for-obstacle (turn 2)) 0 0.5 (turn (look-for-obstacle 0))))))))))

@@ -1,0 +1,2 @@
+; coevolution seed 8122: champion chosen on validation (checkpoint 35)
+(* (% (look-for-obstacle (* 0.1 0.5)) (turn (* (- (look-for-obstacle 0.1) (% (look-for-obstacle (iflte 2 0.01 0.5 0.01)) (+ (% (% (% (* 2 2) 0.5) (% (look-for-obstacle 0) (- 0.01 0.5))) (% 0.01 0)) (* 2 0)))) (- (look-for-obstacle (- (* 0.5 (iflte 0 2 0.1 0.1)) 0.1)) (% 0.1 0.5))))) (look-for-obstacle (- (+ (turn 0.01) (* (look-for-obstacle (iflte 2 0.01 0.5 0.01)) 0.1)) (look-for-obstacle (* (* 2 0) 0.1)))))

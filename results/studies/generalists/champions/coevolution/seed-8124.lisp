@@ -1,0 +1,2 @@
+; coevolution seed 8124: champion chosen on validation (checkpoint 33)
+(iflte 0.1 (* (look-for-obstacle 0) (% (iflte (look-for-obstacle (- 2 0.1)) (* (* (+ (% (* (look-for-obstacle 0) (% (look-for-obstacle (% 0.5 2)) (% 0.5 (look-for-obstacle 0)))) (% 0.5 (* 0.5 2))) (* 0.01 (% 0.01 0))) 0.5) (% (* 2 0.1) (* 2 0.1))) (* (* 2 0.1) (turn (- (- 0 (look-for-obstacle (- 2 0.01))) (look-for-obstacle 0.01)))) (look-for-obstacle 0)) (% 0.5 (* 0.5 2)))) (* (* 0.5 (look-for-obstacle (abs 2))) (turn (- (turn 0) (look-for-obstacle 0.01)))) (look-for-obstacle 0))

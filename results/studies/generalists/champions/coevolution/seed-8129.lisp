@@ -1,0 +1,2 @@
+; coevolution seed 8129: champion chosen on validation (checkpoint 33)
+(+ (look-for-obstacle 0) (turn (- (* (- (* (abs 0.1) (- 0.1 (look-for-obstacle 0))) (* (iflte 2 0.1 (* (* (+ (look-for-obstacle 0) (% 0.01 0.1)) (* 0.5 0.01)) (abs 0)) (* (+ (* (look-for-obstacle 0) (look-for-obstacle 0)) 0.1) 2)) (look-for-obstacle (iflte (+ (abs 0) 0.1) (% 0.5 0.01) (% (look-for-obstacle 0.01) (abs 0)) (look-for-obstacle 0))))) (* 0.01 2)) (* (iflte 2 0.1 (+ (abs 0.01) 0.1) (* (* 0.01 2) 2)) (look-for-obstacle (iflte 0.01 (% 0.5 0.01) (* 0.01 2) (look-for-obstacle 0)))))))

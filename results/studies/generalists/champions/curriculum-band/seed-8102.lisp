@@ -1,0 +1,2 @@
+; curriculum-band seed 8102: champion chosen on validation (checkpoint 33)
+(iflte (look-for-obstacle (% 0.01 0.5)) (- (- (* 0 0.5) (- (* (look-for-obstacle (+ 0 2)) (look-for-obstacle 2)) 0.01)) (abs (look-for-obstacle (- (abs (look-for-obstacle (- (* (look-for-obstacle (+ 0 2)) (look-for-obstacle 2)) 0.01))) 0.01)))) (+ 0 2) (turn (- (* 0.01 0.5) (- (* (* (% 0.5 0.01) (* (iflte 0.1 2 0.01 (look-for-obstacle (iflte 0.1 2 0.01 (turn (look-for-obstacle (% (* (- 0.01 0.01) 0) 0.1)))))) (look-for-obstacle 2))) (look-for-obstacle 2)) 0.01))))

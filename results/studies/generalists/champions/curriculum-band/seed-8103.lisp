@@ -1,0 +1,2 @@
+; curriculum-band seed 8103: champion chosen on validation (checkpoint 37)
+(- (* (iflte (abs 0.1) (look-for-obstacle (iflte (abs 0.5) (turn (* (abs 0.1) (* 0.01 0.1))) (abs (iflte 2 (turn (% (% (look-for-obstacle 0.01) (- (iflte 0.5 0.01 0.5 0.1) (abs 2))) 0.01)) (* (abs 2) 0) (abs (iflte (abs 0.01) (look-for-obstacle 2) (* 0.1 0) (- 0 0.1))))) (abs 0.01))) (turn 0.1) (iflte 0.5 0 0 2)) (look-for-obstacle 2)) (turn (* (* (abs 2) 2) (* 0.01 0.1))))

@@ -1,0 +1,2 @@
+; curriculum-band seed 8114: champion chosen on validation (checkpoint 37)
+(iflte (% (look-for-obstacle (* (+ 0.5 0.5) (look-for-obstacle (abs 0.01)))) (look-for-obstacle 0)) 0.1 (iflte (% (look-for-obstacle (abs (turn (% (- (look-for-obstacle (iflte 0.1 0.5 0 0.01)) (+ 0 2)) 0.01)))) (iflte 0.01 0 0 0.01)) 0.1 (% 0 2) (iflte (* 0.1 0.5) (+ 0.1 0.01) (look-for-obstacle (* 0.5 0)) (look-for-obstacle 0.5))) (iflte 0.5 (look-for-obstacle (iflte 0.1 0.5 0 0.01)) (turn (- 0.01 2)) 0))

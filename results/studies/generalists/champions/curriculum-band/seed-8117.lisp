@@ -1,0 +1,2 @@
+; curriculum-band seed 8117: champion chosen on validation (checkpoint 34)
+(iflte (look-for-obstacle (+ (- (* 0 0.01) 0.01) (% (* (iflte 0.01 0.5 (iflte 0.01 2 0.01 0.5) (abs (iflte (iflte 0.01 0.5 (- (% 0.1 0.1) 0.1) (iflte 0.01 2 0.01 0.5)) (look-for-obstacle (iflte (turn (* (abs (* (- 0.5 0.5) (look-for-obstacle 0.01))) (iflte (abs 0.1) (abs 2) (look-for-obstacle 0.01) 0.5))) 0.5 2 0.1)) 0.1 0))) (look-for-obstacle (abs 0.1))) (iflte 0.5 0.5 2 (- (- 0.5 0.1) (look-for-obstacle (abs 0.1))))))) 0.01 (abs 0.1) (turn (- (- 0.5 0.1) (look-for-obstacle (abs 0.1)))))

@@ -1,0 +1,2 @@
+; curriculum-band seed 8130: champion chosen on validation (checkpoint 32)
+(abs (- (turn (* (look-for-obstacle 0) (* (look-for-obstacle 0) (* (look-for-obstacle (% 0.5 0.01)) 0.5)))) (iflte (turn (- 0.01 0.01)) (iflte (look-for-obstacle (% (turn (* 0.01 0.1)) (iflte (turn (- 0.01 0.01)) 0 (look-for-obstacle 0.5) (+ 0.01 (abs 0))))) (+ 2 0.01) (iflte (+ 0 0.01) (look-for-obstacle 0) (abs 0.1) (% 0.01 0.01)) (turn (look-for-obstacle 0.01))) (% (% 0.01 0.5) 0) (+ (+ 0 0.01) (% (look-for-obstacle 0.01) (turn (look-for-obstacle (look-for-obstacle 0))))))))

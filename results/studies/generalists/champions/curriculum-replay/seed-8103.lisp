@@ -1,0 +1,2 @@
+; curriculum-replay seed 8103: champion chosen on validation (checkpoint 39)
+(- (turn (% (look-for-obstacle 0.01) (% (* 0.1 0.5) (- (- (* 0 0.5) (* 0.1 0.01)) (* (* 0.5 0.01) (look-for-obstacle 0.01)))))) (- (+ (+ (abs (* 0.1 0)) (- (% 0.1 0.1) (iflte (abs (abs (iflte (+ (abs (abs (iflte 2 0 0 0.5))) (% 0.1 0.1)) (look-for-obstacle 0.5) (+ 2 (* 0.1 0.1)) (+ 0.1 0)))) 0 0 0.5))) (- (- (iflte 0.5 0.01 0.5 0.1) (abs (abs (- (- (* 0 0.5) 0.5) (% (+ 0.5 0) (* 0 0.5)))))) (iflte 0.1 0 0 0.5))) (look-for-obstacle 2)))

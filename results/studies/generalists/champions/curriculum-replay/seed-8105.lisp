@@ -1,0 +1,2 @@
+; curriculum-replay seed 8105: champion chosen on validation (checkpoint 38)
+(turn (- (iflte (look-for-obstacle (iflte 0.5 0.01 (* (look-for-obstacle 2) (+ (% 0.1 0) (- 0 0))) 2)) (* (* (- 0.1 2) (look-for-obstacle 2)) (% 2 0.5)) (- (look-for-obstacle (- 0 0)) (* 0.1 0.01)) (iflte 0 (- 2 2) (* 0.01 0) (look-for-obstacle (* (- 0.1 2) (abs 0.1))))) (* (look-for-obstacle (* (look-for-obstacle 0.5) (+ 0 0.1))) (+ (look-for-obstacle (* (+ 0 0.1) (+ 0 0.1))) (* 0 0.01)))))

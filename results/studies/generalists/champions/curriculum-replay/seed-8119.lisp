@@ -1,0 +1,2 @@
+; curriculum-replay seed 8119: champion chosen on validation (checkpoint 33)
+(- (+ (* (* (- 0.01 0.5) (abs (look-for-obstacle (- 0.5 (turn (* 0.1 0.01)))))) (* (abs (* (+ (- 0.5 (turn (* 0.1 0.01))) (abs (* (look-for-obstacle 0.5) (look-for-obstacle (% 0.01 2))))) 0.01)) (look-for-obstacle (iflte (* 0 0.5) 0 0.1 (* 0.5 2))))) (abs (* (look-for-obstacle 0.5) (iflte 0.5 (+ 0.5 0.1) 2 0.5)))) (- (* (* (- 0.01 0.5) (+ 0.01 0.5)) (look-for-obstacle (% 0.1 0))) (turn (* (* (- 0.01 0.5) (+ 0.01 0.5)) (look-for-obstacle (turn (* 0.1 0.01)))))))

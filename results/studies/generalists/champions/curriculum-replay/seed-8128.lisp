@@ -1,0 +1,2 @@
+; curriculum-replay seed 8128: champion chosen on validation (checkpoint 36)
+(* (- 0 0.1) (turn (iflte (look-for-obstacle 0) 0.5 (* (look-for-obstacle (% (* (abs 2) (% 0.1 (- (iflte 0.01 0.5 0.1 0.5) 2))) (abs (+ (abs 2) (iflte (+ 0.1 (look-for-obstacle 0.01)) (% 0.1 (- (iflte 0.01 (* (abs (* (abs 2) (% 0.1 (- (abs 0.1) 2)))) (% (abs (* 0.01 0.5)) (- (iflte 0.01 0.5 0.1 0.5) 2))) 0.1 0.5) 2)) (- 0 0) (- 2 0)))))) (% 0.1 (- (iflte 0.01 0.5 0.1 0.5) 2))) (- (* 0.01 0.01) 0.5))))

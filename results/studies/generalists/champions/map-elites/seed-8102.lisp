@@ -1,0 +1,2 @@
+; map-elites seed 8102: champion chosen on validation (checkpoint 37)
+(turn (- (look-for-obstacle 0) (iflte (% (abs (% (abs (- 0.1 2)) (- (iflte 0.01 (% (abs (- 0.1 2)) (- (abs (+ (% (* 0 0.01) 2) (% 0 (look-for-obstacle 0.01)))) (% 0 (- (look-for-obstacle 0) (abs 0.01))))) 0.5 0.1) (% 0 0.01)))) (- (iflte 0.01 2 0.5 0.1) (% 0 0.01))) (abs (- 0.1 2)) (abs (+ (* 0 (iflte 0.01 2 0.5 0.1)) (abs 0.01))) (look-for-obstacle (look-for-obstacle (% 0.5 0.5))))))

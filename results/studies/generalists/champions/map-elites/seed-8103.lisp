@@ -1,0 +1,2 @@
+; map-elites seed 8103: champion chosen on validation (checkpoint 40)
+(look-for-obstacle (iflte 0.01 (- (iflte 0.1 2 0.01 0) (look-for-obstacle 2)) (iflte (- (turn 0.01) (look-for-obstacle (iflte (- (iflte 0.1 2 0.01 0) (look-for-obstacle 2)) (iflte (- (turn 0.01) (look-for-obstacle 2)) (turn (- 0 0.01)) (turn (turn (- (abs (look-for-obstacle 0)) (turn (look-for-obstacle 0))))) 0) (% 0 (turn 0.1)) 0))) (turn (- 0 0.01)) (look-for-obstacle 2) 0) (abs (turn (look-for-obstacle 0)))))

@@ -1,0 +1,2 @@
+; map-elites seed 8106: champion chosen on validation (checkpoint 40)
+(iflte (iflte (abs 0) 0.5 (% (iflte 0.1 0 0.01 0.1) (+ 0.1 0.1)) (% (+ (look-for-obstacle (iflte 0.1 0 0.5 0.1)) (abs (iflte 0.5 0 2 0))) (look-for-obstacle 0.01))) (look-for-obstacle 2) (iflte 2 (turn (look-for-obstacle (* (% (iflte 0.5 0 2 0) 0.5) (- 0 0.5)))) (turn (- 0 (+ (% 0.01 2) (abs (iflte 0.5 0 2 0))))) (% (* 0.1 0) (look-for-obstacle 0.01))) (abs 2))

@@ -1,0 +1,2 @@
+; map-elites seed 8117: champion chosen on validation (checkpoint 40)
+(turn (* (iflte 0.01 0.5 (- 0.5 (look-for-obstacle (- 2 (- 2 (* 0.1 0.5))))) (turn (iflte 0.01 0.5 (- 0.5 (look-for-obstacle (- 2 (- 2 (* 0.1 0.5))))) (turn (* (iflte 0.01 0.5 (- 0.5 2) (look-for-obstacle (* 0 0.1))) 0))))) (look-for-obstacle (* 0 (+ (% (look-for-obstacle (* 0 0.1)) (* 0.1 0.5)) (- 2 (% (look-for-obstacle (* 0 0.1)) (* (- 2 (- 2 (* 0.1 0.5))) 0.5))))))))

@@ -1,0 +1,2 @@
+; map-elites seed 8120: champion chosen on validation (checkpoint 40)
+(abs (turn (- (abs (* 0.5 (look-for-obstacle (look-for-obstacle (- (abs (abs (* (* 0.01 0.01) 0.01))) (- (abs (* 0.5 (look-for-obstacle (look-for-obstacle (- (abs (* (look-for-obstacle (* 0.01 0.01)) 0.01)) (look-for-obstacle (- (abs (* (* 0.01 0.01) 0.01)) (- (abs (* 0.5 (look-for-obstacle (look-for-obstacle (abs (look-for-obstacle 0)))))) 0)))))))) (look-for-obstacle (* 0.01 0.01)))))))) (look-for-obstacle (* 0.01 0.01)))))

@@ -1,0 +1,2 @@
+; map-elites seed 8126: champion chosen on validation (checkpoint 40)
+(turn (* (- (look-for-obstacle 2) (+ (iflte 0.1 2 0.1 0.01) (iflte (- 0.1 0.1) (iflte 0.1 2 0.1 0.01) (* 2 0.1) (- (+ (turn (- 0.1 (+ (iflte 0.1 2 0.1 (iflte 0.01 (look-for-obstacle 0.01) 0 0)) (look-for-obstacle 2)))) (abs 0.1)) (+ (turn (iflte 0.1 0.1 0.5 0.1)) (look-for-obstacle (turn (iflte 0.01 (look-for-obstacle 0.01) 0 0)))))))) (look-for-obstacle (turn (iflte 0.01 0.5 0 0)))))

@@ -1,0 +1,2 @@
+; novelty seed 8102: champion chosen on validation (checkpoint 40)
+(iflte 0.01 (+ (turn (* 0.01 0.1)) (+ (* (- (% 0 2) (- (* (look-for-obstacle 0.01) 0.5) (turn (* (look-for-obstacle 2) (* 0.5 0.01))))) (look-for-obstacle 0.01)) (iflte 0.5 (look-for-obstacle (- 0 2)) (look-for-obstacle (% (abs (look-for-obstacle 0.01)) (iflte 2 (abs (look-for-obstacle 0.01)) (turn (- 0.1 0.01)) (turn (- 0 2))))) 0.1))) (- (- (abs 2) 0.5) 0.1) (look-for-obstacle (* 2 0.5)))

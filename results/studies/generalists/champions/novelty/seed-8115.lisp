@@ -1,0 +1,2 @@
+; novelty seed 8115: champion chosen on validation (checkpoint 40)
+(look-for-obstacle (- (iflte (look-for-obstacle 0.1) (iflte 0.1 (look-for-obstacle 2) (* 0 2) (iflte 0 0.01 2 0.1)) (- (- (turn (* 0.01 0.5)) (- (iflte (% 0.1 0.01) (+ 0.01 0.1) (turn (* (- (turn (- (iflte (+ 0 0.01) (turn 0.01) (turn 0) (look-for-obstacle 0)) (turn (- 0.01 0.5)))) (- 2 0.01)) 2)) (abs 2)) (look-for-obstacle 0.1))) (turn 2)) (abs 0.1)) (* (turn (- 0 2)) (- 0.5 2))))

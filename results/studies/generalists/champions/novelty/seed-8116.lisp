@@ -1,0 +1,2 @@
+; novelty seed 8116: champion chosen on validation (checkpoint 40)
+(iflte (look-for-obstacle (+ 2 0.01)) (* (% 0.01 0.1) (abs 2)) (+ (* 2 0.01) (+ (* (abs (abs (look-for-obstacle 0))) (+ 0 0.5)) (abs (look-for-obstacle 0)))) (turn (* (* 2 0.01) (* (iflte (% (* 0.1 0.5) (look-for-obstacle 2)) (% 0.01 0.1) (turn (* (- (turn (* (abs 0) (+ 0.1 0.01))) (abs 0.1)) (look-for-obstacle 0))) (* 0.1 0.5)) (* 0.1 0.5)))))

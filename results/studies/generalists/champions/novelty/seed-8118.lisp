@@ -1,0 +1,2 @@
+; novelty seed 8118: champion chosen on validation (checkpoint 40)
+(iflte (abs (% (turn 0.01) 0.5)) (+ (look-for-obstacle (turn (- (+ 0 2) (+ 2 0.01)))) (turn (- 0 0.5))) (+ (iflte (% (abs 0) (- 0.1 0)) (turn (* (- 0 0.01) (- 0.5 0.01))) (+ (* (turn (turn (* (turn 2) (- (+ 0.01 0.01) (look-for-obstacle 2))))) 0) (* (* 0 0.1) (look-for-obstacle (% 0.1 (* (% 2 0) (* 0.1 0.5)))))) (* (% 2 0) (* 0.1 0.5))) (* (- 0.5 2) 0.1)) (abs (% (turn 2) (- (look-for-obstacle (look-for-obstacle 0.1)) (turn (* 0.01 0.01))))))

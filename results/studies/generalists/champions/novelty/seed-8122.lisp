@@ -1,0 +1,2 @@
+; novelty seed 8122: champion chosen on validation (checkpoint 40)
+(iflte (+ (look-for-obstacle 0) (% (abs (look-for-obstacle (- 0.01 2))) (- (look-for-obstacle 0.5) (look-for-obstacle (iflte 0.1 0 2 0.01))))) (look-for-obstacle (iflte 0.1 0 2 0.01)) (* (turn (iflte 0.01 (* 0.1 0.01) (* 0 2) (look-for-obstacle 2))) (abs 0)) (iflte (look-for-obstacle 0) (iflte (look-for-obstacle (iflte 0.1 0 2 (look-for-obstacle 0.5))) (look-for-obstacle 2) 0.01 (turn 0.01)) (iflte 0.01 0.01 (- 0.5 2) (turn (- 0 (iflte 0.1 0 2 (+ 0.1 0.1))))) (- (- (+ 0.1 (abs 2)) 0) 2)))

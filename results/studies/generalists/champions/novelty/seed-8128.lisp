@@ -1,0 +1,2 @@
+; novelty seed 8128: champion chosen on validation (checkpoint 40)
+(+ (* (iflte 0.01 (- (look-for-obstacle 2) (% 0.1 0.5)) (turn (iflte (abs (iflte (- 0 (look-for-obstacle 0)) (% 0.5 0.01) (* 0.5 2) (- (iflte (iflte 0.01 0.1 2 2) (- 2 0) 0.01 (look-for-obstacle (abs (- 0.01 2)))) (turn (look-for-obstacle 0))))) (% 0.1 0.5) (turn (look-for-obstacle 0.01)) (% (- (- 0 0.01) (* (- 2 0) (look-for-obstacle 2))) (- (look-for-obstacle 0.01) 0.01)))) (iflte 0.1 2 0.1 (look-for-obstacle 0.01))) (- 0.01 2)) (turn (* (abs 0.1) (iflte (+ 0.5 0) (+ 0 0.01) (% 0.5 0) 0.01))))

@@ -1,0 +1,2 @@
+; novelty seed 8129: champion chosen on validation (checkpoint 40)
+(+ (- (- (- (look-for-obstacle (iflte 0.5 0.1 0.1 0)) (* (+ 0.1 2) (iflte 0 0.1 0.01 0.1))) 2) (look-for-obstacle (* 0.01 0.5))) (turn (- (iflte (+ (- (look-for-obstacle (+ 0.5 0.1)) (* (+ 0.1 2) (* 0.01 0.5))) 0.5) (- 0.5 2) (abs (look-for-obstacle 0)) (iflte 0 0.1 0.01 0.1)) (iflte (- 0.1 0.01) (look-for-obstacle 2) 0.5 (- 0.01 0)))))

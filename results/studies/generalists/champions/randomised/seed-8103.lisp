@@ -1,0 +1,2 @@
+; randomised seed 8103: champion chosen on validation (checkpoint 40)
+(* (iflte (% (+ 2 2) (% 0.1 0.1)) (- 0.1 2) (+ (+ 0.01 2) (iflte (+ (% 0 0.1) (- 2 0.5)) (turn (look-for-obstacle 2)) (look-for-obstacle (+ 0.5 (% 0 0.1))) (+ (- 0 0.01) (abs 0)))) (look-for-obstacle (look-for-obstacle 2))) (iflte (+ (% (+ 0.5 (look-for-obstacle 2)) (turn 0)) (- 2 0.5)) (turn (look-for-obstacle 2)) 0.01 (+ (- 0 0.01) (iflte 0.5 0.01 0.5 0.1))))

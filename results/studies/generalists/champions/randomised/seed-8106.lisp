@@ -1,0 +1,2 @@
+; randomised seed 8106: champion chosen on validation (checkpoint 40)
+(iflte (look-for-obstacle (iflte (+ 0 0.1) 2 (+ 0 2) (iflte (* 0.01 0.5) 2 (% 0 0.5) (* 0.1 0.5)))) (turn (look-for-obstacle (% (+ 0.01 (look-for-obstacle (iflte (* (* 0.1 0) (* (turn (* 0.5 0)) 0.1)) 2 (look-for-obstacle (iflte (* (% 0 0.01) (abs 0)) 2 (look-for-obstacle 0) (+ 0 2))) (look-for-obstacle 0)))) 0.5))) (* 2 (* (* 0.1 2) (+ 2 0.5))) 0.5)

@@ -1,0 +1,2 @@
+; randomised seed 8114: champion chosen on validation (checkpoint 40)
+(iflte (% (% (% (* (* 0.1 0.5) 0.1) 2) (+ 0.01 0)) (abs (abs 0))) 0.1 (turn (look-for-obstacle (iflte (% (+ 0.1 0) (abs (abs 0))) 0.1 (look-for-obstacle (% 2 0.1)) (iflte 0.5 (turn (look-for-obstacle 0)) (turn (iflte (% (turn 0) (iflte 0.5 (look-for-obstacle (abs 0.01)) (turn (- 0.01 2)) (look-for-obstacle 2))) (look-for-obstacle (% 0.1 0.01)) (% (turn 0.5) (* 0.01 0.1)) (turn (- 0.01 2)))) (look-for-obstacle 2))))) (iflte 0.5 (look-for-obstacle (abs 0.01)) (turn (- 0.01 2)) (look-for-obstacle 2)))

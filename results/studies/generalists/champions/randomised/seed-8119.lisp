@@ -1,0 +1,2 @@
+; randomised seed 8119: champion chosen on validation (checkpoint 40)
+(- (- (look-for-obstacle (% 2 0.5)) (turn (look-for-obstacle 2))) (iflte (abs (- 2 0.5)) (iflte (iflte 2 0.5 0.5 2) (abs 2) (iflte 0 0 0.1 0.01) (look-for-obstacle 2)) (+ (* (look-for-obstacle (* (look-for-obstacle 0.5) (iflte 2 0.1 0.5 0))) (- (turn (look-for-obstacle 2)) (% (- 0.1 2) (abs 0.5)))) (look-for-obstacle 2)) (abs (iflte (+ 2 (iflte (iflte 2 0.5 0.5 2) (abs 2) (iflte 0 0 0.1 0.01) (look-for-obstacle 2))) (% 0 2) (abs 2) (iflte 2 0.01 0.1 2)))))

@@ -1,0 +1,2 @@
+; randomised seed 8125: champion chosen on validation (checkpoint 40)
+(* (% (turn (iflte (abs (look-for-obstacle (look-for-obstacle (look-for-obstacle (% (look-for-obstacle (iflte 0.1 2 0.1 0.01)) 0))))) (% 0 0) (iflte 0.01 0.5 0 2) (turn (look-for-obstacle (turn (look-for-obstacle (iflte 0 0.1 (look-for-obstacle (- 0.01 0.1)) 0.1))))))) (abs (+ (iflte 0.01 0.1 0 (turn (* (* 0.1 0.1) (* 0.5 0.5)))) (look-for-obstacle (abs 0))))) (turn (look-for-obstacle (% (abs 0.01) (look-for-obstacle 0.01)))))

@@ -1,0 +1,2 @@
+; randomised seed 8126: champion chosen on validation (checkpoint 40)
+(turn (* (- (iflte (% 0.01 (look-for-obstacle (- 2 0.01))) (* 2 0.1) (* (abs (look-for-obstacle (* (% 0.5 0.01) (look-for-obstacle (+ 2 0.1))))) (+ (- (turn 0) (+ 0.01 0.5)) (* (look-for-obstacle 0) (- 0.01 2)))) (* (iflte 0.5 (- 0.5 0) (* 2 0.1) 2) (% 0.1 0.5))) (- (look-for-obstacle 0) 0.1)) (look-for-obstacle (turn (iflte 0.01 0.01 0 0)))))
