@@ -155,6 +155,20 @@ class _Described(SteadyStateGP):
                                                                       self.cfg.cell)
         return res, score, aggregate_rows(self._agg, score)
 
+    def step(self, limit: int | None = None) -> Births:
+        """One batch: ``ask`` for children (each pool its own parents), evaluate and
+        describe them, ``tell`` the pool (each pool its own insertion rule)."""
+        if self.done:
+            raise RuntimeError("the run is complete")
+        if self.born == 0:
+            return self._initial()
+        n = min(self.cfg.batch_size, self.cfg.individuals - self.born)
+        if limit is not None:
+            n = max(1, min(n, limit))
+        kids, parents = self.ask(n)
+        res, case_score, fit = self._evaluate(kids, self.born)
+        return self.tell(kids, parents, res, case_score, fit, self.last_descriptors)
+
 
 class NoveltyGP(_Described):
     """Novelty search in a steady-state pool (see the module's note); ``pool_rng`` is its
@@ -208,21 +222,6 @@ class NoveltyGP(_Described):
         self.refresh()
         self._offer(self.desc, self.novelty, b.ids)
         return b
-
-    def step(self, limit: int | None = None) -> Births:
-        """One batch: parents by the selection value, children evaluated and described,
-        their novelty against the archive and the pool, the archive's rule, then the
-        replacement rule on the selection value."""
-        if self.done:
-            raise RuntimeError("the run is complete")
-        if self.born == 0:
-            return self._initial()
-        n = min(self.cfg.batch_size, self.cfg.individuals - self.born)
-        if limit is not None:
-            n = max(1, min(n, limit))
-        kids, parents = self.ask(n)
-        res, case_score, fit = self._evaluate(kids, self.born)
-        return self.tell(kids, parents, res, case_score, fit, self.last_descriptors)
 
     def ask(self, n: int) -> tuple[list[Program], np.ndarray]:
         """``n`` children (new to the pool) and their parents' ids, parents chosen on the
@@ -371,20 +370,6 @@ class MapElitesGP(_Described):
         self.born = n
         return Births(ids, np.full((n, 2), -1), progs, case_score, res.steps, res.cause,
                       res.cells, fit, inserted, replaced, res.critter_steps)
-
-    def step(self, limit: int | None = None) -> Births:
-        """One batch: parents drawn from the elites, children by the GP's variation,
-        evaluated, described and offered to the archive."""
-        if self.done:
-            raise RuntimeError("the run is complete")
-        if self.born == 0:
-            return self._initial()
-        n = min(self.cfg.batch_size, self.cfg.individuals - self.born)
-        if limit is not None:
-            n = max(1, min(n, limit))
-        kids, parents = self.ask(n)
-        res, case_score, fit = self._evaluate(kids, self.born)
-        return self.tell(kids, parents, res, case_score, fit, self.last_descriptors)
 
     def ask(self, n: int) -> tuple[list[Program], np.ndarray]:
         """``n`` children (new to the pool) of parents drawn from the elites, and the

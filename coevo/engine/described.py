@@ -194,26 +194,7 @@ class DescribedCases(PreparedCases):
             max_code = int(cop.shape[0])
         else:
             cop, cia, cfa, code_off, max_code = pack_programs(programs)
-        if cases is None:  # every program on every case
-            t_prog = np.repeat(np.arange(n, dtype=np.int64), self.n_cases)
-            every = np.tile(np.arange(self.n_cases, dtype=np.int64), n)
-            t_course = np.ascontiguousarray(self.course[every])
-            t_pose = np.ascontiguousarray(self.pose[every])
-            t_origin = np.ascontiguousarray(self.origin[every])
-            t_case = None
-            width = self.n_cases
-        else:
-            t_case = np.ascontiguousarray(cases, dtype=np.int64)
-            if t_case.ndim != 2 or t_case.shape[0] != n:
-                raise ValueError(f"cases must be ({n}, k) case indices, got {t_case.shape}")
-            if t_case.size and not (t_case.min() >= 0 and t_case.max() < self.n_cases):
-                raise ValueError(f"case indices must lie in [0, {self.n_cases})")
-            width = t_case.shape[1]
-            t_case = t_case.ravel()
-            t_prog = np.repeat(np.arange(n, dtype=np.int64), width)
-            t_course = np.ascontiguousarray(self.course[t_case])
-            t_pose = np.ascontiguousarray(self.pose[t_case])
-            t_origin = np.ascontiguousarray(self.origin[t_case])
+        t_prog, t_course, t_pose, t_origin, t_case, width = self.tasks(n, cases)
         n_tasks = t_prog.shape[0]
         outs = (np.zeros(n_tasks, np.int64), np.zeros(n_tasks, np.int8),
                 np.zeros(n_tasks, np.float64), np.zeros(n_tasks, np.float64),

@@ -85,6 +85,24 @@ class PreparedCases:
                                            np.ascontiguousarray(self.origin[t_case]))
         return t
 
+    def tasks(self, n: int, cases=None) -> tuple:
+        """The task arrays of ``n`` programs: ``(t_prog, t_course, t_pose, t_origin,
+        t_case, width)``, every program on every case (``t_case`` None, ``width`` the
+        case count), or program ``p`` on the cases of row ``p`` of ``cases`` ``(n, k)``."""
+        if cases is None:
+            return (*self._task_arrays(n), None, self.n_cases)
+        t_case = np.ascontiguousarray(cases, dtype=np.int64)
+        if t_case.ndim != 2 or t_case.shape[0] != n:
+            raise ValueError(f"cases must be ({n}, k) case indices, got {t_case.shape}")
+        if t_case.size and not (t_case.min() >= 0 and t_case.max() < self.n_cases):
+            raise ValueError(f"case indices must lie in [0, {self.n_cases})")
+        width = t_case.shape[1]
+        t_case = t_case.ravel()
+        return (np.repeat(np.arange(n, dtype=np.int64), width),
+                np.ascontiguousarray(self.course[t_case]),
+                np.ascontiguousarray(self.pose[t_case]),
+                np.ascontiguousarray(self.origin[t_case]), t_case, width)
+
     def run(self, programs: Sequence[Program], ids=None, cases=None
             ) -> tuple[BatchResult, np.ndarray]:
         """The :class:`BatchResult` that ``simulate_batch(programs, cases, step_limit=...,
@@ -101,22 +119,7 @@ class PreparedCases:
             max_code = int(cop.shape[0])
         else:
             cop, cia, cfa, code_off, max_code = pack_programs(programs)
-        if cases is None:
-            t_prog, t_course, t_pose, t_origin = self._task_arrays(n)
-            t_case = None
-            width = self.n_cases
-        else:
-            t_case = np.ascontiguousarray(cases, dtype=np.int64)
-            if t_case.ndim != 2 or t_case.shape[0] != n:
-                raise ValueError(f"cases must be ({n}, k) case indices, got {t_case.shape}")
-            if t_case.size and not (t_case.min() >= 0 and t_case.max() < self.n_cases):
-                raise ValueError(f"case indices must lie in [0, {self.n_cases})")
-            width = t_case.shape[1]
-            t_case = t_case.ravel()
-            t_prog = np.repeat(np.arange(n, dtype=np.int64), width)
-            t_course = np.ascontiguousarray(self.course[t_case])
-            t_pose = np.ascontiguousarray(self.pose[t_case])
-            t_origin = np.ascontiguousarray(self.origin[t_case])
+        t_prog, t_course, t_pose, t_origin, t_case, width = self.tasks(n, cases)
         n_tasks = t_prog.shape[0]
         outs = (np.zeros(n_tasks, np.int64), np.zeros(n_tasks, np.int8),
                 np.zeros(n_tasks, np.float64), np.zeros(n_tasks, np.float64),
