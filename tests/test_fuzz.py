@@ -222,6 +222,7 @@ def test_fuzz_course_json(tmp_path, capsys, blob):
     _ok(*_main(capsys, ["replay", str(prog), "--config", str(cfg)]))
 
 
+@pytest.mark.slow
 @settings(max_examples=6, **SETTINGS)
 @given(text=configurations(), program=programs)
 def test_fuzz_in_a_subprocess(tmp_path_factory, text, program):

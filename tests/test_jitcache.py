@@ -12,6 +12,8 @@ import sys
 import textwrap
 from pathlib import Path
 
+import pytest
+
 from coevo import _jitcache
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -105,6 +107,7 @@ def _probe(where: Path, cache: Path) -> dict:
     return json.loads(out.strip().splitlines()[-1])
 
 
+@pytest.mark.slow
 def test_a_compiled_kernel_is_kept_across_copies_and_unrelated_edits(tmp_path):
     cache = tmp_path / "cache"
     one = tmp_path / "one"

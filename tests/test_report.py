@@ -123,6 +123,7 @@ def test_a_runs_page_embeds_its_figures_and_its_numbers(co_run, tmp_path, capsys
     assert "## Headline" in md and f"]({rel})" in md
 
 
+@pytest.mark.slow
 def test_a_studys_page_has_its_tables_tests_and_figures(tmp_path, capsys):
     from coevo.studies.manifest import Manifest
     from coevo.studies.study import load_study

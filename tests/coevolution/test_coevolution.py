@@ -264,6 +264,7 @@ def _kill_and_resume(tmp_path: Path, name: str, after_epoch: int, delay: float,
     return at
 
 
+@pytest.mark.slow
 def test_sigkill_at_any_moment_then_resume_gives_the_same_tables(tmp_path):
     reference = tmp_path / "reference"
     assert main(["run", str(EXP), "--out", str(reference), *TINY, "--set", "epochs=8"]) == 0

@@ -165,6 +165,7 @@ def test_kernels_subtree_end_is_subtree_size():
             assert kernels.subtree_end(p.arity, i) == i + p.size[i]
 
 
+@pytest.mark.slow
 def test_runs_benchmark_quick_prints_its_last_line():
     pytest.importorskip("deap")
     out = subprocess.run([sys.executable, str(ROOT / "benchmarks" / "runs.py"), "--quick"],

@@ -11,7 +11,8 @@ import time
 from pathlib import Path
 
 import pandas as pd
-from helpers import ROOT
+import pytest
+from helpers import ROOT, checkpoint_value
 
 from coevo.cli import main
 from coevo.runs.folder import RunFolder
@@ -38,6 +39,7 @@ def wait_for_lock(folder: RunFolder, proc: subprocess.Popen) -> None:
     raise AssertionError(f"the first run never locked its folder: {proc.communicate()}")
 
 
+@pytest.mark.slow
 def test_second_process_on_a_folder_in_use_is_refused(tmp_path):
     out = tmp_path / "run"
     folder = RunFolder(out)
@@ -75,16 +77,17 @@ def test_second_process_on_a_folder_in_use_is_refused(tmp_path):
     assert not folder.lock_owner.exists()  # released at the end
 
 
+@pytest.mark.slow
 def test_a_lock_left_by_a_killed_process_does_not_block(tmp_path, capsys):
     out = tmp_path / "run"
     folder = RunFolder(out)
     first = coevo("run", "bilat-pool-1", "--out", str(out), *LONG)
     try:
         wait_for_lock(folder, first)
-        deadline = time.time() + 120  # killed once there is a run to resume
-        while not folder.config.exists() and time.time() < deadline:
+        deadline = time.time() + 120  # killed once there is a run to resume: a checkpoint
+        while checkpoint_value(out) == -1 and first.poll() is None and time.time() < deadline:
             time.sleep(0.01)
-        time.sleep(0.3)
+        assert first.poll() is None, "the run ended before it could be killed"
     finally:
         os.kill(first.pid, signal.SIGKILL)
         first.communicate()

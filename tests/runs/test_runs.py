@@ -237,6 +237,7 @@ def test_default_config_is_the_paper():
             cfg.variation.mutation_rate, cfg.generator.max_size) == (1000, 7, 0.9, 0.0, 50)
 
 
+@pytest.mark.slow
 def test_sigkill_then_resume_gives_the_same_tables(tmp_path):
     sets = [*QUICK, "--set", "individuals=600", "--set", "summary_every=100"]
     reference = tmp_path / "reference"

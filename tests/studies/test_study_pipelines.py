@@ -1,5 +1,7 @@
 """Every committed study's pipeline on tiny settings: its file loads, each of its
-conditions runs, and the analysis scripts read a tiny study folder into their tables."""
+conditions runs, and the analysis scripts read a tiny study folder into their tables
+(the two script tests are end-to-end: a sweep on a local cluster, then the script in a
+process of its own)."""
 
 from __future__ import annotations
 
@@ -12,6 +14,7 @@ import pytest
 
 from coevo.runs.folder import RunFolder
 from coevo.runs.kinds import close_run, load_experiment, new_run
+from coevo.studies.command import main as sweep_main
 from coevo.studies.study import load_study
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -40,13 +43,12 @@ def test_each_condition_of_each_study_runs_tiny(path, tmp_path):
 
 
 def _sweep(study: Path, out: Path) -> None:
-    r = subprocess.run([sys.executable, "-m", "coevo", "sweep", str(study), "--out", str(out),
-                        "--workers", "1"], cwd=ROOT, capture_output=True, text=True,
-                       timeout=600)
-    assert r.returncode == 0, r.stderr[-2000:]
+    """``coevo sweep`` in this process (its one local worker is a process of its own)."""
+    assert sweep_main(["sweep", str(study), "--out", str(out), "--workers", "1"]) == 0
 
 
-def test_analysis_scripts_on_tiny_studies(tmp_path):
+@pytest.mark.slow
+def test_paper_replication_script_on_a_tiny_study(tmp_path):
     rep = tmp_path / "rep.toml"
     rep.write_text('study = "rep"\nexperiments = ["bilat-pool-1", "bilat-repeat-1", '
                    '"bilat-repeat-min"]\nseeds = 2\n[set]\npool_size = 12\nindividuals = 48\n'
@@ -62,6 +64,9 @@ def test_analysis_scripts_on_tiny_studies(tmp_path):
     assert (out / "figure2-trail-bilat-pool-1.png").is_file()
     assert not list(out.rglob("births*"))  # studies commit no births tables
 
+
+@pytest.mark.slow
+def test_engagement_script_on_a_tiny_study(tmp_path):
     eng = tmp_path / "eng.toml"
     eng.write_text('study = "eng"\nexperiments = ["hosts-parasites-mean"]\nseeds = 2\n[set]\n'
                    '"critters.pool_size" = 12\n"layouts.pool_size" = 4\nepochs = 2\n'

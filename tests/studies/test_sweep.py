@@ -170,6 +170,7 @@ def scheduler(tmp_path_factory):
 
 # -- the study runs -------------------------------------------------------------------------
 
+@pytest.mark.slow
 def test_local_cluster_runs_equal_coevo_run(tmp_path, references, capfd):
     study = write_study(tmp_path, "aggregates", {"aggregate": list(AGGREGATES)})
     out = tmp_path / "study"
@@ -224,6 +225,7 @@ def test_local_cluster_runs_equal_coevo_run(tmp_path, references, capfd):
     pd.testing.assert_frame_equal(read_manifest(out), m)
 
 
+@pytest.mark.slow
 def test_external_scheduler_runs_equal_coevo_run(tmp_path, references, scheduler):
     address, _ = scheduler
     study = write_study(tmp_path, "aggregates", {"aggregate": list(AGGREGATES)})
@@ -233,6 +235,7 @@ def test_external_scheduler_runs_equal_coevo_run(tmp_path, references, scheduler
     assert (m["attempts"] == 1).all() and m["worker"].str.startswith("tcp://127.0.0.1:").all()
 
 
+@pytest.mark.slow
 def test_failing_run_is_recorded_and_retried_the_others_done(tmp_path, references,
                                                               scheduler, capsys):
     address, _ = scheduler
@@ -260,6 +263,7 @@ def test_failing_run_is_recorded_and_retried_the_others_done(tmp_path, reference
     assert (out / m.loc[200.0, "run"] / "run.json").stat().st_mtime_ns == done_mtime
 
 
+@pytest.mark.slow
 def test_experiments_are_an_axis_single_pool_runs(tmp_path, scheduler):
     """Two base experiments of the single-pool kind: the experiment is the condition."""
     address, _ = scheduler
@@ -301,6 +305,7 @@ def _states(out: Path) -> list[str]:
             for s in SEEDS]
 
 
+@pytest.mark.slow
 def test_driver_sigkilled_mid_sweep_then_rerun(tmp_path, references):
     study = write_study(tmp_path, "aggregates", {"aggregate": list(AGGREGATES)})
     out = tmp_path / "study"
@@ -329,6 +334,7 @@ def test_driver_sigkilled_mid_sweep_then_rerun(tmp_path, references):
         assert bool(row["resumed"]) == (state == "interrupted")  # resumed, not restarted
 
 
+@pytest.mark.slow
 def test_driver_sigkilled_on_an_external_cluster_then_rerun(tmp_path, references, scheduler):
     """The killed driver's task runs on (dask cannot stop a running task): the rerun's
     attempt of that run waits for it on the run's lock, then finds the run complete or
@@ -361,6 +367,7 @@ def _kill_session(sid: int) -> None:
         os.killpg(sid, signal.SIGKILL)
 
 
+@pytest.mark.slow
 def test_workers_killed_mid_run_are_survived(tmp_path, references, scheduler):
     address, workers = scheduler
     study = write_study(tmp_path, "aggregates", {"aggregate": list(AGGREGATES)})
