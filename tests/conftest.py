@@ -1,4 +1,4 @@
-"""Suite-wide: the files that hold ``slow`` tests run first.
+"""Suite-wide: the files that hold ``slow`` tests run first, the most slow tests first.
 
 With ``-n auto`` (the README's test command) each worker takes one file at a time
 (``--dist loadfile``, in pyproject.toml), in collection order; putting the files with the
@@ -8,9 +8,11 @@ on them alone. Serially it only changes the order of the files.
 
 from __future__ import annotations
 
+from collections import Counter
+
 import pytest
 
 
 def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item]) -> None:
-    slow = {item.path for item in items if item.get_closest_marker("slow")}
-    items.sort(key=lambda item: item.path not in slow)  # stable: file order kept otherwise
+    slow = Counter(item.path for item in items if item.get_closest_marker("slow"))
+    items.sort(key=lambda item: -slow[item.path])  # stable: the order within a file is kept

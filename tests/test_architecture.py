@@ -28,17 +28,20 @@ LAYERS = {
 
 def _strings(path: Path) -> set[str]:
     tree = ast.parse(path.read_text())
+    docstrings = _docstrings(tree)
     return {n.value for n in ast.walk(tree) if isinstance(n, ast.Constant)
-            and isinstance(n.value, str) and not _is_docstring(tree, n)}
+            and isinstance(n.value, str) and id(n) not in docstrings}
 
 
-def _is_docstring(tree, node) -> bool:
+def _docstrings(tree) -> set[int]:
+    """The ids of the nodes that open a body as a lone expression (docstrings), found in one
+    walk (asking of each string constant in turn took seconds on cli.py)."""
+    found = set()
     for n in ast.walk(tree):
         body = getattr(n, "body", None)
-        if isinstance(body, list) and body and isinstance(body[0], ast.Expr) \
-                and body[0].value is node:
-            return True
-    return False
+        if isinstance(body, list) and body and isinstance(body[0], ast.Expr):
+            found.add(id(body[0].value))
+    return found
 
 
 def test_driver_has_no_pool_name():

@@ -223,10 +223,13 @@ def test_fuzz_course_json(tmp_path, capsys, blob):
 
 
 @pytest.mark.slow
-@settings(max_examples=6, **SETTINGS)
+@settings(max_examples=3, **SETTINGS)
 @given(text=configurations(), program=programs)
 def test_fuzz_in_a_subprocess(tmp_path_factory, text, program):
-    """A few through the installed entry point, in a fresh process."""
+    """A few through the installed entry point, in a fresh process (two processes each, 2 s
+    apiece: the generated inputs themselves are fuzzed by the tests above, in this process,
+    through the same ``main``; what only a fresh process shows is its exit status and its
+    stderr)."""
     _tried("subprocess")
     tmp = tmp_path_factory.mktemp("sub")
     (tmp / "exp.toml").write_text(text.replace("\xff", ""))
