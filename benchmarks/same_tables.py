@@ -42,6 +42,11 @@ RUNS: dict[str, list[str]] = {
                        "--set", "summary_every=200", "--set", "train.bank=12"],
     "gen-fixed-many": ["gen-fixed-many", "--set", "pool_size=200", "--set", "individuals=800",
                        "--set", "summary_every=200", "--set", "train.bank=12"],
+    # the diversity pools (trees that have them): the described runner's end poses
+    "gen-novelty": ["gen-novelty", "--set", "pool_size=200", "--set", "individuals=800",
+                    "--set", "summary_every=200", "--set", "train.bank=12"],
+    "gen-map-elites": ["gen-map-elites", "--set", "pool_size=200", "--set", "individuals=800",
+                       "--set", "summary_every=200", "--set", "train.bank=12"],
 }
 
 

@@ -95,7 +95,7 @@ def _in_pool(op, ar, bits, n, h, hashes, ops, ars, sbits, lens):
 
 
 @nb.njit(**_JIT)
-def births_loop(rng_b, rng_r, n_births, first_id, pool, breed, cases, outs):
+def births_loop(trial, rng_b, rng_r, n_births, first_id, pool, breed, cases, outs):
     """Up to ``n_births`` births (ids ``first_id, ...``); returns how many were made (fewer:
     no new unique child within the tries, at the next one).
 
@@ -106,7 +106,8 @@ def births_loop(rng_b, rng_r, n_births, first_id, pool, breed, cases, outs):
     course, pose, origin, step_limit, max_segs, cell, motion, moving, sig_s, sig_m, seed)``;
     ``outs`` = ``(child op, arity, value, offsets, parents, steps, cause, sum |turn|, sum
     turn, left, right, cells, score, fitness, inserted, replaced id, slot)`` per birth (per
-    birth and case for the trial columns).
+    birth and case for the trial columns). ``trial`` is the trial's address
+    (:func:`coevo.engine.numba_engine.trial_address`).
     """
     fitness, ids, hashes, ops, ars, vals, lens = pool
     sel_code, tsize, xrate, p_int, max_size, max_tries, rep_code, rsize, if_better = breed
@@ -147,11 +148,11 @@ def births_loop(rng_b, rng_r, n_births, first_id, pool, breed, cases, outs):
             cc = course[c]
             k1 = np.uint64(ident) if noisy else np.uint64(0)
             k2 = np.uint64(c) if noisy else np.uint64(0)
-            st, cause, sabs, ssig, left, right, cells = ne.run_trial(
+            st, cause, sabs, ssig, left, right, cells = ne.trial_at(trial, (
                 cop, cia, cfa, 0, cop.shape[0], segs, seg_off[cc], seg_off[cc + 1], cc, grid,
                 pose[c, 0], pose[c, 1], pose[c, 2], step_limit, trail, False, stack, scratch,
                 ne.GRID_FROM, True, origin[c, 0], origin[c, 1], cell, motion, moving[cc],
-                sig_s, sig_m, seed, k1, k2, np.uint64(0))
+                sig_s, sig_m, seed, k1, k2, np.uint64(0)))
             o_steps[k, c] = st
             o_cause[k, c] = cause
             o_sabs[k, c] = sabs

@@ -24,7 +24,7 @@ from coevo.world.course import (
 from coevo.world.draws import M64
 
 #: batches of fewer tasks run on the calling thread. With tasks taken from a shared counter
-#: (numba_engine._run_range) the host-parasite run's layout batches of 25 trials gain from
+#: (numba_engine.run_range) the host-parasite run's layout batches of 25 trials gain from
 #: both cores: 0.77-0.83 s serial against 0.5-0.6 s more of parallel work, in a 20-epoch run
 SERIAL_BELOW = 8  # tasks
 
@@ -195,7 +195,10 @@ def simulate(prog: Program | str, segments, start=None, step_limit: int = STEP_L
     steps = _check_step_limit(step_limit)
     cell = _check_cell(cell)
     ox, oy = _check_origin(origin) or coverage_origin(segs)
-    cop, cia, cfa = prog.code if brute else prog.run_code
+    # writable copies: the trial is compiled once for the task runner's (writable) arrays,
+    # and a program's or a course's read-only arrays would compile it a second time
+    cop, cia, cfa = (np.array(a) for a in (prog.code if brute else prog.run_code))
+    segs = np.array(segs)
     trail = np.empty((steps + 1, 3), dtype=np.float64)
     stack = np.empty(len(cop) + 1, dtype=np.float64)
     grid = ne.build_broadphase(segs, np.array([0, len(segs)], dtype=np.int64))
@@ -203,7 +206,7 @@ def simulate(prog: Program | str, segments, start=None, step_limit: int = STEP_L
     n, cause, sabs, ssig, left, right, cells = ne.run_trial(
         cop, cia, cfa, 0, len(cop), segs, 0, len(segs), 0, grid, x, y, h, steps, trail, True,
         stack, scratch, _grid_from(brute, grid_from), not brute, ox, oy, cell,
-        np.zeros((1, 8)) if mot is None else mot, mot is not None, sig_s, sig_m, seed_w,
+        np.zeros((1, 8)) if mot is None else np.array(mot), mot is not None, sig_s, sig_m, seed_w,
         k1, k2, k3)
     trail = trail[: n + 1].copy()
     trail.setflags(write=False)
@@ -370,19 +373,7 @@ def run_tasks(progs: Sequence[Program], seg_list: Sequence[np.ndarray],
         else int(threads)
     if workers < 1:
         raise ValueError(f"threads must be at least 1, got {threads}")
-    if workers == 1:
-        ne.run_tasks_serial(*args)
-    else:
-        prev = nb.get_num_threads()
-        want = min(workers, nb.config.NUMBA_NUM_THREADS)
-        if want == prev:  # the usual case: no thread count to set and restore
-            ne.run_tasks_parallel(*args, want)
-        else:
-            nb.set_num_threads(want)
-            try:
-                ne.run_tasks_parallel(*args, want)
-            finally:
-                nb.set_num_threads(prev)
+    ne.run_tasks(args, workers)
     return outs
 
 

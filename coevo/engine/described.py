@@ -1,11 +1,10 @@
 """Trials that also say what a critter did: behaviour descriptors for novelty search and
 MAP-Elites (docs/diversity.md).
 
-:func:`run_tasks_described_serial` / ``_parallel`` are the task runners of
-:mod:`coevo.engine.numba_engine` with one more output, the end pose (the pose after the last
-survived step, the start if none): each worker keeps a trail of ``step_limit + 1`` poses and
-runs :func:`numba_engine.run_trial` with ``record=True`` (the kernels there are unchanged;
-recording changes no result). :class:`DescribedCases` is :class:`PreparedCases` with that
+:mod:`coevo.engine.numba_engine`'s task runner gives one more output when asked, the end
+pose (the pose after the last survived step, the start if none): each worker keeps a trail
+of ``step_limit + 1`` poses and runs the trial with ``record=True`` (recording changes no
+result). :class:`DescribedCases` is :class:`PreparedCases` with that
 runner; :func:`descriptors` turns one trial's outcome into a compact vector, and
 :func:`reference_descriptors` does the same from a :class:`~coevo.engine.trial.Trial` (the
 reference engine's, for the tests).
@@ -23,8 +22,6 @@ from __future__ import annotations
 
 import numba as nb
 import numpy as np
-from numba.core import cgutils, types
-from numba.extending import intrinsic
 
 from coevo.engine import numba_engine as ne
 from coevo.engine.batch import SERIAL_BELOW, BatchResult, pack_programs
@@ -34,24 +31,6 @@ from coevo.engine.trial import STEP_LENGTH, Trial
 _JIT = {"cache": True, "nogil": True, "error_model": "numpy"}
 
 
-@intrinsic
-def _fetch_add(typingctx, arr, idx, val):
-    """``arr[idx] += val`` as one atomic read-modify-write; returns the value before (the
-    task runners' shared counter; numba_engine's own twin)."""
-    if not (isinstance(arr, types.Array) and arr.dtype == types.int64
-            and isinstance(idx, types.Integer) and isinstance(val, types.Integer)):
-        return None
-    sig = types.int64(arr, idx, val)
-
-    def codegen(context, builder, sig, args):
-        aryty = sig.args[0]
-        ary = context.make_array(aryty)(context, builder, args[0])
-        ptr = cgutils.get_item_pointer(context, builder, aryty, ary, [args[1]])
-        v = context.cast(builder, args[2], sig.args[2], types.int64)
-        return builder.atomic_rmw("add", ptr, v, "seq_cst")
-
-    return sig, codegen
-
 #: names of the descriptor vector's entries, in order
 DESCRIPTORS: tuple[str, ...] = ("survival", "coverage", "balance", "left", "right",
                                 "forward", "sideways", "heading_cos", "heading_sin")
@@ -60,74 +39,6 @@ DESCRIPTOR_RANGES: dict[str, tuple[float, float]] = {
     "survival": (0.0, 1.0), "coverage": (0.0, 1.0), "balance": (-1.0, 1.0),
     "left": (0.0, 1.0), "right": (0.0, 1.0), "forward": (-1.0, 1.0),
     "sideways": (-1.0, 1.0), "heading_cos": (-1.0, 1.0), "heading_sin": (-1.0, 1.0)}
-
-
-@nb.njit(**_JIT)
-def _run_range(w, stride, deal, cop, cia, cfa, code_off, segs, seg_off, grid, t_prog,
-               t_course, t_pose, t_origin, steps, max_code, max_segs, grid_from, reuse, cell,
-               outs, end, dyn):
-    """``numba_engine._run_range`` with a per-worker trail: ``end[i]`` is task ``i``'s
-    last survived pose."""
-    o_steps, o_cause, o_sabs, o_ssig, o_left, o_right, o_cells = outs
-    motion, c_moving, t_key, sig_s, sig_m, seed = dyn
-    noisy = sig_s > 0.0 or sig_m > 0.0
-    k1 = k2 = k3 = np.uint64(0)
-    pad = 16
-    buf = np.empty(max_code + 1 + 2 * pad, dtype=np.float64)
-    stack = buf[pad:]
-    trail = np.empty((steps + 1, 3), dtype=np.float64)
-    scratch = ne.new_scratch(max_segs + 2 * pad, steps)
-    n_tasks = t_prog.shape[0]
-    shared = deal.shape[0] > 0
-    step = np.int64(stride)  # the prange index may be unsigned: keep b an int64
-    b = _fetch_add(deal, pad, 1) if shared else np.int64(w)
-    while b < n_tasks:
-        i = b
-        p = t_prog[i]
-        c = t_course[i]
-        if noisy:
-            k1 = t_key[i, 0]
-            k2 = t_key[i, 1]
-            k3 = t_key[i, 2]
-        n, cause, sabs, ssig, left, right, cells = ne.run_trial(
-            cop, cia, cfa, code_off[p], code_off[p + 1], segs, seg_off[c], seg_off[c + 1],
-            c, grid, t_pose[i, 0], t_pose[i, 1], t_pose[i, 2], steps, trail, True, stack,
-            scratch, grid_from, reuse, t_origin[i, 0], t_origin[i, 1], cell, motion,
-            c_moving[c], sig_s, sig_m, seed, k1, k2, k3)
-        o_steps[i] = n
-        o_cause[i] = cause
-        o_sabs[i] = sabs
-        o_ssig[i] = ssig
-        o_left[i] = left
-        o_right[i] = right
-        o_cells[i] = cells
-        end[i, 0] = trail[n, 0]
-        end[i, 1] = trail[n, 1]
-        end[i, 2] = trail[n, 2]
-        b = _fetch_add(deal, pad, 1) if shared else b + step
-
-
-@nb.njit(**_JIT)
-def run_tasks_described_serial(cop, cia, cfa, code_off, segs, seg_off, grid, t_prog, t_course,
-                               t_pose, t_origin, steps, max_code, max_segs, grid_from, reuse,
-                               cell, outs, end, dyn):
-    """``numba_engine.run_tasks_serial`` writing each task's end pose into ``end``."""
-    _run_range(0, 1, np.zeros(0, np.int64), cop, cia, cfa, code_off, segs, seg_off, grid,
-               t_prog, t_course, t_pose, t_origin, steps, max_code, max_segs, grid_from,
-               reuse, cell, outs, end, dyn)
-
-
-@nb.njit(parallel=True, **_JIT)
-def run_tasks_described_parallel(cop, cia, cfa, code_off, segs, seg_off, grid, t_prog,
-                                 t_course, t_pose, t_origin, steps, max_code, max_segs,
-                                 grid_from, reuse, cell, outs, end, dyn, workers):
-    """``numba_engine.run_tasks_parallel`` writing each task's end pose into ``end``
-    (each task writes only its own rows: the thread count changes nothing)."""
-    deal = np.zeros(33, np.int64)  # the counter at [16], alone on its cache line
-    for w in nb.prange(workers):
-        _run_range(w, workers, deal, cop, cia, cfa, code_off, segs, seg_off, grid, t_prog,
-                   t_course, t_pose, t_origin, steps, max_code, max_segs, grid_from, reuse,
-                   cell, outs, end, dyn)
 
 
 def descriptors(steps, cells, sum_abs_turn, sum_turn, left, right, start, end,
@@ -188,12 +99,9 @@ class DescribedCases(PreparedCases):
         """``(result, paper scores, end poses, descriptors)``: what :meth:`run` gives, the
         end pose of each trial ``(n, k, 3)`` and its descriptors ``(n, k, D)``."""
         n = len(programs)
-        if n == 1:
-            cop, cia, cfa = programs[0].run_code
-            code_off = np.array([0, cop.shape[0]], dtype=np.int64)
-            max_code = int(cop.shape[0])
-        else:
-            cop, cia, cfa, code_off, max_code = pack_programs(programs)
+        # packed (writable copies) even for one program: the task runner is compiled for
+        # the packed arrays' types, and read-only ones would compile it again
+        cop, cia, cfa, code_off, max_code = pack_programs(programs)
         t_prog, t_course, t_pose, t_origin, t_case, width = self.tasks(n, cases)
         n_tasks = t_prog.shape[0]
         outs = (np.zeros(n_tasks, np.int64), np.zeros(n_tasks, np.int8),
@@ -211,11 +119,8 @@ class DescribedCases(PreparedCases):
             dyn = (*dyn[:2], t_key, *dyn[3:])
         args = (cop, cia, cfa, code_off, self.segs, self.seg_off, self.grid, t_prog, t_course,
                 t_pose, t_origin, self.step_limit, max_code, self.max_segs, ne.GRID_FROM, True,
-                self.cell, outs, end, dyn)
-        if n_tasks < SERIAL_BELOW or nb.get_num_threads() == 1:
-            run_tasks_described_serial(*args)
-        else:
-            run_tasks_described_parallel(*args, nb.get_num_threads())
+                self.cell, outs, dyn)
+        ne.run_tasks(args, 1 if n_tasks < SERIAL_BELOW else nb.get_num_threads(), end)
         score = trial_scores(outs[0], self.step_limit, outs[2], outs[3],
                              np.empty(n_tasks, np.float64))
         shape = (n, width)

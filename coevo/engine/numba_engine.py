@@ -18,6 +18,7 @@ would change them. ``error_model="numpy"`` drops Python's division checks
 from __future__ import annotations
 
 import math
+from concurrent.futures import ThreadPoolExecutor
 
 import numba as nb
 import numpy as np
@@ -53,7 +54,7 @@ _ADDC, _CADD, _SUBC, _CSUB, _MULC, _CMUL, _DIVC, _CDIV = (oc.ADDC, oc.CADD, oc.S
 _R2 = (RADIUS - CONTACT_TOLERANCE) ** 2  # the contact rule (trial.py)
 _END = END_TOLERANCE
 _PAD = 16  # doubles: 128 bytes
-_BLOCK = 1  # tasks a worker takes at a time (from a shared counter: see _run_range)
+_BLOCK = 1  # tasks a worker takes at a time (from a shared counter: see run_range)
 
 
 #: The shared heading vector (coevo.world.geometry), compiled from the same source.
@@ -802,7 +803,7 @@ def run_trial(cop, cia, cfa, c0: int, c1: int, segs, s0: int, s1: int, c: int, g
 
 
 @intrinsic
-def _fetch_add(typingctx, arr, idx, val):
+def fetch_add(typingctx, arr, idx, val):
     """``arr[idx] += val`` as one atomic read-modify-write; returns the value before.
     (LLVM's ``atomicrmw``: Numba has no atomics on the CPU.)"""
     if not (isinstance(arr, types.Array) and arr.dtype == types.int64
@@ -820,27 +821,100 @@ def _fetch_add(typingctx, arr, idx, val):
     return sig, codegen
 
 
+# -- the trial by its address: compiled once, called by every kernel that runs trials -----------
+#
+# A kernel that calls another compiled function links that function's code into its own and
+# optimises the whole again (Numba's rule, so that LLVM may inline it): the trial, a third
+# of the cold start, was compiled into each kernel that runs trials. Called by address it is
+# compiled (or loaded from the cache) once, and the callers stay small; one indirect call per
+# trial costs nothing measurable. The address is an argument, never a constant in cached code.
+
+_I32 = types.Array(types.int32, 1, "C")
+_I64 = types.Array(types.int64, 1, "C")
+_F64 = types.Array(types.float64, 1, "C")
+_F64_2 = types.Array(types.float64, 2, "C")
+_GRID = types.Tuple((_F64_2, types.Array(types.int64, 2, "C"), _I64, _I64, _I64, _I64))
+_SCRATCH = types.Tuple((_I64, _I64, _F64, _F64, _F64, _F64, _I64, _F64_2,
+                        types.Array(types.boolean, 1, "C")))
+_i, _f, _b, _u = types.int64, types.float64, types.boolean, types.uint64
+#: :func:`run_trial`'s one signature: what the task runner and the births loop pass
+TRIAL_ARGS = (_I32, _I32, _F64, _i, _i, _F64_2, _i, _i, _i, _GRID, _f, _f, _f, _i, _F64_2,
+              _b, _F64, _SCRATCH, _i, _b, _f, _f, _f, _F64_2, _b, _f, _f, _u, _u, _u, _u)
+TRIAL_RETURNS = types.Tuple((_i, _i, _f, _f, _i, _i, _i))
+_TRIAL: list[int] = []
+
+
+def trial_address() -> int:
+    """The machine address of :func:`run_trial` compiled for :data:`TRIAL_ARGS` (compiled, or
+    loaded from the disk cache, on the first call in a process)."""
+    if not _TRIAL:
+        run_trial.compile(TRIAL_ARGS)
+        cres = run_trial.overloads[TRIAL_ARGS]
+        if cres.signature.return_type != TRIAL_RETURNS:
+            raise RuntimeError(f"run_trial returns {cres.signature.return_type}, "
+                               f"not the declared {TRIAL_RETURNS}")
+        _TRIAL.append(cres.library.get_pointer_to_function(cres.fndesc.llvm_func_name))
+    return _TRIAL[0]
+
+
+@intrinsic
+def trial_at(typingctx, address, args):
+    """``run_trial(*args)`` through ``address`` (:func:`trial_address`); ``args`` must have
+    the types of :data:`TRIAL_ARGS` (literals allowed), checked when the caller compiles."""
+    if not isinstance(address, types.Integer) or not isinstance(args, types.BaseTuple):
+        return None
+    if len(args) != len(TRIAL_ARGS):
+        raise nb.core.errors.TypingError(
+            f"trial_at: {len(args)} arguments, run_trial takes {len(TRIAL_ARGS)}")
+    for k, (have, want) in enumerate(zip(args, TRIAL_ARGS, strict=True)):
+        if types.unliteral(have) != want:
+            raise nb.core.errors.TypingError(
+                f"trial_at: argument {k} is {have}, run_trial's is {want}")
+    sig = TRIAL_RETURNS(address, args)
+
+    def codegen(context, builder, sig, llargs):
+        at, tup = llargs
+        vals = [context.cast(builder, builder.extract_value(tup, k), have, want)
+                for k, (have, want) in enumerate(zip(sig.args[1], TRIAL_ARGS, strict=True))]
+        fnty = context.call_conv.get_function_type(TRIAL_RETURNS, TRIAL_ARGS)
+        fn = builder.inttoptr(context.cast(builder, at, sig.args[0], types.int64),
+                              fnty.as_pointer())
+        status, out = context.call_conv.call_function(builder, fn, TRIAL_RETURNS,
+                                                      TRIAL_ARGS, vals)
+        with cgutils.if_unlikely(builder, status.is_error):
+            context.call_conv.return_status_propagate(builder, status)
+        return out
+
+    return sig, codegen
+
+
 @nb.njit(**_JIT)
-def _run_range(w, stride, deal, cop, cia, cfa, code_off, segs, seg_off, grid, t_prog,
-               t_course, t_pose, t_origin, steps, max_code, max_segs, grid_from, reuse, cell,
-               outs, dyn):
-    """Worker ``w`` of ``stride``: with ``deal`` empty, the blocks ``w, w + stride, ...``;
-    else the next block not yet taken, from the shared counter ``deal[_PAD]``, until none
-    is left (so a worker that drew short trials, or had its core taken by another thread,
-    takes more). Which worker runs a task never changes its result."""
+def run_range(trial, w, stride, deal, cop, cia, cfa, code_off, segs, seg_off, grid, t_prog,
+              t_course, t_pose, t_origin, steps, max_code, max_segs, grid_from, reuse, cell,
+              outs, end, dyn):
+    """The task runner (the trial at address ``trial``), worker ``w`` of ``stride``: with
+    ``deal`` empty, the blocks ``w, w + stride, ...``; else the next block not yet taken,
+    from the shared counter ``deal[_PAD]``, until none is left (so a worker that drew short
+    trials, or had its core taken by another thread, takes more). Which worker runs a task
+    never changes its result. With ``end`` of one row per task, ``end[i]`` gets task
+    ``i``'s last survived pose (the trial records its trail); ``end`` of no rows records
+    nothing.
+
+    Called by :func:`run_tasks` on one thread or several (it releases the GIL)."""
     # Padded on both sides: two workers' stacks must not share a cache line (false sharing
     # on every push halved the parallel speed-up when they did).
     o_steps, o_cause, o_sabs, o_ssig, o_left, o_right, o_cells = outs
     motion, c_moving, t_key, sig_s, sig_m, seed = dyn
     noisy = sig_s > 0.0 or sig_m > 0.0
+    record = end.shape[0] > 0
     k1 = k2 = k3 = np.uint64(0)
     buf = np.empty(max_code + 1 + 2 * _PAD, dtype=np.float64)
     stack = buf[_PAD:]
-    trail = np.empty((1, 3), dtype=np.float64)
+    trail = np.empty((steps + 1 if record else 1, 3), dtype=np.float64)
     scratch = new_scratch(max_segs + 2 * _PAD, steps)
     n_tasks = t_prog.shape[0]
     shared = deal.shape[0] > 0
-    b = _fetch_add(deal, _PAD, 1) if shared else w
+    b = fetch_add(deal, _PAD, 1) if shared else w
     while b * _BLOCK < n_tasks:
         b0 = b * _BLOCK
         for i in range(b0, min(b0 + _BLOCK, n_tasks)):
@@ -850,11 +924,11 @@ def _run_range(w, stride, deal, cop, cia, cfa, code_off, segs, seg_off, grid, t_
                 k1 = t_key[i, 0]
                 k2 = t_key[i, 1]
                 k3 = t_key[i, 2]
-            n, cause, sabs, ssig, left, right, cells = run_trial(
+            n, cause, sabs, ssig, left, right, cells = trial_at(trial, (
                 cop, cia, cfa, code_off[p], code_off[p + 1], segs, seg_off[c], seg_off[c + 1],
-                c, grid, t_pose[i, 0], t_pose[i, 1], t_pose[i, 2], steps, trail, False, stack,
+                c, grid, t_pose[i, 0], t_pose[i, 1], t_pose[i, 2], steps, trail, record, stack,
                 scratch, grid_from, reuse, t_origin[i, 0], t_origin[i, 1], cell, motion,
-                c_moving[c], sig_s, sig_m, seed, k1, k2, k3)
+                c_moving[c], sig_s, sig_m, seed, k1, k2, k3))
             o_steps[i] = n
             o_cause[i] = cause
             o_sabs[i] = sabs
@@ -862,32 +936,53 @@ def _run_range(w, stride, deal, cop, cia, cfa, code_off, segs, seg_off, grid, t_
             o_left[i] = left
             o_right[i] = right
             o_cells[i] = cells
-        b = _fetch_add(deal, _PAD, 1) if shared else b + stride
+            if record:
+                end[i, 0] = trail[n, 0]
+                end[i, 1] = trail[n, 1]
+                end[i, 2] = trail[n, 2]
+        b = fetch_add(deal, _PAD, 1) if shared else b + stride
 
 
-@nb.njit(**_JIT)
-def run_tasks_serial(cop, cia, cfa, code_off, segs, seg_off, grid, t_prog, t_course, t_pose,
-                     t_origin, steps, max_code, max_segs, grid_from, reuse, cell, outs, dyn):
-    """Every task on the calling thread. ``dyn`` is ``(motion, course moving, task keys,
-    sensor sigma, motor sigma, seed)`` (see :func:`run_trial`, :func:`static_dyn`)."""
-    _run_range(0, 1, np.zeros(0, np.int64), cop, cia, cfa, code_off, segs, seg_off, grid,
-               t_prog, t_course, t_pose, t_origin, steps, max_code, max_segs, grid_from, reuse,
-               cell, outs, dyn)
+#: what :func:`run_range` gets as ``end`` when no end pose is wanted
+NO_END = np.zeros((0, 3), np.float64)
+_POOL: list[ThreadPoolExecutor] = []
 
 
-@nb.njit(parallel=True, **_JIT)
-def run_tasks_parallel(cop, cia, cfa, code_off, segs, seg_off, grid, t_prog, t_course, t_pose,
-                       t_origin, steps, max_code, max_segs, grid_from, reuse, cell, outs, dyn,
-                       workers):
-    """Tasks dealt to ``workers`` threads a block at a time, each taking the next block
-    when it is free (trials differ in length by 300x, and a run's other threads may take a
-    core for a while: a fixed deal would wait for the slowest worker). Each task writes only
-    its own output slots, so results do not depend on the thread count or the deal."""
+def run_tasks(args: tuple, workers: int = 1, end: np.ndarray = NO_END) -> None:
+    """Run the tasks of ``args`` (:func:`run_range`'s arguments after ``deal``, without
+    ``end``) on ``workers`` threads, each taking the next task from a shared counter; each
+    task writes only its own output slots, so the thread count changes no result.
+
+    Threads of this process (``run_range`` releases the GIL) rather than a ``prange``: a
+    parallel kernel compiles the whole trial a second time (about 10 s at each cold start)
+    for no speed that threads do not give."""
+    *head, outs, dyn = (_writable(a) for a in args)
+    if workers <= 1:
+        run_range(trial_address(), 0, 1, _NO_DEAL, *head, outs, end, dyn)
+        return
     deal = np.zeros(2 * _PAD + 1, np.int64)  # the counter alone on its cache line
-    for w in nb.prange(workers):
-        _run_range(w, workers, deal, cop, cia, cfa, code_off, segs, seg_off, grid, t_prog,
-                   t_course, t_pose, t_origin, steps, max_code, max_segs, grid_from, reuse,
-                   cell, outs, dyn)
+    if not _POOL or _POOL[0]._max_workers < workers:
+        if _POOL:
+            _POOL.pop().shutdown(wait=False)
+        _POOL.append(ThreadPoolExecutor(workers, thread_name_prefix="coevo-trials"))
+    trial = trial_address()
+    jobs = [_POOL[0].submit(run_range, trial, w, workers, deal, *head, outs, end, dyn)
+            for w in range(workers)]
+    for job in jobs:
+        job.result()  # re-raises a worker's error here
+
+
+_NO_DEAL = np.zeros(0, np.int64)
+
+
+def _writable(a):
+    """``a`` with every read-only array in it copied: the trial is compiled for writable
+    arrays only (:data:`TRIAL_ARGS`; a course's or a program's arrays may be read-only)."""
+    if isinstance(a, np.ndarray):
+        return a if a.flags.writeable else a.copy()
+    if isinstance(a, tuple):
+        return tuple(_writable(x) for x in a)
+    return a
 
 
 def static_dyn(n_courses: int):

@@ -7,8 +7,8 @@ the same compiled task runners with the same arguments, so the results are those
 ``simulate_batch`` bit for bit (tested); :func:`trial_scores` is
 :func:`coevo.engine.trial.paper_scores`, the one definition of the paper's score.
 
-Coupling: this module calls ``numba_engine.run_tasks_serial`` / ``run_tasks_parallel``
-with ``simulate_batch``'s argument list; a change there must be made here too (the
+Coupling: this module calls ``numba_engine.run_tasks`` with ``simulate_batch``'s
+argument list; a change there must be made here too (the
 equivalence test fails otherwise).
 """
 
@@ -113,12 +113,9 @@ class PreparedCases:
         ``cases``, an ``(n, k)`` array of case indices, runs program ``p`` on the cases of
         its row only (shape ``(n, k)``): each newborn on the cases drawn for it."""
         n = len(programs)
-        if n == 1:
-            cop, cia, cfa = programs[0].run_code
-            code_off = np.array([0, cop.shape[0]], dtype=np.int64)
-            max_code = int(cop.shape[0])
-        else:
-            cop, cia, cfa, code_off, max_code = pack_programs(programs)
+        # packed (writable copies) even for one program: the task runner is compiled for
+        # the packed arrays' types, and read-only ones would compile it again
+        cop, cia, cfa, code_off, max_code = pack_programs(programs)
         t_prog, t_course, t_pose, t_origin, t_case, width = self.tasks(n, cases)
         n_tasks = t_prog.shape[0]
         outs = (np.zeros(n_tasks, np.int64), np.zeros(n_tasks, np.int8),
@@ -136,10 +133,7 @@ class PreparedCases:
         args = (cop, cia, cfa, code_off, self.segs, self.seg_off, self.grid, t_prog, t_course,
                 t_pose, t_origin, self.step_limit, max_code, self.max_segs, ne.GRID_FROM, True,
                 self.cell, outs, dyn)
-        if n_tasks < SERIAL_BELOW or nb.get_num_threads() == 1:
-            ne.run_tasks_serial(*args)
-        else:
-            ne.run_tasks_parallel(*args, nb.get_num_threads())
+        ne.run_tasks(args, 1 if n_tasks < SERIAL_BELOW else nb.get_num_threads())
         score = trial_scores(outs[0], self.step_limit, outs[2], outs[3],
                              np.empty(n_tasks, np.float64))
         shape = (n, width)

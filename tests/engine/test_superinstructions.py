@@ -44,10 +44,10 @@ def run_codes(codes, segs, start, *, motion=None, sig_s=0.0, sig_m=0.0, seed=0, 
     grid = ne.build_broadphase(segs, seg_off)
     keys = np.c_[np.arange(n), np.full(n, 7), np.ones(n, np.int64)].astype(np.uint64)
     dyn = pack_dyn([segs], [motion], keys, sig_s, sig_m, np.uint64(seed))
-    ne.run_tasks_serial(cop, cia, cfa, off, segs, seg_off, grid, np.arange(n),
-                        np.zeros(n, np.int64), np.tile(start, (n, 1)), np.zeros((n, 2)),
-                        steps, int(np.diff(off).max()), len(segs), grid_from, reuse, 1.0, outs,
-                        dyn)
+    ne.run_tasks((cop, cia, cfa, off, segs, seg_off, grid, np.arange(n),
+                  np.zeros(n, np.int64), np.tile(start, (n, 1)), np.zeros((n, 2)),
+                  steps, int(np.diff(off).max()), len(segs), grid_from, reuse, 1.0, outs,
+                  dyn))
     return outs
 
 
