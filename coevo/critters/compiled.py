@@ -131,7 +131,7 @@ def births_loop(trial, rng_b, rng_r, n_births, first_id, pool, breed, cases, out
     for k in range(n_births):
         found, op, ar, val, h, a, b = _new_child(
             rng_b, fitness, hashes, ops, ars, vals, sbits, lens, sel_code, tsize, xrate, p_int,
-            max_size, max_tries, no_hash, ops[0, :0], ars[0, :0], no_bits, no_off, 0)
+            max_size, max_tries, no_hash, ops[0, :0], ars[0, :0], no_bits, no_off, np.int64(0))
         if not found:
             return k
         n = op.shape[0]

@@ -111,7 +111,7 @@ def breed_unique(rng: np.random.Generator, pool: Pool[Program], n: int, select, 
     batch and within the size limit (bred again otherwise); returns them and their parents'
     ids ``(n, 2)``. Parents are selected on ``fitness`` (default: the pool's)."""
     pf = pool.fitness if fitness is None else fitness
-    pf = np.ascontiguousarray(pf, dtype=np.float64)
+    pf = np.require(pf, np.float64, ["C", "W"])  # writable: the kernels' one signature
     code = getattr(select, "code", None)  # None: no compiled twin (or a plain function)
     genomes = pool.genomes
     max_size = variation.max_size

@@ -592,7 +592,7 @@ def run_trial(cop, cia, cfa, c0: int, c1: int, segs, s0: int, s1: int, c: int, g
     # coverage: the cell of each pose, appended when it differs from the last one
     kx[0] = np.floor((x - ox) / cell)
     ky[0] = np.floor((y - oy) / cell)
-    nk = 1
+    nk = np.int64(1)  # not a literal: count_cells compiles for one signature
     # with reuse, the heading vectors of the last step's looks (rows 2-4: direction, x, y;
     # rows 0-1: this step's) and of its move: a critter that did not turn looks and moves
     # in the same directions again (the same doubles: heading_vector's same bits)

@@ -81,9 +81,10 @@ def _penalties(steps, sum_abs_turn, sum_turn, out):
 
 def _flat(steps, *sums):
     n = np.asarray(steps)
-    return (n.shape, np.ascontiguousarray(n.ravel(), dtype=np.int64),
-            *(np.ascontiguousarray(np.broadcast_to(np.asarray(x, dtype=np.float64),
-                                                   n.shape).ravel()) for x in sums))
+    # writable C arrays whatever came in: one signature of each scoring kernel
+    return (n.shape, np.require(n.ravel(), np.int64, ["C", "W"]),
+            *(np.require(np.broadcast_to(np.asarray(x, dtype=np.float64), n.shape).ravel(),
+                         np.float64, ["C", "W"]) for x in sums))
 
 
 def penalties(steps, sum_abs_turn, sum_turn) -> tuple[np.ndarray, np.ndarray]:

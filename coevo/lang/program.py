@@ -217,7 +217,10 @@ class Program:
         constants as immediate operands, two-argument arithmetic, fused look-and-branch):
         the same trials as :attr:`code`, bit for bit, in fewer instructions (``brute=True``
         runs :attr:`code`)."""
-        return self._keep_size(kernels.run_bytecode(self.op, self.arity, self.value))
+        # writable copies: the births loop compiles the kernel for its own (writable) arrays,
+        # and a second signature for read-only ones would compile it twice
+        return self._keep_size(kernels.run_bytecode(
+            *(np.array(a) for a in (self.op, self.arity, self.value))))
 
     @cached_property
     def packed(self) -> np.ndarray:
@@ -307,6 +310,7 @@ class Printer:
         need = 27 * op.size + 8  # a token is at most 24 characters, a space and its ")"s
         if need > self.out.size:
             self.out = np.zeros(2 * need, dtype=np.uint8)
+        op, arity, value = (_readonly(a) for a in (op, arity, value))
         bits = value.view(np.int64)
         while True:
             m = kernels.print_program(op, arity, bits, self.name_buf, self.name_off,
@@ -326,6 +330,7 @@ class Printer:
         lens = np.diff(off)
         out = np.zeros(int((27 * lens + 8).sum()) + 8, dtype=np.uint8)
         out_off = np.zeros(n + 1, dtype=np.int64)
+        op, arity, value, off = (_readonly(a) for a in (op, arity, value, off))
         bits = value.view(np.int64)
         start = 0
         while True:
@@ -340,6 +345,16 @@ class Printer:
         whole = out[: out_off[n]].tobytes().decode("ascii")
         b = out_off.tolist()
         return [whole[b[k]:b[k + 1]] for k in range(n)]
+
+
+def _readonly(a: np.ndarray) -> np.ndarray:
+    """A read-only view of ``a`` (no copy): the printing kernels are compiled for read-only
+    inputs only, whichever arrays a caller has (one signature, one compilation)."""
+    if not a.flags.writeable:
+        return a
+    v = a.view()
+    v.setflags(write=False)
+    return v
 
 
 _PRINTER: Printer | None = None
