@@ -3,12 +3,16 @@ read back with MLflow's own client: the same parameters, metrics, tags and artif
 
 from __future__ import annotations
 
+import importlib.util
 import json
 from pathlib import Path
 
 import pytest
 
-pytest.importorskip("mlflow")  # the [mlflow] extra; the test and dev extras install it
+# the [mlflow] extra (the test and dev extras install it); looked for, not imported, so that
+# collecting this file (every pytest-xdist worker collects every file) costs no mlflow import
+if importlib.util.find_spec("mlflow") is None:
+    pytest.skip("mlflow is not installed", allow_module_level=True)
 
 from coevo.cli import main  # noqa: E402
 from coevo.export.mlflow import client, params  # noqa: E402
