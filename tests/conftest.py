@@ -1,9 +1,12 @@
-"""Suite-wide: the files that hold ``slow`` tests run first, the most slow tests first.
+"""Suite-wide: how pytest-xdist shares the files out, and the files that hold ``slow``
+tests first, the most slow tests first.
 
-With ``-n auto`` (the README's test command) each worker takes one file at a time
-(``--dist loadfile``, in pyproject.toml), in collection order; putting the files with the
-long end-to-end tests first lets the two workers share them instead of one worker ending
-on them alone. Serially it only changes the order of the files.
+With ``-n auto`` (the README's test command) and no ``--dist`` of one's own, each worker
+takes one file at a time (``--dist loadfile``: a module's shared tiny run is made once), in
+collection order (``--no-loadscope-reorder``); putting the files with the long end-to-end
+tests first lets the workers share them instead of one worker ending on them alone. Set
+here rather than in pyproject.toml's ``addopts`` so that pytest still runs where
+pytest-xdist is not installed. Serially only the order of the files changes.
 """
 
 from __future__ import annotations
@@ -11,6 +14,14 @@ from __future__ import annotations
 from collections import Counter
 
 import pytest
+
+
+@pytest.hookimpl(tryfirst=True)
+def pytest_cmdline_main(config: pytest.Config) -> None:
+    opt = config.option
+    if getattr(opt, "numprocesses", None) and opt.dist == "no":
+        opt.dist = "loadfile"
+        opt.loadscopereorder = False
 
 
 def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item]) -> None:
