@@ -23,6 +23,7 @@ imported; nothing in ``os.environ`` changes. Files outside the package keep Numb
 
 from __future__ import annotations
 
+import fcntl
 import functools
 import hashlib
 import logging
@@ -216,3 +217,22 @@ def uncompiled_modules() -> list[str]:
     """Those of :data:`KEY_MODULES` whose kernels this version has not cached on this machine
     (a fresh machine, an edit, an upgrade)."""
     return [m for m in KEY_MODULES if not any(cache_dir(m).glob("*.nbi"))]
+
+
+#: kernels (``module:function``) that a background process is compiling for this one, and
+#: the lock file it holds until each is in the cache (coevo.ahead)
+_AHEAD: dict[str, Path] = {}
+
+
+def wait_ahead(kernel: str) -> None:
+    """Before the first call of ``kernel`` (``module:function``): when a background process
+    compiles it for this one (a cold start, :mod:`coevo.ahead`), wait until it is in the
+    cache, where the call finds it; at once otherwise (and when that process has died)."""
+    path = _AHEAD.pop(kernel, None)
+    if path is None:
+        return
+    try:
+        with open(path, "rb") as f:
+            fcntl.flock(f, fcntl.LOCK_SH)  # released when the other process is done with it
+    except OSError:
+        pass

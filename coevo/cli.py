@@ -10,6 +10,7 @@ is a bug and keeps its traceback.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import errno
 import functools
 import logging
@@ -85,6 +86,14 @@ def _say_if_cold() -> None:
         "(`coevo warmup` does it ahead; the run's clock leaves it out)", COLD_SECONDS))
 
 
+def _compile_ahead(kind: str) -> None:
+    """At a cold start, the kernels this kind of run needs last compile in a second
+    process (coevo.ahead) while this one compiles those it needs first."""
+    from coevo.ahead import AHEAD, start
+
+    start(AHEAD.get(kind, ()))
+
+
 def cmd_run(args) -> int:
     from coevo.runs.dryrun import check_calibration
     from coevo.runs.folder import RunFolder
@@ -101,6 +110,7 @@ def cmd_run(args) -> int:
         return 0
     kind, cfg = load_experiment(args.config, args.seed, args.set or [])
     _say_if_cold()
+    _compile_ahead(kind.name)
     args.folder = RunFolder(args.out or Path("results") / f"{cfg.experiment}-seed{cfg.seed}")
     run = new_run(kind, cfg, args.folder, force=args.force)
     log.info("run %s (seed %d) -> %s", cfg.experiment, cfg.seed, args.folder)
@@ -114,6 +124,10 @@ def cmd_resume(args) -> int:
 
     args.folder = folder = RunFolder(args.run_dir)
     _say_if_cold()
+    from coevo.runs.kinds import folder_run
+
+    with contextlib.suppress(Exception):  # resume_run says what is wrong with the folder
+        _compile_ahead(folder_run(folder)[0].name)
     run = resume_run(folder)
     if run.done:
         close_run(run)

@@ -54,14 +54,19 @@ def warmup(experiments: list[str | Path] | None = None,
     from coevo.runs.kinds import close_run, load_experiment, new_run
 
     names = list(experiments) if experiments else sorted(shipped())
+    kinds = [load_experiment(name)[0].name for name in names]
+    # the kernels that later kinds need, compiled ahead while the first kind's runs compile
+    from coevo.ahead import AHEAD, start
+
+    first = set(AHEAD.get(kinds[0], ())) if kinds else set()
+    start([k for kind in dict.fromkeys(kinds) for k in AHEAD.get(kind, ()) if k not in first])
     clock = CLOCK.install()
     c0, n0, t0 = clock.seconds, len(clock.compiled), time.perf_counter()
     with tempfile.TemporaryDirectory(prefix="coevo-warmup-") as tmp:
-        for i, name in enumerate(names):
+        for i, (name, kind) in enumerate(zip(names, kinds, strict=True)):
             if progress is not None:
                 progress(str(name))
-            kind, _ = load_experiment(name)
-            kind, cfg = load_experiment(name, None, TINY.get(kind.name, []))
+            kind, cfg = load_experiment(name, None, TINY.get(kind, []))
             run = new_run(kind, cfg, RunFolder(Path(tmp) / f"run{i}"))
             try:
                 run.run()

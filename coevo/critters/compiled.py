@@ -262,3 +262,32 @@ def breed_batch(rng, n, pool, breed):
         o_par[k, 0] = ids[a]
         o_par[k, 1] = ids[b]
     return n, o_op, o_ar, o_val, o_off, o_par
+
+
+# -- the signatures compiled ahead at a cold start (coevo.ahead; tested against a run's) -------
+
+def _a(dtype, ndim: int = 1):
+    return nb.types.Array(dtype, ndim, "C")
+
+
+_t = nb.types
+_GEN = nb.typeof(np.random.default_rng(0))
+_POOL = _t.Tuple((_a(_t.float64), _a(_t.int64), _a(_t.uint64), _a(_t.int8, 2),
+                  _a(_t.int32, 2), _a(_t.float64, 2), _a(_t.int64)))
+#: the argument types a run calls :func:`births_loop` and :func:`breed_batch` with
+SIGNATURES = {
+    "births_loop": (
+        _t.int64, _GEN, _GEN, _t.int64, _t.int64, _POOL,
+        _t.Tuple((_t.int64, _t.int64, _t.float64, _t.float64, _t.int64, _t.int64, _t.int64,
+                  _t.int64, _t.boolean)),
+        _t.Tuple((_a(_t.float64, 2), _a(_t.int64), ne.TRIAL_ARGS[9], _a(_t.int64),
+                  _a(_t.float64, 2), _a(_t.float64, 2), _t.int64, _t.int64, _t.float64,
+                  _a(_t.float64, 2), _a(_t.boolean), _t.float64, _t.float64, _t.uint64)),
+        _t.Tuple((_a(_t.int8), _a(_t.int32), _a(_t.float64), _a(_t.int64), _a(_t.int64, 2),
+                  _a(_t.int64, 2), _a(_t.int8, 2), _a(_t.float64, 2), _a(_t.float64, 2),
+                  _a(_t.int64, 2), _a(_t.int64, 2), _a(_t.int64, 2), _a(_t.float64, 2),
+                  _a(_t.float64), _a(_t.boolean), _a(_t.int64), _a(_t.int64)))),
+    "breed_batch": (
+        _GEN, _t.int64, _POOL,
+        _t.Tuple((_t.int64, _t.int64, _t.float64, _t.float64, _t.int64, _t.int64))),
+}

@@ -25,6 +25,7 @@ import numpy as np
 from numba.core import cgutils, types
 from numba.extending import intrinsic
 
+from coevo import _jitcache
 from coevo.engine.trial import (
     COLLISION,
     CONTACT_TOLERANCE,
@@ -842,12 +843,15 @@ TRIAL_ARGS = (_I32, _I32, _F64, _i, _i, _F64_2, _i, _i, _i, _GRID, _f, _f, _f, _
               _b, _F64, _SCRATCH, _i, _b, _f, _f, _f, _F64_2, _b, _f, _f, _u, _u, _u, _u)
 TRIAL_RETURNS = types.Tuple((_i, _i, _f, _f, _i, _i, _i))
 _TRIAL: list[int] = []
+#: the argument types of the kernels compiled ahead at a cold start (coevo.ahead)
+SIGNATURES = {"run_trial": TRIAL_ARGS}
 
 
 def trial_address() -> int:
     """The machine address of :func:`run_trial` compiled for :data:`TRIAL_ARGS` (compiled, or
     loaded from the disk cache, on the first call in a process)."""
     if not _TRIAL:
+        _jitcache.wait_ahead("coevo.engine.numba_engine:run_trial")
         run_trial.compile(TRIAL_ARGS)
         cres = run_trial.overloads[TRIAL_ARGS]
         if cres.signature.return_type != TRIAL_RETURNS:

@@ -266,3 +266,13 @@ def canonical(rows, sort):
                 q -= 1
             out[q] = tmp
     return out
+
+
+#: the argument types a run calls :func:`vary_static` with (compiled ahead at a cold start:
+#: coevo.ahead; tested against a run's)
+SIGNATURES = {
+    "vary_static": (nb.types.UniTuple(nb.types.int64, 5),
+                    nb.types.Array(nb.types.float64, 2, "C", readonly=True),
+                    nb.types.Array(nb.types.float64, 2, "C", readonly=True),
+                    nb.types.Array(nb.types.float64, 1, "C", readonly=True), nb.types.float64),
+}

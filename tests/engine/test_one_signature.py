@@ -29,8 +29,15 @@ for name, mod in sorted(sys.modules.items()):
             if (isinstance(obj, CPUDispatcher) and obj.py_func.__module__ == name
                     and len(obj.signatures) > 1):
                 many[f"{name}.{fn}"] = [str(s) for s in obj.signatures]
+import importlib
+from coevo.ahead import AHEAD
+ahead = {}
+for k in sorted({k for ks in AHEAD.values() for k in ks}):
+    mod, _, fn = k.partition(":")
+    m = importlib.import_module(mod)
+    ahead[k] = [str(s) for s in getattr(m, fn).signatures] == [str(m.SIGNATURES[fn])]
 json.dump({"many": many, "trial": len(ne.run_trial.overloads),
-           "runner": len(ne.run_range.overloads)}, sys.stdout)
+           "runner": len(ne.run_range.overloads), "ahead": ahead}, sys.stdout)
 """
 
 
@@ -40,3 +47,5 @@ def test_a_run_compiles_each_kernel_once_and_the_trial_once():
     got = json.loads(done.stdout.strip().splitlines()[-1])
     assert got["trial"] == 1 and got["runner"] == 1
     assert got["many"] == {}
+    # what a cold start compiles ahead, by declared signature, is what the runs call
+    assert got["ahead"] and all(got["ahead"].values()), got["ahead"]

@@ -1,0 +1,58 @@
+"""Compiling ahead in a second process (coevo.ahead): the run waits for a kernel only until
+the other process has put it in the cache, and not at all when that process failed."""
+
+from __future__ import annotations
+
+import os
+import sys
+import time
+
+from coevo import _jitcache
+from coevo.ahead import start
+
+_KERNEL = '''
+import numba as nb
+import numpy as np
+
+@nb.njit(cache=True)
+def twice(a):
+    out = np.empty_like(a)
+    for i in range(a.shape[0]):
+        out[i] = 2.0 * a[i]
+    return out
+
+SIGNATURES = {"twice": (nb.types.Array(nb.types.float64, 1, "C"),)}
+'''
+
+
+def _env(tmp_path):
+    return {**os.environ, "PYTHONPATH": os.pathsep.join([str(tmp_path), *sys.path]),
+            "NUMBA_CACHE_DIR": str(tmp_path / "cache")}
+
+
+def test_a_kernel_compiled_ahead_is_waited_for_then_found_in_the_cache(tmp_path):
+    mod = "coevo_ahead_probe_ok"
+    (tmp_path / f"{mod}.py").write_text(_KERNEL)
+    proc = start([f"{mod}:twice"], env=_env(tmp_path), only_if_cold=False)
+    assert proc is not None
+    _jitcache.wait_ahead(f"{mod}:twice")
+    # the wait returned once the kernel was cached: its index is there, the process is done
+    # or closing
+    assert list((tmp_path / "cache").rglob("*twice*.nbi"))
+    assert proc.wait(timeout=60) == 0
+
+
+def test_a_failed_background_compile_releases_the_run(tmp_path):
+    proc = start(["coevo_no_such_module:kernel"], env=_env(tmp_path), only_if_cold=False)
+    assert proc is not None
+    t0 = time.perf_counter()
+    _jitcache.wait_ahead("coevo_no_such_module:kernel")
+    assert proc.wait(timeout=60) == 1
+    assert time.perf_counter() - t0 < 60
+    _jitcache.wait_ahead("coevo_no_such_module:kernel")  # waited once: now at once
+
+
+def test_nothing_starts_when_warm_or_already_ahead(monkeypatch):
+    monkeypatch.setattr("coevo.warmup.cold", lambda: False)
+    assert start(["coevo.engine.numba_engine:run_trial"]) is None
+    assert start([]) is None
