@@ -225,9 +225,10 @@ _AHEAD: dict[str, Path] = {}
 
 
 def wait_ahead(kernel: str) -> None:
-    """Before the first call of ``kernel`` (``module:function``): when a background process
+    """Before ``kernel`` (``module:function``) compiles here: when a background process
     compiles it for this one (a cold start, :mod:`coevo.ahead`), wait until it is in the
-    cache, where the call finds it; at once otherwise (and when that process has died)."""
+    cache, where this process then finds it; at once otherwise (and when that process has
+    died). Called by the hook :func:`hook_compile` installs."""
     path = _AHEAD.pop(kernel, None)
     if path is None:
         return
@@ -236,3 +237,24 @@ def wait_ahead(kernel: str) -> None:
             fcntl.flock(f, fcntl.LOCK_SH)  # released when the other process is done with it
     except OSError:
         pass
+
+
+def hook_compile() -> None:
+    """Make every Numba compilation in this process first :func:`wait_ahead` for its
+    function (once installed; a dictionary lookup while nothing is ahead). ``Dispatcher.
+    compile`` is where a first call, or a kernel that calls another, looks in the disk cache
+    before compiling: waiting there needs no change at any call site."""
+    from numba.core.dispatcher import Dispatcher
+
+    if getattr(Dispatcher.compile, "_coevo_waits", False):
+        return
+    plain = Dispatcher.compile
+
+    def compile(self, sig):
+        if _AHEAD:
+            f = self.py_func
+            wait_ahead(f"{f.__module__}:{f.__qualname__}")
+        return plain(self, sig)
+
+    compile._coevo_waits = True
+    Dispatcher.compile = compile

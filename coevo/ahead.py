@@ -6,7 +6,8 @@ most of its first minute compiling, on one core of two. The kernels named in :da
 have their argument types declared next to them (``SIGNATURES`` in their module, held to a
 run's by ``tests/engine/test_one_signature.py``), so another process can compile them
 without the run's data, into the shared disk cache (``coevo._jitcache``). The run waits
-for such a kernel only where it would compile it itself (``_jitcache.wait_ahead``): each
+for such a kernel only where it would compile it itself (``_jitcache.wait_ahead``, called
+from Numba's ``Dispatcher.compile``, before it looks in the cache): each
 lock file is held by the background process until that kernel is in the cache, and a
 process that dies releases its locks, so the run goes on and compiles it. Results cannot
 differ: the cache holds the same machine code whichever process compiled it.
@@ -29,6 +30,8 @@ from coevo import _jitcache
 AHEAD: dict[str, tuple[str, ...]] = {
     "evolve": ("coevo.engine.numba_engine:run_trial", "coevo.critters.compiled:births_loop"),
     "coevolve": ("coevo.engine.numba_engine:run_trial", "coevo.critters.compiled:breed_batch",
+                 "coevo.pools.kernels:uniform_rows_at", "coevo.coevolution.records:_credit",
+                 "coevo.pools.kernels:replace_slots_at", "coevo.pools.kernels:select_pair_at",
                  "coevo.layouts.compiled:vary_static"),
 }
 
@@ -65,6 +68,7 @@ def start(kernels: tuple[str, ...] | list[str], env: dict | None = None,
             os.close(fd)  # the child's copies keep the locks
     for i, k in enumerate(kernels):
         _jitcache._AHEAD[k] = folder / f"{i}.lock"
+    _jitcache.hook_compile()
     return proc
 
 

@@ -56,3 +56,23 @@ def test_nothing_starts_when_warm_or_already_ahead(monkeypatch):
     monkeypatch.setattr("coevo.warmup.cold", lambda: False)
     assert start(["coevo.engine.numba_engine:run_trial"]) is None
     assert start([]) is None
+
+
+def test_a_compilation_waits_for_its_own_kernel_only(tmp_path, monkeypatch):
+    import numba as nb
+
+    free = tmp_path / "free.lock"
+    free.write_bytes(b"")
+    monkeypatch.setattr(_jitcache, "_AHEAD", {})
+    _jitcache.hook_compile()
+
+    @nb.njit
+    def probe_kernel(x):
+        return x + 1
+
+    other = "coevo_elsewhere:kernel"
+    _jitcache._AHEAD.update({f"{__name__}:{probe_kernel.py_func.__qualname__}": free,
+                             other: free})
+    assert probe_kernel(1) == 2
+    # its compilation asked for (and took) its own entry, and left the other one
+    assert list(_jitcache._AHEAD) == [other]

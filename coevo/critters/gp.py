@@ -12,7 +12,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from coevo import _jitcache, limits
+from coevo import limits
 from coevo.critters import compiled
 from coevo.critters.config import CritterConfig
 from coevo.critters.species import CritterSpecies, kept_store, program_store
@@ -389,7 +389,6 @@ class SteadyStateGP:
         breed = (SELECTION[c.selection].code, c.tournament_size, v.crossover_rate,
                  v.p_internal, v.max_size, c.max_breed_tries, self._replace_code,
                  c.replacement_size, c.insertion == "if_better")
-        _jitcache.wait_ahead("coevo.critters.compiled:births_loop")
         made = compiled.births_loop(
             trial_address(), self.rng_breed, self.rng_replace, n, self.born,
             (fitness, ids, store.hash_rows(), store.ops, store.ars, store.vals, store.lens),

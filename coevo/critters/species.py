@@ -6,7 +6,6 @@ from collections import Counter
 
 import numpy as np
 
-from coevo import _jitcache
 from coevo.critters import compiled
 from coevo.critters.config import CritterConfig
 from coevo.lang.generate import GeneratorConfig, ramped_programs
@@ -124,7 +123,6 @@ def breed_unique(rng: np.random.Generator, pool: Pool[Program], n: int, select, 
         # the batch in one compiled call, duplicates found by the programs' arrays (what
         # their texts are equal by; tested): the same draws, the same children
         store = program_store(pool)
-        _jitcache.wait_ahead("coevo.critters.compiled:breed_batch")
         made, op, ar, val, off, par = compiled.breed_batch(
             rng, n, (pf, np.asarray(pool.ids, dtype=np.int64), store.hash_rows(), store.ops,
                      store.ars, store.vals, store.lens),

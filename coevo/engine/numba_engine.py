@@ -25,7 +25,6 @@ import numpy as np
 from numba.core import cgutils, types
 from numba.extending import intrinsic
 
-from coevo import _jitcache
 from coevo.engine.trial import (
     COLLISION,
     CONTACT_TOLERANCE,
@@ -851,7 +850,6 @@ def trial_address() -> int:
     """The machine address of :func:`run_trial` compiled for :data:`TRIAL_ARGS` (compiled, or
     loaded from the disk cache, on the first call in a process)."""
     if not _TRIAL:
-        _jitcache.wait_ahead("coevo.engine.numba_engine:run_trial")
         run_trial.compile(TRIAL_ARGS)
         cres = run_trial.overloads[TRIAL_ARGS]
         if cres.signature.return_type != TRIAL_RETURNS:

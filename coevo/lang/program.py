@@ -287,7 +287,6 @@ class Printer:
         self.const_buf = np.zeros(1024, dtype=np.uint8)
         self.const_off = np.zeros(65, dtype=np.int64)
         self.count = 0
-        self.out = np.zeros(4096, dtype=np.uint8)
 
     def add(self, bits: int, v: float) -> None:
         tok = format_number(v).encode()
@@ -307,20 +306,9 @@ class Printer:
         self.count += 1
 
     def text(self, op: np.ndarray, arity: np.ndarray, value: np.ndarray) -> str:
-        need = 27 * op.size + 8  # a token is at most 24 characters, a space and its ")"s
-        if need > self.out.size:
-            self.out = np.zeros(2 * need, dtype=np.uint8)
-        op, arity, value = (_readonly(a) for a in (op, arity, value))
-        bits = value.view(np.int64)
-        while True:
-            m = kernels.print_program(op, arity, bits, self.name_buf, self.name_off,
-                                      self.keys, self.slots, self.const_buf, self.const_off,
-                                      self.out)
-            if m >= 0:
-                return self.out[:m].tobytes().decode("ascii")
-            i = -1 - m
-            self.add(int(bits[i]), float(value[i]))
-
+        """The text of one program: :meth:`texts` of one (one printing kernel to compile,
+        not two)."""
+        return self.texts(op, arity, value, np.array([0, op.shape[0]], dtype=np.int64))[0]
 
     def texts(self, op: np.ndarray, arity: np.ndarray, value: np.ndarray,
               off: np.ndarray) -> list[str]:

@@ -22,7 +22,7 @@ from collections import Counter
 
 import numpy as np
 
-from coevo import _jitcache, limits
+from coevo import limits
 from coevo.fastrng import pointers
 from coevo.layouts import compiled
 from coevo.layouts.genome import Layout, LayoutConfig
@@ -185,7 +185,6 @@ def vary(rng: np.random.Generator, mother: Layout, father: Layout,
     if cfg.moving or mother.motion is not None or father.motion is not None:
         return _vary_moving(rng, mother, father, cfg)
     p, ptrs = params(cfg), pointers(rng)
-    _jitcache.wait_ahead("coevo.layouts.compiled:vary_static")
     segs, status, theta, cx, cy = compiled.vary_static(ptrs, mother.segments, father.segments,
                                                        p, compiled.MARGIN)
     if status == compiled.CROSSOVER_IN_NUMPY:

@@ -141,3 +141,17 @@ def replace_slots_at(ptrs, fitness, size, code, fits, take, update):
 def uniform_rows_at(ptrs, n_pool, k, rows):
     """:func:`uniform_rows` on ``generator(ptrs)``: the same draws."""
     return uniform_rows(generator(ptrs), n_pool, k, rows)
+
+
+_C = nb.types.Array
+_P = nb.types.UniTuple(nb.types.int64, 5)  # a generator's pointers (coevo.fastrng)
+#: the argument types a coevolution calls these with (compiled ahead at a cold start:
+#: coevo.ahead; tested against a run's)
+SIGNATURES = {
+    "replace_slots_at": (_P, _C(nb.types.float64, 1, "C"), nb.types.int64, nb.types.int64,
+                         _C(nb.types.float64, 1, "C"), _C(nb.types.boolean, 1, "C"),
+                         nb.types.boolean),
+    "select_pair_at": (_P, _C(nb.types.float64, 1, "C", readonly=True), nb.types.int64,
+                       nb.types.int64),
+    "uniform_rows_at": (_P, nb.types.int64, nb.types.int64, nb.types.int64),
+}
