@@ -11,6 +11,7 @@ import numpy as np
 from coevo import limits
 from coevo.coevolution.sampling import parse_sampling
 from coevo.critters.config import CritterConfig
+from coevo.critters.diversity import POOLS, MapElitesConfig, NoveltyConfig
 from coevo.engine.noise import NoiseConfig
 from coevo.engine.scores import check_score
 from coevo.engine.trial import CELL, STEP_LIMIT
@@ -65,13 +66,28 @@ class MeetingConfig:
 @dataclass(frozen=True)
 class CritterPoolConfig(CritterConfig, MeetingConfig):
     """The critter pool of a coevolution: a GP pool (:class:`CritterConfig`) that meets the
-    layouts (:class:`MeetingConfig`)."""
+    layouts (:class:`MeetingConfig`). ``pool`` names its kind, as a single-pool run's
+    ``pool`` does: the steady-state GP, novelty search (``novelty``) or a MAP-Elites archive
+    (``map_elites``), each configured by its table (docs/diversity.md)."""
 
     batch_size: int = 50
+    pool: str = "steady_state"
+    novelty: NoveltyConfig = field(default_factory=NoveltyConfig)
+    map_elites: MapElitesConfig = field(default_factory=MapElitesConfig)
 
     def __post_init__(self) -> None:
         super().__post_init__()
         _check_meeting(self)
+        if self.pool not in POOLS:
+            raise ValueError(f"pool must be one of {', '.join(POOLS)}, not {self.pool!r}")
+        if self.pool != "steady_state" and self.fitness_sharing:
+            raise ValueError(f"fitness_sharing: not with pool = {self.pool!r} (its "
+                             "selection is its own)")
+
+    @property
+    def describes(self) -> bool:
+        """Whether its newborns' encounters must give behaviour descriptors."""
+        return self.pool != "steady_state"
 
 
 @dataclass(frozen=True)

@@ -3,10 +3,26 @@ scored once, here, for both sides."""
 
 from __future__ import annotations
 
+import numba as nb
 import numpy as np
 
 from coevo.engine import numba_engine as ne
-from coevo.engine.batch import BatchResult, check_noise, check_seed, coverage_origin, run_tasks
+from coevo.engine.batch import (
+    SERIAL_BELOW,
+    BatchResult,
+    check_noise,
+    check_seed,
+    coverage_origin,
+    pack_dyn,
+    pack_programs,
+    pack_segments,
+    run_tasks,
+)
+from coevo.engine.described import (
+    descriptors,
+    run_tasks_described_parallel,
+    run_tasks_described_serial,
+)
 from coevo.engine.scores import SCORES, score_of, score_pairs
 from coevo.engine.trial import CAUSES
 from coevo.lang.program import Program
@@ -31,6 +47,46 @@ def layout_score(critter_score, virulence: float):
     return 2.0 * x / virulence - (x * x) / (virulence * virulence)
 
 
+_EMPTY_GRID: list = []
+
+
+def run_tasks_described(progs, seg_list, mot_list, t_prog, t_course, t_pose, t_origin,
+                        t_key, steps: int, cell: float, grid_from: int, reuse: bool,
+                        sig_s: float, sig_m: float, seed) -> tuple[tuple, np.ndarray]:
+    """:func:`~coevo.engine.batch.run_tasks` (default threads, the programs' fast code)
+    through the described task runners (:mod:`coevo.engine.described`): the same output
+    arrays, bit for bit (tested), and each task's end pose ``(n, 3)``."""
+    n_tasks = len(t_prog)
+    outs = (np.zeros(n_tasks, np.int64), np.zeros(n_tasks, np.int8),
+            np.zeros(n_tasks, np.float64), np.zeros(n_tasks, np.float64),
+            np.zeros(n_tasks, np.int64), np.zeros(n_tasks, np.int64),
+            np.zeros(n_tasks, np.int64))
+    end = np.zeros((n_tasks, 3), np.float64)
+    if not n_tasks:
+        return outs, end
+    cop, cia, cfa, code_off, max_code = pack_programs(progs)
+    segs, seg_off = pack_segments(seg_list)
+    max_segs = int(np.diff(seg_off).max())
+    if max_segs >= grid_from:
+        grid = ne.build_broadphase(segs, seg_off)
+    else:  # what run_tasks passes then: the broad phase of no course (never read)
+        if not _EMPTY_GRID:
+            _EMPTY_GRID.append(ne.build_broadphase(np.zeros((0, 4), np.float64),
+                                                   np.zeros(1, np.int64)))
+        grid = _EMPTY_GRID[0]
+    dyn = pack_dyn(seg_list, mot_list, t_key, sig_s, sig_m, seed)
+    args = (cop, cia, cfa, code_off, segs, seg_off, grid, np.ascontiguousarray(t_prog),
+            np.ascontiguousarray(t_course), np.ascontiguousarray(t_pose),
+            np.ascontiguousarray(t_origin), steps, max_code, max_segs, grid_from, reuse, cell,
+            outs, end, dyn)
+    workers = 1 if n_tasks < SERIAL_BELOW else nb.get_num_threads()
+    if workers == 1:
+        run_tasks_described_serial(*args)
+    else:
+        run_tasks_described_parallel(*args, workers)
+    return outs, end
+
+
 class Encounters:
     """Plays batches of encounters on the run's starts and keeps the encounter count.
 
@@ -52,6 +108,9 @@ class Encounters:
         self.step_limit, self.virulence, self.rng = step_limit, virulence, rng
         self.count = 0
         self.pool_columns = False
+        #: each pair's behaviour descriptor ``(n, D)`` after a :meth:`play` with
+        #: ``describe`` (:data:`~coevo.engine.described.DESCRIPTORS`), None otherwise
+        self.descriptors: np.ndarray | None = None
         #: by parasite pool, by layout id
         self._walled: dict[str, dict[int, tuple[np.ndarray, object, tuple]]] = {}
 
@@ -75,7 +134,8 @@ class Encounters:
         return self.starts if layout.starts is None else layout.starts
 
     def play(self, members: list[list[tuple[int, object]]], pairs: np.ndarray, epoch: int,
-             initiator: str, parasite_pool: str = "", host_pool: str = ""
+             initiator: str, parasite_pool: str = "", host_pool: str = "",
+             describe: bool = False
              ) -> tuple[np.ndarray, np.ndarray, dict[str, np.ndarray], int]:
         """Run every pair; ``members[r]`` lists ``(id, genome)`` of role ``r``
         (:data:`ROLES`: the host's programs, then the parasite's layouts) and
@@ -86,7 +146,10 @@ class Encounters:
 
         Every layout of ``members[1]`` is one packed course (what ``simulate_batch`` would
         pack for the pairs' cases; the trials are those of ``simulate_batch``, bit for bit,
-        through the same task runners)."""
+        through the same task runners). With ``describe`` the trials run through the
+        described task runners (the same trials, bit for bit) and :attr:`descriptors` holds
+        each pair's behaviour descriptor (what a novelty or MAP-Elites critter pool reads:
+        docs/diversity.md)."""
         programs: list[tuple[int, Program]] = members[0]
         layouts: list[tuple[int, Layout]] = members[1]
         pairs = np.asarray(pairs, dtype=np.int64).reshape(-1, 2)
@@ -115,9 +178,16 @@ class Encounters:
             sig_s, sig_m = check_noise(self.noise.sensor, self.noise.motor)
             t_key = np.c_[pid[ci].astype(np.uint64), lid[li].astype(np.uint64),
                           starts.astype(np.int64).astype(np.uint64)]
-        outs = run_tasks([p for _, p in programs], seg_list, mot_list, ci, li, pose,
-                         origin[li], t_key, self.step_limit, self.cell, ne.GRID_FROM, True,
-                         sig_s, sig_m, check_seed(self.seed), None)
+        task = ([p for _, p in programs], seg_list, mot_list, ci, li, pose, origin[li], t_key,
+                self.step_limit, self.cell, ne.GRID_FROM, True, sig_s, sig_m,
+                check_seed(self.seed))
+        self.descriptors = None
+        if describe:
+            outs, end = run_tasks_described(*task)
+            self.descriptors = descriptors(outs[0], outs[6], outs[2], outs[3], outs[4],
+                                           outs[5], pose, end, self.step_limit, self.cell)
+        else:
+            outs = run_tasks(*task, None)
         res = BatchResult(*outs[:6], step_limit=self.step_limit, cells=outs[6])
         if SCORES[self.score].code is not None:  # the same bits, one compiled call
             scores = score_pairs(self.score, res, self.cell, self.virulence)

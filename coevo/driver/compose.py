@@ -10,6 +10,7 @@ import coevo.layouts.species  # noqa: F401  (registers the species "layout")
 from coevo.coevolution.config import CoevolveConfig
 from coevo.coevolution.encounters import ROLES, Encounters
 from coevo.coevolution.sampling import Sampler
+from coevo.driver.diverse import ENCOUNTER_POOLS
 from coevo.driver.driver import Driver, stream_names
 from coevo.driver.encounters import EncounterEvaluator
 from coevo.driver.pool import EncounterPool
@@ -28,15 +29,18 @@ def build_pools(cfg: CoevolveConfig, species: list[Species],
                 rng: dict[str, np.random.Generator]) -> list[EncounterPool]:
     """The run's pools, each with its species, its rules and its breeding stream (the
     replacement stream is the run's, shared), and its record key among the pools of its
-    role."""
+    role; a critter pool of kind ``novelty`` or ``map_elites`` (``pool``) is that kind's
+    pool (:data:`~coevo.driver.diverse.ENCOUNTER_POOLS`), with its own archive stream."""
     pools = []
     for sp, (_, _, pc) in zip(species, cfg.named_pools(), strict=True):
         if sp.role not in ROLES:
             raise ValueError(f"pool {sp.name}: role {sp.role!r} is not one of {ROLES}")
-        pools.append(EncounterPool(
+        kind = getattr(pc, "pool", "steady_state")  # a critter pool's kind
+        extra = {} if kind == "steady_state" else {"archive_rng": rng[f"{sp.name}_archive"]}
+        pools.append(ENCOUNTER_POOLS[kind](
             sp, pc, Pool(key=sp.key), Sampler(pc.sampling, pc.sampling_size),
             AGGREGATORS[pc.aggregate or cfg.aggregate], rng[f"{sp.name}_breed"],
-            rng["replace"]))
+            rng["replace"], **extra))
     for role in ROLES:  # record keys: id * m + j among the m pools of one role
         same = [p for p in pools if p.role == role]
         for j, p in enumerate(same):
@@ -53,7 +57,11 @@ class Coevolution(Driver):
         self.cfg = cfg
         species = species_of(cfg) if species is None else list(species)
         seq = np.random.SeedSequence(cfg.seed)
-        streams = stream_names([sp.name for sp in species])
+        # a novelty or MAP-Elites pool's own stream (its archive's) after the others, so
+        # that adding one changes no other stream
+        streams = stream_names([sp.name for sp in species]) + [
+            f"{name}_archive" for name, _, pc in cfg.named_pools()
+            if getattr(pc, "pool", "steady_state") != "steady_state"]
         rng = {name: np.random.default_rng(s)
                for name, s in zip(streams, seq.spawn(len(streams)), strict=True)}
         genome = cfg.layouts.genome

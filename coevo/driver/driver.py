@@ -96,12 +96,11 @@ class Driver:
             log.rejections[p.name] = rej
             members.append(list(enumerate(genomes)))
         records = self.evaluator.initial(self.pools, members, log)
+        described = getattr(self.evaluator, "initial_descriptors", {})
         for p, mem, recs in zip(self.pools, members, records, strict=True):
-            fits = []
-            for (i, g), rec in zip(mem, recs, strict=True):
-                fit = p.fitness_of([s for _, s in rec])
-                p.add(g, i, rec, fit)
-                fits.append(fit)
+            fits = [p.fitness_of([s for _, s in rec]) for rec in recs]
+            p.add_initial([g for _, g in mem], [i for i, _ in mem], recs, fits,
+                          described.get(p.name), log.rejections[p.name])
             n = len(mem)
             log.births.extend(self._birth_rows(
                 p, [i for i, _ in mem], 0, 0, np.full((n, 2), -1), [g for _, g in mem],

@@ -62,6 +62,9 @@ class EncounterEvaluator:
 
     def __init__(self, play: Encounters, rng: np.random.Generator, k: int):
         self.play, self.rng, self.k = play, rng, k
+        #: after :meth:`initial`: each describing pool's initial members' descriptors (the
+        #: mean over every initial encounter of each), by pool name
+        self.initial_descriptors: dict[str, np.ndarray] = {}
 
     @property
     def count(self) -> int:
@@ -82,10 +85,10 @@ class EncounterEvaluator:
         return [p for p in pools if p.role != me.role]
 
     def _play(self, log, members, pairs, initiator: str, host_pool: str,
-              parasite_pool: str):
+              parasite_pool: str, describe: bool = False):
         scores, survived, rows, work = self.play.play(
             members, np.asarray(pairs, dtype=np.int64).reshape(-1, 2), log.epoch, initiator,
-            parasite_pool, host_pool)
+            parasite_pool, host_pool, describe=describe)
         log.encounters.extend(rows)
         log.critter_steps += work
         return scores, survived
@@ -112,15 +115,28 @@ class EncounterEvaluator:
                         pair[r], pair[1 - r] = m, int(j)
                         pairs.append(pair)
         records: list[list[list]] = [[[] for _ in m] for m in members]
+        sums: dict[int, np.ndarray] = {}
+        counts: dict[int, np.ndarray] = {}
         for (h, p), pairs in matchups.items():
+            describe = pools[h].describes
             scores, _ = self._play(log, [members[h], members[p]], pairs, "initial",
-                                   pools[h].name, pools[p].name)
+                                   pools[h].name, pools[p].name, describe)
+            if describe:  # every encounter of each host member, summed in play order
+                desc = self.play.descriptors
+                if h not in sums:
+                    sums[h] = np.zeros((len(members[h]), desc.shape[1]))
+                    counts[h] = np.zeros(len(members[h]))
+                for t, pair in enumerate(pairs):
+                    sums[h][pair[0]] += desc[t]
+                    counts[h][pair[0]] += 1
             for t, pair in enumerate(pairs):
                 for r, (me, other) in enumerate(((h, p), (p, h))):
                     opponent = members[other][pair[1 - r]][0]
                     if pools[other].key_of != (1, 0):
                         opponent = int(pools[other].keys([opponent])[0])
                     records[me][pair[r]].append((opponent, float(scores[t, r])))
+        self.initial_descriptors = {
+            pools[h].name: sums[h] / np.maximum(counts[h], 1.0)[:, None] for h in sums}
         return records
 
     # -- a batch of newborns -----------------------------------------------------------
@@ -167,7 +183,7 @@ class EncounterEvaluator:
         r = ROLES.index(me.role)
         newborns = list(zip(asked.ids, asked.genomes, strict=True))
         met = me.keys(np.repeat(np.asarray(asked.ids, dtype=np.int64), k))
-        opponents, scores, survived = [], [], []
+        opponents, scores, survived, described = [], [], [], []
         for other in self.opposing(pools, me):
             picks = self._opponent_slots(me, other, n)
             if picks is None:
@@ -183,15 +199,20 @@ class EncounterEvaluator:
             members: list = [None, None]
             members[r], members[1 - r] = newborns, distinct
             host, parasite = (me, other) if r == 0 else (other, me)
-            s, lived = self._play(log, members, pairs, me.name, host.name, parasite.name)
+            s, lived = self._play(log, members, pairs, me.name, host.name, parasite.name,
+                                  me.describes)
+            if me.describes:  # newborn by newborn, k each (the pairs' order)
+                described.append(self.play.descriptors.reshape(n, k, -1))
             # the opponents are credited before any insertion: inserting reads and changes
             # only the newborns' pool's fitness, so the order between the two does not matter
             other.credit(opp_ids, met, s[:, 1 - r])
             opponents.append(other.keys(np.asarray(opp_ids, dtype=np.int64)).reshape(n, k))
             scores.append(np.ascontiguousarray(s[:, r]).reshape(n, k))
             survived.append(np.asarray(lived).reshape(n, k))
+        # a describing pool's newborn: the mean descriptor over all its encounters
+        detail = np.concatenate(described, axis=1).mean(axis=1) if described else None
         if len(scores) == 1:
-            return Told(opponents[0], scores[0], survived[0])
+            return Told(opponents[0], scores[0], survived[0], detail)
         return Told(np.concatenate(opponents, axis=1),
                     np.ascontiguousarray(np.concatenate(scores, axis=1)),
-                    np.concatenate(survived, axis=1))
+                    np.concatenate(survived, axis=1), detail)

@@ -12,6 +12,7 @@ pools do (``j``: the opponent's pool among them), so that ids of two pools never
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import ClassVar
 
 import numpy as np
 
@@ -49,6 +50,9 @@ class EncounterPool:
     slot_by_id: np.ndarray = field(default_factory=lambda: np.full(16, -1, np.int64))
     #: ``(m, j)``: a member's key in another pool's records is ``id * m + j``
     key_of: tuple[int, int] = (1, 0)
+    #: whether its newborns' trials must give behaviour descriptors (``Told.detail``: a
+    #: novelty or MAP-Elites pool, :mod:`coevo.driver.diverse`)
+    describes: ClassVar[bool] = False
 
     @property
     def name(self) -> str:
@@ -83,6 +87,13 @@ class EncounterPool:
         return aggregate_1d(self.aggregate, np.array(scores, dtype=np.float64))
 
     # -- members -----------------------------------------------------------------------
+    def add_initial(self, genomes: list, idents: list[int], records: list, fitness: list,
+                    descriptors: np.ndarray | None, rejections) -> None:
+        """The initial members, evaluated (``descriptors``: each one's, if the pool
+        :attr:`describes`; ``rejections``: the epoch's counts, for members refused)."""
+        for g, i, rec, fit in zip(genomes, idents, records, fitness, strict=True):
+            self.add(g, i, rec, fit)
+
     def _place(self, ident: int, slot: int) -> None:
         self.slot_of[ident] = slot
         if ident >= len(self.slot_by_id):

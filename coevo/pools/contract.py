@@ -65,6 +65,9 @@ class PoolState:
     hof_genomes: list = field(default_factory=list)
     next_id: int = 0
     births: int = 0
+    #: the pool's own state beyond its members (a novelty archive, a MAP-Elites grid's
+    #: cells): names to arrays, numbers or lists (the codec packs arrays exactly)
+    extra: dict = field(default_factory=dict)
 
 
 @runtime_checkable

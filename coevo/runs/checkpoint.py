@@ -70,10 +70,40 @@ def pack_pool(st: PoolState) -> dict:
     encoding); the genomes as the species encoded them."""
     records = st.records
     packed = pack_flat(*records) if isinstance(records, tuple) else pack_records(records)
-    return {"genomes": list(st.genomes), "ids": list(st.ids),
-            "fitness": pack_array(st.fitness, "<f8"), "records": packed,
-            "hof": [dict(h) for h in st.hof], "hof_genomes": list(st.hof_genomes),
-            "next_id": st.next_id, "births": st.births}
+    out = {"genomes": list(st.genomes), "ids": list(st.ids),
+           "fitness": pack_array(st.fitness, "<f8"), "records": packed,
+           "hof": [dict(h) for h in st.hof], "hof_genomes": list(st.hof_genomes),
+           "next_id": st.next_id, "births": st.births}
+    if st.extra:  # a pool of its own kind (novelty, MAP-Elites): only then, so the
+        out["extra"] = pack_extra(st.extra)  # others' checkpoints read as before
+    return out
+
+
+_DTYPES = {"f": "<f8", "i": "<i8"}
+
+
+def pack_extra(extra: dict) -> dict:
+    """A pool's own state (:attr:`PoolState.extra`): each array as ``{"dtype", "shape",
+    "data"}`` (:func:`pack_array`, exact), anything else as it is (JSON-ready)."""
+    out = {}
+    for k, v in extra.items():
+        if isinstance(v, np.ndarray):
+            dtype = _DTYPES[v.dtype.kind if v.dtype.kind in _DTYPES else "f"]
+            out[k] = {"dtype": dtype, "shape": list(v.shape), "data": pack_array(v, dtype)}
+        else:
+            out[k] = v
+    return out
+
+
+def unpack_extra(data: dict) -> dict:
+    """:func:`pack_extra`'s data back (arrays writable copies)."""
+    out = {}
+    for k, v in data.items():
+        if isinstance(v, dict) and set(v) == {"dtype", "shape", "data"}:
+            out[k] = unpack_array(v["data"], v["dtype"]).reshape(v["shape"]).copy()
+        else:
+            out[k] = v
+    return out
 
 
 def unpack_pool(data: dict) -> PoolState:
@@ -86,7 +116,7 @@ def unpack_pool(data: dict) -> PoolState:
     return PoolState(genomes=list(data["genomes"]), ids=[int(i) for i in data["ids"]],
                      fitness=fitness, records=records, hof=[dict(h) for h in data["hof"]],
                      hof_genomes=list(data["hof_genomes"]), next_id=int(data["next_id"]),
-                     births=int(data["births"]))
+                     births=int(data["births"]), extra=unpack_extra(data.get("extra", {})))
 
 
 def pack_driver(snapshot: dict) -> dict:
