@@ -6,6 +6,9 @@ run folder's ``archive`` and ``archive_history`` tables: ``coevo analyze`` draws
 * ``archive_history.pdf/.png``: per checkpoint, the share of the grid's cells filled
   (MAP-Elites) or the archive's size and the pool's mean novelty (novelty search), beside
   the best and mean fitness.
+
+A coevolution whose critter pool is one of these (``critters.pool``) gets the same two, per
+epoch (its x axis: the pool's births so far).
 """
 
 from __future__ import annotations
@@ -55,7 +58,7 @@ def history_figure(hist: pd.DataFrame, pool: str, title: str = ""):
     """Per checkpoint: the archive (cells filled, or members and mean novelty) and the
     pool's best and mean fitness."""
     fig, axes = new_figure(COLUMN_WIDTH * 2, 2.2, 1, 2)
-    x = hist["individuals"].to_numpy() / 1000.0
+    x = hist["individuals"].to_numpy() / 1000.0  # a coevolution's: its pool's births
     with mpl.rc_context(STYLE):
         ax = axes[0, 0]
         if pool == "map_elites":
@@ -86,22 +89,47 @@ def history_figure(hist: pd.DataFrame, pool: str, title: str = ""):
     return fig
 
 
+def diverse_pools(cfg: dict) -> list[tuple[str, str, dict]]:
+    """``(pool name, kind, its configuration table)`` of every novelty or MAP-Elites pool
+    of a run's configuration: a single-pool run's ``pool``, or a coevolution's critter
+    pools' (``critters.pool``, ``pools.NAME.pool``)."""
+    if cfg.get("kind", "evolve") != "coevolve":
+        tables = [("", cfg)]
+    else:
+        tables = [("critter", cfg.get("critters", {})),
+                  *((n, t) for n, t in cfg.get("pools", {}).items()
+                    if t.get("species") == "critter")]
+    return [(name, t["pool"], t) for name, t in tables
+            if t.get("pool", "steady_state") != "steady_state"]
+
+
 def archive_figures(run_dir: str | Path, out: str | Path | None = None) -> list[Path]:
     """Draw a novelty or MAP-Elites run's archive figures into ``out`` (default: the run's
-    ``analysis/``); nothing for another run. Returns the files written."""
+    ``analysis/``); nothing for another run. A coevolution's: the history over epochs
+    (each epoch's end), the archive at the last epoch written; a pool other than
+    ``critter`` adds its name to the files' (``archive_history-NAME``). Returns the files
+    written."""
     folder = RunFolder(run_dir)
     cfg = folder.read_config()
-    pool = cfg.get("pool", "steady_state")
-    if pool == "steady_state":
+    pools = diverse_pools(cfg)
+    if not pools:
         return []
     out = folder.analysis if out is None else Path(out)
     name = cfg.get("experiment", "")
-    paths = save_figure(history_figure(read_table(folder.path, "archive_history"), pool,
-                                       name), out / "archive_history")
-    if pool == "map_elites":
-        me = cfg.get("map_elites", {})
-        measures = tuple(me.get("measures", ("coverage", "balance")))
-        cells = tuple(int(c) for c in me.get("cells", (20, 20)))
-        paths += save_figure(archive_figure(read_table(folder.path, "archive"), measures,
-                                            cells, name), out / "archive")
+    hist, arch = read_table(folder.path, "archive_history"), None
+    paths = []
+    for pool_name, pool, tab in pools:
+        suffix = "" if pool_name in ("", "critter") else f"-{pool_name}"
+        title = name if not suffix else f"{name} {pool_name}"
+        mine = hist if not pool_name else hist[hist["pool"] == pool_name]
+        paths += save_figure(history_figure(mine, pool, title), out / f"archive_history{suffix}")
+        if pool == "map_elites":
+            me = tab.get("map_elites", {})
+            measures = tuple(me.get("measures", ("coverage", "balance")))
+            cells = tuple(int(c) for c in me.get("cells", (20, 20)))
+            if arch is None:
+                arch = read_table(folder.path, "archive")
+            elites = arch if not pool_name else arch[arch["pool"] == pool_name]
+            paths += save_figure(archive_figure(elites, measures, cells, title),
+                                 out / f"archive{suffix}")
     return paths

@@ -6,6 +6,8 @@ import time
 from collections.abc import Callable
 from pathlib import Path
 
+import numpy as np
+
 from coevo.coevolution.config import CoevolveConfig
 from coevo.compile_clock import compile_seconds
 from coevo.driver.compose import Coevolution
@@ -19,9 +21,13 @@ from coevo.runs.protocol import RUN_KINDS
 from coevo.runs.provenance import now, provenance
 from coevo.runs.replay import format_replay, noise_note, read_program, replay
 from coevo.runs.schema import ENCOUNTERS_OF_POOLS, table
-from coevo.runs.tables import drop_parts_after, read_table, write_part
+from coevo.runs.tables import drop_parts_after, read_table, write_part, write_rows
 
 TABLES = ("births", "encounters", "epochs", "rejections")
+#: the tables of a run with a novelty or MAP-Elites critter pool (docs/diversity.md): the
+#: archive's history in parts, one per epoch; the MAP-Elites archive as one file, rewritten
+#: every epoch before the checkpoint
+ARCHIVE_TABLES = ("archive_history", "archive")
 
 
 def load_coevolve_config(data: dict, where: str) -> CoevolveConfig:
@@ -74,8 +80,10 @@ class CoevolveRun:
             self.critter_steps = state["critter_steps"]
             self.elapsed = state["elapsed"]
             last = self.loop.epochs_done
-        for name in TABLES:
+        for name in (*TABLES, "archive_history"):
             drop_parts_after(self.folder.path, name, last)
+        if last < 0:  # no checkpoint: no archive either
+            self.folder.table("archive").unlink(missing_ok=True)
         champions = self.folder.champions
         if champions.is_dir():
             for f in champions.iterdir():
@@ -97,6 +105,22 @@ class CoevolveRun:
                   [{"pool": pool, "epoch": e, "reason": r, "count": int(c)}
                    for pool, counts in log.rejections.items()
                    for r, c in sorted(counts.items())])]
+        # a novelty or MAP-Elites critter pool's archive (pools that keep one)
+        history = [{"pool": p.name, "epoch": e, **p.history_row()}
+                   for p in self.loop.pools if hasattr(p, "history_row")]
+        if history:
+            parts.append((table("coevolve", "archive_history"), history))
+        elites = [(p.name, p.elites()) for p in self.loop.pools if hasattr(p, "elites")]
+        archive = None
+        if elites:  # every MAP-Elites pool's elites, one table
+            cols = list(elites[0][1])
+            archive = {
+                "pool": np.concatenate([np.full(len(x["id"]), n, dtype=object)
+                                        for n, x in elites]),
+                "epoch": np.full(sum(len(x["id"]) for _, x in elites), e, dtype=np.int64),
+                **{k: np.concatenate([np.asarray(x[k], dtype=object if k == "program"
+                                                 else None) for _, x in elites])
+                   for k in cols}}
         champions = []
         for side in self.loop.pools:
             ident, genome = log.champions[side.name]
@@ -105,10 +129,13 @@ class CoevolveRun:
         snapshot = self.loop.snapshot()  # cheap, here; packed (encoded) by the writer
         critter_steps, elapsed = self.critter_steps, self.elapsed
         checkpoint = self.folder.checkpoint
+        archive_file = self.folder.table("archive")
 
         def write() -> None:
             for tab, rows in parts:
                 write_part(out, tab, e, rows)
+            if archive is not None:
+                write_rows(archive_file, table("coevolve", "archive"), archive)
             for path, text in champions:
                 write_text(path, text)
             write_checkpoint(checkpoint, {"loop": pack_driver(snapshot),
@@ -169,7 +196,7 @@ class CoevolveKind:
     """Host-parasite coevolution: critters against obstacle layouts."""
 
     name = "coevolve"
-    tables = TABLES
+    tables = TABLES + ARCHIVE_TABLES
 
     @staticmethod
     def load(data: dict, where: str) -> CoevolveConfig:

@@ -279,6 +279,30 @@ TABLES: dict[tuple[str, str], Table] = {(t.kind, t.name): t for t in (
         ("epoch", "int64", "epoch"),
         ("reason", "str", "validity rule broken, or duplicate"),
         ("count", "int64", "how many"))),
+    Table("coevolve", "archive", "one elite of a MAP-Elites critter pool's archive "
+          "(critters.pool = \"map_elites\"), at the last epoch written", _cols(
+        ("pool", "str", "the critter pool"),
+        ("epoch", "int64", "the epoch at whose end the archive was taken"),
+        ("cell", "int64", "the archive's cell index (pyribs' integer index)"),
+        ("index_0", "int64", "the cell's index along the first measure"),
+        ("index_1", "int64", "the cell's index along the second measure"),
+        ("measure_0", "float64", "the elite's first measure (map_elites.measures[0])"),
+        ("measure_1", "float64", "the elite's second measure (map_elites.measures[1])"),
+        ("fitness", "float64", "the elite's fitness (the aggregate of its record then)"),
+        ("id", "int64", "the elite's individual id (the births table's)"),
+        ("program", "str", "the elite's program, Lisp text"))),
+    Table("coevolve", "archive_history", "a novelty or MAP-Elites critter pool's archive at "
+          "the end of one epoch", _cols(
+        ("pool", "str", "the critter pool"),
+        ("epoch", "int64", "epoch (0: the initial pools)"),
+        ("individuals", "int64", "the pool's births so far, initial pool included"),
+        ("members", "int64", "archive members: elites (MAP-Elites) or archived "
+         "descriptors (novelty)"),
+        ("coverage", "float64", "share of the archive's cells filled (NaN for novelty)"),
+        ("qd_score", "float64", "sum of the elites' fitness (NaN for novelty)"),
+        ("best_fitness", "float64", "the best fitness in the pool (the elites)"),
+        ("mean_fitness", "float64", "the pool's mean fitness"),
+        ("mean_novelty", "float64", "the pool's mean novelty (NaN for MAP-Elites)"))),
 )}
 
 
