@@ -33,9 +33,8 @@ from coevo.critters.species import breed_unique
 from coevo.engine.described import DESCRIPTOR_RANGES, DESCRIPTORS, DescribedCases
 from coevo.engine.scores import CODE_PAPER, SCORES, score_of
 from coevo.lang.program import Program
-from coevo.pools import kernels
 from coevo.pools.aggregators import AGGREGATORS, aggregate_rows
-from coevo.pools.selection import REPLACEMENT, SELECTION
+from coevo.pools.selection import SELECTION
 
 #: what a run's pool is: the paper's steady-state GP, or one of this module's
 POOLS = ("steady_state", "novelty", "map_elites")
@@ -136,7 +135,6 @@ class _Described(SteadyStateGP):
         self._cols = np.array([DESCRIPTORS.index(d) for d in descriptors], dtype=np.int64)
         self._agg = AGGREGATORS[cfg.aggregate]
         self._score_code = SCORES[cfg.score].code
-        self._replacement = REPLACEMENT[cfg.replacement]
         self.last_descriptors = np.zeros((0, len(self._cols)))
 
     def _compiled_loop(self) -> bool:
@@ -240,25 +238,13 @@ class NoveltyGP(_Described):
         kv = self._value(fit, kn)
         ids = np.arange(self.born, self.born + n)
         self._offer(kd, kn, ids)
-        inserted = np.zeros(n, dtype=bool)
-        replaced = np.full(n, -1, dtype=np.int64)
-        sel = self.selection
-        if_better = self.cfg.insertion == "if_better"
-        size, code = self.cfg.replacement_size, self._replacement.code
-        for k in range(n):
-            if code is None:
-                slot = self._replacement(self.rng_replace, sel, size)
-            else:
-                slot = kernels.replace_slot(self.rng_replace, sel, size, code)
-            if if_better and not kv[k] > sel[slot]:
-                continue
-            replaced[k] = self.pool.ids[slot]
-            self.pool.replace(slot, kids[k], int(ids[k]), float(fit[k]))
-            self.case_score[slot] = case_score[k]
+
+        def placed(slot: int, k: int) -> None:
             self.desc[slot] = kd[k]
             self.novelty[slot] = kn[k]
-            sel[slot] = kv[k]
-            inserted[k] = True
+
+        inserted, replaced = self.insert(kids, ids, fit, case_score, self.selection, kv,
+                                         placed)
         self.born += n
         self.since_refresh += n
         if self.since_refresh >= self.ncfg.refresh:

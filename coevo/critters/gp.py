@@ -7,7 +7,7 @@ draw comes from streams spawned off the run's ``SeedSequence``.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -310,25 +310,47 @@ class SteadyStateGP:
         kids, parents, _ = self.species.breed(self.rng_breed, self.pool, n)
         res, case_score, fit = self._evaluate(kids, self.born)
         ids = np.arange(self.born, self.born + n)
+        inserted, replaced = self.insert(kids, ids, fit, case_score)
+        self.born += n
+        return Births(ids, parents, kids, case_score, res.steps, res.cause, res.cells, fit,
+                      inserted, replaced, res.critter_steps)
+
+    def insert(self, kids: list[Program], ids, fit: np.ndarray, case_score: np.ndarray,
+               selection: np.ndarray | None = None, value: np.ndarray | None = None,
+               placed: Callable[[int, int], None] | None = None
+               ) -> tuple[np.ndarray, np.ndarray]:
+        """Insert evaluated newborns one after another (the one insertion loop of this
+        GP, the driver's single pool and the novelty pool): each replaces the slot the
+        replacement rule draws on ``selection`` (default: the pool's fitness, a live view),
+        unless ``insertion = "if_better"`` and its ``value`` (default: its fitness) does
+        not beat that slot's; an inserted newborn's value is in ``selection`` before the
+        next draw, and ``placed(slot, k)`` is called for it. Returns ``(inserted,
+        replaced)`` per newborn (the id replaced, -1 for none)."""
+        n = len(kids)
+        pool = self.pool
+        live = selection is None
+        sel = pool.fitness if live else selection  # the view follows the replacements
+        value = fit if value is None else value
         inserted = np.zeros(n, dtype=bool)
         replaced = np.full(n, -1, dtype=np.int64)
-        pf = self.pool.fitness  # a live view: it follows the replacements below
         if_better = self.cfg.insertion == "if_better"
         size, code = self.cfg.replacement_size, self._replace_code
         for k in range(n):
             if code is None:
-                slot = self._replace(self.rng_replace, pf, size)
+                slot = self._replace(self.rng_replace, sel, size)
             else:  # the same draws, compiled
-                slot = kernels.replace_slot(self.rng_replace, pf, size, code)
-            if if_better and not fit[k] > pf[slot]:
+                slot = kernels.replace_slot(self.rng_replace, sel, size, code)
+            if if_better and not value[k] > sel[slot]:
                 continue
-            replaced[k] = self.pool.ids[slot]
-            self.pool.replace(slot, kids[k], int(ids[k]), float(fit[k]))
+            replaced[k] = pool.ids[slot]
+            pool.replace(slot, kids[k], int(ids[k]), float(fit[k]))
             self.case_score[slot] = case_score[k]
+            if not live:
+                sel[slot] = value[k]
+            if placed is not None:
+                placed(slot, k)
             inserted[k] = True
-        self.born += n
-        return Births(ids, parents, kids, case_score, res.steps, res.cause, res.cells, fit,
-                      inserted, replaced, res.critter_steps)
+        return inserted, replaced
 
     def _compiled_loop(self) -> bool:
         """Whether :meth:`step_many` can run births in one compiled call: batches of one,

@@ -16,10 +16,8 @@ import numpy as np
 
 from coevo.coevolution.encounters import ROLES
 from coevo.critters.gp import Births, GPConfig, SteadyStateGP
-from coevo.pools import kernels
 from coevo.pools.aggregators import AGGREGATORS, aggregate_rows
 from coevo.pools.contract import Asked, Told
-from coevo.pools.selection import REPLACEMENT
 
 
 class FixedCases:
@@ -48,7 +46,6 @@ class GPPool:
         self.gp = gp
         self.name = gp.species.name if name is None else name
         self._aggregate = AGGREGATORS[gp.cfg.aggregate]
-        self._replace = REPLACEMENT[gp.cfg.replacement]
 
     def batch_size(self, limit: int | None) -> int:
         """Births of the next batch: ``batch_size``, or fewer (``limit``, the rest)."""
@@ -61,33 +58,16 @@ class GPPool:
         kids, parents, rej = gp.species.breed(gp.rng_breed, gp.pool, n)
         return Asked(list(range(gp.born, gp.born + n)), kids, parents, rej)
 
-    def admit(self, fit: np.ndarray, current: float) -> bool:
-        """Whether a newborn of fitness ``fit`` enters in place of a member of fitness
-        ``current``: always, or (``insertion = "if_better"``) only when it is fitter."""
-        return self.gp.cfg.insertion != "if_better" or fit > current
-
     def tell(self, asked: Asked, told: Told) -> tuple[list[int], np.ndarray]:
         """Each newborn in turn replaces the slot its replacement rule draws (each draw
-        reads the fitness the earlier insertions left), if admitted."""
+        reads the fitness the earlier insertions left), if admitted (``insertion =
+        "if_better"``: only where fitter): the GP's own insertion
+        (:meth:`SteadyStateGP.insert`)."""
         gp = self.gp
         fit = aggregate_rows(self._aggregate, told.scores)
-        pool = gp.pool
-        pf = pool.fitness  # a live view: it follows the replacements below
-        size, rule = gp.cfg.replacement_size, self._replace
-        replaced = []
-        for k in range(len(asked)):
-            if rule.code is None:
-                slot = rule(gp.rng_replace, pf, size)
-            else:  # the same draws, compiled
-                slot = kernels.replace_slot(gp.rng_replace, pf, size, rule.code)
-            if not self.admit(fit[k], pf[slot]):
-                replaced.append(-1)
-                continue
-            replaced.append(pool.ids[slot])
-            pool.replace(slot, asked.genomes[k], int(asked.ids[k]), float(fit[k]))
-            gp.case_score[slot] = told.scores[k]
+        _, replaced = gp.insert(asked.genomes, asked.ids, fit, told.scores)
         gp.born += len(asked)
-        return replaced, fit
+        return replaced.tolist(), fit
 
     def births(self, asked: Asked, told: Told, replaced: list[int],
                fit: np.ndarray) -> Births:

@@ -32,11 +32,19 @@ def runs(tmp_path_factory) -> dict[str, tuple[Path, int]]:
     assert main(["run", str(EXP / "bilat-repeat-1.toml"), "--out", str(elites),
                  "--set", "pool_size=20", "--set", "individuals=60",
                  "--set", "summary_every=20", "--set", "pool=map_elites"]) == 0
-    return {"evolve": (single, 3), "coevolve": (co, 0), "map_elites": (elites, 3)}
+    co_elites = tmp / "co_elites"  # and a coevolution's MAP-Elites critter pool
+    assert main(["run", str(EXP / "hosts-parasites-map-elites.toml"), "--out",
+                 str(co_elites), "--set", "critters.pool_size=20", "--set",
+                 "layouts.pool_size=6", "--set", "epochs=2", "--set",
+                 "critters.batch_size=7"]) == 0
+    return {"evolve": (single, 3), "coevolve": (co, 0), "map_elites": (elites, 3),
+            "co_map_elites": (co_elites, 0)}
 
 
 #: tables that only some runs of a kind write, and the run of the fixture that does
-ONLY = {("evolve", "archive"): "map_elites", ("evolve", "archive_history"): "map_elites"}
+ONLY = {("evolve", "archive"): "map_elites", ("evolve", "archive_history"): "map_elites",
+        ("coevolve", "archive"): "co_map_elites",
+        ("coevolve", "archive_history"): "co_map_elites"}
 
 
 @pytest.mark.parametrize("key", sorted(TABLES), ids=lambda k: "/".join(k))
