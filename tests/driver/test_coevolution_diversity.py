@@ -24,7 +24,7 @@ from coevo.engine.described import DESCRIPTORS
 from coevo.engine.trial import STEP_LENGTH
 from coevo.runs.checkpoint import pack_driver, unpack_driver
 from coevo.runs.coevolve import load_coevolve_config
-from coevo.runs.config import read_toml
+from coevo.runs.config import read_toml, to_dict
 from coevo.runs.tables import read_table
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -121,6 +121,20 @@ def test_a_critters_descriptor_is_the_mean_over_its_encounters_at_birth():
         assert len(mine) == (eng.cfg.encounters if ident >= 24 else len(mine)) > 0
         assert pool.desc[slot, 0] == pytest.approx(mine["survival"].mean(), abs=1e-12)
         assert pool.desc[slot, 1] == pytest.approx(mine["coverage"].mean(), abs=1e-12)
+
+
+def test_novelty_of_weight_zero_is_the_steady_state_pool_bit_for_bit():
+    """With novelty_weight 0 the novelty pool selects and replaces on the fitness alone:
+    its run is the steady-state pool's, every birth and encounter (the described trials
+    score as the plain ones; the archive's stream moves no other draw)."""
+    cfg = tiny("novelty", epochs=2, novelty_weight=0.0, archive_rate=0.5)
+    plain = load_coevolve_config({**to_dict(cfg), "critters": {
+        **to_dict(cfg)["critters"], "pool": "steady_state"}}, "plain")
+    (a, la), (b, lb) = run(cfg), run(plain)
+    assert isinstance(a.pool("critter"), NoveltyPool) and len(a.pool("critter").archive_ids)
+    for t in ("births", "encounters", "stats"):
+        pd.testing.assert_frame_equal(pd.DataFrame([r for log in la for r in getattr(log, t)]),
+                                      pd.DataFrame([r for log in lb for r in getattr(log, t)]))
 
 
 def test_novelty_selection_reads_fitness_and_novelty():
