@@ -135,6 +135,7 @@ def test_novelty_of_weight_zero_is_the_steady_state_pool_bit_for_bit():
     for t in ("births", "encounters", "stats"):
         pd.testing.assert_frame_equal(pd.DataFrame([r for log in la for r in getattr(log, t)]),
                                       pd.DataFrame([r for log in lb for r in getattr(log, t)]))
+    assert a.pool("critter").pool.ids == b.pool("critter").pool.ids
 
 
 def test_novelty_selection_reads_fitness_and_novelty():
@@ -244,3 +245,33 @@ def test_the_default_pool_plays_no_described_encounters():
     assert not any(k.endswith("_archive") for k in eng.rng)
     nov = Coevolution(tiny("novelty"))
     assert "critter_archive" in nov.rng and "layout_archive" not in nov.rng
+
+
+def test_a_second_critter_pool_of_its_own_kind_has_its_own_archive(tmp_path):
+    """``[pools.NAME]`` with ``species = "critter"`` takes ``pool`` too: its rows in the
+    archive tables and its figures carry its name."""
+    exp = tmp_path / "two.toml"
+    exp.write_text((EXPERIMENTS / "hosts-parasites-novelty.toml").read_text() + """
+[pools.elites]
+species = "critter"
+pool_size = 16
+batch_size = 8
+pool = "map_elites"
+
+[pools.elites.map_elites]
+cells = [8, 8]
+""")
+    out = tmp_path / "run"
+    assert main(["run", str(exp), "--out", str(out), *TINY]) == 0
+    hist = read_table(out, "archive_history")
+    assert list(hist["pool"]) == ["critter", "elites"] * 3
+    assert hist[hist["pool"] == "critter"]["coverage"].isna().all()
+    elites = hist[hist["pool"] == "elites"]
+    arch = read_table(out, "archive")
+    assert set(arch["pool"]) == {"elites"} and len(arch) == elites["members"].iloc[-1]
+    assert elites["coverage"].iloc[-1] == len(arch) / 64
+    names = {p.name for p in archive_figures(out)}
+    assert names == {f"{f}{s}.{e}" for f, s in (("archive_history", ""),
+                                                ("archive_history", "-elites"),
+                                                ("archive", "-elites"))
+                     for e in ("pdf", "png")}
