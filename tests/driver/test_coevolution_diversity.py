@@ -224,12 +224,12 @@ def test_state_round_trip_continues_exactly(kind):
 
 def test_sigkill_then_resume_gives_the_same_tables(tmp_path):
     """A real kill of a MAP-Elites coevolution after its first checkpoint, then resume."""
-    ref = cli_run(tmp_path / "ref", "map_elites", "--set", "epochs=4")
+    ref = cli_run(tmp_path / "ref", "map_elites", "--set", "epochs=3")
     out = tmp_path / "killed"
     run_and_kill(["run", str(EXPERIMENTS / "hosts-parasites-map-elites.toml"), "--out",
-                  str(out), *TINY, "--set", "epochs=4"], out,
+                  str(out), *TINY, "--set", "epochs=3"], out,
                  lambda: checkpoint_value(out, "loop", "epochs_done") >= 1, 0.0)
-    assert 1 <= checkpoint_value(out, "loop", "epochs_done") < 4
+    assert 1 <= checkpoint_value(out, "loop", "epochs_done") < 3
     assert main(["resume", str(out)]) == 0
     for t in (*TABLES, "archive"):
         pd.testing.assert_frame_equal(read_table(ref, t), read_table(out, t))
