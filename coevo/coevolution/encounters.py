@@ -18,11 +18,7 @@ from coevo.engine.batch import (
     pack_segments,
     run_tasks,
 )
-from coevo.engine.described import (
-    descriptors,
-    run_tasks_described_parallel,
-    run_tasks_described_serial,
-)
+from coevo.engine.described import descriptors
 from coevo.engine.scores import SCORES, score_of, score_pairs
 from coevo.engine.trial import CAUSES
 from coevo.lang.program import Program
@@ -54,8 +50,9 @@ def run_tasks_described(progs, seg_list, mot_list, t_prog, t_course, t_pose, t_o
                         t_key, steps: int, cell: float, grid_from: int, reuse: bool,
                         sig_s: float, sig_m: float, seed) -> tuple[tuple, np.ndarray]:
     """:func:`~coevo.engine.batch.run_tasks` (default threads, the programs' fast code)
-    through the described task runners (:mod:`coevo.engine.described`): the same output
-    arrays, bit for bit (tested), and each task's end pose ``(n, 3)``."""
+    with each task's end pose ``(n, 3)`` recorded too (the task runner's ``end``, as
+    :class:`~coevo.engine.described.DescribedCases` runs it): the same output arrays, bit
+    for bit (tested)."""
     n_tasks = len(t_prog)
     outs = (np.zeros(n_tasks, np.int64), np.zeros(n_tasks, np.int8),
             np.zeros(n_tasks, np.float64), np.zeros(n_tasks, np.float64),
@@ -78,12 +75,8 @@ def run_tasks_described(progs, seg_list, mot_list, t_prog, t_course, t_pose, t_o
     args = (cop, cia, cfa, code_off, segs, seg_off, grid, np.ascontiguousarray(t_prog),
             np.ascontiguousarray(t_course), np.ascontiguousarray(t_pose),
             np.ascontiguousarray(t_origin), steps, max_code, max_segs, grid_from, reuse, cell,
-            outs, end, dyn)
-    workers = 1 if n_tasks < SERIAL_BELOW else nb.get_num_threads()
-    if workers == 1:
-        run_tasks_described_serial(*args)
-    else:
-        run_tasks_described_parallel(*args, workers)
+            outs, dyn)
+    ne.run_tasks(args, 1 if n_tasks < SERIAL_BELOW else nb.get_num_threads(), end)
     return outs, end
 
 
