@@ -18,6 +18,9 @@ main(["run", "bilat-pool-1", "--set", "pool_size=12", "--set", "individuals=24",
 main(["run", "hosts-parasites-mean", "--set", "critters.pool_size=12", "--set",
       "layouts.pool_size=4", "--set", "epochs=1", "--set", "critters.batch_size=6",
       "--set", "layouts.batch_size=2", "--out", out + "/coevo"])
+main(["run", "hosts-parasites-novelty", "--set", "critters.pool_size=12", "--set",
+      "layouts.pool_size=4", "--set", "epochs=1", "--set", "critters.batch_size=6",
+      "--set", "layouts.batch_size=2", "--out", out + "/described"])
 coevo.simulate("(turn 0.05)", "bilateral")
 coevo.simulate_batch(["(turn 0.05)", "(look-for-obstacle 0.1)"], "bilateral")
 from numba.core.registry import CPUDispatcher
