@@ -290,7 +290,8 @@ def test_shipped_experiments_are_package_data():
              "bilat-repeat-noise-low", "bilat-repeat-noise-high", "hosts-parasites-moving",
              "gen-fixed", "gen-fixed-many", "gen-randomised", "gen-coevolution",
              "gen-curriculum-band", "gen-curriculum-replay", "gen-novelty", "gen-map-elites",
-             "hosts-parasites-novelty", "hosts-parasites-map-elites"}
+             "hosts-parasites-novelty", "hosts-parasites-map-elites",
+             "gen-coevolution-novelty", "gen-coevolution-map-elites"}
     assert set(shipped()) == names
     folder = resources.files("coevo") / "experiments"
     assert {p.name for p in folder.iterdir() if p.name.endswith(".toml")} == \

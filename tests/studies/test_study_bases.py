@@ -40,3 +40,9 @@ def test_the_generalists_studies_name_one_condition_per_arm():
     assert {c.experiment.stem for c in screening.conditions()} == {
         "gen-fixed", "gen-fixed-many", "gen-randomised", "gen-coevolution",
         "gen-curriculum-band", "gen-curriculum-replay"}
+    qd = load_study(ROOT / "experiments/studies/generalists-qd-coevolution.toml")
+    assert {c.name: c.experiment.stem for c in qd.conditions()} == {
+        "coevolution-novelty": "gen-coevolution-novelty",
+        "coevolution-map-elites": "gen-coevolution-map-elites"}
+    confirm = load_study(ROOT / "experiments/studies/generalists.toml")
+    assert qd.seeds == confirm.seeds  # the confirmation's seeds, none of the screening's
