@@ -45,6 +45,7 @@ from coevo.bench.generalists import (
     final_pool,
     race,
     scores_on,
+    split_evaluation,
     split_scores,
     validation_curve,
 )
@@ -53,15 +54,15 @@ from coevo.bench.studies import study_runs
 
 #: Reference critters reported as rows beside the arms.
 REFERENCES = ("wall-follower", "circler-0.05", "straight")
-#: Receives the test split's trials table of the champions (for where they die).
-TRIALS: list = []
 #: The arms every other arm is tested against.
 BASELINES = ("randomised", "fixed")
 
 
-def measure(folders: list[Path], split: str) -> tuple[pd.DataFrame, pd.DataFrame]:
-    """``(runs, curves)``: one row per run of the study folders (its champion, scores and
-    cost) and one per run and checkpoint (its validation headline)."""
+def measure(folders: list[Path], split: str
+            ) -> tuple[pd.DataFrame, pd.DataFrame, pd.DataFrame | None]:
+    """``(runs, curves, trials)``: one row per run of the study folders (its champion,
+    scores and cost), one per run and checkpoint (its validation headline), and the test
+    split's trials of the champions (None on the validation split)."""
     val = load_split(f"{CURRENT}/validation")
     wall, found = {}, []
     for folder in folders:
@@ -84,15 +85,16 @@ def measure(folders: list[Path], split: str) -> tuple[pd.DataFrame, pd.DataFrame
                      "wall_seconds": wall.get(f"{arm}/seed-{seed}", np.nan),
                      **{f"race_{k}": v for k, v in (race(path) or {}).items()}})
     runs = pd.DataFrame(rows)
+    trials = None
     if split == "test":
-        scores = split_scores({f"{r.arm}/{r.seed}": r.program for r in runs.itertuples()},
-                              f"{CURRENT}/test", TRIALS)
+        scores, trials = split_evaluation(
+            {f"{r.arm}/{r.seed}": r.program for r in runs.itertuples()}, f"{CURRENT}/test")
         keys = [f"{a}/{s}" for a, s in zip(runs["arm"], runs["seed"], strict=True)]
         runs = pd.concat([runs, scores.loc[keys].reset_index(drop=True)], axis=1)
     else:
         runs["generalisation"] = runs["validation"]
         runs["survival"] = runs["validation_survival"]
-    return runs, pd.concat(curves, ignore_index=True)
+    return runs, pd.concat(curves, ignore_index=True), trials
 
 
 def pool_top(folders: list[Path], split: str, top: int, val) -> pd.DataFrame:
@@ -120,28 +122,33 @@ def pool_top(folders: list[Path], split: str, top: int, val) -> pd.DataFrame:
 
 
 def archives(folders: list[Path], out: Path) -> None:
-    """The MAP-Elites arm's archives over all its runs: per checkpoint the median and IQR
-    of the share of cells filled (``archive_coverage.csv``), per cell how many runs filled
-    it and the median elite fitness there (``archive_cells.csv``, drawn as
-    ``archive.{pdf,png}``); the novelty arm's archive size per checkpoint beside."""
+    """The MAP-Elites arms' archives over all their runs: per checkpoint the median and IQR
+    of the share of cells filled (``archive_coverage.csv``), per arm and cell how many runs
+    filled it and the median elite fitness there (``archive_cells.csv``, drawn as
+    ``archive-<arm>.{pdf,png}``); the novelty arms' archive sizes per checkpoint beside.
+    A coevolution's critter pool says its kind in ``critters.pool``."""
     from coevo.analysis.archive import archive_figure
     from coevo.runs.folder import RunFolder
     from coevo.runs.tables import read_table
 
-    hist, cells, shape, measures = [], [], None, None
+    hist, cells, grids = [], [], {}
     for folder in folders:
         for arm, seed, path in study_runs(folder):
             cfg = RunFolder(path).read_config()
-            pool = cfg.get("pool", "steady_state")
+            side = cfg.get("critters", {}) if cfg.get("kind") == "coevolve" else cfg
+            pool = side.get("pool", "steady_state")
             if pool == "steady_state":
                 continue
             h = read_table(path, "archive_history").assign(arm=arm, seed=seed)
             hist.append(h)
             if pool == "map_elites":
-                me = cfg.get("map_elites", {})
-                shape = tuple(int(c) for c in me.get("cells", (20, 20)))
-                measures = tuple(me.get("measures", ("coverage", "balance")))
-                cells.append(read_table(path, "archive").assign(seed=seed))
+                me = side.get("map_elites", {})
+                grids[arm] = (tuple(me.get("measures", ("coverage", "balance"))),
+                              tuple(int(c) for c in me.get("cells", (20, 20))))
+                a = read_table(path, "archive")
+                if "epoch" in a.columns:  # a coevolution's: the last epoch written
+                    a = a[a["epoch"] == a["epoch"].max()]
+                cells.append(a.assign(arm=arm, seed=seed))
     if not hist:
         return
     h = pd.concat(hist, ignore_index=True)
@@ -155,13 +162,15 @@ def archives(folders: list[Path], out: Path) -> None:
                                                            index=False)
     if cells:
         c = pd.concat(cells, ignore_index=True)
-        per = c.groupby(["index_0", "index_1"]).agg(runs=("seed", "size"),
-                                                    fitness=("fitness", "median"))
+        per = c.groupby(["arm", "index_0", "index_1"]).agg(runs=("seed", "size"),
+                                                           fitness=("fitness", "median"))
         per = per.reset_index()
         per.to_csv(out / "archive_cells.csv", index=False)
-        n = c["seed"].nunique()
-        save_figure(archive_figure(per, measures, shape,
-                                   f"map-elites, median over {n} runs"), out / "archive")
+        for arm, part in per.groupby("arm"):
+            n = c.loc[c["arm"] == arm, "seed"].nunique()
+            measures, shape = grids[arm]
+            save_figure(archive_figure(part, measures, shape,
+                                       f"{arm}, median over {n} runs"), out / f"archive-{arm}")
 
 
 def references(split: str) -> pd.DataFrame:
@@ -308,7 +317,7 @@ def main() -> None:
         figures(pd.read_csv(out / "headline.csv"), refs,
                 pd.read_csv(out / "validation_curves.csv"), a.split, out)
         return
-    runs, curves = measure([Path(d) for d in a.study_dir], a.split)
+    runs, curves, trials = measure([Path(d) for d in a.study_dir], a.split)
     paths = []
     for r in runs.itertuples():
         p = Path("champions") / r.arm / f"seed-{r.seed}.lisp"
@@ -331,8 +340,8 @@ def main() -> None:
     rt = race_table(runs)
     if len(rt):
         write_tables(rt, out / "race")
-    if TRIALS:
-        write_tables(deaths_table(TRIALS[0]), out / "deaths")
+    if trials is not None:
+        write_tables(deaths_table(trials), out / "deaths")
     if a.pool_top:
         pt = pool_top([Path(d) for d in a.study_dir], a.split, a.pool_top,
                       load_split(f"{CURRENT}/validation"))

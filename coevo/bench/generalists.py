@@ -91,14 +91,17 @@ def champion(curve: pd.DataFrame, last: float = LAST_SHARE) -> pd.Series:
     return tail.loc[tail.iloc[::-1]["generalisation"].idxmax()]
 
 
-def split_scores(programs: dict[str, str], split: str = f"{CURRENT}/test",
-                 trials: list | None = None) -> pd.DataFrame:
+def split_scores(programs: dict[str, str], split: str = f"{CURRENT}/test") -> pd.DataFrame:
     """Per program (by key): ``generalisation``, ``survival``, ``worst_family`` and its
-    mean, and one ``family:<name>`` column per family, on ``split``. ``trials``: a list
-    that receives the evaluation's trials table (one row per program, course and start)."""
+    mean, and one ``family:<name>`` column per family, on ``split``."""
+    return split_evaluation(programs, split)[0]
+
+
+def split_evaluation(programs: dict[str, str], split: str = f"{CURRENT}/test"
+                     ) -> tuple[pd.DataFrame, pd.DataFrame]:
+    """:func:`split_scores` and the evaluation's trials table (one row per program, course
+    and start: where each one dies)."""
     ev = evaluate_bench({k: parse(t) for k, t in programs.items()}, split)
-    if trials is not None:
-        trials.append(ev.trials)
     rows = []
     for key, h in ev.headlines.items():
         w = h["worst_family"]
@@ -107,7 +110,7 @@ def split_scores(programs: dict[str, str], split: str = f"{CURRENT}/test",
                      "worst": h["families"][w]["generalisation"],
                      **{f"family:{f}": v["generalisation"] for f, v in
                         h["families"].items()}})
-    return pd.DataFrame(rows).set_index("key")
+    return pd.DataFrame(rows).set_index("key"), ev.trials
 
 
 def race(folder: str | Path, last: float = LAST_SHARE) -> dict | None:
