@@ -23,7 +23,6 @@ imported; nothing in ``os.environ`` changes. Files outside the package keep Numb
 
 from __future__ import annotations
 
-import fcntl
 import functools
 import hashlib
 import logging
@@ -224,17 +223,30 @@ def uncompiled_modules() -> list[str]:
 _AHEAD: dict[str, Path] = {}
 
 
+def expect_ahead(kernel: str, lock: Path) -> None:
+    """Say that another process compiles ``kernel`` and holds ``lock`` until it is cached."""
+    _AHEAD[kernel] = Path(lock)
+    hook_compile()
+
+
+def ahead(kernel: str) -> bool:
+    """Whether another process is said to compile ``kernel`` for this one."""
+    return kernel in _AHEAD
+
+
 def wait_ahead(kernel: str) -> None:
     """Before ``kernel`` (``module:function``) compiles here: when a background process
     compiles it for this one (a cold start, :mod:`coevo.ahead`), wait until it is in the
     cache, where this process then finds it; at once otherwise (and when that process has
-    died). Called by the hook :func:`hook_compile` installs."""
+    died, which releases its locks). Called by the hook :func:`hook_compile` installs."""
     path = _AHEAD.pop(kernel, None)
     if path is None:
         return
+    from filelock import FileLock
+
     try:
-        with open(path, "rb") as f:
-            fcntl.flock(f, fcntl.LOCK_SH)  # released when the other process is done with it
+        with FileLock(path):  # free once the other process is done with the kernel
+            pass
     except OSError:
         pass
 

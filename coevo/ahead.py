@@ -15,9 +15,7 @@ differ: the cache holds the same machine code whichever process compiled it.
 
 from __future__ import annotations
 
-import fcntl
 import importlib
-import os
 import subprocess
 import sys
 import tempfile
@@ -35,7 +33,18 @@ AHEAD: dict[str, tuple[str, ...]] = {
                  "coevo.layouts.compiled:vary_static"),
 }
 
-_ENV = "COEVO_AHEAD_FDS"
+# The background process takes its locks before it imports the package (a second), says so,
+# and only then compiles: the run goes on from that line, never before the locks are held.
+_CHILD = """
+import sys
+from filelock import FileLock
+locks = [FileLock(p) for p in sys.argv[2::2]]
+for lock in locks:
+    lock.acquire()
+print("locked", flush=True)
+from coevo.ahead import compile_each
+sys.exit(compile_each(sys.argv[1::2], locks))
+"""
 
 
 def start(kernels: tuple[str, ...] | list[str], env: dict | None = None,
@@ -43,32 +52,27 @@ def start(kernels: tuple[str, ...] | list[str], env: dict | None = None,
     """Compile ``kernels`` (``module:function``, each with a declared signature) in a
     background process, if this version is cold on this machine (or regardless, without
     ``only_if_cold``); returns the process (None when nothing is to be done). Each kernel's
-    first call here waits for it (``_jitcache.wait_ahead``)."""
-    from coevo.warmup import cold
-
-    kernels = [k for k in dict.fromkeys(kernels) if k not in _jitcache._AHEAD]
-    if not kernels or (only_if_cold and not cold()):
+    compilation here waits for it (``_jitcache.wait_ahead``)."""
+    kernels = [k for k in dict.fromkeys(kernels) if not _jitcache.ahead(k)]
+    if not kernels or (only_if_cold and not _jitcache.uncompiled_modules()):
         return None
     folder = Path(tempfile.mkdtemp(prefix="coevo-ahead-"))
-    fds: list[int] = []
+    locks = [folder / f"{i}.lock" for i in range(len(kernels))]
+    args = [a for k, lock in zip(kernels, locks, strict=True) for a in (k, str(lock))]
     try:
-        for i in range(len(kernels)):
-            fd = os.open(folder / f"{i}.lock", os.O_RDWR | os.O_CREAT, 0o600)
-            fcntl.flock(fd, fcntl.LOCK_EX)  # held by the child from here on
-            fds.append(fd)
-        child_env = dict(os.environ if env is None else env)
-        child_env[_ENV] = ",".join(map(str, fds))
-        proc = subprocess.Popen([sys.executable, "-m", "coevo.ahead", *kernels],
-                                pass_fds=fds, env=child_env, stdin=subprocess.DEVNULL,
-                                stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        proc = subprocess.Popen([sys.executable, "-c", _CHILD, *args], env=env,
+                                stdin=subprocess.DEVNULL, stdout=subprocess.PIPE,
+                                stderr=subprocess.DEVNULL, text=True)
+        said = proc.stdout.readline() if proc.stdout else ""
+        if proc.stdout:
+            proc.stdout.close()
     except OSError:
         return None  # no second process: the run compiles everything itself
-    finally:
-        for fd in fds:
-            os.close(fd)  # the child's copies keep the locks
-    for i, k in enumerate(kernels):
-        _jitcache._AHEAD[k] = folder / f"{i}.lock"
-    _jitcache.hook_compile()
+    if said.strip() != "locked":
+        proc.kill()
+        return None
+    for k, lock in zip(kernels, locks, strict=True):
+        _jitcache.expect_ahead(k, lock)
     return proc
 
 
@@ -79,20 +83,15 @@ def compile_kernel(kernel: str) -> None:
     getattr(mod, name).compile(mod.SIGNATURES[name])
 
 
-def main(argv: list[str]) -> int:
-    """The background process: each kernel in turn, releasing its lock when it is cached."""
-    fds = [int(x) for x in os.environ.get(_ENV, "").split(",") if x]
+def compile_each(kernels: list[str], locks: list) -> int:
+    """The background process: each kernel in turn, releasing its lock once it is cached
+    (or has failed: then the run compiles it itself). Exit status 1 if any failed."""
     status = 0
-    for i, kernel in enumerate(argv):
+    for kernel, lock in zip(kernels, locks, strict=True):
         try:
             compile_kernel(kernel)
         except Exception:  # noqa: BLE001 - the run compiles it itself then
             status = 1
         finally:
-            if i < len(fds):
-                os.close(fds[i])
+            lock.release()
     return status
-
-
-if __name__ == "__main__":
-    sys.exit(main(sys.argv[1:]))

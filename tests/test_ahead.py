@@ -53,7 +53,7 @@ def test_a_failed_background_compile_releases_the_run(tmp_path):
 
 
 def test_nothing_starts_when_warm_or_already_ahead(monkeypatch):
-    monkeypatch.setattr("coevo.warmup.cold", lambda: False)
+    monkeypatch.setattr(_jitcache, "uncompiled_modules", lambda: [])
     assert start(["coevo.engine.numba_engine:run_trial"]) is None
     assert start([]) is None
 
@@ -71,8 +71,9 @@ def test_a_compilation_waits_for_its_own_kernel_only(tmp_path, monkeypatch):
         return x + 1
 
     other = "coevo_elsewhere:kernel"
-    _jitcache._AHEAD.update({f"{__name__}:{probe_kernel.py_func.__qualname__}": free,
-                             other: free})
+    mine = f"{__name__}:{probe_kernel.py_func.__qualname__}"
+    _jitcache.expect_ahead(mine, free)
+    _jitcache.expect_ahead(other, free)
     assert probe_kernel(1) == 2
     # its compilation asked for (and took) its own entry, and left the other one
-    assert list(_jitcache._AHEAD) == [other]
+    assert not _jitcache.ahead(mine) and _jitcache.ahead(other)

@@ -22,10 +22,12 @@ from pathlib import Path
 
 from coevo._jitcache import ROOT, cache_base, kernel_digest
 from coevo.bench.splits import COMPOSITION, TRAIN_BASE, BenchCourse, read_course, train_course
+from coevo.runs.single import TrainConfig
 from coevo.world.course import Course
 
-#: Courses in the bank by default: three copies of the test split's family mix (64 each).
-BANK_SIZE = 192
+#: Courses in the bank by default: three copies of the test split's family mix (64 each);
+#: one number with a single-pool run's default ``train.bank``, which is where it is set
+BANK_SIZE = TrainConfig.bank
 
 
 def bank_plan(size: int = BANK_SIZE) -> list[tuple[str, int]]:

@@ -66,7 +66,7 @@ class TrainConfig:
 
     draw: str = "off"
     k: int = 5
-    bank: int = 192
+    bank: int = 192  # three copies of the test split's family mix (coevo.bench.bank)
     #: ``module:function`` giving the bank's cases, ``function(bank)`` -> ``[(Course,
     #: start), ...]``; the benchmark's train bank by default (it lives above this layer, so
     #: it is named, not imported: a source of your own plugs in the same way)
