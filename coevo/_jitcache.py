@@ -216,3 +216,57 @@ def uncompiled_modules() -> list[str]:
     """Those of :data:`KEY_MODULES` whose kernels this version has not cached on this machine
     (a fresh machine, an edit, an upgrade)."""
     return [m for m in KEY_MODULES if not any(cache_dir(m).glob("*.nbi"))]
+
+
+#: kernels (``module:function``) that a background process is compiling for this one, and
+#: the lock file it holds until each is in the cache (coevo.ahead)
+_AHEAD: dict[str, Path] = {}
+
+
+def expect_ahead(kernel: str, lock: Path) -> None:
+    """Say that another process compiles ``kernel`` and holds ``lock`` until it is cached."""
+    _AHEAD[kernel] = Path(lock)
+    hook_compile()
+
+
+def ahead(kernel: str) -> bool:
+    """Whether another process is said to compile ``kernel`` for this one."""
+    return kernel in _AHEAD
+
+
+def wait_ahead(kernel: str) -> None:
+    """Before ``kernel`` (``module:function``) compiles here: when a background process
+    compiles it for this one (a cold start, :mod:`coevo.ahead`), wait until it is in the
+    cache, where this process then finds it; at once otherwise (and when that process has
+    died, which releases its locks). Called by the hook :func:`hook_compile` installs."""
+    path = _AHEAD.pop(kernel, None)
+    if path is None:
+        return
+    from filelock import FileLock
+
+    try:
+        with FileLock(path):  # free once the other process is done with the kernel
+            pass
+    except OSError:
+        pass
+
+
+def hook_compile() -> None:
+    """Make every Numba compilation in this process first :func:`wait_ahead` for its
+    function (once installed; a dictionary lookup while nothing is ahead). ``Dispatcher.
+    compile`` is where a first call, or a kernel that calls another, looks in the disk cache
+    before compiling: waiting there needs no change at any call site."""
+    from numba.core.dispatcher import Dispatcher
+
+    if getattr(Dispatcher.compile, "_coevo_waits", False):
+        return
+    plain = Dispatcher.compile
+
+    def compile(self, sig):
+        if _AHEAD:
+            f = self.py_func
+            wait_ahead(f"{f.__module__}:{f.__qualname__}")
+        return plain(self, sig)
+
+    compile._coevo_waits = True
+    Dispatcher.compile = compile

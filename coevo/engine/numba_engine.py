@@ -842,6 +842,8 @@ TRIAL_ARGS = (_I32, _I32, _F64, _i, _i, _F64_2, _i, _i, _i, _GRID, _f, _f, _f, _
               _b, _F64, _SCRATCH, _i, _b, _f, _f, _f, _F64_2, _b, _f, _f, _u, _u, _u, _u)
 TRIAL_RETURNS = types.Tuple((_i, _i, _f, _f, _i, _i, _i))
 _TRIAL: list[int] = []
+#: the argument types of the kernels compiled ahead at a cold start (coevo.ahead)
+SIGNATURES = {"run_trial": TRIAL_ARGS}
 
 
 def trial_address() -> int:

@@ -1,0 +1,97 @@
+"""Compiling ahead: at a cold start, a second process compiles the kernels a run needs last
+while the run compiles those it needs first (docs/workflow.md, "The first minute").
+
+Numba compiles one kernel at a time in a process (its compiler lock), and a cold run spends
+most of its first minute compiling, on one core of two. The kernels named in :data:`AHEAD`
+have their argument types declared next to them (``SIGNATURES`` in their module, held to a
+run's by ``tests/engine/test_one_signature.py``), so another process can compile them
+without the run's data, into the shared disk cache (``coevo._jitcache``). The run waits
+for such a kernel only where it would compile it itself (``_jitcache.wait_ahead``, called
+from Numba's ``Dispatcher.compile``, before it looks in the cache): each
+lock file is held by the background process until that kernel is in the cache, and a
+process that dies releases its locks, so the run goes on and compiles it. Results cannot
+differ: the cache holds the same machine code whichever process compiled it.
+"""
+
+from __future__ import annotations
+
+import importlib
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+
+from coevo import _jitcache
+
+#: per kind of run, the kernels compiled ahead, in the order the background process takes
+#: them (the run needs the trial about a third of the way into its compiling)
+AHEAD: dict[str, tuple[str, ...]] = {
+    "evolve": ("coevo.engine.numba_engine:run_trial", "coevo.critters.compiled:births_loop"),
+    "coevolve": ("coevo.engine.numba_engine:run_trial", "coevo.critters.compiled:breed_batch",
+                 "coevo.pools.kernels:uniform_rows_at", "coevo.coevolution.records:_credit",
+                 "coevo.pools.kernels:replace_slots_at", "coevo.pools.kernels:select_pair_at",
+                 "coevo.layouts.compiled:vary_static"),
+}
+
+# The background process takes its locks before it imports the package (a second), says so,
+# and only then compiles: the run goes on from that line, never before the locks are held.
+_CHILD = """
+import sys
+from filelock import FileLock
+locks = [FileLock(p) for p in sys.argv[2::2]]
+for lock in locks:
+    lock.acquire()
+print("locked", flush=True)
+from coevo.ahead import compile_each
+sys.exit(compile_each(sys.argv[1::2], locks))
+"""
+
+
+def start(kernels: tuple[str, ...] | list[str], env: dict | None = None,
+          only_if_cold: bool = True) -> subprocess.Popen | None:
+    """Compile ``kernels`` (``module:function``, each with a declared signature) in a
+    background process, if this version is cold on this machine (or regardless, without
+    ``only_if_cold``); returns the process (None when nothing is to be done). Each kernel's
+    compilation here waits for it (``_jitcache.wait_ahead``)."""
+    kernels = [k for k in dict.fromkeys(kernels) if not _jitcache.ahead(k)]
+    if not kernels or (only_if_cold and not _jitcache.uncompiled_modules()):
+        return None
+    folder = Path(tempfile.mkdtemp(prefix="coevo-ahead-"))
+    locks = [folder / f"{i}.lock" for i in range(len(kernels))]
+    args = [a for k, lock in zip(kernels, locks, strict=True) for a in (k, str(lock))]
+    try:
+        proc = subprocess.Popen([sys.executable, "-c", _CHILD, *args], env=env,
+                                stdin=subprocess.DEVNULL, stdout=subprocess.PIPE,
+                                stderr=subprocess.DEVNULL, text=True)
+        said = proc.stdout.readline() if proc.stdout else ""
+        if proc.stdout:
+            proc.stdout.close()
+    except OSError:
+        return None  # no second process: the run compiles everything itself
+    if said.strip() != "locked":
+        proc.kill()
+        return None
+    for k, lock in zip(kernels, locks, strict=True):
+        _jitcache.expect_ahead(k, lock)
+    return proc
+
+
+def compile_kernel(kernel: str) -> None:
+    """Compile (or load from the cache) ``kernel`` for its declared signature."""
+    module, _, name = kernel.partition(":")
+    mod = importlib.import_module(module)
+    getattr(mod, name).compile(mod.SIGNATURES[name])
+
+
+def compile_each(kernels: list[str], locks: list) -> int:
+    """The background process: each kernel in turn, releasing its lock once it is cached
+    (or has failed: then the run compiles it itself). Exit status 1 if any failed."""
+    status = 0
+    for kernel, lock in zip(kernels, locks, strict=True):
+        try:
+            compile_kernel(kernel)
+        except Exception:  # noqa: BLE001 - the run compiles it itself then
+            status = 1
+        finally:
+            lock.release()
+    return status
