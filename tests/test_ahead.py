@@ -7,6 +7,8 @@ import os
 import sys
 import time
 
+import pytest
+
 from coevo import _jitcache
 from coevo.ahead import start
 
@@ -30,6 +32,7 @@ def _env(tmp_path):
             "NUMBA_CACHE_DIR": str(tmp_path / "cache")}
 
 
+@pytest.mark.slow
 def test_a_kernel_compiled_ahead_is_waited_for_then_found_in_the_cache(tmp_path):
     mod = "coevo_ahead_probe_ok"
     (tmp_path / f"{mod}.py").write_text(_KERNEL)

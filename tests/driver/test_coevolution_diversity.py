@@ -222,6 +222,7 @@ def test_state_round_trip_continues_exactly(kind):
         assert pd.DataFrame(a.elites()).equals(pd.DataFrame(b.elites()))
 
 
+@pytest.mark.slow
 def test_sigkill_then_resume_gives_the_same_tables(tmp_path):
     """A real kill of a MAP-Elites coevolution after its first checkpoint, then resume."""
     ref = cli_run(tmp_path / "ref", "map_elites", "--set", "epochs=3")

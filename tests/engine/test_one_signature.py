@@ -8,6 +8,8 @@ import json
 import subprocess
 import sys
 
+import pytest
+
 _PROBE = r"""
 import json, sys, tempfile
 from coevo.cli import main
@@ -44,6 +46,7 @@ json.dump({"many": many, "trial": len(ne.run_trial.overloads),
 """
 
 
+@pytest.mark.slow
 def test_a_run_compiles_each_kernel_once_and_the_trial_once():
     done = subprocess.run([sys.executable, "-c", _PROBE], capture_output=True, text=True,
                           check=True)
