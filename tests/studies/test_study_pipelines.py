@@ -19,8 +19,10 @@ from coevo.studies.study import load_study
 
 ROOT = Path(__file__).resolve().parents[2]
 STUDIES = sorted((ROOT / "experiments" / "studies").glob("*.toml"))
-#: Overrides that make any run of either kind tiny.
-TINY = {"evolve": ["pool_size=12", "individuals=24", "summary_every=12"],
+#: Overrides that make any run of either kind tiny; a train bank of two courses, as
+#: ``coevo warmup`` draws (the generalists' arms would otherwise make the 192 of the full
+#: bank, minutes on a fresh machine or after a change to the bank's courses).
+TINY = {"evolve": ["pool_size=12", "individuals=24", "summary_every=12", "train.bank=2"],
         "coevolve": ["critters.pool_size=12", "layouts.pool_size=4", "epochs=1",
                      "critters.batch_size=4", "layouts.batch_size=2"]}
 
