@@ -56,6 +56,10 @@ from coevo.bench.studies import study_runs
 REFERENCES = ("wall-follower", "circler-0.05", "straight")
 #: The arms every other arm is tested against.
 BASELINES = ("randomised", "fixed")
+#: Does a diverse pool make better generalists? Each diversity arm against the same arm
+#: without it (its own Holm family: ``diversity.*``).
+DIVERSITY = (("novelty", "randomised"), ("map-elites", "randomised"),
+             ("coevolution-novelty", "coevolution"), ("coevolution-map-elites", "coevolution"))
 
 
 def measure(folders: list[Path], split: str
@@ -212,6 +216,13 @@ def tests(runs: pd.DataFrame) -> pd.DataFrame:
     return compare(runs, "generalisation", "arm", pairs=pairs)
 
 
+def diversity_tests(runs: pd.DataFrame) -> pd.DataFrame:
+    """:data:`DIVERSITY`'s pairs present in ``runs``, Holm-corrected among themselves."""
+    arms = set(runs["arm"])
+    pairs = [(a, b) for a, b in DIVERSITY if a in arms and b in arms]
+    return compare(runs, "generalisation", "arm", pairs=pairs) if pairs else pd.DataFrame()
+
+
 def deaths_table(trials: pd.DataFrame) -> pd.DataFrame:
     """Per arm and family: the share of the champions' test trials that end each way, and
     their median steps (where and how the champions die)."""
@@ -314,8 +325,11 @@ def main() -> None:
         ref = summ[summ["arm"].str.startswith("(")]
         refs = pd.DataFrame({"critter": ref["arm"].str.strip("()"),
                              "generalisation": ref["median"]})
-        figures(pd.read_csv(out / "headline.csv"), refs,
-                pd.read_csv(out / "validation_curves.csv"), a.split, out)
+        head = pd.read_csv(out / "headline.csv")
+        figures(head, refs, pd.read_csv(out / "validation_curves.csv"), a.split, out)
+        d = diversity_tests(head)
+        if len(d):
+            write_tables(d, out / "diversity")
         return
     runs, curves, trials = measure([Path(d) for d in a.study_dir], a.split)
     paths = []
@@ -336,6 +350,9 @@ def main() -> None:
     t = tests(runs)
     if len(t):
         write_tables(t, out / "tests")
+    d = diversity_tests(runs)
+    if len(d):
+        write_tables(d, out / "diversity")
     write_tables(cost_table(runs), out / "cost")
     rt = race_table(runs)
     if len(rt):

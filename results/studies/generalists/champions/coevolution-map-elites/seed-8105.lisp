@@ -1,0 +1,2 @@
+; coevolution-map-elites seed 8105: champion chosen on validation (checkpoint 36)
+(iflte (- (look-for-obstacle (abs 0.01)) (+ (+ 0.1 0.1) (* (+ 0.1 0.1) (look-for-obstacle (* (- 2 2) 0.5))))) 0 (look-for-obstacle (look-for-obstacle 2)) (abs (turn (- (look-for-obstacle (- (abs 0.01) (+ 0.1 0.1))) (look-for-obstacle (* (* (+ (+ (+ (+ (* (+ (+ (+ 0.1 0.1) 0.1) (* 0 0.01)) 0.5) (* 0 (look-for-obstacle 0.01))) 0.1) (* 0 0.01)) (abs 0.01)) 0.5) (% 0.01 0)))))))

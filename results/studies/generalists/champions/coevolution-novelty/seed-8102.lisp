@@ -1,0 +1,2 @@
+; coevolution-novelty seed 8102: champion chosen on validation (checkpoint 39)
+(look-for-obstacle (turn (iflte (- (look-for-obstacle (* 0.5 0.1)) (- (% 0 2) (look-for-obstacle 2))) (* (iflte 0.01 0 0 0.1) (% 2 (look-for-obstacle 0.01))) (* (look-for-obstacle 0.01) (% (* (turn (* (look-for-obstacle 0.01) (- 0 2))) (+ (- 0.01 0) (abs (turn (* (look-for-obstacle 0.01) 0.01))))) (turn (iflte 0 2 (- 0 0) (+ (abs 0.5) 0.1))))) (* (% (look-for-obstacle 0) (look-for-obstacle (* (iflte (* 0 (- 0 2)) 2 0 0.1) (turn (* 0.01 0.01))))) (% 0.01 0)))))

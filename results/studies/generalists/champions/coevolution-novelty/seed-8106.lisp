@@ -1,0 +1,2 @@
+; coevolution-novelty seed 8106: champion chosen on validation (checkpoint 33)
+(iflte (iflte (look-for-obstacle 0.1) 0.5 (- 0.5 0) (* 0.01 (+ (% 0 0.5) (look-for-obstacle 0.01)))) (+ (abs 0) (look-for-obstacle 0.01)) (iflte (look-for-obstacle 2) (turn (- (turn (turn (- 0 0.01))) (look-for-obstacle 2))) 0 (look-for-obstacle 0.1)) (iflte (iflte (look-for-obstacle (* 0 2)) 0.5 (% (iflte 0.1 0 0.01 0.1) (+ 0.1 0.1)) (* 0.01 0.01)) (look-for-obstacle 2) (* 0 0.01) (turn (% 0.01 2))))

@@ -1,0 +1,2 @@
+; coevolution-novelty seed 8112: champion chosen on validation (checkpoint 34)
+(- (turn (look-for-obstacle (+ (look-for-obstacle 2) (turn (* (abs 0.01) 0.01))))) (* (turn (* (turn (- (% (look-for-obstacle 0.1) (- (% (* 0.01 0) (- (look-for-obstacle (% 0.1 0.01)) (iflte (look-for-obstacle (+ 0.01 0.01)) 0.1 (look-for-obstacle 0.01) (+ 0.5 0.01)))) (* 2 2))) (look-for-obstacle (turn 0.01)))) (+ (look-for-obstacle (+ 0.01 0.01)) 0))) (iflte (abs (% 0.01 2)) (look-for-obstacle (turn 0.01)) 2 0.01)))

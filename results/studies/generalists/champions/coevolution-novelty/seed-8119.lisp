@@ -1,0 +1,2 @@
+; coevolution-novelty seed 8119: champion chosen on validation (checkpoint 38)
+(turn (* (turn (* (iflte (* 0.1 2) (look-for-obstacle 0) (look-for-obstacle 0) (+ (look-for-obstacle (* (abs (turn (look-for-obstacle (- 2 0.1)))) (+ 0.01 0.5))) (look-for-obstacle 0.1))) (- (* (iflte 0.1 (+ (* (iflte 0 0 (% 2 0) 0) (look-for-obstacle 0)) (* 0 0)) (abs 0) 0) (abs 0)) (iflte 0.01 0 2 0.1)))) (- (* (+ 0.01 0.01) (look-for-obstacle 0)) (iflte 0.01 0 2 0.1))))
