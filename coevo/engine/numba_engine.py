@@ -963,15 +963,19 @@ def run_tasks(args: tuple, workers: int = 1, end: np.ndarray = NO_END) -> None:
         run_range(trial_address(), 0, 1, _NO_DEAL, *head, outs, end, dyn)
         return
     deal = np.zeros(2 * _PAD + 1, np.int64)  # the counter alone on its cache line
-    if not _POOL or _POOL[0]._max_workers < workers:
+    if not _POOL or _POOL[0]._max_workers < workers - 1:
         if _POOL:
             _POOL.pop().shutdown(wait=False)
-        _POOL.append(ThreadPoolExecutor(workers, thread_name_prefix="coevo-trials"))
+        _POOL.append(ThreadPoolExecutor(workers - 1, thread_name_prefix="coevo-trials"))
     trial = trial_address()
+    # the calling thread is worker 0: one hand-off fewer per batch
     jobs = [_POOL[0].submit(run_range, trial, w, workers, deal, *head, outs, end, dyn)
-            for w in range(workers)]
-    for job in jobs:
-        job.result()  # re-raises a worker's error here
+            for w in range(1, workers)]
+    try:
+        run_range(trial, 0, workers, deal, *head, outs, end, dyn)
+    finally:
+        for job in jobs:
+            job.result()  # re-raises a worker's error here
 
 
 _NO_DEAL = np.zeros(0, np.int64)
