@@ -25,8 +25,9 @@ TINY: dict[str, list[str]] = {
     "evolve": ["pool_size=12", "individuals=24", "summary_every=12", "train.bank=2"],
 }
 
-#: a measured estimate for the line said before a cold start (benchmarks/startup.py)
-COLD_SECONDS = 60
+#: a measured estimate for the line said before a cold start (benchmarks/startup.py: 26-45 s
+#: on this 2-core machine, the tiny runs of both kinds, 2026-12-20)
+COLD_SECONDS = 40
 
 
 @dataclass(frozen=True)
