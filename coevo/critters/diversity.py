@@ -102,6 +102,27 @@ class MapElitesConfig:
                              f"{self.parents!r}")
 
 
+def offer(cfg: NoveltyConfig, rng: np.random.Generator, archive: np.ndarray,
+          archive_ids: list[int], desc: np.ndarray, nov: np.ndarray, ids: np.ndarray
+          ) -> np.ndarray:
+    """The novelty archive's insertion rule for newborns ``ids`` (descriptors ``desc``,
+    novelty ``nov``): ``random`` takes each with probability ``archive_rate`` (one draw of
+    ``rng`` each, taken or not, so the stream does not depend on the outcomes),
+    ``threshold`` those more novel than ``threshold``; at most ``archive_max`` in all.
+    Returns the archive with the taken rows appended, their ids appended to
+    ``archive_ids``."""
+    if cfg.archive == "random":
+        take = rng.random(len(ids)) < cfg.archive_rate
+    else:
+        take = nov > cfg.threshold
+    room = max(cfg.archive_max - len(archive_ids), 0)
+    pick = np.flatnonzero(take)[:room]
+    if not pick.size:
+        return archive
+    archive_ids += [int(i) for i in ids[pick]]
+    return np.concatenate([archive, desc[pick]])
+
+
 def novelty(points: np.ndarray, reference: np.ndarray, k: int, exclude_self: bool = False
             ) -> np.ndarray:
     """The mean Euclidean distance from each of ``points`` ``(n, D)`` to its ``k`` nearest
@@ -201,18 +222,9 @@ class NoveltyGP(_Described):
         self.since_refresh = 0
 
     def _offer(self, desc: np.ndarray, nov: np.ndarray, ids: np.ndarray) -> None:
-        """The archive's insertion rule, newborn by newborn (a draw each with ``random``,
-        taken or not, so the stream does not depend on the outcomes)."""
-        c = self.ncfg
-        if c.archive == "random":
-            take = self.rng_pool.random(len(ids)) < c.archive_rate
-        else:
-            take = nov > c.threshold
-        room = max(c.archive_max - len(self.archive_ids), 0)
-        pick = np.flatnonzero(take)[:room]
-        if pick.size:
-            self.archive = np.concatenate([self.archive, desc[pick]])
-            self.archive_ids += [int(i) for i in ids[pick]]
+        """The archive's insertion rule (:func:`offer`), on the pool's own stream."""
+        self.archive = offer(self.ncfg, self.rng_pool, self.archive, self.archive_ids, desc,
+                             nov, ids)
 
     def _initial(self) -> Births:
         b = super()._initial()

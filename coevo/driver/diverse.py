@@ -23,7 +23,7 @@ from typing import ClassVar
 import numpy as np
 
 from coevo.coevolution.records import MEAN, mean_rows
-from coevo.critters.diversity import novelty
+from coevo.critters.diversity import novelty, offer
 from coevo.critters.gp import Births, SteadyStateGP
 from coevo.critters.species import breed_unique
 from coevo.driver.fixed import FixedCases, GPPool, SinglePool
@@ -129,18 +129,10 @@ class NoveltyPool(EncounterPool):
         return self._value(self.pool.fitness, self.novelty)
 
     def _offer(self, desc: np.ndarray, nov: np.ndarray, ids: np.ndarray) -> None:
-        """The archive's rule, newborn by newborn (``random``: one draw of the pool's own
-        stream each, taken or not): :meth:`NoveltyGP._offer`'s."""
-        c = self.ncfg
-        if c.archive == "random":
-            take = self.archive_rng.random(len(ids)) < c.archive_rate
-        else:
-            take = nov > c.threshold
-        room = max(c.archive_max - len(self.archive_ids), 0)
-        pick = np.flatnonzero(take)[:room]
-        if pick.size:
-            self.archive = np.concatenate([self.archive, desc[pick]])
-            self.archive_ids += [int(i) for i in ids[pick]]
+        """The archive's insertion rule (:func:`~coevo.critters.diversity.offer`), on the
+        pool's own archive stream."""
+        self.archive = offer(self.ncfg, self.archive_rng, self.archive, self.archive_ids,
+                             desc, nov, ids)
 
     def add_initial(self, genomes, idents, records, fitness, descriptors, rejections) -> None:
         super().add_initial(genomes, idents, records, fitness, descriptors, rejections)
