@@ -183,6 +183,23 @@ def _cols(*spec: tuple[str, str, str]) -> tuple[Column, ...]:
     return tuple(Column(*s) for s in spec)
 
 
+#: an elite's cell in a MAP-Elites archive (both kinds' ``archive`` tables)
+_ELITE_CELL = (("cell", "int64", "the archive's cell index (pyribs' integer index)"),
+               ("index_0", "int64", "the cell's index along the first measure"),
+               ("index_1", "int64", "the cell's index along the second measure"),
+               ("measure_0", "float64", "the elite's first measure (map_elites.measures[0])"),
+               ("measure_1", "float64",
+                "the elite's second measure (map_elites.measures[1])"))
+#: a diversity pool's archive at one moment (both kinds' ``archive_history`` tables)
+_ARCHIVE_STATE = (("members", "int64", "archive members: elites (MAP-Elites) or archived "
+                   "descriptors (novelty)"),
+                  ("coverage", "float64", "share of the archive's cells filled (NaN for "
+                   "novelty)"),
+                  ("qd_score", "float64", "sum of the elites' fitness (NaN for novelty)"),
+                  ("best_fitness", "float64", "the best fitness in the pool (the elites)"),
+                  ("mean_fitness", "float64", "the pool's mean fitness"),
+                  ("mean_novelty", "float64", "the pool's mean novelty (NaN for MAP-Elites)"))
+
 _GENOME_STATS = (("mean_size", "float64", "mean genome size: program nodes (critters), "
                   "segments (layouts)"),
                  ("mean_material", "float64", "mean total segment length (layouts; NaN for "
@@ -216,24 +233,14 @@ TABLES: dict[tuple[str, str], Table] = {(t.kind, t.name): t for t in (
         ("best_case{k}_score", "float64", "the best's score on fitness case k"))),
     Table("evolve", "archive", "one elite of a MAP-Elites run's archive (pool = "
           "\"map_elites\"), at the last checkpoint", _cols(
-        ("cell", "int64", "the archive's cell index (pyribs' integer index)"),
-        ("index_0", "int64", "the cell's index along the first measure"),
-        ("index_1", "int64", "the cell's index along the second measure"),
-        ("measure_0", "float64", "the elite's first measure (map_elites.measures[0])"),
-        ("measure_1", "float64", "the elite's second measure (map_elites.measures[1])"),
+        *_ELITE_CELL,
         ("fitness", "float64", "the elite's fitness"),
         ("id", "int64", "the elite's individual id (the births table's)"),
         ("program", "str", "the elite's program, Lisp text"))),
     Table("evolve", "archive_history", "a novelty or MAP-Elites run's archive every "
           "summary_every individuals", _cols(
         ("individuals", "int64", "individuals evaluated so far"),
-        ("members", "int64", "archive members: elites (MAP-Elites) or archived "
-         "descriptors (novelty)"),
-        ("coverage", "float64", "share of the archive's cells filled (NaN for novelty)"),
-        ("qd_score", "float64", "sum of the elites' fitness (NaN for novelty)"),
-        ("best_fitness", "float64", "the best fitness in the pool (the elites)"),
-        ("mean_fitness", "float64", "the pool's mean fitness"),
-        ("mean_novelty", "float64", "the pool's mean novelty (NaN for MAP-Elites)"))),
+        *_ARCHIVE_STATE)),
     Table("coevolve", "births", "one newborn of either pool (epoch 0: the initial pools)",
           _cols(
         ("pool", "str", "critter or layout"),
@@ -283,11 +290,7 @@ TABLES: dict[tuple[str, str], Table] = {(t.kind, t.name): t for t in (
           "(critters.pool = \"map_elites\"), at the last epoch written", _cols(
         ("pool", "str", "the critter pool"),
         ("epoch", "int64", "the epoch at whose end the archive was taken"),
-        ("cell", "int64", "the archive's cell index (pyribs' integer index)"),
-        ("index_0", "int64", "the cell's index along the first measure"),
-        ("index_1", "int64", "the cell's index along the second measure"),
-        ("measure_0", "float64", "the elite's first measure (map_elites.measures[0])"),
-        ("measure_1", "float64", "the elite's second measure (map_elites.measures[1])"),
+        *_ELITE_CELL,
         ("fitness", "float64", "the elite's fitness (the aggregate of its record then)"),
         ("id", "int64", "the elite's individual id (the births table's)"),
         ("program", "str", "the elite's program, Lisp text"))),
@@ -296,13 +299,7 @@ TABLES: dict[tuple[str, str], Table] = {(t.kind, t.name): t for t in (
         ("pool", "str", "the critter pool"),
         ("epoch", "int64", "epoch (0: the initial pools)"),
         ("individuals", "int64", "the pool's births so far, initial pool included"),
-        ("members", "int64", "archive members: elites (MAP-Elites) or archived "
-         "descriptors (novelty)"),
-        ("coverage", "float64", "share of the archive's cells filled (NaN for novelty)"),
-        ("qd_score", "float64", "sum of the elites' fitness (NaN for novelty)"),
-        ("best_fitness", "float64", "the best fitness in the pool (the elites)"),
-        ("mean_fitness", "float64", "the pool's mean fitness"),
-        ("mean_novelty", "float64", "the pool's mean novelty (NaN for MAP-Elites)"))),
+        *_ARCHIVE_STATE)),
 )}
 
 
