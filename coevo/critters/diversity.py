@@ -123,6 +123,15 @@ def offer(cfg: NoveltyConfig, rng: np.random.Generator, archive: np.ndarray,
     return np.concatenate([archive, desc[pick]])
 
 
+def novelty_history(births: int, members: int, fitness: np.ndarray, nov: np.ndarray) -> dict:
+    """A novelty pool's row of the ``archive_history`` table: births so far, archived
+    descriptors, and the pool's best and mean fitness and mean novelty."""
+    f = np.asarray(fitness, dtype=np.float64)
+    return {"individuals": births, "members": members, "coverage": float("nan"),
+            "qd_score": float("nan"), "best_fitness": float(f.max()),
+            "mean_fitness": float(f.mean()), "mean_novelty": float(np.mean(nov))}
+
+
 def novelty(points: np.ndarray, reference: np.ndarray, k: int, exclude_self: bool = False
             ) -> np.ndarray:
     """The mean Euclidean distance from each of ``points`` ``(n, D)`` to its ``k`` nearest
@@ -266,11 +275,8 @@ class NoveltyGP(_Described):
 
     def history_row(self) -> dict:
         """The archive and the pool now (a row of the ``archive_history`` table)."""
-        f = self.pool.fitness
-        return {"individuals": self.born, "members": len(self.archive_ids),
-                "coverage": float("nan"), "qd_score": float("nan"),
-                "best_fitness": float(f.max()), "mean_fitness": float(f.mean()),
-                "mean_novelty": float(self.novelty.mean())}
+        return novelty_history(self.born, len(self.archive_ids), self.pool.fitness,
+                               self.novelty)
 
     # -- state -------------------------------------------------------------------------
     def snapshot(self) -> GPSnapshot:

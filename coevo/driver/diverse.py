@@ -23,7 +23,7 @@ from typing import ClassVar
 import numpy as np
 
 from coevo.coevolution.records import MEAN, mean_rows
-from coevo.critters.diversity import novelty, offer
+from coevo.critters.diversity import novelty, novelty_history, offer
 from coevo.critters.gp import Births, SteadyStateGP
 from coevo.critters.species import breed_unique
 from coevo.driver.fixed import FixedCases, GPPool, SinglePool
@@ -175,11 +175,8 @@ class NoveltyPool(EncounterPool):
 
     def history_row(self) -> dict:
         """The archive and the pool now (a row of the ``archive_history`` table)."""
-        f = self.pool.fitness
-        return {"individuals": self.births, "members": len(self.archive_ids),
-                "coverage": float("nan"), "qd_score": float("nan"),
-                "best_fitness": float(f.max()), "mean_fitness": float(f.mean()),
-                "mean_novelty": float(self.novelty.mean())}
+        return novelty_history(self.births, len(self.archive_ids), self.pool.fitness,
+                               self.novelty)
 
     def state(self) -> PoolState:
         st = super().state()
