@@ -570,7 +570,10 @@ def test_ctrl_c_during_a_sweep_names_the_complete_runs_and_counts_attempts(
     import coevo.studies.sweep as sweep
 
     address, _ = scheduler
-    study = write_study(tmp_path, "stopped", {"aggregate": ["mean"]}, seeds=[1, 2, 3])
+    # runs of several epochs: a run of one epoch ended within one of the driver's polls
+    # (every 0.1 s), so that it never saw two done and the third running
+    study = write_study(tmp_path, "stopped", {"aggregate": ["mean"]}, seeds=[1, 2, 3],
+                        extra_set={"epochs": 8})
     out = tmp_path / "study"
     real = sweep.run_sweep
 
