@@ -47,6 +47,9 @@ RUNS: dict[str, list[str]] = {
                     "--set", "summary_every=200", "--set", "train.bank=12"],
     "gen-map-elites": ["gen-map-elites", "--set", "pool_size=200", "--set", "individuals=800",
                        "--set", "summary_every=200", "--set", "train.bank=12"],
+    # the coevolution's diversity critter pools (trees that have them)
+    "hp-novelty": ["hosts-parasites-novelty", "--set", "epochs=3"],
+    "hp-map-elites": ["hosts-parasites-map-elites", "--set", "epochs=3"],
 }
 
 

@@ -123,6 +123,31 @@ def offer(cfg: NoveltyConfig, rng: np.random.Generator, archive: np.ndarray,
     return np.concatenate([archive, desc[pick]])
 
 
+def offer_elites(archive, slot_of_cell: dict[int, int], pool_ids, ids: np.ndarray,
+                 fit: np.ndarray, meas: np.ndarray) -> list[tuple[int, int, int]]:
+    """Add newborns ``ids`` (fitness ``fit``, measures ``meas``) to a pyribs ``archive``
+    whose cells ``slot_of_cell`` maps to the pool's slots (``pool_ids`` the pool's ids);
+    returns, cell by cell of those the batch touched, ``(cell, k, displaced)`` for each
+    newborn ``k`` that holds its cell now (``displaced``: the elite's id it replaced, -1
+    for a new cell). What the pool then does with them is the caller's."""
+    cells = np.asarray(archive.index_of(meas), dtype=np.int64)
+    touched = np.unique(cells).tolist()
+    before = {c: int(pool_ids[slot_of_cell[c]]) for c in touched if c in slot_of_cell}
+    archive.add(solution=ids.astype(np.float64).reshape(-1, 1), objective=fit,
+                measures=meas)
+    held = archive.data(["index", "solution"])
+    now = dict(zip(np.asarray(held["index"]).tolist(),
+                   np.asarray(held["solution"])[:, 0].astype(np.int64).tolist(), strict=True))
+    where = {int(i): k for k, i in enumerate(ids.tolist())}
+    out = []
+    for c in touched:
+        ident = now[c]
+        if before.get(c) == ident or ident not in where:
+            continue
+        out.append((c, where[ident], before.get(c, -1)))
+    return out
+
+
 def novelty_history(births: int, members: int, fitness: np.ndarray, nov: np.ndarray) -> dict:
     """A novelty pool's row of the ``archive_history`` table: births so far, archived
     descriptors, and the pool's best and mean fitness and mean novelty."""
@@ -190,9 +215,7 @@ class _Described(SteadyStateGP):
             raise RuntimeError("the run is complete")
         if self.born == 0:
             return self._initial()
-        n = min(self.cfg.batch_size, self.cfg.individuals - self.born)
-        if limit is not None:
-            n = max(1, min(n, limit))
+        n = self.batch(limit)
         kids, parents = self.ask(n)
         res, case_score, fit = self._evaluate(kids, self.born)
         return self.tell(kids, parents, res, case_score, fit, self.last_descriptors)
@@ -332,28 +355,15 @@ class MapElitesGP(_Described):
         cell the batch touched, the occupant pyribs holds now. Returns ``(inserted,
         replaced)`` per newborn (the elite it displaced, -1 for a new cell)."""
         n = len(ids)
-        cells = np.asarray(self.archive.index_of(meas), dtype=np.int64)
-        before = {int(c): int(self.pool.ids[self.slot_of_cell[int(c)]])
-                  for c in np.unique(cells) if int(c) in self.slot_of_cell}
-        self.archive.add(solution=ids.astype(np.float64).reshape(-1, 1), objective=fit,
-                         measures=meas)
-        touched = np.unique(cells)
-        held = self.archive.data(["index", "solution"])
-        now = dict(zip(np.asarray(held["index"]).tolist(),
-                       np.asarray(held["solution"])[:, 0].astype(np.int64).tolist(),
-                       strict=True))
         inserted = np.zeros(n, dtype=bool)
         replaced = np.full(n, -1, dtype=np.int64)
-        where = {int(i): k for k, i in enumerate(ids.tolist())}
-        for c in touched.tolist():
-            ident = now[c]
-            if before.get(c) == ident or ident not in where:
-                continue
-            k = where[ident]
+        for c, k, displaced in offer_elites(self.archive, self.slot_of_cell, self.pool.ids,
+                                            ids, fit, meas):
+            ident = int(ids[k])
             inserted[k] = True
             if c in self.slot_of_cell:
                 slot = self.slot_of_cell[c]
-                replaced[k] = before[c]
+                replaced[k] = displaced
                 self.pool.replace(slot, kids[k], ident, float(fit[k]))
                 self.case_score[slot] = case_score[k]
                 self.measures[slot] = meas[k]

@@ -298,6 +298,12 @@ class SteadyStateGP:
         (the evaluator of the single-pool driver: ``coevo.driver.fixed``)."""
         return self._evaluate(programs, first_id)
 
+    def batch(self, limit: int | None = None) -> int:
+        """How many the next batch breeds: ``batch_size``, fewer at the run's end, or
+        ``limit`` when smaller (a caller's log then lands on round numbers), at least 1."""
+        n = min(self.cfg.batch_size, self.cfg.individuals - self.born)
+        return n if limit is None else max(1, min(n, limit))
+
     def step(self, limit: int | None = None) -> Births:
         """Evaluate the initial pool (first call) or breed, evaluate and insert one batch of
         ``batch_size`` (or fewer: ``limit``, so that a caller's log lands on round numbers)."""
@@ -305,9 +311,7 @@ class SteadyStateGP:
             raise RuntimeError("the run is complete")
         if self.born == 0:
             return self._initial()
-        n = min(self.cfg.batch_size, self.cfg.individuals - self.born)
-        if limit is not None:
-            n = max(1, min(n, limit))
+        n = self.batch(limit)
         kids, parents, _ = self.species.breed(self.rng_breed, self.pool, n)
         res, case_score, fit = self._evaluate(kids, self.born)
         ids = np.arange(self.born, self.born + n)

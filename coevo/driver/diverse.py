@@ -23,7 +23,7 @@ from typing import ClassVar
 import numpy as np
 
 from coevo.coevolution.records import MEAN, mean_rows
-from coevo.critters.diversity import novelty, novelty_history, offer
+from coevo.critters.diversity import novelty, novelty_history, offer, offer_elites
 from coevo.critters.gp import Births, SteadyStateGP
 from coevo.critters.species import breed_unique
 from coevo.driver.fixed import FixedCases, GPPool, SinglePool
@@ -240,27 +240,15 @@ class MapElitesPool(EncounterPool):
         newborn displaced (-1: a new cell, or refused)."""
         self.sync()
         n = len(ids)
-        cells = np.asarray(self.archive.index_of(meas), dtype=np.int64)
-        before = {c: int(self.pool.ids[self.slot_of_cell[c]])
-                  for c in np.unique(cells).tolist() if c in self.slot_of_cell}
-        self.archive.add(solution=ids.astype(np.float64).reshape(-1, 1), objective=fits,
-                         measures=meas)
-        held = self.archive.data(["index", "solution"])
-        now = dict(zip(np.asarray(held["index"]).tolist(),
-                       np.asarray(held["solution"])[:, 0].astype(np.int64).tolist(),
-                       strict=True))
         inserted = np.zeros(n, dtype=bool)
         replaced = [-1] * n
-        where = {int(i): k for k, i in enumerate(ids.tolist())}
-        for c in np.unique(cells).tolist():
-            ident = now[c]
-            if before.get(c) == ident or ident not in where:
-                continue
-            k = where[ident]
+        for c, k, displaced in offer_elites(self.archive, self.slot_of_cell, self.pool.ids,
+                                            ids, fits, meas):
+            ident = int(ids[k])
             inserted[k] = True
             if c in self.slot_of_cell:
                 slot = self.slot_of_cell[c]
-                replaced[k] = before[c]
+                replaced[k] = displaced
                 self.replace(slot, genomes[k], ident, records[k], float(fits[k]))
                 self.measures[slot] = meas[k]
             else:

@@ -48,10 +48,8 @@ class GPPool:
         self._aggregate = AGGREGATORS[gp.cfg.aggregate]
 
     def batch_size(self, limit: int | None) -> int:
-        """Births of the next batch: ``batch_size``, or fewer (``limit``, the rest)."""
-        gp = self.gp
-        n = min(gp.cfg.batch_size, gp.cfg.individuals - gp.born)
-        return n if limit is None else max(1, min(n, limit))
+        """Births of the next batch: the GP's own rule (:meth:`SteadyStateGP.batch`)."""
+        return self.gp.batch(limit)
 
     def ask(self, n: int) -> Asked:
         gp = self.gp
