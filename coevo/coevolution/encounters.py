@@ -3,21 +3,10 @@ scored once, here, for both sides."""
 
 from __future__ import annotations
 
-import numba as nb
 import numpy as np
 
 from coevo.engine import numba_engine as ne
-from coevo.engine.batch import (
-    SERIAL_BELOW,
-    BatchResult,
-    check_noise,
-    check_seed,
-    coverage_origin,
-    pack_dyn,
-    pack_programs,
-    pack_segments,
-    run_tasks,
-)
+from coevo.engine.batch import BatchResult, check_noise, check_seed, coverage_origin, run_tasks
 from coevo.engine.described import descriptors
 from coevo.engine.scores import SCORES, score_of, score_pairs
 from coevo.engine.trial import CAUSES
@@ -41,43 +30,6 @@ def layout_score(critter_score, virulence: float):
     if virulence >= 1.0:
         return x
     return 2.0 * x / virulence - (x * x) / (virulence * virulence)
-
-
-_EMPTY_GRID: list = []
-
-
-def run_tasks_described(progs, seg_list, mot_list, t_prog, t_course, t_pose, t_origin,
-                        t_key, steps: int, cell: float, grid_from: int, reuse: bool,
-                        sig_s: float, sig_m: float, seed) -> tuple[tuple, np.ndarray]:
-    """:func:`~coevo.engine.batch.run_tasks` (default threads, the programs' fast code)
-    with each task's end pose ``(n, 3)`` recorded too (the task runner's ``end``, as
-    :class:`~coevo.engine.described.DescribedCases` runs it): the same output arrays, bit
-    for bit (tested)."""
-    n_tasks = len(t_prog)
-    outs = (np.zeros(n_tasks, np.int64), np.zeros(n_tasks, np.int8),
-            np.zeros(n_tasks, np.float64), np.zeros(n_tasks, np.float64),
-            np.zeros(n_tasks, np.int64), np.zeros(n_tasks, np.int64),
-            np.zeros(n_tasks, np.int64))
-    end = np.zeros((n_tasks, 3), np.float64)
-    if not n_tasks:
-        return outs, end
-    cop, cia, cfa, code_off, max_code = pack_programs(progs)
-    segs, seg_off = pack_segments(seg_list)
-    max_segs = int(np.diff(seg_off).max())
-    if max_segs >= grid_from:
-        grid = ne.build_broadphase(segs, seg_off)
-    else:  # what run_tasks passes then: the broad phase of no course (never read)
-        if not _EMPTY_GRID:
-            _EMPTY_GRID.append(ne.build_broadphase(np.zeros((0, 4), np.float64),
-                                                   np.zeros(1, np.int64)))
-        grid = _EMPTY_GRID[0]
-    dyn = pack_dyn(seg_list, mot_list, t_key, sig_s, sig_m, seed)
-    args = (cop, cia, cfa, code_off, segs, seg_off, grid, np.ascontiguousarray(t_prog),
-            np.ascontiguousarray(t_course), np.ascontiguousarray(t_pose),
-            np.ascontiguousarray(t_origin), steps, max_code, max_segs, grid_from, reuse, cell,
-            outs, dyn)
-    ne.run_tasks(args, 1 if n_tasks < SERIAL_BELOW else nb.get_num_threads(), end)
-    return outs, end
 
 
 class Encounters:
@@ -139,8 +91,8 @@ class Encounters:
 
         Every layout of ``members[1]`` is one packed course (what ``simulate_batch`` would
         pack for the pairs' cases; the trials are those of ``simulate_batch``, bit for bit,
-        through the same task runners). With ``describe`` the trials run through the
-        described task runners (the same trials, bit for bit) and :attr:`descriptors` holds
+        through the same task runners). With ``describe`` the task runner also records
+        each trial's end pose (the same trials, bit for bit) and :attr:`descriptors` holds
         each pair's behaviour descriptor (what a novelty or MAP-Elites critter pool reads:
         docs/diversity.md)."""
         programs: list[tuple[int, Program]] = members[0]
@@ -176,7 +128,8 @@ class Encounters:
                 check_seed(self.seed))
         self.descriptors = None
         if describe:
-            outs, end = run_tasks_described(*task)
+            end = np.zeros((len(ci), 3), np.float64)  # each trial's end pose
+            outs = run_tasks(*task, None, end=end)
             self.descriptors = descriptors(outs[0], outs[6], outs[2], outs[3], outs[4],
                                            outs[5], pose, end, self.step_limit, self.cell)
         else:

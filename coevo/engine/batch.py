@@ -344,11 +344,12 @@ def run_tasks(progs: Sequence[Program], seg_list: Sequence[np.ndarray],
               t_pose: np.ndarray, t_origin: np.ndarray, t_key: np.ndarray | None, steps: int,
               cell: float, grid_from: int, reuse: bool, sig_s: float, sig_m: float,
               seed: np.uint64, threads: int | None,
-              plain: bool = False) -> tuple[np.ndarray, ...]:
+              plain: bool = False, end: np.ndarray | None = None) -> tuple[np.ndarray, ...]:
     """The compiled task runners on checked inputs (what :func:`simulate_batch` does after
     its checks): task ``i`` runs ``progs[t_prog[i]]`` on course ``seg_list[t_course[i]]``
     (moving by ``mot_list``) from ``t_pose[i]``, coverage from ``t_origin[i]``, keyed by
-    ``t_key[i]`` when noisy; ``plain``: the programs' plain bytecode (:func:`pack_programs`).
+    ``t_key[i]`` when noisy; ``plain``: the programs' plain bytecode (:func:`pack_programs`);
+    ``end``, ``(n_tasks, 3)``: receives each task's end pose (the trial records its trail).
     Returns the output arrays ``(steps, cause, sum_abs_turn,
     sum_turn, left, right, cells)``."""
     n_tasks = len(t_prog)
@@ -373,7 +374,7 @@ def run_tasks(progs: Sequence[Program], seg_list: Sequence[np.ndarray],
         else int(threads)
     if workers < 1:
         raise ValueError(f"threads must be at least 1, got {threads}")
-    ne.run_tasks(args, workers)
+    ne.run_tasks(args, workers, ne.NO_END if end is None else end)
     return outs
 
 
