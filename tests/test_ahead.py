@@ -55,10 +55,14 @@ def test_a_failed_background_compile_releases_the_run(tmp_path):
     _jitcache.wait_ahead("coevo_no_such_module:kernel")  # waited once: now at once
 
 
-def test_nothing_starts_when_warm_or_already_ahead(monkeypatch):
+def test_nothing_starts_when_warm_or_already_ahead(monkeypatch, tmp_path):
     monkeypatch.setattr(_jitcache, "uncompiled_modules", lambda: [])
     assert start(["coevo.engine.numba_engine:run_trial"]) is None
     assert start([]) is None
+    # a kernel another process already compiles for this one is not started again
+    monkeypatch.setattr(_jitcache, "_AHEAD", {})
+    _jitcache.expect_ahead("coevo_elsewhere:kernel", tmp_path / "held.lock")
+    assert start(["coevo_elsewhere:kernel"], only_if_cold=False) is None
 
 
 def test_a_compilation_waits_for_its_own_kernel_only(tmp_path, monkeypatch):
