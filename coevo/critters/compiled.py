@@ -137,9 +137,10 @@ def births_loop(trial, rng_b, rng_r, n_births, first_id, pool, breed, cases, out
         n = op.shape[0]
         o0 = o_off[k]
         o_off[k + 1] = o0 + n
-        o_op[o0:o0 + n] = op
-        o_ar[o0:o0 + n] = ar
-        o_val[o0:o0 + n] = val
+        for q in range(n):  # element loops, not slice assignments: see lang/kernels.py
+            o_op[o0 + q] = op[q]
+            o_ar[o0 + q] = ar[q]
+            o_val[o0 + q] = val[q]
         o_par[k, 0] = ids[a]
         o_par[k, 1] = ids[b]
         ident = first_id + k
@@ -178,9 +179,10 @@ def births_loop(trial, rng_b, rng_r, n_births, first_id, pool, breed, cases, out
         fitness[slot] = fit
         ids[slot] = ident
         hashes[slot] = h
-        ops[slot, :n] = op
-        ars[slot, :n] = ar
-        vals[slot, :n] = val
+        for q in range(n):
+            ops[slot, q] = op[q]
+            ars[slot, q] = ar[q]
+            vals[slot, q] = val[q]
         lens[slot] = n
     return n_births
 
@@ -254,9 +256,10 @@ def breed_batch(rng, n, pool, breed):
             return k, o_op, o_ar, o_val, o_off, o_par
         m = op.shape[0]
         o0 = o_off[k]
-        o_op[o0:o0 + m] = op
-        o_ar[o0:o0 + m] = ar
-        o_val[o0:o0 + m] = val
+        for q in range(m):
+            o_op[o0 + q] = op[q]
+            o_ar[o0 + q] = ar[q]
+            o_val[o0 + q] = val[q]
         o_off[k + 1] = o0 + m
         o_hash[k] = h
         o_par[k, 0] = ids[a]

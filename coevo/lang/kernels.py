@@ -2,6 +2,12 @@
 
 Every offspring passes through these three, so they are Numba loops over the prefix arrays
 rather than Python ones (a GP run breeds tens of thousands of programs).
+
+No kernel of the package assigns to an array slice (``a[i:j] = b``, ``rows[r] = row``):
+Numba compiles each such statement with a shape-mismatch error path whose message
+formatting costs most of a second of compiling *per statement* (Numba 0.68); the 33 of
+them were a fifth of a cold start. Element loops make the same copy
+(``tests/test_kernel_style.py`` holds the package to it).
 """
 
 from __future__ import annotations
@@ -251,16 +257,19 @@ def crossover_arrays(rng, crossover_rate, p_internal, m_op, m_ar, m_val, f_op, f
     op = np.empty(n, dtype=m_op.dtype)
     ar = np.empty(n, dtype=m_ar.dtype)
     val = np.empty(n, dtype=m_val.dtype)
-    op[:i] = m_op[:i]
-    ar[:i] = m_ar[:i]
-    val[:i] = m_val[:i]
+    for q in range(i):  # element loops: see the module's note on slice assignment
+        op[q] = m_op[q]
+        ar[q] = m_ar[q]
+        val[q] = m_val[q]
     d = je - j
-    op[i:i + d] = f_op[j:je]
-    ar[i:i + d] = f_ar[j:je]
-    val[i:i + d] = f_val[j:je]
-    op[i + d:] = m_op[ie:]
-    ar[i + d:] = m_ar[ie:]
-    val[i + d:] = m_val[ie:]
+    for q in range(d):
+        op[i + q] = f_op[j + q]
+        ar[i + q] = f_ar[j + q]
+        val[i + q] = f_val[j + q]
+    for q in range(m_op.shape[0] - ie):
+        op[i + d + q] = m_op[ie + q]
+        ar[i + d + q] = m_ar[ie + q]
+        val[i + d + q] = m_val[ie + q]
     return True, op, ar, val
 
 
@@ -287,12 +296,14 @@ def bytecode_many(op, arity, value, off):
         a = off[p]
         b = off[p + 1]
         sz, c_op, c_ia, c_fa = run_bytecode(op[a:b], arity[a:b], value[a:b])
-        size[a:b] = sz
+        for q in range(b - a):
+            size[a + q] = sz[q]
         m = c_op.shape[0]
         c0 = code_off[p]
-        cop[c0:c0 + m] = c_op
-        cia[c0:c0 + m] = c_ia
-        cfa[c0:c0 + m] = c_fa
+        for q in range(m):
+            cop[c0 + q] = c_op[q]
+            cia[c0 + q] = c_ia[q]
+            cfa[c0 + q] = c_fa[q]
         code_off[p + 1] = c0 + m
     e = code_off[n]
     return size, cop[:e].copy(), cia[:e].copy(), cfa[:e].copy(), code_off
@@ -455,12 +466,14 @@ def _taken_by_bytecode(op, arity, value, size, a, b):
     t_op = np.empty(e + 4, np.int32)
     t_ia = np.zeros(e + 4, np.int32)
     t_fa = np.zeros(e + 4, np.float64)
-    t_op[:e1] = op1
-    t_ia[:e1] = ia1
-    t_fa[:e1] = fa1
-    t_op[e1:e] = op2
-    t_ia[e1:e] = ia2
-    t_fa[e1:e] = fa2
+    for q in range(e1):
+        t_op[q] = op1[q]
+        t_ia[q] = ia1[q]
+        t_fa[q] = fa1[q]
+    for q in range(e - e1):
+        t_op[e1 + q] = op2[q]
+        t_ia[e1 + q] = ia2[q]
+        t_fa[e1 + q] = fa2[q]
     for p in range(e1, e):  # b's jumps, moved by a's length
         if t_op[p] == oc.JNLE or t_op[p] == oc.JMP:
             t_ia[p] += e1

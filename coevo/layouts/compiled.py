@@ -150,11 +150,13 @@ def _crossover(rng, mother, father, p, margin):
     w = 0
     for r in range(mother.shape[0]):
         if km[r]:
-            out[w] = mother[r]
+            for c in range(4):  # element loops: see coevo/lang/kernels.py
+                out[w, c] = mother[r, c]
             w += 1
     for r in range(father.shape[0]):
         if kf[r]:
-            out[w] = father[r]
+            for c in range(4):
+                out[w, c] = father[r, c]
             w += 1
     return out, True, theta, cx, cy
 
@@ -204,7 +206,9 @@ def _mutate(rng, segs, p):
             segs[i, j + 1] = my + (sa * dx + ca * dy)
     if rng.random() < p[P_ADD]:
         grown = np.empty((n + 1, 4), dtype=np.float64)
-        grown[:n] = segs
+        for r in range(n):
+            for c in range(4):
+                grown[r, c] = segs[r, c]
         if not _random_segment(rng, p, grown[n]):
             return grown, NO_SEGMENT
         segs = grown
@@ -212,8 +216,9 @@ def _mutate(rng, segs, p):
     if rng.random() < p[P_DEL] and n:
         i = rng.integers(0, n)
         kept = np.empty((n - 1, 4), dtype=np.float64)
-        kept[:i] = segs[:i]
-        kept[i:] = segs[i + 1:]
+        for r in range(n - 1):
+            for c in range(4):
+                kept[r, c] = segs[r if r < i else r + 1, c]
         segs = kept
     return segs, DONE if _finite(segs) else NOT_FINITE
 
@@ -226,7 +231,9 @@ def vary_static(ptrs, mother, father, p, margin):
     ``cy``): the caller splits the parents with NumPy and calls :func:`mutate`."""
     rng = _generator(ptrs)
     segs = np.empty((mother.shape[0], 4), dtype=np.float64)
-    segs[:] = mother
+    for r in range(mother.shape[0]):
+        for c in range(4):
+            segs[r, c] = mother[r, c]
     if rng.random() < p[P_CROSS]:
         segs, ok, theta, cx, cy = _crossover(rng, mother, father, p, margin)
         if not ok:
@@ -259,12 +266,15 @@ def canonical(rows, sort):
     if sort:
         tmp = np.empty(w, dtype=np.float64)
         for r in range(1, k):
-            tmp[:] = out[r]
+            for c in range(w):  # element loops: see coevo/lang/kernels.py
+                tmp[c] = out[r, c]
             q = r
             while q > 0 and _row_less(tmp, out[q - 1]):
-                out[q] = out[q - 1]
+                for c in range(w):
+                    out[q, c] = out[q - 1, c]
                 q -= 1
-            out[q] = tmp
+            for c in range(w):
+                out[q, c] = tmp[c]
     return out
 
 

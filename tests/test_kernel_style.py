@@ -1,0 +1,54 @@
+"""Kernel source rules that keep a cold start short (coevo/lang/kernels.py's note).
+
+Numba compiles a slice assignment (``a[i:j] = b``) with a shape-mismatch error path whose
+message formatting costs most of a second of compiling per statement; the package's 33 of
+them were a fifth of a cold start. The kernels copy with element loops instead."""
+
+from __future__ import annotations
+
+import ast
+from pathlib import Path
+
+import coevo
+
+ROOT = Path(coevo.__file__).resolve().parent
+
+
+def _jitted(fn: ast.FunctionDef) -> bool:
+    return any("jit" in ast.unparse(d) for d in fn.decorator_list)
+
+
+def slice_assignments(source: str) -> list[tuple[int, str]]:
+    """``(line, function)`` of each assignment to a sliced subscript in a jitted function."""
+    found = []
+    for fn in ast.walk(ast.parse(source)):
+        if not (isinstance(fn, ast.FunctionDef) and _jitted(fn)):
+            continue
+        for node in ast.walk(fn):
+            if isinstance(node, ast.Assign):
+                targets = node.targets
+            elif isinstance(node, ast.AugAssign):
+                targets = [node.target]
+            else:
+                continue
+            for t in targets:
+                for tt in t.elts if isinstance(t, ast.Tuple) else [t]:
+                    if isinstance(tt, ast.Subscript):
+                        idx = tt.slice
+                        parts = idx.elts if isinstance(idx, ast.Tuple) else [idx]
+                        if any(isinstance(q, ast.Slice) for q in parts):
+                            found.append((node.lineno, fn.name))
+    return found
+
+
+def test_the_rule_finds_a_slice_assignment():
+    src = "import numba as nb\n@nb.njit(cache=True)\ndef f(a, b):\n    a[1:3] = b\n" \
+          "    a[0] = 1.0\n\ndef g(a, b):\n    a[:] = b\n"
+    assert slice_assignments(src) == [(4, "f")]
+
+
+def test_no_kernel_assigns_to_a_slice():
+    found = {f"{p.relative_to(ROOT.parent)}:{line} ({fn})"
+             for p in sorted(ROOT.rglob("*.py"))
+             for line, fn in slice_assignments(p.read_text())}
+    assert not found, sorted(found)
