@@ -26,8 +26,10 @@ from coevo import _jitcache
 #: per kind of run, the kernels compiled ahead, in the order the background process takes
 #: them (the run needs the trial about a third of the way into its compiling)
 AHEAD: dict[str, tuple[str, ...]] = {
-    "evolve": ("coevo.engine.numba_engine:run_trial", "coevo.critters.compiled:births_loop"),
-    "coevolve": ("coevo.engine.numba_engine:run_trial", "coevo.critters.compiled:breed_batch",
+    "evolve": ("coevo.engine.numba_engine:run_trial", "coevo.critters.compiled:_new_child",
+               "coevo.critters.compiled:births_loop"),
+    "coevolve": ("coevo.engine.numba_engine:run_trial", "coevo.critters.compiled:_new_child",
+                 "coevo.critters.compiled:breed_batch",
                  "coevo.pools.kernels:uniform_rows_at", "coevo.coevolution.records:_credit",
                  "coevo.pools.kernels:replace_slots_at", "coevo.pools.kernels:select_pair_at",
                  "coevo.layouts.compiled:vary_static"),

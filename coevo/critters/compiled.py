@@ -25,6 +25,7 @@ from __future__ import annotations
 import numba as nb
 import numpy as np
 
+from coevo.address import Callee
 from coevo.engine import numba_engine as ne
 from coevo.engine.prepared import trial_scores
 from coevo.lang import kernels as lk
@@ -95,7 +96,7 @@ def _in_pool(op, ar, bits, n, h, hashes, ops, ars, sbits, lens):
 
 
 @nb.njit(**_JIT)
-def births_loop(trial, rng_b, rng_r, n_births, first_id, pool, breed, cases, outs):
+def births_loop(fns, rng_b, rng_r, n_births, first_id, pool, breed, cases, outs):
     """Up to ``n_births`` births (ids ``first_id, ...``); returns how many were made (fewer:
     no new unique child within the tries, at the next one).
 
@@ -106,9 +107,10 @@ def births_loop(trial, rng_b, rng_r, n_births, first_id, pool, breed, cases, out
     course, pose, origin, step_limit, max_segs, cell, motion, moving, sig_s, sig_m, seed)``;
     ``outs`` = ``(child op, arity, value, offsets, parents, steps, cause, sum |turn|, sum
     turn, left, right, cells, score, fitness, inserted, replaced id, slot)`` per birth (per
-    birth and case for the trial columns). ``trial`` is the trial's address
-    (:func:`coevo.engine.numba_engine.trial_address`).
+    birth and case for the trial columns). ``fns`` = the addresses of the trial, the
+    bytecode compiler and the breeding of one child (:func:`addresses`).
     """
+    trial, code, child = fns
     fitness, ids, hashes, ops, ars, vals, lens = pool
     sel_code, tsize, xrate, p_int, max_size, max_tries, rep_code, rsize, if_better = breed
     (segs, seg_off, grid, course, pose, origin, step_limit, max_segs, cell, motion, moving,
@@ -129,9 +131,9 @@ def births_loop(trial, rng_b, rng_r, n_births, first_id, pool, breed, cases, out
     no_off = np.zeros(1, np.int64)
     no_bits = vals[0, :0].view(np.int64)
     for k in range(n_births):
-        found, op, ar, val, h, a, b = _new_child(
+        found, op, ar, val, h, a, b = new_child_at(child, (
             rng_b, fitness, hashes, ops, ars, vals, sbits, lens, sel_code, tsize, xrate, p_int,
-            max_size, max_tries, no_hash, ops[0, :0], ars[0, :0], no_bits, no_off, np.int64(0))
+            max_size, max_tries, no_hash, ops[0, :0], ars[0, :0], no_bits, no_off, np.int64(0)))
         if not found:
             return k
         n = op.shape[0]
@@ -144,7 +146,7 @@ def births_loop(trial, rng_b, rng_r, n_births, first_id, pool, breed, cases, out
         o_par[k, 0] = ids[a]
         o_par[k, 1] = ids[b]
         ident = first_id + k
-        _, cop, cia, cfa = lk.run_bytecode(op, ar, val)  # the engine's bytecode
+        _, cop, cia, cfa = lk.run_bytecode_at(code, (op, ar, val))  # the engine's bytecode
         for c in range(n_cases):
             cc = course[c]
             k1 = np.uint64(ident) if noisy else np.uint64(0)
@@ -231,13 +233,14 @@ def _new_child(rng, fitness, hashes, ops, ars, vals, sbits, lens, sel_code, tsiz
 
 
 @nb.njit(**_JIT)
-def breed_batch(rng, n, pool, breed):
+def breed_batch(child, rng, n, pool, breed):
     """``n`` children new to the pool and to each other, each as ``breed_unique`` breeds it
     (select twice, crossover, bred again while over the size limit or a duplicate, at most
     ``tries`` times a child). ``pool`` = ``(fitness, ids, hashes, ops, ars, vals, lens)``
     (not changed), ``breed`` = ``(select code, tournament size, crossover rate,
     p_internal, size limit, tries)``. Returns ``(made, op, arity, value, offsets,
-    parents)``: ``made < n`` when child ``made`` found no new program within the tries."""
+    parents)``: ``made < n`` when child ``made`` found no new program within the tries.
+    ``child`` is ``CHILD.address()``."""
     fitness, ids, hashes, ops, ars, vals, lens = pool
     sel_code, tsize, xrate, p_int, max_size, max_tries = breed
     sbits = vals.view(np.int64)
@@ -249,9 +252,9 @@ def breed_batch(rng, n, pool, breed):
     o_hash = np.zeros(n, np.uint64)
     o_par = np.empty((n, 2), np.int64)
     for k in range(n):
-        found, op, ar, val, h, a, b = _new_child(
+        found, op, ar, val, h, a, b = new_child_at(child, (
             rng, fitness, hashes, ops, ars, vals, sbits, lens, sel_code, tsize, xrate, p_int,
-            max_size, max_tries, o_hash, o_op, o_ar, o_bits, o_off, k)
+            max_size, max_tries, o_hash, o_op, o_ar, o_bits, o_off, k))
         if not found:
             return k, o_op, o_ar, o_val, o_off, o_par
         m = op.shape[0]
@@ -277,10 +280,30 @@ _t = nb.types
 _GEN = nb.typeof(np.random.default_rng(0))
 _POOL = _t.Tuple((_a(_t.float64), _a(_t.int64), _a(_t.uint64), _a(_t.int8, 2),
                   _a(_t.int32, 2), _a(_t.float64, 2), _a(_t.int64)))
+#: :func:`_new_child`'s one signature, and its results
+CHILD_ARGS = (_GEN, _a(_t.float64), _a(_t.uint64), _a(_t.int8, 2), _a(_t.int32, 2),
+              _a(_t.float64, 2), _a(_t.int64, 2), _a(_t.int64), _t.int64, _t.int64, _t.float64,
+              _t.float64, _t.int64, _t.int64, _a(_t.uint64), _a(_t.int8), _a(_t.int32),
+              _a(_t.int64), _a(_t.int64), _t.int64)
+CHILD_RETURNS = _t.Tuple((_t.boolean, _a(_t.int8), _a(_t.int32), _a(_t.float64), _t.uint64,
+                          _t.int64, _t.int64))
+#: :func:`_new_child` by its address (coevo.address): compiled once, not into both loops
+CHILD = Callee(_new_child, CHILD_ARGS, CHILD_RETURNS)
+#: ``new_child_at(CHILD.address(), (rng, fitness, ...))``
+new_child_at = CHILD.call
+
+
+def addresses() -> tuple[int, int, int]:
+    """:func:`births_loop`'s ``fns``: the trial's, the bytecode compiler's and
+    :func:`_new_child`'s addresses (each compiled, or loaded, once per process)."""
+    return ne.trial_address(), lk.CODE.address(), CHILD.address()
+
+
 #: the argument types a run calls :func:`births_loop` and :func:`breed_batch` with
 SIGNATURES = {
+    "_new_child": CHILD_ARGS,
     "births_loop": (
-        _t.int64, _GEN, _GEN, _t.int64, _t.int64, _POOL,
+        _t.UniTuple(_t.int64, 3), _GEN, _GEN, _t.int64, _t.int64, _POOL,
         _t.Tuple((_t.int64, _t.int64, _t.float64, _t.float64, _t.int64, _t.int64, _t.int64,
                   _t.int64, _t.boolean)),
         _t.Tuple((_a(_t.float64, 2), _a(_t.int64), ne.TRIAL_ARGS[9], _a(_t.int64),
@@ -291,6 +314,6 @@ SIGNATURES = {
                   _a(_t.int64, 2), _a(_t.int64, 2), _a(_t.int64, 2), _a(_t.float64, 2),
                   _a(_t.float64), _a(_t.boolean), _a(_t.int64), _a(_t.int64)))),
     "breed_batch": (
-        _GEN, _t.int64, _POOL,
+        _t.int64, _GEN, _t.int64, _POOL,
         _t.Tuple((_t.int64, _t.int64, _t.float64, _t.float64, _t.int64, _t.int64))),
 }

@@ -17,7 +17,6 @@ from coevo.critters import compiled
 from coevo.critters.config import CritterConfig
 from coevo.critters.species import CritterSpecies, kept_store, program_store
 from coevo.engine.noise import NoiseConfig
-from coevo.engine.numba_engine import trial_address
 from coevo.engine.prepared import PreparedCases
 from coevo.engine.scores import CODE_PAPER, SCORES, check_score, score_of
 from coevo.engine.trial import CELL, STEP_LIMIT
@@ -416,7 +415,7 @@ class SteadyStateGP:
                  v.p_internal, v.max_size, c.max_breed_tries, self._replace_code,
                  c.replacement_size, c.insertion == "if_better")
         made = compiled.births_loop(
-            trial_address(), self.rng_breed, self.rng_replace, n, self.born,
+            compiled.addresses(), self.rng_breed, self.rng_replace, n, self.born,
             (fitness, ids, store.hash_rows(), store.ops, store.ars, store.vals, store.lens),
             breed, cases, outs)
         (_, _, _, _, parents, steps, cause, _, _, _, _, cells, score, fit, inserted,

@@ -25,6 +25,7 @@ import numpy as np
 from numba.core import cgutils, types
 from numba.extending import intrinsic
 
+from coevo.address import Callee
 from coevo.engine.trial import (
     COLLISION,
     CONTACT_TOLERANCE,
@@ -494,6 +495,35 @@ _KEY_LIMIT = 2.0**30
 
 
 @nb.njit(**_JIT)
+def _sort_keys(a, n: int) -> None:
+    """Heapsort of ``a[:n]`` in place. Numba's ``ndarray.sort`` compiles a quicksort that
+    cost about 4 s of every cold start; the count needs only equal keys side by side."""
+    for start in range(n // 2 - 1, -1, -1):
+        _sift_down(a, start, n)
+    for end in range(n - 1, 0, -1):
+        t = a[0]
+        a[0] = a[end]
+        a[end] = t
+        _sift_down(a, 0, end)
+
+
+@nb.njit(**_JIT)
+def _sift_down(a, i: int, n: int) -> None:
+    v = a[i]
+    while True:
+        c = 2 * i + 1
+        if c >= n:
+            break
+        if c + 1 < n and a[c + 1] > a[c]:
+            c += 1
+        if a[c] <= v:
+            break
+        a[i] = a[c]
+        i = c
+    a[i] = v
+
+
+@nb.njit(**_JIT)
 def count_cells(kx, ky, k: int, keys) -> int:
     """Distinct pairs among ``(kx[j], ky[j])``, ``j < k`` (cell indices held as floats, so
     that a pose far outside the arena cannot overflow an integer); ``keys`` is scratch."""
@@ -505,11 +535,10 @@ def count_cells(kx, ky, k: int, keys) -> int:
     if small:
         for j in range(k):
             keys[j] = ((int(kx[j]) + (1 << 30)) << 32) | (int(ky[j]) + (1 << 30))
-        part = keys[:k]
-        part.sort()
+        _sort_keys(keys, k)
         n = 0
         for j in range(k):
-            if j == 0 or part[j] != part[j - 1]:
+            if j == 0 or keys[j] != keys[j - 1]:
                 n += 1
         return n
     n = 0
@@ -821,13 +850,8 @@ def fetch_add(typingctx, arr, idx, val):
     return sig, codegen
 
 
-# -- the trial by its address: compiled once, called by every kernel that runs trials -----------
-#
-# A kernel that calls another compiled function links that function's code into its own and
-# optimises the whole again (Numba's rule, so that LLVM may inline it): the trial, a third
-# of the cold start, was compiled into each kernel that runs trials. Called by address it is
-# compiled (or loaded from the cache) once, and the callers stay small; one indirect call per
-# trial costs nothing measurable. The address is an argument, never a constant in cached code.
+# -- the trial by its address (coevo.address): compiled once, called by every kernel that runs
+# trials (the task runner, the births loop) rather than compiled into each of them
 
 _I32 = types.Array(types.int32, 1, "C")
 _I64 = types.Array(types.int64, 1, "C")
@@ -841,53 +865,14 @@ _i, _f, _b, _u = types.int64, types.float64, types.boolean, types.uint64
 TRIAL_ARGS = (_I32, _I32, _F64, _i, _i, _F64_2, _i, _i, _i, _GRID, _f, _f, _f, _i, _F64_2,
               _b, _F64, _SCRATCH, _i, _b, _f, _f, _f, _F64_2, _b, _f, _f, _u, _u, _u, _u)
 TRIAL_RETURNS = types.Tuple((_i, _i, _f, _f, _i, _i, _i))
-_TRIAL: list[int] = []
 #: the argument types of the kernels compiled ahead at a cold start (coevo.ahead)
 SIGNATURES = {"run_trial": TRIAL_ARGS}
-
-
-def trial_address() -> int:
-    """The machine address of :func:`run_trial` compiled for :data:`TRIAL_ARGS` (compiled, or
-    loaded from the disk cache, on the first call in a process)."""
-    if not _TRIAL:
-        run_trial.compile(TRIAL_ARGS)
-        cres = run_trial.overloads[TRIAL_ARGS]
-        if cres.signature.return_type != TRIAL_RETURNS:
-            raise RuntimeError(f"run_trial returns {cres.signature.return_type}, "
-                               f"not the declared {TRIAL_RETURNS}")
-        _TRIAL.append(cres.library.get_pointer_to_function(cres.fndesc.llvm_func_name))
-    return _TRIAL[0]
-
-
-@intrinsic
-def trial_at(typingctx, address, args):
-    """``run_trial(*args)`` through ``address`` (:func:`trial_address`); ``args`` must have
-    the types of :data:`TRIAL_ARGS` (literals allowed), checked when the caller compiles."""
-    if not isinstance(address, types.Integer) or not isinstance(args, types.BaseTuple):
-        return None
-    if len(args) != len(TRIAL_ARGS):
-        raise nb.core.errors.TypingError(
-            f"trial_at: {len(args)} arguments, run_trial takes {len(TRIAL_ARGS)}")
-    for k, (have, want) in enumerate(zip(args, TRIAL_ARGS, strict=True)):
-        if types.unliteral(have) != want:
-            raise nb.core.errors.TypingError(
-                f"trial_at: argument {k} is {have}, run_trial's is {want}")
-    sig = TRIAL_RETURNS(address, args)
-
-    def codegen(context, builder, sig, llargs):
-        at, tup = llargs
-        vals = [context.cast(builder, builder.extract_value(tup, k), have, want)
-                for k, (have, want) in enumerate(zip(sig.args[1], TRIAL_ARGS, strict=True))]
-        fnty = context.call_conv.get_function_type(TRIAL_RETURNS, TRIAL_ARGS)
-        fn = builder.inttoptr(context.cast(builder, at, sig.args[0], types.int64),
-                              fnty.as_pointer())
-        status, out = context.call_conv.call_function(builder, fn, TRIAL_RETURNS,
-                                                      TRIAL_ARGS, vals)
-        with cgutils.if_unlikely(builder, status.is_error):
-            context.call_conv.return_status_propagate(builder, status)
-        return out
-
-    return sig, codegen
+#: :func:`run_trial` by its address (coevo.address)
+TRIAL = Callee(run_trial, TRIAL_ARGS, TRIAL_RETURNS)
+#: the machine address of :func:`run_trial` compiled for :data:`TRIAL_ARGS`
+trial_address = TRIAL.address
+#: ``trial_at(address, args)``: ``run_trial(*args)`` through :func:`trial_address`
+trial_at = TRIAL.call
 
 
 @nb.njit(**_JIT)

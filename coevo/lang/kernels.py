@@ -15,6 +15,7 @@ from __future__ import annotations
 import numba as nb
 import numpy as np
 
+from coevo.address import Callee
 from coevo.lang import opcodes as oc
 from coevo.lang.arith import nary, protected_div
 
@@ -282,10 +283,11 @@ def bytecode(op, arity, value):
 
 
 @nb.njit(**_JIT)
-def bytecode_many(op, arity, value, off):
-    """:func:`run_bytecode` of programs stored back to back (program ``p``: nodes
-    ``off[p]:off[p + 1]``): ``(size, cop, cia, cfa, code_off)``, the sizes at the nodes'
-    places and program ``p``'s bytecode at ``code_off[p]:code_off[p + 1]``."""
+def bytecode_many(code, op, arity, value, off):
+    """:func:`run_bytecode` (at address ``code``: ``CODE.address()``) of programs stored
+    back to back (program ``p``: nodes ``off[p]:off[p + 1]``): ``(size, cop, cia, cfa,
+    code_off)``, the sizes at the nodes' places and program ``p``'s bytecode at
+    ``code_off[p]:code_off[p + 1]``."""
     n = off.shape[0] - 1
     size = np.empty(op.shape[0], np.int32)
     cop = np.empty(2 * op.shape[0], np.int32)
@@ -295,7 +297,7 @@ def bytecode_many(op, arity, value, off):
     for p in range(n):
         a = off[p]
         b = off[p + 1]
-        sz, c_op, c_ia, c_fa = run_bytecode(op[a:b], arity[a:b], value[a:b])
+        sz, c_op, c_ia, c_fa = run_bytecode_at(code, (op[a:b], arity[a:b], value[a:b]))
         for q in range(b - a):
             size[a + q] = sz[q]
         m = c_op.shape[0]
@@ -910,3 +912,15 @@ def run_bytecode(op, arity, value):
     for j in range(n):
         o_size[j] = size[j]
     return o_size, cop, cia, cfa
+
+
+_A = {t: nb.types.Array(t, 1, "C") for t in (nb.types.int8, nb.types.int32, nb.types.float64)}
+#: :func:`run_bytecode`'s one signature, and its results
+CODE_ARGS = (_A[nb.types.int8], _A[nb.types.int32], _A[nb.types.float64])
+CODE_RETURNS = nb.types.Tuple((_A[nb.types.int32], _A[nb.types.int32], _A[nb.types.int32],
+                               _A[nb.types.float64]))
+#: :func:`run_bytecode` by its address (coevo.address): compiled once, not into each of the
+#: kernels that compile programs (this module's :func:`bytecode_many`, the births loop)
+CODE = Callee(run_bytecode, CODE_ARGS, CODE_RETURNS)
+#: ``run_bytecode_at(CODE.address(), (op, arity, value))``
+run_bytecode_at = CODE.call

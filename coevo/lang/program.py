@@ -377,8 +377,8 @@ def prepare_code(programs) -> None:
     off = np.zeros(len(todo) + 1, dtype=np.int64)
     np.cumsum([p.op.shape[0] for p in todo], out=off[1:])
     size, cop, cia, cfa, code_off = kernels.bytecode_many(
-        np.concatenate([p.op for p in todo]), np.concatenate([p.arity for p in todo]),
-        np.concatenate([p.value for p in todo]), off)
+        kernels.CODE.address(), np.concatenate([p.op for p in todo]),
+        np.concatenate([p.arity for p in todo]), np.concatenate([p.value for p in todo]), off)
     for a in (size, cop, cia, cfa):
         a.setflags(write=False)
     b, c = off.tolist(), code_off.tolist()

@@ -142,3 +142,20 @@ def test_bad_cell_sizes_are_refused(bad):
         coevo.simulate("0", BOX, start=(20.0, 20.0, 0.0), cell=bad)
     with pytest.raises(ValueError, match="cell"):
         coevo.simulate_batch(["0"], [(BOX, (20.0, 20.0, 0.0))], cell=bad)
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.lists(st.tuples(st.integers(-6, 6), st.integers(-6, 6)), min_size=1, max_size=300),
+       st.booleans())
+def test_the_kernels_count_is_the_number_of_distinct_cells(cells, huge):
+    """count_cells sorts packed keys with its own heapsort (not Numba's sort, for the
+    compile time); with a cell beyond the key limit it compares pairs instead."""
+    from coevo.engine.numba_engine import count_cells
+
+    kx = np.array([float(a) for a, _ in cells] + [0.0])
+    ky = np.array([float(b) for _, b in cells] + [0.0])
+    if huge:
+        kx[0] = 1e300
+    keys = np.zeros(len(kx), np.int64)
+    want = len({(x, y) for x, y in zip(kx[:-1].tolist(), ky[:-1].tolist(), strict=True)})
+    assert count_cells(kx, ky, np.int64(len(cells)), keys) == want

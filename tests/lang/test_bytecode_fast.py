@@ -150,7 +150,7 @@ def test_bytecode_many_matches_one_by_one():
     off = np.zeros(len(progs) + 1, np.int64)
     np.cumsum([len(p) for p in progs], out=off[1:])
     cat = (np.concatenate([getattr(p, f) for p in progs]) for f in ("op", "arity", "value"))
-    size, cop, cia, cfa, code_off = kernels.bytecode_many(*cat, off)
+    size, cop, cia, cfa, code_off = kernels.bytecode_many(kernels.CODE.address(), *cat, off)
     for k, p in enumerate(progs):
         w_size, w_cop, w_cia, w_cfa = ref_run_bytecode(p.op, p.arity, p.value)
         a, b = code_off[k], code_off[k + 1]
