@@ -23,6 +23,7 @@ imported; nothing in ``os.environ`` changes. Files outside the package keep Numb
 
 from __future__ import annotations
 
+import contextlib
 import functools
 import hashlib
 import logging
@@ -218,13 +219,13 @@ def uncompiled_modules() -> list[str]:
     return [m for m in KEY_MODULES if not any(cache_dir(m).glob("*.nbi"))]
 
 
-#: kernels (``module:function``) that a background process is compiling for this one, and
-#: the lock file it holds until each is in the cache (coevo.ahead)
+#: kernels (``module:function``) that a background process may compile for this one, and
+#: the lock file that whichever process compiles a kernel holds meanwhile (coevo.ahead)
 _AHEAD: dict[str, Path] = {}
 
 
 def expect_ahead(kernel: str, lock: Path) -> None:
-    """Say that another process compiles ``kernel`` and holds ``lock`` until it is cached."""
+    """Say that another process may compile ``kernel``, holding ``lock`` while it does."""
     _AHEAD[kernel] = Path(lock)
     hook_compile()
 
@@ -234,28 +235,45 @@ def ahead(kernel: str) -> bool:
     return kernel in _AHEAD
 
 
-def wait_ahead(kernel: str) -> None:
-    """Before ``kernel`` (``module:function``) compiles here: when a background process
-    compiles it for this one (a cold start, :mod:`coevo.ahead`), wait until it is in the
-    cache, where this process then finds it; at once otherwise (and when that process has
-    died, which releases its locks). Called by the hook :func:`hook_compile` installs."""
+@contextlib.contextmanager
+def claim(kernel: str):
+    """Hold ``kernel``'s lock while this process compiles it (or loads it from the cache).
+
+    When the background process (:mod:`coevo.ahead`) is compiling it, this waits until it
+    is in the cache, where this process then finds it; when that process has not reached
+    it yet, the lock keeps it from starting it (it goes on to its next kernel); when it has
+    died, its locks are free. At once for a kernel not said to be ahead. Each kernel is
+    claimed once per process."""
     path = _AHEAD.pop(kernel, None)
     if path is None:
+        yield
         return
     from filelock import FileLock
 
+    lock = FileLock(path)
     try:
-        with FileLock(path):  # free once the other process is done with the kernel
-            pass
-    except OSError:
+        lock.acquire()
+    except OSError:  # an unusable lock file: compile without it
+        yield
+        return
+    try:
+        yield
+    finally:
+        lock.release()
+
+
+def wait_ahead(kernel: str) -> None:
+    """Wait while the background process compiles ``kernel`` (:func:`claim`, released at
+    once)."""
+    with claim(kernel):
         pass
 
 
 def hook_compile() -> None:
-    """Make every Numba compilation in this process first :func:`wait_ahead` for its
-    function (once installed; a dictionary lookup while nothing is ahead). ``Dispatcher.
-    compile`` is where a first call, or a kernel that calls another, looks in the disk cache
-    before compiling: waiting there needs no change at any call site."""
+    """Make every Numba compilation in this process first :func:`claim` its function (once
+    installed; a dictionary lookup while nothing is ahead). ``Dispatcher.compile`` is where
+    a first call, or a kernel that calls another, looks in the disk cache before compiling:
+    claiming there needs no change at any call site."""
     from numba.core.dispatcher import Dispatcher
 
     if getattr(Dispatcher.compile, "_coevo_waits", False):
@@ -265,7 +283,8 @@ def hook_compile() -> None:
     def compile(self, sig):
         if _AHEAD:
             f = self.py_func
-            wait_ahead(f"{f.__module__}:{f.__qualname__}")
+            with claim(f"{f.__module__}:{f.__qualname__}"):
+                return plain(self, sig)
         return plain(self, sig)
 
     compile._coevo_waits = True

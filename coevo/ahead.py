@@ -1,16 +1,18 @@
-"""Compiling ahead: at a cold start, a second process compiles the kernels a run needs last
-while the run compiles those it needs first (docs/workflow.md, "The first minute").
+"""Compiling ahead: at a cold start, a second process compiles kernels a run needs while
+the run compiles others (docs/workflow.md, "The first minute").
 
 Numba compiles one kernel at a time in a process (its compiler lock), and a cold run spends
 most of its first minute compiling, on one core of two. The kernels named in :data:`AHEAD`
 have their argument types declared next to them (``SIGNATURES`` in their module, held to a
 run's by ``tests/engine/test_one_signature.py``), so another process can compile them
-without the run's data, into the shared disk cache (``coevo._jitcache``). The run waits
-for such a kernel only where it would compile it itself (``_jitcache.wait_ahead``, called
-from Numba's ``Dispatcher.compile``, before it looks in the cache): each
-lock file is held by the background process until that kernel is in the cache, and a
-process that dies releases its locks, so the run goes on and compiles it. Results cannot
-differ: the cache holds the same machine code whichever process compiled it.
+without the run's data, into the shared disk cache (``coevo._jitcache``). The two share
+the list: each kernel has a lock file, held by whichever process compiles it. The
+background process takes them in order and passes over one the run holds; the run, where
+it would compile such a kernel itself (``_jitcache.claim``, called from Numba's
+``Dispatcher.compile``, before it looks in the cache), waits while the background process
+compiles it and otherwise compiles it itself. The first kernel is taken before the run
+goes on, so the longest one starts at once. A process that dies releases its locks.
+Results cannot differ: the cache holds the same machine code whichever process compiled it.
 """
 
 from __future__ import annotations
@@ -24,25 +26,27 @@ from pathlib import Path
 from coevo import _jitcache
 
 #: per kind of run, the kernels compiled ahead, in the order the background process takes
-#: them (the run needs the trial about a third of the way into its compiling)
+#: them. A single-pool run needs the trial a third of the way into its compiling; a
+#: host-parasite run compiles its layouts' kernels first, so the bytecode compiler (which it
+#: needs after them) goes first, then the trial.
 AHEAD: dict[str, tuple[str, ...]] = {
     "evolve": ("coevo.engine.numba_engine:run_trial", "coevo.critters.compiled:_new_child",
                "coevo.critters.compiled:births_loop"),
-    "coevolve": ("coevo.engine.numba_engine:run_trial", "coevo.critters.compiled:_new_child",
+    "coevolve": ("coevo.lang.kernels:run_bytecode", "coevo.engine.numba_engine:run_trial",
+                 "coevo.critters.compiled:_new_child",
                  "coevo.critters.compiled:breed_batch",
                  "coevo.pools.kernels:uniform_rows_at", "coevo.coevolution.records:_credit",
                  "coevo.pools.kernels:replace_slots_at", "coevo.pools.kernels:select_pair_at",
                  "coevo.layouts.compiled:vary_static"),
 }
 
-# The background process takes its locks before it imports the package (a second), says so,
-# and only then compiles: the run goes on from that line, never before the locks are held.
+# The background process takes the first kernel's lock before it imports the package (a
+# second), says so, and only then compiles: the run goes on from that line, never before.
 _CHILD = """
 import sys
 from filelock import FileLock
 locks = [FileLock(p) for p in sys.argv[2::2]]
-for lock in locks:
-    lock.acquire()
+locks[0].acquire()
 print("locked", flush=True)
 from coevo.ahead import compile_each
 sys.exit(compile_each(sys.argv[1::2], locks))
@@ -54,7 +58,7 @@ def start(kernels: tuple[str, ...] | list[str], env: dict | None = None,
     """Compile ``kernels`` (``module:function``, each with a declared signature) in a
     background process, if this version is cold on this machine (or regardless, without
     ``only_if_cold``); returns the process (None when nothing is to be done). Each kernel's
-    compilation here waits for it (``_jitcache.wait_ahead``)."""
+    compilation here claims it first (``_jitcache.claim``)."""
     kernels = [k for k in dict.fromkeys(kernels) if not _jitcache.ahead(k)]
     if not kernels or (only_if_cold and not _jitcache.uncompiled_modules()):
         return None
@@ -86,10 +90,18 @@ def compile_kernel(kernel: str) -> None:
 
 
 def compile_each(kernels: list[str], locks: list) -> int:
-    """The background process: each kernel in turn, releasing its lock once it is cached
-    (or has failed: then the run compiles it itself). Exit status 1 if any failed."""
+    """The background process: each kernel in turn that the run does not hold (the first is
+    held already), compiled with its lock held and released once it is cached (or has
+    failed: then the run compiles it itself). Exit status 1 if any failed."""
+    from filelock import Timeout
+
     status = 0
-    for kernel, lock in zip(kernels, locks, strict=True):
+    for i, (kernel, lock) in enumerate(zip(kernels, locks, strict=True)):
+        if i > 0:
+            try:
+                lock.acquire(timeout=0)
+            except Timeout:
+                continue  # the run compiles it (or has): on to the next
         try:
             compile_kernel(kernel)
         except Exception:  # noqa: BLE001 - the run compiles it itself then

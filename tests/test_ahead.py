@@ -1,5 +1,6 @@
 """Compiling ahead in a second process (coevo.ahead): the run waits for a kernel only until
-the other process has put it in the cache, and not at all when that process failed."""
+the other process has put it in the cache, not at all when that process failed, and a
+kernel the run claims first is left to the run."""
 
 from __future__ import annotations
 
@@ -23,7 +24,15 @@ def twice(a):
         out[i] = 2.0 * a[i]
     return out
 
-SIGNATURES = {"twice": (nb.types.Array(nb.types.float64, 1, "C"),)}
+@nb.njit(cache=True)
+def thrice(a):
+    out = np.empty_like(a)
+    for i in range(a.shape[0]):
+        out[i] = 3.0 * a[i]
+    return out
+
+SIGNATURES = {"twice": (nb.types.Array(nb.types.float64, 1, "C"),),
+              "thrice": (nb.types.Array(nb.types.float64, 1, "C"),)}
 '''
 
 
@@ -43,6 +52,20 @@ def test_a_kernel_compiled_ahead_is_waited_for_then_found_in_the_cache(tmp_path)
     # or closing
     assert list((tmp_path / "cache").rglob("*twice*.nbi"))
     assert proc.wait(timeout=60) == 0
+
+
+@pytest.mark.slow
+def test_a_kernel_the_run_claims_first_is_left_to_the_run(tmp_path):
+    mod = "coevo_ahead_probe_shared"
+    (tmp_path / f"{mod}.py").write_text(_KERNEL)
+    proc = start([f"{mod}:twice", f"{mod}:thrice"], env=_env(tmp_path), only_if_cold=False)
+    assert proc is not None
+    # the background process holds the first kernel from its first line; it reaches the
+    # second only after importing and compiling the first, long after this claim
+    with _jitcache.claim(f"{mod}:thrice"):
+        assert proc.wait(timeout=120) == 0
+    cache = tmp_path / "cache"
+    assert list(cache.rglob("*twice*.nbi")) and not list(cache.rglob("*thrice*.nbi"))
 
 
 def test_a_failed_background_compile_releases_the_run(tmp_path):

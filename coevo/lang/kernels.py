@@ -924,3 +924,5 @@ CODE_RETURNS = nb.types.Tuple((_A[nb.types.int32], _A[nb.types.int32], _A[nb.typ
 CODE = Callee(run_bytecode, CODE_ARGS, CODE_RETURNS)
 #: ``run_bytecode_at(CODE.address(), (op, arity, value))``
 run_bytecode_at = CODE.call
+#: the argument types of the kernels compiled ahead at a cold start (coevo.ahead)
+SIGNATURES = {"run_bytecode": CODE_ARGS}
