@@ -26,18 +26,19 @@ from pathlib import Path
 from coevo import _jitcache
 
 #: per kind of run, the kernels compiled ahead, in the order the background process takes
-#: them. A single-pool run needs the trial a third of the way into its compiling; a
-#: host-parasite run compiles its layouts' kernels first, so the bytecode compiler (which it
-#: needs after them) goes first, then the trial.
+#: them: first the ones the run needs after a long compile of its own (a single-pool run
+#: the trial; a host-parasite run, which compiles its layouts' kernels first, the bytecode
+#: compiler and then the trial), then the rest in the reverse of the order the run needs
+#: them, so that the two processes meet in the middle rather than the run waiting for each
+#: in turn (benchmarks/README.md, "The first minute, third round")
 AHEAD: dict[str, tuple[str, ...]] = {
-    "evolve": ("coevo.engine.numba_engine:run_trial", "coevo.critters.compiled:_new_child",
-               "coevo.critters.compiled:births_loop"),
+    "evolve": ("coevo.engine.numba_engine:run_trial", "coevo.critters.compiled:births_loop",
+               "coevo.critters.compiled:_new_child"),
     "coevolve": ("coevo.lang.kernels:run_bytecode", "coevo.engine.numba_engine:run_trial",
-                 "coevo.critters.compiled:_new_child",
-                 "coevo.critters.compiled:breed_batch",
-                 "coevo.pools.kernels:uniform_rows_at", "coevo.coevolution.records:_credit",
-                 "coevo.pools.kernels:replace_slots_at", "coevo.pools.kernels:select_pair_at",
-                 "coevo.layouts.compiled:vary_static"),
+                 "coevo.layouts.compiled:vary_static", "coevo.pools.kernels:select_pair_at",
+                 "coevo.pools.kernels:replace_slots_at", "coevo.coevolution.records:_credit",
+                 "coevo.pools.kernels:uniform_rows_at", "coevo.critters.compiled:breed_batch",
+                 "coevo.critters.compiled:_new_child"),
 }
 
 # The background process takes the first kernel's lock before it imports the package (a
