@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import ctypes
 
+import numba as nb
 import numpy as np
 from numba.core import cgutils, types
 from numba.extending import intrinsic
@@ -76,3 +77,12 @@ def generator(typingctx, ptrs):
         return gen._getvalue()
 
     return gen_type(ptrs), codegen
+
+
+@nb.njit(cache=True, nogil=True)
+def below(rng, n):
+    """``rng.integers(0, n)``, the same draw. Every kernel's bounded integer goes through
+    this one function so that Numba builds its ``integers`` once: it built it anew for each
+    argument type and calling kernel, about half a second of compiling each, ten times in a
+    host-parasite run. Callers pass ``n`` as an int64 (one signature)."""
+    return rng.integers(0, n)

@@ -11,7 +11,7 @@ import numba as nb
 import numpy as np
 
 from coevo import limits
-from coevo.fastrng import generator, pointers
+from coevo.fastrng import below, generator, pointers
 from coevo.lang import opcodes as oc
 from coevo.lang.program import Program
 from coevo.limits import TriesExhaustedError
@@ -141,13 +141,13 @@ def _random_tree(rng, depth, full, fn_ops, fn_arity, terms, out):
             return -1
         leaf = d >= depth or n_f == 0
         if not leaf and not full and d > 1:
-            leaf = rng.integers(0, n_f + n_t) >= n_f
+            leaf = below(rng, np.int64(n_f + n_t)) >= n_f
         if leaf:
             o_op[m] = oc.CONST
             o_ar[m] = 0
-            o_val[m] = terms[rng.integers(0, n_t)]
+            o_val[m] = terms[below(rng, np.int64(n_t))]
         else:
-            f = rng.integers(0, n_f)
+            f = below(rng, np.int64(n_f))
             k = fn_arity[f]
             o_op[m] = fn_ops[f]
             o_ar[m] = k

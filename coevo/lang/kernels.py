@@ -16,6 +16,7 @@ import numba as nb
 import numpy as np
 
 from coevo.address import Callee
+from coevo.fastrng import below
 from coevo.lang import opcodes as oc
 from coevo.lang.arith import nary, protected_div
 
@@ -220,7 +221,7 @@ def pick_point(rng, arity, p_internal):
         if arity[i] > 0:
             n_int += 1
     internal = n_int > 0 and rng.random() < p_internal
-    want = rng.integers(0, n_int) if internal else rng.integers(0, n - n_int)
+    want = below(rng, np.int64(n_int)) if internal else below(rng, np.int64(n - n_int))
     seen = 0
     for i in range(n):
         if (arity[i] > 0) == internal:

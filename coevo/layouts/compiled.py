@@ -29,6 +29,7 @@ import math
 import numba as nb
 import numpy as np
 
+from coevo.fastrng import below
 from coevo.fastrng import generator as _generator
 
 _JIT = {"cache": True, "nogil": True}
@@ -178,14 +179,14 @@ def mutate(ptrs, segs, p):
 def _mutate(rng, segs, p):
     n = segs.shape[0]
     if rng.random() < p[P_END] and n:
-        i = rng.integers(0, n)
-        j = 2 * rng.integers(0, 2)
+        i = below(rng, np.int64(n))
+        j = 2 * below(rng, np.int64(2))
         d0 = rng.normal(0.0, p[SIGMA_MOVE])
         d1 = rng.normal(0.0, p[SIGMA_MOVE])
         segs[i, j] += d0
         segs[i, j + 1] += d1
     if rng.random() < p[P_SEG] and n:
-        i = rng.integers(0, n)
+        i = below(rng, np.int64(n))
         d0 = rng.normal(0.0, p[SIGMA_MOVE])
         d1 = rng.normal(0.0, p[SIGMA_MOVE])
         segs[i, 0] += d0
@@ -193,7 +194,7 @@ def _mutate(rng, segs, p):
         segs[i, 2] += d0
         segs[i, 3] += d1
     if rng.random() < p[P_ROT] and n:
-        i = rng.integers(0, n)
+        i = below(rng, np.int64(n))
         a = 2.0 * math.pi * rng.normal(0.0, p[SIGMA_ROT])
         ca = math.cos(a)
         sa = math.sin(a)
@@ -214,7 +215,7 @@ def _mutate(rng, segs, p):
         segs = grown
         n += 1
     if rng.random() < p[P_DEL] and n:
-        i = rng.integers(0, n)
+        i = below(rng, np.int64(n))
         kept = np.empty((n - 1, 4), dtype=np.float64)
         for r in range(n - 1):
             for c in range(4):

@@ -14,7 +14,7 @@ import math
 import numba as nb
 import numpy as np
 
-from coevo.fastrng import generator
+from coevo.fastrng import below, generator
 
 _JIT = {"cache": True, "nogil": True}
 
@@ -51,7 +51,7 @@ def select(rng, fitness, size, code):
     n = fitness.shape[0]
     if code == 0:
         return _arg_best(fitness, rng.integers(0, n, size), 1)
-    return rng.integers(0, n)
+    return below(rng, np.int64(n))
 
 
 @nb.njit(**_JIT)
@@ -78,7 +78,7 @@ def replace_slot(rng, fitness, size, code):
             if math.isnan(v) or v < fitness[best]:
                 best = i
         return best
-    return rng.integers(0, n)
+    return below(rng, np.int64(n))
 
 
 @nb.njit(**_JIT)
@@ -109,7 +109,7 @@ def uniform_rows(rng, n_pool, k, rows):
         m = 0
         redraws = 0
         while m < k:
-            pick = rng.integers(0, n_pool)
+            pick = below(rng, np.int64(n_pool))
             if distinct and redraws < 100 * k:
                 seen = False
                 for j in range(m):
