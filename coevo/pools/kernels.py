@@ -45,12 +45,23 @@ def _arg_best(fitness, draws, sign):
 
 
 @nb.njit(**_JIT)
+def _draws(rng, n, size):
+    """``rng.integers(0, n, size)``, the same draws (NumPy fills the array with the scalar
+    draw, one after another): one function for every bounded integer (fastrng.below) rather
+    than Numba's array form, built four times more."""
+    out = np.empty(size, np.int64)
+    for j in range(size):
+        out[j] = below(rng, np.int64(n))
+    return out
+
+
+@nb.njit(**_JIT)
 def select(rng, fitness, size, code):
     """One parent by the selection rule whose ``code`` this is: ``selection.tournament`` or
     ``select_random``."""
     n = fitness.shape[0]
     if code == 0:
-        return _arg_best(fitness, rng.integers(0, n, size), 1)
+        return _arg_best(fitness, _draws(rng, n, size), 1)
     return below(rng, np.int64(n))
 
 
@@ -68,7 +79,7 @@ def replace_slot(rng, fitness, size, code):
     ``inverse_tournament``, ``worst`` (no draw) or ``random``."""
     n = fitness.shape[0]
     if code == 0:
-        return _arg_best(fitness, rng.integers(0, n, size), -1)
+        return _arg_best(fitness, _draws(rng, n, size), -1)
     if code == 1:
         best = 0
         for i in range(1, n):
