@@ -35,8 +35,9 @@ AHEAD: dict[str, tuple[str, ...]] = {
     "evolve": ("coevo.engine.numba_engine:run_trial", "coevo.critters.compiled:births_loop",
                "coevo.critters.compiled:_new_child"),
     "coevolve": ("coevo.lang.kernels:run_bytecode", "coevo.engine.numba_engine:run_trial",
-                 "coevo.layouts.compiled:vary_static", "coevo.pools.kernels:select_pair_at",
-                 "coevo.pools.kernels:replace_slots_at", "coevo.coevolution.records:_credit",
+                 "coevo.critters.compiled:put_rows", "coevo.layouts.compiled:vary_static",
+                 "coevo.pools.kernels:select_pair_at", "coevo.pools.kernels:replace_slots_at",
+                 "coevo.coevolution.records:mean_rows", "coevo.coevolution.records:_credit",
                  "coevo.pools.kernels:uniform_rows_at", "coevo.critters.compiled:breed_batch",
                  "coevo.critters.compiled:_new_child"),
 }

@@ -184,6 +184,7 @@ _F = nb.types.Array(nb.types.float64, 1, "C")
 #: the argument types a coevolution calls ``_credit`` with (compiled ahead at a cold start:
 #: coevo.ahead; tested against a run's)
 SIGNATURES = {
+    "mean_rows": (nb.types.Array(nb.types.float64, 2, "C"),),
     "_credit": (nb.types.Array(nb.types.int64, 2, "C"), nb.types.Array(nb.types.float64, 2, "C"),
                 _I, _I, _I, _F, nb.types.Array(nb.types.float64, 1, "C", readonly=True),
                 nb.types.int64, _I, _F),

@@ -302,6 +302,9 @@ def addresses() -> tuple[int, int, int]:
 #: the argument types a run calls :func:`births_loop` and :func:`breed_batch` with
 SIGNATURES = {
     "_new_child": CHILD_ARGS,
+    "put_rows": (_a(_t.int8, 2), _a(_t.int32, 2), _a(_t.float64, 2), _a(_t.int64),
+                 _a(_t.uint64), _t.boolean, _a(_t.int64), _a(_t.int8), _a(_t.int32),
+                 _a(_t.float64), _a(_t.int64)),
     "births_loop": (
         _t.UniTuple(_t.int64, 3), _GEN, _GEN, _t.int64, _t.int64, _POOL,
         _t.Tuple((_t.int64, _t.int64, _t.float64, _t.float64, _t.int64, _t.int64, _t.int64,

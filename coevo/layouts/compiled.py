@@ -147,7 +147,12 @@ def _crossover(rng, mother, father, p, margin):
     kf, ok_f = _sides(father, nx, ny, c, c_size, margin, False)
     if not (ok_m and ok_f):
         return np.empty((0, 4), dtype=np.float64), False, theta, cx, cy
-    out = np.empty((int(km.sum()) + int(kf.sum()), 4), dtype=np.float64)
+    kept = 0
+    for r in range(km.shape[0]):
+        kept += 1 if km[r] else 0
+    for r in range(kf.shape[0]):
+        kept += 1 if kf[r] else 0
+    out = np.empty((kept, 4), dtype=np.float64)
     w = 0
     for r in range(mother.shape[0]):
         if km[r]:
@@ -164,7 +169,13 @@ def _crossover(rng, mother, father, p, margin):
 
 @nb.njit(**_JIT)
 def _finite(segs):
-    return bool(np.isfinite(segs).all())
+    """Every coordinate finite (a loop: the array expression compiles a ufunc loop and a
+    reduction, several tenths of a second of a cold start)."""
+    for r in range(segs.shape[0]):
+        for c in range(segs.shape[1]):
+            if not math.isfinite(segs[r, c]):
+                return False
+    return True
 
 
 @nb.njit(**_JIT)
