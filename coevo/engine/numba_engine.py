@@ -504,7 +504,7 @@ def _sort_keys(a, n: int) -> None:
         t = a[0]
         a[0] = a[end]
         a[end] = t
-        _sift_down(a, 0, end)
+        _sift_down(a, np.int64(0), end)  # not a literal: one signature
 
 
 @nb.njit(**_JIT)

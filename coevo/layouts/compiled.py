@@ -143,8 +143,9 @@ def _crossover(rng, mother, father, p, margin):
     uy = cy * ny
     c = ux + uy
     c_size = abs(ux) + abs(uy)
-    km, ok_m = _sides(mother, nx, ny, c, c_size, margin, True)
-    kf, ok_f = _sides(father, nx, ny, c, c_size, margin, False)
+    # np.bool_, not literals: one signature of _sides, not one per constant
+    km, ok_m = _sides(mother, nx, ny, c, c_size, margin, np.bool_(True))
+    kf, ok_f = _sides(father, nx, ny, c, c_size, margin, np.bool_(False))
     if not (ok_m and ok_f):
         return np.empty((0, 4), dtype=np.float64), False, theta, cx, cy
     kept = 0

@@ -61,7 +61,7 @@ def select(rng, fitness, size, code):
     ``select_random``."""
     n = fitness.shape[0]
     if code == 0:
-        return _arg_best(fitness, _draws(rng, n, size), 1)
+        return _arg_best(fitness, _draws(rng, n, size), np.int64(1))
     return below(rng, np.int64(n))
 
 
@@ -79,7 +79,7 @@ def replace_slot(rng, fitness, size, code):
     ``inverse_tournament``, ``worst`` (no draw) or ``random``."""
     n = fitness.shape[0]
     if code == 0:
-        return _arg_best(fitness, _draws(rng, n, size), -1)
+        return _arg_best(fitness, _draws(rng, n, size), np.int64(-1))
     if code == 1:
         best = 0
         for i in range(1, n):

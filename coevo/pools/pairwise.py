@@ -54,7 +54,8 @@ def pairwise_sum(a: np.ndarray, lo: int, n: int) -> float:
     NumPy's). The halving runs on an explicit stack: Numba's cache does not load a function
     that calls itself safely (a cached recursive version crashed with a segfault)."""
     if n <= 128:
-        return 0.0 + block_sum(a, lo, n)  # the reduction starts from its identity, +0.0
+        # from the identity +0.0; np.int64: a literal lo would compile a second signature
+        return 0.0 + block_sum(a, np.int64(lo), n)
     f_lo = np.empty(64, np.int64)
     f_n = np.empty(64, np.int64)
     f_phase = np.empty(64, np.int64)
