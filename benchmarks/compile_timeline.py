@@ -25,19 +25,18 @@ import time
 from pathlib import Path
 
 HERE = Path(__file__).resolve().parent.parent
-RUNS = {
-    "coevo": ["hosts-parasites-mean", "--set", "critters.pool_size=60", "--set",
-              "layouts.pool_size=20", "--set", "epochs=1"],
-    "single": ["bilat-pool-1", "--set", "pool_size=60", "--set", "individuals=120", "--set",
-               "summary_every=60"],
-}
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from startup import COEVO, SINGLE  # noqa: E402 - the same tiny runs as startup.py
+
+RUNS = {"coevo": COEVO, "single": SINGLE}
 
 
 def probe(kind: str, log: str) -> None:
     """The run, in this process, writing its timeline to ``log``."""
+    from numba.core import event
+
     import coevo.ahead as ahead
     from coevo import _jitcache
-    from numba.core import event
 
     def write(line: str) -> None:
         with open(log, "a") as f:
@@ -114,7 +113,6 @@ def main() -> None:
 
 if __name__ == "__main__":
     if len(sys.argv) > 1 and sys.argv[1] == "--probe":
-        sys.path.insert(0, str(HERE))
         probe(sys.argv[2], sys.argv[3])
     else:
         main()

@@ -325,6 +325,19 @@ class NoveltyGP(_Described):
         return (*super()._streams(), self.rng_pool)
 
 
+def elite_archive(elites: MapElitesConfig, rng: np.random.Generator):
+    """``(seed, archive)``: a MAP-Elites pool's pyribs ``GridArchive`` over ``elites``'
+    measures, its own generator's seed drawn once from ``rng`` (its sampling, which the
+    pools do not use: parents are drawn by the breeding stream). For the single pool and
+    the coevolution's critter pool alike."""
+    from ribs.archives import GridArchive  # pyribs is imported by its runs only
+
+    seed = int(rng.integers(2**31))
+    return seed, GridArchive(solution_dim=1, dims=tuple(elites.cells),
+                             ranges=[DESCRIPTOR_RANGES[m] for m in elites.measures],
+                             seed=seed)
+
+
 class MapElitesGP(_Described):
     """MAP-Elites on a pyribs ``GridArchive`` (see the module's note). ``pool_size`` is the
     initial pool's size; the pool is then the archive's elites, one slot per filled cell."""
@@ -332,18 +345,11 @@ class MapElitesGP(_Described):
     def __init__(self, cfg: GPConfig, cases: Sequence, seed, *, elites: MapElitesConfig,
                  pool_rng: np.random.Generator, draw: int = 0,
                  draw_rng: np.random.Generator | None = None):
-        from ribs.archives import GridArchive  # pyribs is imported by its runs only
-
         super().__init__(cfg, cases, seed, descriptors=elites.measures, draw=draw,
                          draw_rng=draw_rng)
         self.mcfg = elites
         self.rng_pool = pool_rng
-        # the seed of the archive's own generator (its sampling, which this pool does not
-        # use: parents are drawn by the breeding stream); drawn once from the pool's stream
-        self._archive_seed = int(pool_rng.integers(2**31))
-        self.archive = GridArchive(solution_dim=1, dims=tuple(elites.cells),
-                                   ranges=[DESCRIPTOR_RANGES[m] for m in elites.measures],
-                                   seed=self._archive_seed)
+        self._archive_seed, self.archive = elite_archive(elites, pool_rng)
         self.slot_of_cell: dict[int, int] = {}
         self.cell_of_slot: list[int] = []
         self.measures = np.zeros((0, 2))  # per slot

@@ -23,12 +23,12 @@ from typing import ClassVar
 import numpy as np
 
 from coevo.coevolution.records import MEAN, mean_rows
-from coevo.critters.diversity import novelty, novelty_history, offer, offer_elites
+from coevo.critters.diversity import elite_archive, novelty, novelty_history, offer, offer_elites
 from coevo.critters.gp import Births, SteadyStateGP
 from coevo.critters.species import breed_unique
 from coevo.driver.fixed import FixedCases, GPPool, SinglePool
 from coevo.driver.pool import EncounterPool
-from coevo.engine.described import DESCRIPTOR_RANGES, DESCRIPTORS
+from coevo.engine.described import DESCRIPTORS
 from coevo.fastrng import pointers
 from coevo.pools import kernels
 from coevo.pools.aggregators import AGGREGATORS, aggregate_rows
@@ -210,16 +210,9 @@ class MapElitesPool(EncounterPool):
     describes: ClassVar[bool] = True
 
     def __post_init__(self) -> None:
-        from ribs.archives import GridArchive  # pyribs is imported by its runs only
-
         m = self.mcfg = self.cfg.map_elites
         self._cols = np.array([DESCRIPTORS.index(d) for d in m.measures], dtype=np.int64)
-        # the archive's own generator's seed (its sampling, unused here: parents are drawn
-        # by the breeding stream), drawn once from the pool's stream, as MapElitesGP does
-        self._archive_seed = int(self.archive_rng.integers(2**31))
-        self.archive = GridArchive(solution_dim=1, dims=tuple(m.cells),
-                                   ranges=[DESCRIPTOR_RANGES[x] for x in m.measures],
-                                   seed=self._archive_seed)
+        self._archive_seed, self.archive = elite_archive(m, self.archive_rng)
         self.slot_of_cell: dict[int, int] = {}
         self.cell_of_slot: list[int] = []
         self.measures = np.zeros((0, 2))  # per slot
