@@ -250,16 +250,16 @@ def claim(kernel: str):
         return
     from filelock import FileLock
 
-    lock = FileLock(path)
+    lock: FileLock | None = FileLock(path)
     try:
         lock.acquire()
     except OSError:  # an unusable lock file: compile without it
-        yield
-        return
+        lock = None
     try:
         yield
     finally:
-        lock.release()
+        if lock is not None:
+            lock.release()
 
 
 def wait_ahead(kernel: str) -> None:
