@@ -300,6 +300,25 @@ def _wait_for(cond, proc: subprocess.Popen | None, timeout: float = 90) -> None:
         time.sleep(0.002)
 
 
+def _each(procs: list[psutil.Process], action: str) -> None:
+    """``action`` on each process still there (one may have ended since it was listed)."""
+    for p in procs:
+        with contextlib.suppress(psutil.NoSuchProcess):
+            getattr(p, action)()
+
+
+def _stop_when(cond, out: Path, driver: subprocess.Popen) -> None:
+    """Stop the driver's session (SIGSTOP) at a moment when ``cond`` holds for the runs'
+    states read while it is stopped: a tiny run under way can end between a read and a
+    kill on a loaded machine, and then no run would be left to resume."""
+    while True:
+        _wait_for(lambda: cond(_states(out)), driver)
+        os.killpg(driver.pid, signal.SIGSTOP)
+        if cond(_states(out)):
+            return
+        os.killpg(driver.pid, signal.SIGCONT)
+
+
 def _states(out: Path) -> list[str]:
     return [run_state(out / f"aggregate={a}" / f"seed-{s}") for a in AGGREGATES
             for s in SEEDS]
@@ -314,10 +333,12 @@ def test_driver_sigkilled_mid_sweep_then_rerun(tmp_path, references):
          "--workers", "1"], cwd=tmp_path, stdout=subprocess.DEVNULL,
         stderr=subprocess.DEVNULL, start_new_session=True)
     try:
-        # kill once one run is complete and another is under way
-        _wait_for(lambda: "complete" in (s := _states(out)) and "interrupted" in s, driver)
+        # kill once one run is complete and another is under way: the session is stopped
+        # while the states are read, so the run under way cannot end before the kill
+        _stop_when(lambda s: "complete" in s and "interrupted" in s, out, driver)
         driver.send_signal(signal.SIGKILL)
         driver.wait()
+        os.killpg(driver.pid, signal.SIGCONT)  # the workers, still stopped, see it gone
         # the local cluster's workers go with their driver
         _wait_for(lambda: not [p for p in psutil.process_iter(["pid"])
                                if _in_session(p, driver.pid)], None, timeout=30)
@@ -377,11 +398,17 @@ def test_workers_killed_mid_run_are_survived(tmp_path, references, scheduler):
          "--scheduler", address], cwd=tmp_path, stdout=subprocess.DEVNULL,
         stderr=subprocess.DEVNULL)
     try:
-        _wait_for(lambda: "interrupted" in _states(out), driver)
-        # SIGKILL every worker process (their nannies start new ones; dask reschedules)
-        children = [c for w in workers for c in psutil.Process(w.pid).children(recursive=True)]
-        for child in children:
-            child.kill()
+        # SIGKILL every worker process (their nannies start new ones; dask reschedules),
+        # stopped first while the states are read, so that a run is under way at the kill
+        while True:
+            _wait_for(lambda: "interrupted" in _states(out), driver)
+            children = [c for w in workers
+                        for c in psutil.Process(w.pid).children(recursive=True)]
+            _each(children, "suspend")
+            if "interrupted" in _states(out):
+                break
+            _each(children, "resume")
+        _each(children, "kill")
         psutil.wait_procs(children, timeout=10)
         killed_at = _states(out)
         assert driver.wait(timeout=120) == 0
