@@ -11,6 +11,7 @@ design (and would otherwise make one of every package).
 from __future__ import annotations
 
 import ast
+import functools
 from pathlib import Path
 
 PKG = Path(__file__).resolve().parents[1] / "coevo"
@@ -64,9 +65,14 @@ def imported_modules(name: str, tree: ast.AST) -> set[str]:
     return found
 
 
+@functools.cache
+def parsed(name: str) -> ast.AST:
+    """A module's tree, parsed once for all the tests of this file (none changes it)."""
+    return ast.parse(MODULES[name].read_text())
+
+
 def import_graph() -> dict[str, set[str]]:
-    return {name: imported_modules(name, ast.parse(path.read_text()))
-            for name, path in MODULES.items()}
+    return {name: imported_modules(name, parsed(name)) for name in MODULES}
 
 
 def find_cycle(graph: dict[str, set[str]]) -> list[str] | None:
@@ -202,8 +208,7 @@ def crossings(trees: dict[str, ast.AST]) -> list[str]:
 
 
 def test_no_private_name_is_used_outside_its_module():
-    trees = {name: ast.parse(path.read_text()) for name, path in MODULES.items()}
-    bad = crossings(trees)
+    bad = crossings({name: parsed(name) for name in MODULES})
     assert not bad, "\n".join(bad)
 
 
@@ -232,8 +237,7 @@ def test_the_private_name_scan_finds_crossings():
 
 def test_filelock_is_the_one_lock():
     """Run folders and studies lock with :mod:`filelock` (``flock`` on POSIX), nothing else."""
-    users = [name for name, path in MODULES.items()
-             for node in _imports(ast.parse(path.read_text()))
+    users = [name for name in MODULES for node in _imports(parsed(name))
              if any(a.name.split(".")[0] == "fcntl" for a in node.names)
              or isinstance(node, ast.ImportFrom) and (node.module or "").startswith("fcntl")]
     assert not users, f"lock with filelock, not fcntl: {users}"
@@ -245,8 +249,7 @@ def test_the_version_is_set_once():
     project = tomllib.loads((PKG.parent / "pyproject.toml").read_text())
     assert "version" not in project["project"] and "version" in project["project"]["dynamic"]
     assert project["tool"]["setuptools"]["dynamic"]["version"] == {"attr": "coevo.__version__"}
-    setters = [name for name, path in MODULES.items()
-               for node in ast.walk(ast.parse(path.read_text()))
+    setters = [name for name in MODULES for node in ast.walk(parsed(name))
                if isinstance(node, ast.Assign)
                and any(isinstance(t, ast.Name) and t.id == "__version__" for t in node.targets)]
     assert setters == ["coevo"]

@@ -5,6 +5,7 @@ process of its own)."""
 
 from __future__ import annotations
 
+import importlib.util
 import subprocess
 import sys
 from pathlib import Path
@@ -49,6 +50,15 @@ def _sweep(study: Path, out: Path) -> None:
     assert sweep_main(["sweep", str(study), "--out", str(out), "--workers", "1"]) == 0
 
 
+def _script(name: str):
+    """An analysis script (``analysis/<name>.py``, not a package) loaded as a module."""
+    spec = importlib.util.spec_from_file_location(f"analysis_{name}",
+                                                  ROOT / "analysis" / f"{name}.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
 @pytest.mark.slow
 def test_paper_replication_script_on_a_tiny_study(tmp_path):
     rep = tmp_path / "rep.toml"
@@ -91,11 +101,10 @@ def test_engagement_script_on_a_tiny_study(tmp_path):
     assert set(curves["epoch"]) == {0, 1, 2} and (curves["q25"] <= curves["q75"]).all()
     assert (out / "curves.png").is_file()
     assert len(pd.read_csv(out / "times.csv")) == 8
-    # the factorial family: each factor at each level of the other, 4 pairs
-    r = subprocess.run([sys.executable, "analysis/engagement.py", str(tmp_path / "eng"),
-                        "--out", str(out), "--pairs", "one-factor"], cwd=ROOT,
-                       capture_output=True, text=True, timeout=600)
-    assert r.returncode == 0, r.stderr[-2000:]
+    # the factorial family: each factor at each level of the other, 4 pairs (the script's
+    # main in this process: its process of its own is shown above)
+    assert _script("engagement").main([str(tmp_path / "eng"), "--out", str(out),
+                                       "--pairs", "one-factor"]) == 0
     pairs = pd.read_csv(out / "tests.csv")[["a", "b"]].drop_duplicates()
     assert sorted(map(tuple, pairs.to_numpy().tolist())) == [
         ("virulence,aggregate=mean", "virulence,aggregate=min"),
