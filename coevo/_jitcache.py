@@ -144,6 +144,7 @@ def locator_for(root: Path) -> type:
             self._digest = kernel_digest(root, self._module)
             self._lineno = py_func.__code__.co_firstlineno
             self._path = cache_base() / self._module / self._digest
+            self._py_file = py_file  # Numba's warning for an uncachable result names it
 
         def get_cache_path(self) -> str:
             return str(self._path)

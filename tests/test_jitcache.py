@@ -151,3 +151,26 @@ def test_a_numba_without_the_hooks_leaves_its_own_rule_and_says_so(monkeypatch, 
     monkeypatch.setattr(_jitcache, "_impl_class", missing)
     assert _jitcache.install(Path("/nowhere/pkg")) is None
     assert any("Numba's own rule" in r.getMessage() for r in caplog.records)
+
+
+def test_an_uncachable_result_is_warned_about_not_a_crash():
+    """Numba refuses to cache a result with dynamic globals (under ``NUMBA_OPT=0`` most
+    kernels have them) with a warning that names the kernel's file: the locator gives it
+    the file, where an AttributeError from inside Numba had stopped the run."""
+    import types
+    import warnings
+
+    from numba.core import caching
+    from numba.core.errors import NumbaWarning
+
+    import coevo.fastrng as fr
+
+    cache = caching.FunctionCache(fr.below.py_func)
+    result = types.SimpleNamespace(
+        lifted=(), library=types.SimpleNamespace(has_dynamic_globals=True),
+        fndesc=types.SimpleNamespace(qualname="below"))
+    with warnings.catch_warnings(record=True) as seen:
+        warnings.simplefilter("always")
+        assert cache._impl.check_cachable(result) is False
+    assert [w.category for w in seen] == [NumbaWarning]
+    assert Path(seen[0].filename) == Path(fr.__file__)

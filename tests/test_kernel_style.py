@@ -2,7 +2,8 @@
 
 Numba compiles a slice assignment (``a[i:j] = b``) with a shape-mismatch error path whose
 message formatting costs most of a second of compiling per statement; the package's 33 of
-them were a fifth of a cold start. The kernels copy with element loops instead."""
+them were a fifth of a cold start. The kernels copy with element loops instead. Allocations
+pass their dtype by position (one spelling, one build: see keyword_dtypes)."""
 
 from __future__ import annotations
 
@@ -51,4 +52,38 @@ def test_no_kernel_assigns_to_a_slice():
     found = {f"{p.relative_to(ROOT.parent)}:{line} ({fn})"
              for p in sorted(ROOT.rglob("*.py"))
              for line, fn in slice_assignments(p.read_text())}
+    assert not found, sorted(found)
+
+
+ALLOCATORS = ("empty", "zeros", "ones", "full")
+
+
+def keyword_dtypes(source: str) -> list[tuple[int, str]]:
+    """``(line, function)`` of each ``np.empty/zeros/ones/full(..., dtype=...)`` in a jitted
+    function. Numba builds an allocator for each spelling of its arguments: ``np.empty(n,
+    dtype=np.int64)`` and ``np.empty(n, np.int64)`` are two builds (most of a tenth of a
+    second each, in every process), so the kernels pass the dtype by position."""
+    found = []
+    for fn in ast.walk(ast.parse(source)):
+        if not (isinstance(fn, ast.FunctionDef) and _jitted(fn)):
+            continue
+        for node in ast.walk(fn):
+            if (isinstance(node, ast.Call) and isinstance(node.func, ast.Attribute)
+                    and node.func.attr in ALLOCATORS and ast.unparse(node.func.value) == "np"
+                    and any(k.arg == "dtype" for k in node.keywords)):
+                found.append((node.lineno, fn.name))
+    return found
+
+
+def test_the_rule_finds_a_keyword_dtype():
+    src = "import numba as nb\n@nb.njit(cache=True)\ndef f(n):\n" \
+          "    return np.empty(n, dtype=np.int64), np.zeros(n, np.int64)\n\n" \
+          "def g(n):\n    return np.empty(n, dtype=np.int64)\n"
+    assert keyword_dtypes(src) == [(4, "f")]
+
+
+def test_no_kernel_allocates_with_a_keyword_dtype():
+    found = {f"{p.relative_to(ROOT.parent)}:{line} ({fn})"
+             for p in sorted(ROOT.rglob("*.py"))
+             for line, fn in keyword_dtypes(p.read_text())}
     assert not found, sorted(found)

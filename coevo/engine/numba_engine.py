@@ -296,10 +296,18 @@ def build_broadphase(segs: np.ndarray, seg_off: np.ndarray):
             g_f[c, 3] = 1.0
             g_i[c, 2] = n_cells
             continue
-        xmin = min(segs[s0:s1, 0].min(), segs[s0:s1, 2].min())
-        xmax = max(segs[s0:s1, 0].max(), segs[s0:s1, 2].max())
-        ymin = min(segs[s0:s1, 1].min(), segs[s0:s1, 3].min())
-        ymax = max(segs[s0:s1, 1].max(), segs[s0:s1, 3].max())
+        # one loop, not eight array reductions (each compiles a reduction of its own; the
+        # same extremes: min and max of the same doubles in any order)
+        xmin = segs[s0, 0]
+        xmax = xmin
+        ymin = segs[s0, 1]
+        ymax = ymin
+        for i in range(s0, s1):
+            for j in (0, 2):
+                xmin = min(xmin, segs[i, j])
+                xmax = max(xmax, segs[i, j])
+                ymin = min(ymin, segs[i, j + 1])
+                ymax = max(ymax, segs[i, j + 1])
         r = 1.0 + max(max(abs(xmin), abs(xmax)), max(abs(ymin), abs(ymax)))
         # the endpoint rule's tolerance moves a hit at most _END / THETA past a segment's end
         margin = 1e-9 * r + _END / 1.9e-3
@@ -895,9 +903,9 @@ def run_range(trial, w, stride, deal, cop, cia, cfa, code_off, segs, seg_off, gr
     noisy = sig_s > 0.0 or sig_m > 0.0
     record = end.shape[0] > 0
     k1 = k2 = k3 = np.uint64(0)
-    buf = np.empty(max_code + 1 + 2 * _PAD, dtype=np.float64)
+    buf = np.empty(max_code + 1 + 2 * _PAD, np.float64)
     stack = buf[_PAD:]
-    trail = np.empty((steps + 1 if record else 1, 3), dtype=np.float64)
+    trail = np.empty((steps + 1 if record else 1, 3), np.float64)
     scratch = new_scratch(max_segs + 2 * _PAD, steps)
     n_tasks = t_prog.shape[0]
     shared = deal.shape[0] > 0

@@ -67,8 +67,8 @@ def check_program(op, arity, value, fixed, minimum):
 def subtree_sizes(arity):
     """Size of the subtree rooted at each node of a prefix program (right to left, a stack)."""
     n = arity.shape[0]
-    size = np.empty(n, dtype=np.int32)
-    stack = np.empty(n, dtype=np.int64)
+    size = np.empty(n, np.int32)
+    stack = np.empty(n, np.int64)
     sp = 0
     for i in range(n - 1, -1, -1):
         s = 1
@@ -85,14 +85,14 @@ def subtree_sizes(arity):
 def compile_code(op, arity, value, size):
     """Postfix bytecode ``(op, iarg, farg)`` with jumps; see ``Program.code``."""
     n = op.shape[0]
-    cop = np.empty(2 * n, dtype=np.int32)
-    cia = np.zeros(2 * n, dtype=np.int32)
-    cfa = np.zeros(2 * n, dtype=np.float64)
+    cop = np.empty(2 * n, np.int32)
+    cia = np.zeros(2 * n, np.int32)
+    cfa = np.zeros(2 * n, np.float64)
     # explicit stack of frames: node, next child, children done, slot to patch
-    f_node = np.empty(n, dtype=np.int64)
-    f_next = np.empty(n, dtype=np.int64)
-    f_done = np.empty(n, dtype=np.int64)
-    f_patch = np.empty(n, dtype=np.int64)
+    f_node = np.empty(n, np.int64)
+    f_next = np.empty(n, np.int64)
+    f_done = np.empty(n, np.int64)
+    f_patch = np.empty(n, np.int64)
     top = 0
     f_node[0], f_next[0], f_done[0], f_patch[0] = 0, 1, 0, -1
     m = 0
@@ -149,7 +149,7 @@ def print_program(op, arity, bits, name_buf, name_off, const_keys, const_slot, c
     the token that completes them, joined by single spaces.
     """
     n = op.shape[0]
-    pending = np.empty(n, dtype=np.int64)
+    pending = np.empty(n, np.int64)
     sp = 0
     m = 0
     for i in range(n):
@@ -256,9 +256,9 @@ def crossover_arrays(rng, crossover_rate, p_internal, m_op, m_ar, m_val, f_op, f
     ie = subtree_end(m_ar, i)
     je = subtree_end(f_ar, j)
     n = i + (je - j) + (m_op.shape[0] - ie)
-    op = np.empty(n, dtype=m_op.dtype)
-    ar = np.empty(n, dtype=m_ar.dtype)
-    val = np.empty(n, dtype=m_val.dtype)
+    op = np.empty(n, m_op.dtype)
+    ar = np.empty(n, m_ar.dtype)
+    val = np.empty(n, m_val.dtype)
     for q in range(i):  # element loops: see the module's note on slice assignment
         op[q] = m_op[q]
         ar[q] = m_ar[q]

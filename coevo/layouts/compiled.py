@@ -105,7 +105,7 @@ def _random_segment(rng, p, out):
 def random_segments(ptrs, p, k):
     """``k`` segments of :func:`random_segment` in a ``(k, 4)`` array, and whether all fit."""
     rng = _generator(ptrs)
-    out = np.empty((k, 4), dtype=np.float64)
+    out = np.empty((k, 4), np.float64)
     for i in range(k):
         if not _random_segment(rng, p, out[i]):
             return out, False
@@ -117,7 +117,7 @@ def _sides(segs, nx, ny, c, c_size, margin, want):
     """Which rows have their midpoint's side (``mid @ n <= c``) equal to ``want``, and
     whether every row was farther from the line than the margin (else NumPy must decide:
     its BLAS dot product may round differently). ``c_size`` is the threshold's term sum."""
-    keep = np.empty(segs.shape[0], dtype=np.bool_)
+    keep = np.empty(segs.shape[0], np.bool_)
     for r in range(segs.shape[0]):
         mx = 0.5 * (segs[r, 0] + segs[r, 2])
         my = 0.5 * (segs[r, 1] + segs[r, 3])
@@ -147,13 +147,13 @@ def _crossover(rng, mother, father, p, margin):
     km, ok_m = _sides(mother, nx, ny, c, c_size, margin, np.bool_(True))
     kf, ok_f = _sides(father, nx, ny, c, c_size, margin, np.bool_(False))
     if not (ok_m and ok_f):
-        return np.empty((0, 4), dtype=np.float64), False, theta, cx, cy
+        return np.empty((0, 4), np.float64), False, theta, cx, cy
     kept = 0
     for r in range(km.shape[0]):
         kept += 1 if km[r] else 0
     for r in range(kf.shape[0]):
         kept += 1 if kf[r] else 0
-    out = np.empty((kept, 4), dtype=np.float64)
+    out = np.empty((kept, 4), np.float64)
     w = 0
     for r in range(mother.shape[0]):
         if km[r]:
@@ -218,7 +218,7 @@ def _mutate(rng, segs, p):
             segs[i, j] = mx + (ca * dx - sa * dy)
             segs[i, j + 1] = my + (sa * dx + ca * dy)
     if rng.random() < p[P_ADD]:
-        grown = np.empty((n + 1, 4), dtype=np.float64)
+        grown = np.empty((n + 1, 4), np.float64)
         for r in range(n):
             for c in range(4):
                 grown[r, c] = segs[r, c]
@@ -228,7 +228,7 @@ def _mutate(rng, segs, p):
         n += 1
     if rng.random() < p[P_DEL] and n:
         i = below(rng, np.int64(n))
-        kept = np.empty((n - 1, 4), dtype=np.float64)
+        kept = np.empty((n - 1, 4), np.float64)
         for r in range(n - 1):
             for c in range(4):
                 kept[r, c] = segs[r if r < i else r + 1, c]
@@ -243,7 +243,7 @@ def vary_static(ptrs, mother, father, p, margin):
     With CROSSOVER_IN_NUMPY it stopped after the crossover's draws (``theta``, ``cx``,
     ``cy``): the caller splits the parents with NumPy and calls :func:`mutate`."""
     rng = _generator(ptrs)
-    segs = np.empty((mother.shape[0], 4), dtype=np.float64)
+    segs = np.empty((mother.shape[0], 4), np.float64)
     for r in range(mother.shape[0]):
         for c in range(4):
             segs[r, c] = mother[r, c]
@@ -269,7 +269,7 @@ def canonical(rows, sort):
     segment's lexicographically smaller endpoint first and, with ``sort``, the rows in
     lexicographic order (insertion sort: for the few rows of a bred layout)."""
     k, w = rows.shape
-    out = np.empty((k, w), dtype=np.float64)
+    out = np.empty((k, w), np.float64)
     for r in range(k):
         for c in range(w):
             out[r, c] = rows[r, c] + 0.0
@@ -277,7 +277,7 @@ def canonical(rows, sort):
         if x1 > x2 or (x1 == x2 and y1 > y2):
             out[r, 0], out[r, 1], out[r, 2], out[r, 3] = x2, y2, x1, y1
     if sort:
-        tmp = np.empty(w, dtype=np.float64)
+        tmp = np.empty(w, np.float64)
         for r in range(1, k):
             for c in range(w):  # element loops: see coevo/lang/kernels.py
                 tmp[c] = out[r, c]

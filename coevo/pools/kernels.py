@@ -99,7 +99,7 @@ def replace_slots(rng, fitness, size, code, fits, take, update):
     newborn's fitness ``fits[i]`` is written into its slot before the next draw (what
     inserting one at a time does to the pool's fitness). ``fitness`` is changed in place:
     pass a copy."""
-    out = np.full(fits.shape[0], -1, dtype=np.int64)
+    out = np.full(fits.shape[0], -1, np.int64)
     for i in range(fits.shape[0]):
         if take[i]:
             slot = replace_slot(rng, fitness, size, code)
