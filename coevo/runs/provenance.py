@@ -50,13 +50,21 @@ def dependencies() -> tuple[str, ...]:
 
 def versions() -> dict[str, str | None]:
     """The installed version of each declared dependency (None: not installed)."""
-    out: dict[str, str | None] = {}
+    return dict(_versions())
+
+
+@functools.cache
+def _versions() -> tuple[tuple[str, str | None], ...]:
+    """Read once per process: the versions of the modules this process imported (an install
+    meanwhile changes the files, not what runs); each read parses every package's metadata,
+    tens of milliseconds that every run's provenance paid again."""
+    out = []
     for name in dependencies():
         try:
-            out[name] = md.version(name)
+            out.append((name, md.version(name)))
         except md.PackageNotFoundError:
-            out[name] = None
-    return out
+            out.append((name, None))
+    return tuple(out)
 
 
 @functools.cache
