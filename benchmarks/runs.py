@@ -39,8 +39,13 @@ look reuse; both bytecodes are prepared before the clock. An engine without that
 no "old" path to compare with in the same run: then ``late_speedup`` is 1.0 (the engine
 against itself) and the per-quarter throughput above is the figure to read.
 
+``pool1_share_median``: the trials' share within each pair of part 1 (a run and its trials
+alone, timed back to back), the median over the pairs. The share of the best of each can be
+thrown by one fast moment of either: four calls on this machine within ten minutes gave 66 %
+to 98 %; five pairs of one call gave 70 % to 103 %, median 75 %.
+
 Last line: ``pool1_s=... pool1_trials_s=... coevo_s=... coevo_trials_s=... late_speedup=...
-ratio_vs_deap=... segs132_vs_segs20=...``.
+ratio_vs_deap=... segs132_vs_segs20=... pool1_share_median=...``.
 """
 
 from __future__ import annotations
@@ -303,6 +308,9 @@ def main(argv: list[str] | None = None) -> int:
     if rep > 1:
         print("  best of " + str(rep) + " (run s, trials s): "
               + ", ".join(f"({w:.2f}, {t:.2f})" for w, t in p1["pairs"]))
+    shares = sorted(t / w for w, t in p1["pairs"])
+    print(f"  trials' share within each pair (taken back to back): median "
+          f"{float(np.median(shares)):.0%}, {shares[0]:.0%} to {shares[-1]:.0%}")
     for k, (size, rate, dt) in enumerate(p1["quarters"]):
         print(f"  quarter {k + 1}: mean size {size:5.1f}, {rate / 1e6:.2f} M critter-steps/s "
               f"({dt:.2f} s)")
@@ -326,7 +334,8 @@ def main(argv: list[str] | None = None) -> int:
     print(f"late_speedup: {'brute force over default path' if HAS_BRUTE else 'no brute-force path in this engine: 1.0, the engine against itself'}")  # noqa: E501
     print(f"pool1_s={p1['wall']:.3f} pool1_trials_s={p1['trials']:.3f} coevo_s={co['wall']:.3f} "
           f"coevo_trials_s={co['trials']:.3f} late_speedup={p1['late']:.2f} "
-          f"ratio_vs_deap={ratio:.1f} segs132_vs_segs20={segs_ratio:.2f}")
+          f"ratio_vs_deap={ratio:.1f} segs132_vs_segs20={segs_ratio:.2f} "
+          f"pool1_share_median={float(np.median(shares)):.3f}")
     return 0
 
 

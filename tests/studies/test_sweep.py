@@ -346,7 +346,8 @@ def test_driver_sigkilled_mid_sweep_then_rerun(tmp_path, references):
         assert "interrupted" in killed_at and "complete" in killed_at, killed_at
     finally:
         _kill_session(driver.pid)
-    assert sweep_main(["sweep", str(study), "--out", str(out), "--workers", "2"]) == 0
+    # one worker: the resume is what is shown (two are shown by the local cluster's test)
+    assert sweep_main(["sweep", str(study), "--out", str(out), "--workers", "1"]) == 0
     m = assert_aggregates_study(out, references)
     by_run = m.set_index("run")
     for (a, s), state in zip(((a, s) for a in AGGREGATES for s in SEEDS), killed_at,
