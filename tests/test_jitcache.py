@@ -102,6 +102,9 @@ def _probe(where: Path, cache: Path) -> dict:
     env = {k: v for k, v in os.environ.items() if k != "NUMBA_CACHE_DIR"}
     env["XDG_CACHE_HOME"] = str(cache)
     env["PYTHONPATH"] = str(ROOT)
+    # no bytecode cache: an edit of the same size within the second of the file's last
+    # compile would be taken from the stale one (Python checks whole-second mtimes)
+    env["PYTHONDONTWRITEBYTECODE"] = "1"
     out = subprocess.run([sys.executable, "-c", _PROBE, str(where)], env=env, check=True,
                          capture_output=True, text=True).stdout
     return json.loads(out.strip().splitlines()[-1])
