@@ -18,7 +18,7 @@ from collections import Counter
 import pytest
 
 # Bytecode is cached even where PYTHONDONTWRITEBYTECODE is set (this machine sets it): the
-# suite starts about a hundred Python processes (runs, sweeps' workers, scripts), and each
+# suite starts dozens of Python processes (runs, sweeps' workers, scripts), and each
 # compiled the package's sources again, and each pytest worker its test files. Set before
 # the workers start, so that they and every process they start inherit it.
 os.environ.pop("PYTHONDONTWRITEBYTECODE", None)
