@@ -33,9 +33,10 @@ from coevo import _jitcache
 #: in turn (benchmarks/README.md, "The first minute, third round")
 AHEAD: dict[str, tuple[str, ...]] = {
     "evolve": ("coevo.engine.numba_engine:run_trial", "coevo.critters.compiled:births_loop",
-               "coevo.critters.compiled:_new_child"),
+               "coevo.lang.kernels:crossover_arrays", "coevo.critters.compiled:_new_child"),
     "coevolve": ("coevo.lang.kernels:run_bytecode", "coevo.engine.numba_engine:run_trial",
-                 "coevo.critters.compiled:put_rows", "coevo.layouts.compiled:vary_static",
+                 "coevo.critters.compiled:put_rows", "coevo.lang.kernels:crossover_arrays",
+                 "coevo.layouts.compiled:vary_static",
                  "coevo.pools.kernels:select_pair_at", "coevo.pools.kernels:replace_slots_at",
                  "coevo.coevolution.records:mean_rows", "coevo.coevolution.records:_credit",
                  "coevo.pools.kernels:uniform_rows_at", "coevo.critters.compiled:breed_batch",

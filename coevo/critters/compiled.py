@@ -110,7 +110,7 @@ def births_loop(fns, rng_b, rng_r, n_births, first_id, pool, breed, cases, outs)
     birth and case for the trial columns). ``fns`` = the addresses of the trial, the
     bytecode compiler and the breeding of one child (:func:`addresses`).
     """
-    trial, code, child = fns
+    trial, code, child, xover = fns
     fitness, ids, hashes, ops, ars, vals, lens = pool
     sel_code, tsize, xrate, p_int, max_size, max_tries, rep_code, rsize, if_better = breed
     (segs, seg_off, grid, course, pose, origin, step_limit, max_segs, cell, motion, moving,
@@ -132,8 +132,9 @@ def births_loop(fns, rng_b, rng_r, n_births, first_id, pool, breed, cases, outs)
     no_bits = vals[0, :0].view(np.int64)
     for k in range(n_births):
         found, op, ar, val, h, a, b = new_child_at(child, (
-            rng_b, fitness, hashes, ops, ars, vals, sbits, lens, sel_code, tsize, xrate, p_int,
-            max_size, max_tries, no_hash, ops[0, :0], ars[0, :0], no_bits, no_off, np.int64(0)))
+            xover, rng_b, fitness, hashes, ops, ars, vals, sbits, lens, sel_code, tsize, xrate,
+            p_int, max_size, max_tries, no_hash, ops[0, :0], ars[0, :0], no_bits, no_off,
+            np.int64(0)))
         if not found:
             return k
         n = op.shape[0]
@@ -200,11 +201,12 @@ def _in_batch(op, ar, bits, n, h, o_hash, o_op, o_ar, o_bits, o_off, k):
 
 
 @nb.njit(**_JIT)
-def _new_child(rng, fitness, hashes, ops, ars, vals, sbits, lens, sel_code, tsize, xrate,
-               p_int, max_size, max_tries, o_hash, o_op, o_ar, o_bits, o_off, k):
+def _new_child(xover, rng, fitness, hashes, ops, ars, vals, sbits, lens, sel_code, tsize,
+               xrate, p_int, max_size, max_tries, o_hash, o_op, o_ar, o_bits, o_off, k):
     """One child as ``breed_unique`` breeds it: select twice, crossover, again while over
     the size limit, in the pool or among the batch's first ``k`` children, at most
-    ``max_tries`` times. ``(found, op, arity, value, hash, mother slot, father slot)``."""
+    ``max_tries`` times. ``(found, op, arity, value, hash, mother slot, father slot)``;
+    ``xover`` is the crossover's address (``kernels.XOVER.address()``)."""
     a = b = 0
     op = ops[0, :0].copy()
     ar = ars[0, :0].copy()
@@ -215,9 +217,9 @@ def _new_child(rng, fitness, hashes, ops, ars, vals, sbits, lens, sel_code, tsiz
         b = pk.select(rng, fitness, tsize, sel_code)
         la = lens[a]
         lb = lens[b]
-        crossed, op, ar, val = lk.crossover_arrays(
+        crossed, op, ar, val = lk.crossover_at(xover, (
             rng, xrate, p_int, ops[a, :la], ars[a, :la], vals[a, :la], ops[b, :lb],
-            ars[b, :lb], vals[b, :lb])
+            ars[b, :lb], vals[b, :lb]))
         if not crossed:  # the mother: over the limit, or in the pool
             continue
         m = op.shape[0]
@@ -233,14 +235,15 @@ def _new_child(rng, fitness, hashes, ops, ars, vals, sbits, lens, sel_code, tsiz
 
 
 @nb.njit(**_JIT)
-def breed_batch(child, rng, n, pool, breed):
+def breed_batch(fns, rng, n, pool, breed):
     """``n`` children new to the pool and to each other, each as ``breed_unique`` breeds it
     (select twice, crossover, bred again while over the size limit or a duplicate, at most
     ``tries`` times a child). ``pool`` = ``(fitness, ids, hashes, ops, ars, vals, lens)``
     (not changed), ``breed`` = ``(select code, tournament size, crossover rate,
     p_internal, size limit, tries)``. Returns ``(made, op, arity, value, offsets,
     parents)``: ``made < n`` when child ``made`` found no new program within the tries.
-    ``child`` is ``CHILD.address()``."""
+    ``fns`` is :func:`breed_addresses`."""
+    child, xover = fns
     fitness, ids, hashes, ops, ars, vals, lens = pool
     sel_code, tsize, xrate, p_int, max_size, max_tries = breed
     sbits = vals.view(np.int64)
@@ -253,7 +256,7 @@ def breed_batch(child, rng, n, pool, breed):
     o_par = np.empty((n, 2), np.int64)
     for k in range(n):
         found, op, ar, val, h, a, b = new_child_at(child, (
-            rng, fitness, hashes, ops, ars, vals, sbits, lens, sel_code, tsize, xrate, p_int,
+            xover, rng, fitness, hashes, ops, ars, vals, sbits, lens, sel_code, tsize, xrate, p_int,
             max_size, max_tries, o_hash, o_op, o_ar, o_bits, o_off, k))
         if not found:
             return k, o_op, o_ar, o_val, o_off, o_par
@@ -281,7 +284,7 @@ _GEN = nb.typeof(np.random.default_rng(0))
 _POOL = _t.Tuple((_a(_t.float64), _a(_t.int64), _a(_t.uint64), _a(_t.int8, 2),
                   _a(_t.int32, 2), _a(_t.float64, 2), _a(_t.int64)))
 #: :func:`_new_child`'s one signature, and its results
-CHILD_ARGS = (_GEN, _a(_t.float64), _a(_t.uint64), _a(_t.int8, 2), _a(_t.int32, 2),
+CHILD_ARGS = (_t.int64, _GEN, _a(_t.float64), _a(_t.uint64), _a(_t.int8, 2), _a(_t.int32, 2),
               _a(_t.float64, 2), _a(_t.int64, 2), _a(_t.int64), _t.int64, _t.int64, _t.float64,
               _t.float64, _t.int64, _t.int64, _a(_t.uint64), _a(_t.int8), _a(_t.int32),
               _a(_t.int64), _a(_t.int64), _t.int64)
@@ -293,10 +296,16 @@ CHILD = Callee(_new_child, CHILD_ARGS, CHILD_RETURNS)
 new_child_at = CHILD.call
 
 
-def addresses() -> tuple[int, int, int]:
-    """:func:`births_loop`'s ``fns``: the trial's, the bytecode compiler's and
-    :func:`_new_child`'s addresses (each compiled, or loaded, once per process)."""
-    return ne.trial_address(), lk.CODE.address(), CHILD.address()
+def addresses() -> tuple[int, int, int, int]:
+    """:func:`births_loop`'s ``fns``: the trial's, the bytecode compiler's,
+    :func:`_new_child`'s and the crossover's addresses (each compiled, or loaded, once per
+    process)."""
+    return ne.trial_address(), lk.CODE.address(), CHILD.address(), lk.XOVER.address()
+
+
+def breed_addresses() -> tuple[int, int]:
+    """:func:`breed_batch`'s ``fns``: :func:`_new_child`'s and the crossover's addresses."""
+    return CHILD.address(), lk.XOVER.address()
 
 
 #: the argument types a run calls :func:`births_loop` and :func:`breed_batch` with
@@ -306,7 +315,7 @@ SIGNATURES = {
                  _a(_t.uint64), _t.boolean, _a(_t.int64), _a(_t.int8), _a(_t.int32),
                  _a(_t.float64), _a(_t.int64)),
     "births_loop": (
-        _t.UniTuple(_t.int64, 3), _GEN, _GEN, _t.int64, _t.int64, _POOL,
+        _t.UniTuple(_t.int64, 4), _GEN, _GEN, _t.int64, _t.int64, _POOL,
         _t.Tuple((_t.int64, _t.int64, _t.float64, _t.float64, _t.int64, _t.int64, _t.int64,
                   _t.int64, _t.boolean)),
         _t.Tuple((_a(_t.float64, 2), _a(_t.int64), ne.TRIAL_ARGS[9], _a(_t.int64),
@@ -317,6 +326,6 @@ SIGNATURES = {
                   _a(_t.int64, 2), _a(_t.int64, 2), _a(_t.int64, 2), _a(_t.float64, 2),
                   _a(_t.float64), _a(_t.boolean), _a(_t.int64), _a(_t.int64)))),
     "breed_batch": (
-        _t.int64, _GEN, _t.int64, _POOL,
+        _t.UniTuple(_t.int64, 2), _GEN, _t.int64, _POOL,
         _t.Tuple((_t.int64, _t.int64, _t.float64, _t.float64, _t.int64, _t.int64))),
 }

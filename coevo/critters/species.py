@@ -124,7 +124,7 @@ def breed_unique(rng: np.random.Generator, pool: Pool[Program], n: int, select, 
         # their texts are equal by; tested): the same draws, the same children
         store = program_store(pool)
         made, op, ar, val, off, par = compiled.breed_batch(
-            compiled.CHILD.address(), rng, n,
+            compiled.breed_addresses(), rng, n,
             (pf, np.asarray(pool.ids, dtype=np.int64), store.hash_rows(), store.ops, store.ars,
              store.vals, store.lens),
             (code, tsize, variation.crossover_rate, variation.p_internal, max_size,

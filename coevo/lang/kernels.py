@@ -925,5 +925,15 @@ CODE_RETURNS = nb.types.Tuple((_A[nb.types.int32], _A[nb.types.int32], _A[nb.typ
 CODE = Callee(run_bytecode, CODE_ARGS, CODE_RETURNS)
 #: ``run_bytecode_at(CODE.address(), (op, arity, value))``
 run_bytecode_at = CODE.call
+#: :func:`crossover_arrays`' one signature (the rows of a program store, or a Program's
+#: arrays), and its results
+XOVER_ARGS = (nb.typeof(np.random.default_rng(0)), nb.types.float64, nb.types.float64,
+              *CODE_ARGS, *CODE_ARGS)
+XOVER_RETURNS = nb.types.Tuple((nb.types.boolean, *CODE_ARGS))
+#: :func:`crossover_arrays` by its address: compiled once, on its own (the breeding of one
+#: child reaches it so, and a cold start compiles the two in two processes at once)
+XOVER = Callee(crossover_arrays, XOVER_ARGS, XOVER_RETURNS)
+#: ``crossover_at(XOVER.address(), (rng, rate, p_internal, m_op, ..., f_val))``
+crossover_at = XOVER.call
 #: the argument types of the kernels compiled ahead at a cold start (coevo.ahead)
-SIGNATURES = {"run_bytecode": CODE_ARGS}
+SIGNATURES = {"run_bytecode": CODE_ARGS, "crossover_arrays": XOVER_ARGS}
