@@ -19,26 +19,37 @@ def _jitted(fn: ast.FunctionDef) -> bool:
     return any("jit" in ast.unparse(d) for d in fn.decorator_list)
 
 
+def _kernel_nodes(source: str):
+    """``(function, node)`` for every node inside each jitted function of ``source``."""
+    for fn in ast.walk(ast.parse(source)):
+        if isinstance(fn, ast.FunctionDef) and _jitted(fn):
+            for node in ast.walk(fn):
+                yield fn, node
+
+
+def _in_package(rule) -> list[str]:
+    """``file:line (function)`` of every finding of ``rule`` in the package, sorted."""
+    return sorted({f"{p.relative_to(ROOT.parent)}:{line} ({fn})"
+                   for p in sorted(ROOT.rglob("*.py")) for line, fn in rule(p.read_text())})
+
+
 def slice_assignments(source: str) -> list[tuple[int, str]]:
     """``(line, function)`` of each assignment to a sliced subscript in a jitted function."""
     found = []
-    for fn in ast.walk(ast.parse(source)):
-        if not (isinstance(fn, ast.FunctionDef) and _jitted(fn)):
+    for fn, node in _kernel_nodes(source):
+        if isinstance(node, ast.Assign):
+            targets = node.targets
+        elif isinstance(node, ast.AugAssign):
+            targets = [node.target]
+        else:
             continue
-        for node in ast.walk(fn):
-            if isinstance(node, ast.Assign):
-                targets = node.targets
-            elif isinstance(node, ast.AugAssign):
-                targets = [node.target]
-            else:
-                continue
-            for t in targets:
-                for tt in t.elts if isinstance(t, ast.Tuple) else [t]:
-                    if isinstance(tt, ast.Subscript):
-                        idx = tt.slice
-                        parts = idx.elts if isinstance(idx, ast.Tuple) else [idx]
-                        if any(isinstance(q, ast.Slice) for q in parts):
-                            found.append((node.lineno, fn.name))
+        for t in targets:
+            for tt in t.elts if isinstance(t, ast.Tuple) else [t]:
+                if isinstance(tt, ast.Subscript):
+                    idx = tt.slice
+                    parts = idx.elts if isinstance(idx, ast.Tuple) else [idx]
+                    if any(isinstance(q, ast.Slice) for q in parts):
+                        found.append((node.lineno, fn.name))
     return found
 
 
@@ -49,10 +60,8 @@ def test_the_rule_finds_a_slice_assignment():
 
 
 def test_no_kernel_assigns_to_a_slice():
-    found = {f"{p.relative_to(ROOT.parent)}:{line} ({fn})"
-             for p in sorted(ROOT.rglob("*.py"))
-             for line, fn in slice_assignments(p.read_text())}
-    assert not found, sorted(found)
+    found = _in_package(slice_assignments)
+    assert not found, found
 
 
 ALLOCATORS = ("empty", "zeros", "ones", "full")
@@ -63,16 +72,10 @@ def keyword_dtypes(source: str) -> list[tuple[int, str]]:
     function. Numba builds an allocator for each spelling of its arguments: ``np.empty(n,
     dtype=np.int64)`` and ``np.empty(n, np.int64)`` are two builds (most of a tenth of a
     second each, in every process), so the kernels pass the dtype by position."""
-    found = []
-    for fn in ast.walk(ast.parse(source)):
-        if not (isinstance(fn, ast.FunctionDef) and _jitted(fn)):
-            continue
-        for node in ast.walk(fn):
-            if (isinstance(node, ast.Call) and isinstance(node.func, ast.Attribute)
-                    and node.func.attr in ALLOCATORS and ast.unparse(node.func.value) == "np"
-                    and any(k.arg == "dtype" for k in node.keywords)):
-                found.append((node.lineno, fn.name))
-    return found
+    return [(node.lineno, fn.name) for fn, node in _kernel_nodes(source)
+            if isinstance(node, ast.Call) and isinstance(node.func, ast.Attribute)
+            and node.func.attr in ALLOCATORS and ast.unparse(node.func.value) == "np"
+            and any(k.arg == "dtype" for k in node.keywords)]
 
 
 def test_the_rule_finds_a_keyword_dtype():
@@ -83,7 +86,5 @@ def test_the_rule_finds_a_keyword_dtype():
 
 
 def test_no_kernel_allocates_with_a_keyword_dtype():
-    found = {f"{p.relative_to(ROOT.parent)}:{line} ({fn})"
-             for p in sorted(ROOT.rglob("*.py"))
-             for line, fn in keyword_dtypes(p.read_text())}
-    assert not found, sorted(found)
+    found = _in_package(keyword_dtypes)
+    assert not found, found

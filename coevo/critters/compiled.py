@@ -108,7 +108,7 @@ def births_loop(fns, rng_b, rng_r, n_births, first_id, pool, breed, cases, outs)
     ``outs`` = ``(child op, arity, value, offsets, parents, steps, cause, sum |turn|, sum
     turn, left, right, cells, score, fitness, inserted, replaced id, slot)`` per birth (per
     birth and case for the trial columns). ``fns`` = the addresses of the trial, the
-    bytecode compiler and the breeding of one child (:func:`addresses`).
+    bytecode compiler, the breeding of one child and the crossover (:func:`addresses`).
     """
     trial, code, child, xover = fns
     fitness, ids, hashes, ops, ars, vals, lens = pool

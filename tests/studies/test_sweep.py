@@ -307,16 +307,16 @@ def _each(procs: list[psutil.Process], action: str) -> None:
             getattr(p, action)()
 
 
-def _stop_when(cond, out: Path, driver: subprocess.Popen) -> None:
-    """Stop the driver's session (SIGSTOP) at a moment when ``cond`` holds for the runs'
-    states read while it is stopped: a tiny run under way can end between a read and a
-    kill on a loaded machine, and then no run would be left to resume."""
+def _paused_when(cond, out: Path, driver: subprocess.Popen, pause, resume) -> None:
+    """Return paused (``pause()``) at a moment when ``cond`` holds for the runs' states read
+    while paused (else ``resume()`` and wait again): a tiny run under way can end between a
+    read and a kill on a loaded machine, and then no run would be left to resume."""
     while True:
         _wait_for(lambda: cond(_states(out)), driver)
-        os.killpg(driver.pid, signal.SIGSTOP)
+        pause()
         if cond(_states(out)):
             return
-        os.killpg(driver.pid, signal.SIGCONT)
+        resume()
 
 
 def _states(out: Path) -> list[str]:
@@ -335,7 +335,9 @@ def test_driver_sigkilled_mid_sweep_then_rerun(tmp_path, references):
     try:
         # kill once one run is complete and another is under way: the session is stopped
         # while the states are read, so the run under way cannot end before the kill
-        _stop_when(lambda s: "complete" in s and "interrupted" in s, out, driver)
+        _paused_when(lambda s: "complete" in s and "interrupted" in s, out, driver,
+                     lambda: os.killpg(driver.pid, signal.SIGSTOP),
+                     lambda: os.killpg(driver.pid, signal.SIGCONT))
         driver.send_signal(signal.SIGKILL)
         driver.wait()
         os.killpg(driver.pid, signal.SIGCONT)  # the workers, still stopped, see it gone
@@ -401,14 +403,15 @@ def test_workers_killed_mid_run_are_survived(tmp_path, references, scheduler):
     try:
         # SIGKILL every worker process (their nannies start new ones; dask reschedules),
         # stopped first while the states are read, so that a run is under way at the kill
-        while True:
-            _wait_for(lambda: "interrupted" in _states(out), driver)
-            children = [c for w in workers
-                        for c in psutil.Process(w.pid).children(recursive=True)]
+        children: list[psutil.Process] = []
+
+        def suspend() -> None:
+            children[:] = [c for w in workers
+                           for c in psutil.Process(w.pid).children(recursive=True)]
             _each(children, "suspend")
-            if "interrupted" in _states(out):
-                break
-            _each(children, "resume")
+
+        _paused_when(lambda s: "interrupted" in s, out, driver, suspend,
+                     lambda: _each(children, "resume"))
         _each(children, "kill")
         psutil.wait_procs(children, timeout=10)
         killed_at = _states(out)
