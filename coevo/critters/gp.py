@@ -7,6 +7,7 @@ draw comes from streams spawned off the run's ``SeedSequence``.
 
 from __future__ import annotations
 
+import threading
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 
@@ -144,13 +145,41 @@ def _used_copy(store) -> tuple[np.ndarray, ...]:
             store.lens.copy())
 
 
+class PrintedTexts:
+    """Texts of programs by birth id, printed once: what the checkpoints of a compiled run
+    print (its pool's programs are rows of the program store until read), kept for the next
+    checkpoint and filled from the births table's texts of the same flush, so that a child
+    is printed once, not at every checkpoint it stays in the pool for. A birth id names one
+    program for good, so a text kept is never stale. Used by writer threads (a lock)."""
+
+    def __init__(self) -> None:
+        self._texts: dict[int, str] = {}
+        self._lock = threading.Lock()
+
+    def add(self, ids, texts) -> None:
+        """Remember ``texts[k]`` as the text of birth ``ids[k]``."""
+        with self._lock:
+            self._texts.update(zip(ids, texts, strict=True))
+
+    def take(self, ids: list[int]) -> list[str | None]:
+        """The texts of ``ids`` (None where not kept); only these are kept afterwards."""
+        with self._lock:
+            got = [self._texts.get(i) for i in ids]
+            self._texts = {i: t for i, t in zip(ids, got, strict=True) if t is not None}
+        return got
+
+
 class GPSnapshot:
     """A :meth:`SteadyStateGP.state` whose programs ``slots`` are still rows of a copy of
     the program store (``store``: ``(ops, ars, vals, lens)``; copying the whole arrays is
-    cheaper in the run's thread than gathering the rows)."""
+    cheaper in the run's thread than gathering the rows), and whose case scores are the
+    slots' arrays (made lists by :meth:`state`, off the run's thread)."""
 
-    def __init__(self, state: dict, slots: list[int], store: tuple | None):
+    def __init__(self, state: dict, slots: list[int], store: tuple | None,
+                 printed: PrintedTexts | None = None):
         self._state, self._slots, self._store = state, slots, store
+        self._printed = printed
+        self._listed = False  # the case scores are still arrays
 
     def add(self, key: str, value) -> None:
         """One more entry of the state (a subclass's own, JSON-serialisable)."""
@@ -158,15 +187,29 @@ class GPSnapshot:
 
     def state(self, printer: Printer | None = None) -> dict:
         """The state, every program as its text (printed by ``printer``, default the
-        calling thread's shared one: a printer belongs to one thread)."""
+        calling thread's shared one: a printer belongs to one thread; a text the
+        :class:`PrintedTexts` given keeps is not printed again)."""
+        st = self._state
+        if not self._listed:
+            st["case_score"] = [c.tolist() for c in st["case_score"]]
+            self._listed = True
         if self._store is not None:
-            rows = gather_rows(self._store, self._slots)
-            texts = printer.texts(*rows) if printer is not None else print_texts(*rows)
-            programs = self._state["programs"]
-            for s_, t in zip(self._slots, texts, strict=True):
-                programs[s_] = t
+            slots, programs = self._slots, st["programs"]
+            ids = [st["ids"][s_] for s_ in slots]
+            got = self._printed.take(ids) if self._printed is not None else [None] * len(ids)
+            todo = [s_ for s_, t in zip(slots, got, strict=True) if t is None]
+            if todo:
+                rows = gather_rows(self._store, todo)
+                texts = printer.texts(*rows) if printer is not None else print_texts(*rows)
+                for s_, t in zip(todo, texts, strict=True):
+                    programs[s_] = t
+                if self._printed is not None:
+                    self._printed.add([st["ids"][s_] for s_ in todo], texts)
+            for s_, t in zip(slots, got, strict=True):
+                if t is not None:
+                    programs[s_] = t
             self._store = None
-        return self._state
+        return st
 
 
 class SteadyStateGP:
@@ -205,6 +248,8 @@ class SteadyStateGP:
         self._replace = REPLACEMENT[cfg.replacement]
         self._replace_code = self._replace.code  # None: no compiled twin
         self._exhausted = False  # the compiled loop's last birth found no new child
+        #: texts of the compiled loop's children already printed (for the checkpoints)
+        self.printed = PrintedTexts()
         # the noise is keyed by the run's seed (a SeedSequence's entropy, if given one)
         noise_seed = seed.entropy if isinstance(seed, np.random.SeedSequence) else seed
         if not isinstance(noise_seed, int | np.integer):
@@ -477,9 +522,9 @@ class SteadyStateGP:
             "programs": list(pool.keys),
             "ids": list(pool.ids),
             "fitness": pool.fitness.tolist(),
-            "case_score": [c.tolist() for c in self.case_score],
+            "case_score": list(self.case_score),  # the arrays: never written in place
             "rng": [r.bit_generator.state for r in self._streams()],
-        }, slots, _used_copy(store) if slots else None)
+        }, slots, _used_copy(store) if slots else None, self.printed)
 
     def load_state(self, state: dict) -> None:
         self.born = int(state["born"])

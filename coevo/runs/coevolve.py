@@ -148,7 +148,7 @@ class CoevolveRun:
         try:
             self._run(progress, stop_after)
         finally:
-            self._writer.wait()
+            self._writer.close()  # its files written, its thread ended
 
     def _run(self, progress: Callable[[dict], None] | None, stop_after: int | None) -> None:
         epochs = 0

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import json
 import os
+import queue
 import tempfile
 import threading
 from pathlib import Path
@@ -65,26 +66,33 @@ class OrderedWriter:
 
     :meth:`submit` first waits for the job before it (one job in flight: its data is a
     snapshot the caller no longer changes) and raises that job's error, if any;
-    :meth:`wait` waits for the last one (call it before the run returns, normally or not).
-    With ``background=False`` a job runs in :meth:`submit` itself.
+    :meth:`wait` waits for the last one (call it before the run returns, normally or not),
+    and :meth:`close` ends the thread too. One thread for all of a run's jobs, started at
+    the first: a thread per job cost a start and a hand-over of the interpreter lock at
+    every flush, in the run's thread. With ``background=False`` a job runs in
+    :meth:`submit` itself.
     """
 
     def __init__(self, background: bool = True) -> None:
         self.background = background
         self._thread: threading.Thread | None = None
+        self._jobs: queue.SimpleQueue = queue.SimpleQueue()
+        self._idle = threading.Event()
+        self._idle.set()
         self._error: BaseException | None = None
 
-    def _run(self, job) -> None:
-        try:
-            job()
-        except BaseException as e:  # raised in the run's thread by the next submit or wait
-            self._error = e
+    def _loop(self) -> None:
+        while (job := self._jobs.get()) is not None:
+            try:
+                job()
+            except BaseException as e:  # raised in the run's thread by the next submit or wait
+                self._error = e
+            finally:
+                self._idle.set()
 
     def wait(self) -> None:
         """Block until the job in flight is done; raise its error (once)."""
-        if self._thread is not None:
-            self._thread.join()
-            self._thread = None
+        self._idle.wait()
         if self._error is not None:
             e, self._error = self._error, None
             raise e
@@ -96,6 +104,19 @@ class OrderedWriter:
         if not self.background:
             job()
             return
-        self._thread = threading.Thread(target=self._run, args=(job,), name="coevo-writer",
-                                        daemon=True)
-        self._thread.start()
+        if self._thread is None:
+            self._thread = threading.Thread(target=self._loop, name="coevo-writer",
+                                            daemon=True)
+            self._thread.start()
+        self._idle.clear()
+        self._jobs.put(job)
+
+    def close(self) -> None:
+        """:meth:`wait`, then end the thread (a later :meth:`submit` starts another)."""
+        try:
+            self.wait()
+        finally:
+            if self._thread is not None:
+                self._jobs.put(None)
+                self._thread.join()
+                self._thread = None

@@ -319,10 +319,16 @@ class EvolveRun:
         case_score, case_steps, case_cause, case_cells = (
             cat(lambda b: b.case_score), cat(lambda b: b.case_steps),
             cat(lambda b: b.case_cause), cat(lambda b: b.case_cells))
+        texts = [t for b in batches for t in b.texts(self._printer)]
         cols: dict = {"id": ids, "parent_a": parents[:, 0], "parent_b": parents[:, 1],
                       "birth": ids.copy(),
                       "size": cat(lambda b: b.sizes),
-                      "program": [t for b in batches for t in b.texts(self._printer)]}
+                      "program": texts}
+        printed = getattr(self.gp, "printed", None)
+        if printed is not None and any(b.code is not None for b in batches):
+            # the compiled loop's children inserted: the next checkpoint's pool, printed here
+            ins = np.flatnonzero(cat(lambda b: b.inserted))
+            printed.add(ids[ins].tolist(), [texts[k] for k in ins.tolist()])
         for k in range(case_score.shape[1]):
             cols[f"case{k}_score"] = case_score[:, k]
             cols[f"case{k}_steps"] = case_steps[:, k].astype(np.int64)
@@ -382,7 +388,7 @@ class EvolveRun:
         try:
             self._run(progress, stop_after)
         finally:
-            self._writer.wait()
+            self._writer.close()  # its files written, its thread ended
 
     def _run(self, progress: Callable[[dict], None] | None, stop_after: int | None) -> None:
         batches = 0

@@ -315,3 +315,42 @@ def test_the_pool_the_compiled_loop_leaves_unsettled_reads_the_same():
         assert b._stale  # still: nothing above settled the pool
     assert b.pool.keys == a.pool.keys and not b._stale
     assert [g.text for g in b.pool.genomes] == a.pool.keys
+
+
+def test_a_checkpoint_prints_no_child_the_births_table_printed():
+    """The texts a run's births table printed for the compiled loop's children are the ones
+    its checkpoints take (:class:`PrintedTexts`): each child printed once, and the state is
+    the one-at-a-time run's; a child the table did not print is printed, once."""
+    from coevo.critters.gp import GPConfig
+    from coevo.lang.program import Printer
+
+    cfg = GPConfig(pool_size=60, individuals=460, batch_size=1,
+                   variation=VariationConfig(max_size=80),
+                   generator=GeneratorConfig(max_size=30))
+    a, b = _gp_pair(cfg, 12)
+    printed = []
+
+    class Counting(Printer):
+        def texts(self, op, arity, value, off):
+            printed.append(len(off) - 1)
+            return super().texts(op, arity, value, off)
+
+    printer, dropped = Counting(), 0
+    while not b.done:
+        births = b.step_many(100)
+        while a.born < b.born:
+            a.step()
+        texts = births.texts(printer)
+        ins = np.flatnonzero(births.inserted)
+        keep = ins[:-1]  # the last child inserted left out (it is in the pool): printed
+        b.printed.add(births.ids[keep].tolist(), [texts[k] for k in keep.tolist()])
+        printed.clear()
+        stale = {b.member_id(s) for s in b._stale}
+        missing = bool(ins.size) and int(births.ids[ins[-1]]) in stale
+        assert b.snapshot().state(printer) == a.state()
+        assert sum(printed) == int(missing)
+        dropped += int(missing)
+        printed.clear()
+        assert b.snapshot().state(printer) == a.state()  # now every text is kept
+        assert sum(printed) == 0
+    assert dropped > 0

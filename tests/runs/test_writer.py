@@ -50,3 +50,31 @@ def test_without_background_a_job_runs_in_submit():
     w, done = OrderedWriter(background=False), []
     w.submit(lambda: done.append(threading.current_thread().name))
     assert done == [threading.current_thread().name]
+
+
+def test_one_thread_runs_every_job_and_close_ends_it():
+    w, seen = OrderedWriter(), []
+    for _ in range(4):
+        w.submit(lambda: seen.append(threading.get_ident()))
+    w.wait()
+    assert len(seen) == 4 and len(set(seen)) == 1  # not a thread per job
+    thread = w._thread
+    assert thread is not None and thread.is_alive()
+    w.close()
+    assert not thread.is_alive() and w._thread is None
+    w.submit(lambda: seen.append(threading.get_ident()))  # a new thread after close
+    w.close()
+    assert len(seen) == 5
+
+
+def test_close_raises_the_last_jobs_error_and_still_ends_the_thread():
+    w = OrderedWriter()
+
+    def broken():
+        raise OSError(28, "No space left on device")
+
+    w.submit(broken)
+    thread = w._thread
+    with pytest.raises(OSError, match="No space"):
+        w.close()
+    assert not thread.is_alive()
