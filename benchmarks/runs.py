@@ -42,10 +42,15 @@ against itself) and the per-quarter throughput above is the figure to read.
 ``pool1_share_median``: the trials' share within each pair of part 1 (a run and its trials
 alone, timed back to back), the median over the pairs. The share of the best of each can be
 thrown by one fast moment of either: four calls on this machine within ten minutes gave 66 %
-to 98 %; five pairs of one call gave 70 % to 103 %, median 75 %.
+to 98 %; five pairs of one call gave 70 % to 103 %, median 75 %. ``pool1_cpu_share_median``:
+the same pairs on the calling thread's CPU clock (``time.thread_time``), which leaves out the
+time the run's thread waited, for the writer thread or for a core taken by another tenant of
+the machine: under load the wall clock of a two-thread run suffers more than that of the
+one-thread trials (six pairs in a slow hour: wall 62-79 %, CPU 78-87 %).
 
 Last line: ``pool1_s=... pool1_trials_s=... coevo_s=... coevo_trials_s=... late_speedup=...
-ratio_vs_deap=... segs132_vs_segs20=... pool1_share_median=...``.
+ratio_vs_deap=... segs132_vs_segs20=... pool1_share_median=...
+pool1_cpu_share_median=...``.
 """
 
 from __future__ import annotations
@@ -130,8 +135,19 @@ def pool1(individuals: int, repeat: int = 1) -> dict:
         coevo.simulate_batch(progs, case, threads=1)
         return time.perf_counter() - t0
 
-    wall, trials, pairs = best_of(repeat, lambda: timed_run("bilat-pool-1", 21, sets)[0],
-                                  alone)
+    cpu: list[float] = []  # the calling thread's CPU seconds of each, in the pairs' order
+
+    def on_cpu(f):
+        def timed():
+            c0 = time.thread_time()
+            r = f()
+            cpu.append(time.thread_time() - c0)
+            return r
+        return timed
+
+    wall, trials, pairs = best_of(
+        repeat, on_cpu(lambda: timed_run("bilat-pool-1", 21, sets)[0]), on_cpu(alone))
+    cpu_pairs = list(zip(cpu[::2], cpu[1::2], strict=True))
     quarters = []
     q = len(progs) // 4
     for k in range(4):
@@ -155,7 +171,7 @@ def pool1(individuals: int, repeat: int = 1) -> dict:
             raise SystemExit("pool1: brute force and the default path differ")
         late_speedup = tb / tf
     return {"wall": wall, "trials": trials, "quarters": quarters, "late": late_speedup,
-            "critter_steps": work(res), "pairs": pairs}
+            "critter_steps": work(res), "pairs": pairs, "cpu_pairs": cpu_pairs}
 
 
 def coevolve(sets: list[str], repeat: int = 1) -> dict:
@@ -311,6 +327,10 @@ def main(argv: list[str] | None = None) -> int:
     shares = sorted(t / w for w, t in p1["pairs"])
     print(f"  trials' share within each pair (taken back to back): median "
           f"{float(np.median(shares)):.0%}, {shares[0]:.0%} to {shares[-1]:.0%}")
+    cpu_shares = sorted(t / w for w, t in p1["cpu_pairs"])
+    print(f"  the same on the run's thread's CPU clock (time.thread_time: the writer thread's "
+          f"work and the machine's other tenants left out): median "
+          f"{float(np.median(cpu_shares)):.0%}, {cpu_shares[0]:.0%} to {cpu_shares[-1]:.0%}")
     for k, (size, rate, dt) in enumerate(p1["quarters"]):
         print(f"  quarter {k + 1}: mean size {size:5.1f}, {rate / 1e6:.2f} M critter-steps/s "
               f"({dt:.2f} s)")
@@ -335,7 +355,8 @@ def main(argv: list[str] | None = None) -> int:
     print(f"pool1_s={p1['wall']:.3f} pool1_trials_s={p1['trials']:.3f} coevo_s={co['wall']:.3f} "
           f"coevo_trials_s={co['trials']:.3f} late_speedup={p1['late']:.2f} "
           f"ratio_vs_deap={ratio:.1f} segs132_vs_segs20={segs_ratio:.2f} "
-          f"pool1_share_median={float(np.median(shares)):.3f}")
+          f"pool1_share_median={float(np.median(shares)):.3f} "
+          f"pool1_cpu_share_median={float(np.median(cpu_shares)):.3f}")
     return 0
 
 

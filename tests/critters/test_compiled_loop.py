@@ -173,7 +173,7 @@ def test_runs_benchmark_quick_prints_its_last_line():
     last = dict(kv.split("=") for kv in out.strip().splitlines()[-1].split())
     assert list(last) == ["pool1_s", "pool1_trials_s", "coevo_s", "coevo_trials_s",
                           "late_speedup", "ratio_vs_deap", "segs132_vs_segs20",
-                          "pool1_share_median"]
+                          "pool1_share_median", "pool1_cpu_share_median"]
     assert all(float(v) > 0 for v in last.values())
 
 
