@@ -172,10 +172,14 @@ class Records:
             self._fit(self.size, int(need.max()))
         touched = np.empty(len(slots), np.int64)
         new = np.empty(len(slots), np.float64)
+        fitness = np.ascontiguousarray(fitness, dtype=np.float64)
+        if fitness.flags.writeable:  # read-only, as the pool's own view: one signature
+            fitness = fitness.view()
+            fitness.setflags(write=False)
         m = _credit(self.opponents, self.scores, self._n, slots,
                     np.ascontiguousarray(opponents, dtype=np.int64),
                     np.ascontiguousarray(scores, dtype=np.float64),
-                    np.ascontiguousarray(fitness, dtype=np.float64), mode, touched, new)
+                    fitness, mode, touched, new)
         return touched[:m], new[:m]
 
 

@@ -152,10 +152,13 @@ def breed(rng: np.random.Generator, mother: Program, father: Program, var: Varia
 def breed_fast(rng: np.random.Generator, mother: Program, father: Program,
                var: VariationConfig, gen: GeneratorConfig) -> Program:
     """:func:`breed` with the crossover compiled: the same draws in the same order, the same
-    offspring (tested); mutations, rare in the project's runs, stay in Python."""
+    offspring (tested); mutations, rare in the project's runs, stay in Python. The parents'
+    arrays go in as writable copies: the crossover's one signature (``kernels.XOVER``, a
+    program store's rows), not a second one for a Program's read-only arrays."""
     crossed, op, ar, val = kernels.crossover_arrays(
-        rng, var.crossover_rate, var.p_internal, mother.op, mother.arity, mother.value,
-        father.op, father.arity, father.value)
+        rng, var.crossover_rate, var.p_internal,
+        *(np.array(a) for a in (mother.op, mother.arity, mother.value, father.op,
+                                father.arity, father.value)))
     child = Program.trusted(op, ar, val) if crossed else mother
     if var.mutation_rate > 0.0 and rng.random() < var.mutation_rate:
         name = var.mutations[int(rng.integers(len(var.mutations)))]

@@ -71,6 +71,9 @@ class LayoutSpecies:
         code = self._select.code  # None: the rule has no compiled twin
         if code is not None:
             pf = np.ascontiguousarray(pf, dtype=np.float64)
+            if pf.flags.writeable:  # read-only, as the pool's own view: one signature
+                pf = pf.view()
+                pf.setflags(write=False)
             ptrs = pointers(rng)
         for i in range(n):
             if code is None:

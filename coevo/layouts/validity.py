@@ -234,6 +234,9 @@ def min_distance(points: np.ndarray, segments: np.ndarray) -> np.ndarray:
     operations per pair (tested bit for bit); at least one segment."""
     p = np.ascontiguousarray(points, dtype=np.float64).reshape(-1, 2)
     s = np.ascontiguousarray(segments, dtype=np.float64).reshape(-1, 4)
+    if s.flags.writeable:  # read-only, as a layout's segments: one signature
+        s = s.view()
+        s.setflags(write=False)
     return _min_distance(p, s, np.empty(p.shape[0], np.float64))
 
 

@@ -55,8 +55,11 @@ def test_folded_constants_are_the_interpreters_values(seed):
     for _ in range(20):
         p = random_program(rng, cfg)
         f_op, f_ar, f_val = kernels.fold_pure(p.op, p.arity, p.value, p.size)
+        for a in (f_op, f_ar, f_val):  # read-only, as a Program's: one signature
+            a.setflags(write=False)
         # no foldable subtree is left, and what is left of the program is its impure part
         size = kernels.subtree_sizes(f_ar)
+        size.setflags(write=False)
         g_op, _, g_val = kernels.fold_pure(f_op, f_ar, f_val, size)
         assert np.array_equal(g_op, f_op) and np.array_equal(g_val.view(np.int64),
                                                              f_val.view(np.int64))

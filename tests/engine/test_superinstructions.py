@@ -41,6 +41,7 @@ def run_codes(codes, segs, start, *, motion=None, sig_s=0.0, sig_m=0.0, seed=0, 
     outs = (np.zeros(n, np.int64), np.zeros(n, np.int8), np.zeros(n), np.zeros(n),
             np.zeros(n, np.int64), np.zeros(n, np.int64), np.zeros(n, np.int64))
     seg_off = np.array([0, len(segs)], np.int64)
+    segs = np.array(segs)  # writable, as the engine's batches pass them (one signature)
     grid = ne.build_broadphase(segs, seg_off)
     keys = np.c_[np.arange(n), np.full(n, 7), np.ones(n, np.int64)].astype(np.uint64)
     dyn = pack_dyn([segs], [motion], keys, sig_s, sig_m, np.uint64(seed))

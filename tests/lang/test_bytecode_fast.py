@@ -32,8 +32,9 @@ NAN = f"(- {BIG} {BIG})"  # nan
 
 
 def assert_same(op: np.ndarray, arity: np.ndarray, value: np.ndarray) -> None:
-    """The new pipeline's four arrays are the reference's: dtypes, lengths and bits."""
-    got = kernels.run_bytecode(op, arity, value)
+    """The new pipeline's four arrays are the reference's: dtypes, lengths and bits (the
+    kernel given writable copies, as ``Program.run_code`` gives it: its one signature)."""
+    got = kernels.run_bytecode(*(np.array(a) for a in (op, arity, value)))
     want = ref_run_bytecode(op, arity, value)
     assert len(got) == len(want) == 4
     for g, w in zip(got, want, strict=True):

@@ -37,6 +37,7 @@ def test_select_pair_at_is_select_pair(bits, seed, n, size, code):
     a, b = twins(bits, seed)
     fit = np.random.default_rng(seed).random(n)
     fit[::3] = fit[0]  # ties
+    fit.setflags(write=False)  # a pool's fitness view, as the runs pass it (one signature)
     for _ in range(5):
         assert kernels.select_pair_at(pointers(b), fit, size, code) == \
             kernels.select_pair(a, fit, size, code)
@@ -76,5 +77,6 @@ def test_pointers_follow_a_reset_state():
     p = pointers(b)
     a.bit_generator.state = b.bit_generator.state = np.random.PCG64(9).state
     fit = np.linspace(0, 1, 30)
+    fit.setflags(write=False)
     assert kernels.select_pair_at(p, fit, 7, 0) == kernels.select_pair(a, fit, 7, 0)
     assert same(a.bit_generator.state, b.bit_generator.state)
