@@ -137,6 +137,21 @@ _OPEN, _CLOSE, _SPACE = 40, 41, 32
 
 
 @nb.njit(**_JIT)
+def _lower_bound(keys, b):
+    """The first ``j`` with ``keys[j] >= b`` in sorted ``keys`` (``np.searchsorted``'s left
+    side), by bisection: Numba's ``searchsorted`` costs half a second of compiling."""
+    lo = 0
+    hi = keys.shape[0]
+    while lo < hi:
+        mid = (lo + hi) >> 1
+        if keys[mid] < b:
+            lo = mid + 1
+        else:
+            hi = mid
+    return lo
+
+
+@nb.njit(**_JIT)
 def print_program(op, arity, bits, name_buf, name_off, const_keys, const_slot, const_buf,
                   const_off, out):
     """The Lisp text of a prefix program as ASCII into ``out``; returns its length, or
@@ -160,7 +175,7 @@ def print_program(op, arity, bits, name_buf, name_off, const_keys, const_slot, c
         k = arity[i]
         if o == oc.CONST:
             b = bits[i]
-            j = np.searchsorted(const_keys, b)
+            j = _lower_bound(const_keys, b)
             if j == const_keys.shape[0] or const_keys[j] != b:
                 return -1 - i
             j = const_slot[j]

@@ -247,3 +247,16 @@ def test_program_many_makes_the_programs_of_arrays_stored_back_to_back():
     assert [p.text for p in given] == ["a", "b", "c"]  # the texts given are taken
     with pytest.raises(ValueError, match="read-only"):
         Program.many(np.array(arrays[0]), *arrays[1:], off)
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.lists(st.integers(-2**63, 2**63 - 1), max_size=40, unique=True),
+       st.integers(-2**63, 2**63 - 1))
+def test_the_printers_bisection_is_searchsorted(keys, b):
+    """The printer finds a constant's text slot by bisection: numpy's left side, for every
+    key and between them."""
+    from coevo.lang.kernels import _lower_bound
+
+    arr = np.array(sorted(keys), dtype=np.int64)  # writable, as the printer's own table
+    for probe in [b, *keys]:
+        assert _lower_bound(arr, np.int64(probe)) == np.searchsorted(arr, probe)
