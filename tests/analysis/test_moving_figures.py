@@ -3,10 +3,14 @@ segments; each animation frame shows the segments where they are at that time.""
 
 from __future__ import annotations
 
+import gc
+import warnings
+
 import matplotlib
 
 matplotlib.use("Agg")
 
+import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np
 from matplotlib.collections import LineCollection, PolyCollection
 
@@ -47,6 +51,13 @@ def test_animation_frames_show_the_segments_at_their_time():
         got = np.asarray([p.vertices.ravel() for p in moving.get_paths()])
         assert np.allclose(got, want[on])
         assert len(got) == on.sum()
+    # drawn frame by frame above, which matplotlib does not count as rendered: its
+    # finaliser's "deleted without rendering" warning is this test's, not a later one's
+    plt.close(fig)
+    with warnings.catch_warnings():
+        warnings.filterwarnings("ignore", "Animation was deleted", UserWarning)
+        del anim, fig, moving
+        gc.collect()
 
 
 def test_animate_command_takes_noise(tmp_path, capsys):
