@@ -13,7 +13,7 @@ import numpy as np
 from coevo import limits
 from coevo.fastrng import below, generator, pointers
 from coevo.lang import opcodes as oc
-from coevo.lang.program import Program
+from coevo.lang.program import Program, print_texts
 from coevo.limits import TriesExhaustedError
 
 
@@ -72,7 +72,9 @@ def random_tree(rng: np.random.Generator, depth: int, full: bool,
     n = _random_tree_at(pointers(rng), depth, full, fn_ops, fn_arity, terms, out)
     if n < 0:
         raise RuntimeError(f"a tree of depth {depth} outgrew its {cap} nodes")
-    return Program(out[0][:n], out[1][:n], out[2][:n])
+    # well formed by construction (tested against the checked constructor); copies, so that
+    # a small tree does not keep the buffers of the largest one alive
+    return Program.trusted(out[0][:n].copy(), out[1][:n].copy(), out[2][:n].copy())
 
 
 def random_tree_python(rng: np.random.Generator, depth: int, full: bool,
@@ -181,10 +183,15 @@ def ramped_programs(rng: np.random.Generator, n: int, cfg: GeneratorConfig = Gen
 
     With ``unique`` no two programs print alike (the pool's rule). Depth and method cycle
     over the individuals, as in Koza (1992), so every depth is equally represented.
+
+    Two programs print alike exactly when their opcodes, arities and constants' bits are
+    equal (a function node's value is 0, a constant is finite, ``-0.0`` prints apart from
+    ``0``), so the draws are compared by their arrays' bytes and printed at the end, in
+    one compiled call, rather than one call per draw.
     """
     depths = list(range(cfg.min_depth, cfg.max_depth + 1))
     out: list[Program] = []
-    seen: set[str] = set()
+    seen: set[bytes] = set()
     tries = 0
     max_tries = 1000 * n + 1000 if max_tries is None else max_tries
     while len(out) < n:
@@ -195,10 +202,19 @@ def ramped_programs(rng: np.random.Generator, n: int, cfg: GeneratorConfig = Gen
         tries += 1
         if tries > max_tries:
             raise TriesExhaustedError(f"could not draw {n} unique programs in {max_tries} tries")
-        if unique and p.text in seen:
-            continue
-        seen.add(p.text)
+        if unique:
+            key = p.op.tobytes() + p.arity.tobytes() + p.value.tobytes()
+            if key in seen:
+                continue
+            seen.add(key)
         out.append(p)
+    if out:
+        off = np.zeros(len(out) + 1, np.int64)
+        np.cumsum([len(p) for p in out], out=off[1:])
+        texts = print_texts(*(np.concatenate([getattr(p, a) for p in out])
+                              for a in ("op", "arity", "value")), off)
+        for p, t in zip(out, texts, strict=True):
+            p.__dict__["text"] = t
     return out
 
 

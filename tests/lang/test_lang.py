@@ -231,6 +231,13 @@ def test_compiled_random_tree_is_the_python_one(seed, depth, full, arity, functi
     p, q = random_tree(a, depth, full, cfg), random_tree_python(b, depth, full, cfg)
     assert p.text == q.text
     assert a.bit_generator.state == b.bit_generator.state
+    # the arrays the checked constructor made of the Python tree: the compiled one's
+    # Program skips those checks, so it must be these arrays exactly (and own them)
+    for name in ("op", "arity", "value"):
+        x, y = getattr(p, name), getattr(q, name)
+        assert x.dtype == y.dtype and x.flags.c_contiguous and not x.flags.writeable
+        assert np.array_equal(x.view(np.uint8), y.view(np.uint8))
+        assert x.base is None or x.base.nbytes == x.nbytes  # not a view of a larger buffer
 
 
 def test_program_many_makes_the_programs_of_arrays_stored_back_to_back():
