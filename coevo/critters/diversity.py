@@ -26,7 +26,6 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.spatial.distance import cdist
 
 from coevo.critters.gp import Births, GPConfig, GPSnapshot, SteadyStateGP
 from coevo.critters.species import breed_unique
@@ -163,6 +162,7 @@ def novelty(points: np.ndarray, reference: np.ndarray, k: int, exclude_self: boo
     among ``reference`` ``(m, D)`` (fewer if ``m`` is smaller; 0 with none). With
     ``exclude_self`` each point is one of ``reference`` and its own zero distance is left
     out (the ``k + 1`` nearest, less one zero)."""
+    from scipy.spatial.distance import cdist  # half a second to import: novelty runs only
     points = np.asarray(points, dtype=np.float64)
     reference = np.asarray(reference, dtype=np.float64)
     n, m = points.shape[0], reference.shape[0]
