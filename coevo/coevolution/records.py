@@ -15,6 +15,7 @@ from __future__ import annotations
 import numba as nb
 import numpy as np
 
+from coevo.arrays import readonly
 from coevo.pools.aggregators import CODE_MEAN, CODE_MIN
 from coevo.pools.pairwise import pairwise_sum
 
@@ -172,10 +173,8 @@ class Records:
             self._fit(self.size, int(need.max()))
         touched = np.empty(len(slots), np.int64)
         new = np.empty(len(slots), np.float64)
-        fitness = np.ascontiguousarray(fitness, dtype=np.float64)
-        if fitness.flags.writeable:  # read-only, as the pool's own view: one signature
-            fitness = fitness.view()
-            fitness.setflags(write=False)
+        # read-only, as the pool's own view: the kernel's one signature
+        fitness = readonly(np.ascontiguousarray(fitness, dtype=np.float64))
         m = _credit(self.opponents, self.scores, self._n, slots,
                     np.ascontiguousarray(opponents, dtype=np.int64),
                     np.ascontiguousarray(scores, dtype=np.float64),

@@ -15,6 +15,7 @@ from functools import cached_property
 
 import numpy as np
 
+from coevo.arrays import readonly
 from coevo.lang import kernels
 from coevo.lang import opcodes as oc
 
@@ -318,7 +319,8 @@ class Printer:
         lens = np.diff(off)
         out = np.zeros(int((27 * lens + 8).sum()) + 8, dtype=np.uint8)
         out_off = np.zeros(n + 1, dtype=np.int64)
-        op, arity, value, off = (_readonly(a) for a in (op, arity, value, off))
+        # the printing kernels are compiled for read-only inputs only
+        op, arity, value, off = (readonly(a) for a in (op, arity, value, off))
         bits = value.view(np.int64)
         start = 0
         while True:
@@ -333,16 +335,6 @@ class Printer:
         whole = out[: out_off[n]].tobytes().decode("ascii")
         b = out_off.tolist()
         return [whole[b[k]:b[k + 1]] for k in range(n)]
-
-
-def _readonly(a: np.ndarray) -> np.ndarray:
-    """A read-only view of ``a`` (no copy): the printing kernels are compiled for read-only
-    inputs only, whichever arrays a caller has (one signature, one compilation)."""
-    if not a.flags.writeable:
-        return a
-    v = a.view()
-    v.setflags(write=False)
-    return v
 
 
 _PRINTER: Printer | None = None

@@ -8,6 +8,7 @@ from collections import Counter
 
 import numpy as np
 
+from coevo.arrays import readonly
 from coevo.fastrng import pointers
 from coevo.layouts.genome import Layout, LayoutConfig
 from coevo.layouts.operators import breed_layout, random_layout, random_starts
@@ -70,10 +71,8 @@ class LayoutSpecies:
         forbidden = set(pool.keys)
         code = self._select.code  # None: the rule has no compiled twin
         if code is not None:
-            pf = np.ascontiguousarray(pf, dtype=np.float64)
-            if pf.flags.writeable:  # read-only, as the pool's own view: one signature
-                pf = pf.view()
-                pf.setflags(write=False)
+            # read-only, as the pool's own view: the kernel's one signature
+            pf = readonly(np.ascontiguousarray(pf, dtype=np.float64))
             ptrs = pointers(rng)
         for i in range(n):
             if code is None:

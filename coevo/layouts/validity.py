@@ -83,6 +83,7 @@ import numba as nb
 import numpy as np
 import shapely
 
+from coevo.arrays import readonly
 from coevo.engine.trial import RADIUS, STEP_LENGTH, TURN_LIMIT
 from coevo.layouts.genome import Layout, LayoutConfig
 from coevo.pools.pairwise import pairwise_sum
@@ -233,10 +234,8 @@ def min_distance(points: np.ndarray, segments: np.ndarray) -> np.ndarray:
     """``point_segment_distance(points, segments).min(axis=1)`` compiled, the same
     operations per pair (tested bit for bit); at least one segment."""
     p = np.ascontiguousarray(points, dtype=np.float64).reshape(-1, 2)
-    s = np.ascontiguousarray(segments, dtype=np.float64).reshape(-1, 4)
-    if s.flags.writeable:  # read-only, as a layout's segments: one signature
-        s = s.view()
-        s.setflags(write=False)
+    # read-only, as a layout's segments: the kernel's one signature
+    s = readonly(np.ascontiguousarray(segments, dtype=np.float64).reshape(-1, 4))
     return _min_distance(p, s, np.empty(p.shape[0], np.float64))
 
 

@@ -289,18 +289,24 @@ def test_large_size_limits_go_batch_by_batch():
     assert a.pool.keys == b.pool.keys
 
 
+def _batch_one_pair(seed):
+    """Two runs of batches of one after their initial pool: one to step, one to run in the
+    compiled loop."""
+    from coevo.critters.gp import GPConfig
+
+    return _gp_pair(GPConfig(pool_size=60, individuals=460, batch_size=1,
+                             variation=VariationConfig(max_size=80),
+                             generator=GeneratorConfig(max_size=30)), seed)
+
+
 def test_the_pool_the_compiled_loop_leaves_unsettled_reads_the_same():
     """Between compiled calls the pool's new members are store rows only: the summary's
     reads (best, sizes, texts) and the checkpoint state printed by another printer are
     what the one-at-a-time run's pool gives, at every call, and reading them settles
     nothing (the run goes on to the same end)."""
-    from coevo.critters.gp import GPConfig
     from coevo.lang.program import Printer
 
-    cfg = GPConfig(pool_size=60, individuals=460, batch_size=1,
-                   variation=VariationConfig(max_size=80),
-                   generator=GeneratorConfig(max_size=30))
-    a, b = _gp_pair(cfg, 11)
+    a, b = _batch_one_pair(11)
     printer = Printer()
     while not b.done:
         b.step_many(100)
@@ -321,13 +327,9 @@ def test_a_checkpoint_prints_no_child_the_births_table_printed():
     """The texts a run's births table printed for the compiled loop's children are the ones
     its checkpoints take (:class:`PrintedTexts`): each child printed once, and the state is
     the one-at-a-time run's; a child the table did not print is printed, once."""
-    from coevo.critters.gp import GPConfig
     from coevo.lang.program import Printer
 
-    cfg = GPConfig(pool_size=60, individuals=460, batch_size=1,
-                   variation=VariationConfig(max_size=80),
-                   generator=GeneratorConfig(max_size=30))
-    a, b = _gp_pair(cfg, 12)
+    a, b = _batch_one_pair(12)
     printed = []
 
     class Counting(Printer):

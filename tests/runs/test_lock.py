@@ -20,6 +20,10 @@ from coevo.runs.lock import RunLock
 
 LONG = ["--set", "pool_size=30", "--set", "individuals=5000", "--set", "summary_every=500",
         "--set", "batch_size=10"]
+#: a run held by SIGSTOP while it is refused to others: its length does not matter (it is
+#: run twice, the second time alone for its tables)
+HELD = ["--set", "pool_size=30", "--set", "individuals=1500", "--set", "summary_every=500",
+        "--set", "batch_size=10"]
 
 
 def coevo(*argv: str, **kw) -> subprocess.Popen:
@@ -43,14 +47,14 @@ def wait_for_lock(folder: RunFolder, proc: subprocess.Popen) -> None:
 def test_second_process_on_a_folder_in_use_is_refused(tmp_path):
     out = tmp_path / "run"
     folder = RunFolder(out)
-    first = coevo("run", "bilat-pool-1", "--out", str(out), *LONG)
+    first = coevo("run", "bilat-pool-1", "--out", str(out), *HELD)
     try:
         wait_for_lock(folder, first)
         os.kill(first.pid, signal.SIGSTOP)  # hold it mid-run, whatever the machine's load
         for argv in (["resume", str(out)],
-                     ["run", "bilat-pool-1", "--out", str(out), *LONG, "--force", "--seed",
+                     ["run", "bilat-pool-1", "--out", str(out), *HELD, "--force", "--seed",
                       "2"],
-                     ["run", "bilat-pool-1", "--out", str(out), *LONG]):
+                     ["run", "bilat-pool-1", "--out", str(out), *HELD]):
             second = subprocess.run([sys.executable, "-m", "coevo", *argv], cwd=ROOT,
                                     capture_output=True, text=True, timeout=120)
             assert second.returncode == 2, second
@@ -70,7 +74,7 @@ def test_second_process_on_a_folder_in_use_is_refused(tmp_path):
     assert stdout.splitlines()[-1] == f"plot it: coevo plot {out}"
     # the first run's tables are those of a run left alone
     alone = tmp_path / "alone"
-    assert main(["run", "bilat-pool-1", "--out", str(alone), *LONG]) == 0
+    assert main(["run", "bilat-pool-1", "--out", str(alone), *HELD]) == 0
     for t in ("births.parquet", "summary.parquet"):
         pd.testing.assert_frame_equal(pd.read_parquet(alone / t), pd.read_parquet(out / t))
     assert (alone / "config.toml").read_text() == (out / "config.toml").read_text()
