@@ -645,11 +645,16 @@ def test_local_workers_are_spawned_deaf_to_ctrl_c():
     SIGINT ignores it too (Python installs no handler then); the driver's own is restored."""
     from coevo.studies.sweep import _sigint_ignored
 
-    before = signal.getsignal(signal.SIGINT)
-    probe = [sys.executable, "-c", "import signal; "
-             "print(signal.getsignal(signal.SIGINT) == signal.SIG_IGN)"]
-    with _sigint_ignored():
-        inside = subprocess.run(probe, capture_output=True, text=True, check=True).stdout
-    outside = subprocess.run(probe, capture_output=True, text=True, check=True).stdout
-    assert inside.strip() == "True" and outside.strip() == "False"
-    assert signal.getsignal(signal.SIGINT) is before
+    # Python's own handler, whatever this suite was started with: a shell without job
+    # control starts a background command (`pytest ... &` in a script) ignoring SIGINT
+    started = signal.signal(signal.SIGINT, signal.default_int_handler)
+    try:
+        probe = [sys.executable, "-c", "import signal; "
+                 "print(signal.getsignal(signal.SIGINT) == signal.SIG_IGN)"]
+        with _sigint_ignored():
+            inside = subprocess.run(probe, capture_output=True, text=True, check=True).stdout
+        outside = subprocess.run(probe, capture_output=True, text=True, check=True).stdout
+        assert inside.strip() == "True" and outside.strip() == "False"
+        assert signal.getsignal(signal.SIGINT) is signal.default_int_handler
+    finally:
+        signal.signal(signal.SIGINT, started)
