@@ -194,20 +194,22 @@ class GPSnapshot:
             st["case_score"] = [c.tolist() for c in st["case_score"]]
             self._listed = True
         if self._store is not None:
-            slots, programs = self._slots, st["programs"]
-            ids = [st["ids"][s_] for s_ in slots]
-            got = self._printed.take(ids) if self._printed is not None else [None] * len(ids)
-            todo = [s_ for s_, t in zip(slots, got, strict=True) if t is None]
+            programs, ids = st["programs"], st["ids"]
+            kept = self._printed.take([ids[s_] for s_ in self._slots]) \
+                if self._printed is not None else [None] * len(self._slots)
+            todo = []
+            for s_, t in zip(self._slots, kept, strict=True):
+                if t is None:
+                    todo.append(s_)
+                else:
+                    programs[s_] = t
             if todo:
                 rows = gather_rows(self._store, todo)
                 texts = printer.texts(*rows) if printer is not None else print_texts(*rows)
                 for s_, t in zip(todo, texts, strict=True):
                     programs[s_] = t
                 if self._printed is not None:
-                    self._printed.add([st["ids"][s_] for s_ in todo], texts)
-            for s_, t in zip(slots, got, strict=True):
-                if t is not None:
-                    programs[s_] = t
+                    self._printed.add([ids[s_] for s_ in todo], texts)
             self._store = None
         return st
 

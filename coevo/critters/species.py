@@ -9,7 +9,7 @@ import numpy as np
 from coevo.critters import compiled
 from coevo.critters.config import CritterConfig
 from coevo.lang.generate import GeneratorConfig, ramped_programs
-from coevo.lang.program import Program, parse, print_texts
+from coevo.lang.program import Program, packed_arrays, parse, print_texts
 from coevo.lang.variation import VariationConfig, breed_fast
 from coevo.limits import TriesExhaustedError
 from coevo.pools import kernels
@@ -74,13 +74,9 @@ class ProgramStore:
                 self._put(s, genomes[s])
         elif changed:  # one compiled call for the lot
             slots = np.fromiter(changed, np.int64, len(changed))
-            progs = [genomes[s] for s in slots.tolist()]
-            off = np.zeros(len(progs) + 1, np.int64)
-            np.cumsum([len(g) for g in progs], out=off[1:])
             compiled.put_rows(self.ops, self.ars, self.vals, self.lens, self.hashes,
-                              self._hashed, slots, np.concatenate([g.op for g in progs]),
-                              np.concatenate([g.arity for g in progs]),
-                              np.concatenate([g.value for g in progs]), off)
+                              self._hashed, slots,
+                              *packed_arrays([genomes[s] for s in slots.tolist()]))
         changed.clear()
 
 

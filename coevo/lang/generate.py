@@ -13,7 +13,7 @@ import numpy as np
 from coevo import limits
 from coevo.fastrng import below, generator, pointers
 from coevo.lang import opcodes as oc
-from coevo.lang.program import Program, print_texts
+from coevo.lang.program import Program, packed_arrays, print_texts
 from coevo.limits import TriesExhaustedError
 
 
@@ -209,11 +209,7 @@ def ramped_programs(rng: np.random.Generator, n: int, cfg: GeneratorConfig = Gen
             seen.add(key)
         out.append(p)
     if out:
-        off = np.zeros(len(out) + 1, np.int64)
-        np.cumsum([len(p) for p in out], out=off[1:])
-        texts = print_texts(*(np.concatenate([getattr(p, a) for p in out])
-                              for a in ("op", "arity", "value")), off)
-        for p, t in zip(out, texts, strict=True):
+        for p, t in zip(out, print_texts(*packed_arrays(out)), strict=True):
             p.__dict__["text"] = t
     return out
 

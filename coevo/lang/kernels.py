@@ -940,8 +940,8 @@ CODE_RETURNS = nb.types.Tuple((_A[nb.types.int32], _A[nb.types.int32], _A[nb.typ
 CODE = Callee(run_bytecode, CODE_ARGS, CODE_RETURNS)
 #: ``run_bytecode_at(CODE.address(), (op, arity, value))``
 run_bytecode_at = CODE.call
-#: :func:`crossover_arrays`' signature by address (the rows of a program store, writable;
-#: ``variation.breed_fast`` calls it by name with a Program's read-only arrays), and results
+#: :func:`crossover_arrays`' one signature (writable arrays: a program store's rows, or the
+#: copies of a Program's arrays that ``variation.breed_fast`` passes), and its results
 XOVER_ARGS = (nb.typeof(np.random.default_rng(0)), nb.types.float64, nb.types.float64,
               *CODE_ARGS, *CODE_ARGS)
 XOVER_RETURNS = nb.types.Tuple((nb.types.boolean, *CODE_ARGS))

@@ -359,6 +359,16 @@ def print_texts(op: np.ndarray, arity: np.ndarray, value: np.ndarray,
     return _PRINTER.texts(op, arity, value, off)
 
 
+def packed_arrays(programs) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """``(op, arity, value, offsets)`` of ``programs`` stored back to back (program ``p``:
+    nodes ``offsets[p]:offsets[p + 1]``), the form the many-program kernels take."""
+    off = np.zeros(len(programs) + 1, dtype=np.int64)
+    np.cumsum([p.op.shape[0] for p in programs], out=off[1:])
+    return (np.concatenate([p.op for p in programs]),
+            np.concatenate([p.arity for p in programs]),
+            np.concatenate([p.value for p in programs]), off)
+
+
 def prepare_code(programs) -> None:
     """Give every program without its engine bytecode yet (:attr:`Program.run_code`, and
     its subtree sizes) both, computed in one compiled call (``kernels.bytecode_many``: the
@@ -366,11 +376,9 @@ def prepare_code(programs) -> None:
     todo = [p for p in programs if "run_code" not in p.__dict__]
     if not todo:
         return
-    off = np.zeros(len(todo) + 1, dtype=np.int64)
-    np.cumsum([p.op.shape[0] for p in todo], out=off[1:])
-    size, cop, cia, cfa, code_off = kernels.bytecode_many(
-        kernels.CODE.address(), np.concatenate([p.op for p in todo]),
-        np.concatenate([p.arity for p in todo]), np.concatenate([p.value for p in todo]), off)
+    op, arity, value, off = packed_arrays(todo)
+    size, cop, cia, cfa, code_off = kernels.bytecode_many(kernels.CODE.address(), op, arity,
+                                                          value, off)
     for a in (size, cop, cia, cfa):
         a.setflags(write=False)
     b, c = off.tolist(), code_off.tolist()

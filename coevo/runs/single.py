@@ -324,11 +324,10 @@ class EvolveRun:
                       "birth": ids.copy(),
                       "size": cat(lambda b: b.sizes),
                       "program": texts}
-        printed = getattr(self.gp, "printed", None)
-        if printed is not None and any(b.code is not None for b in batches):
+        if any(b.code is not None for b in batches):
             # the compiled loop's children inserted: the next checkpoint's pool, printed here
             ins = np.flatnonzero(cat(lambda b: b.inserted))
-            printed.add(ids[ins].tolist(), [texts[k] for k in ins.tolist()])
+            self.gp.printed.add(ids[ins].tolist(), [texts[k] for k in ins.tolist()])
         for k in range(case_score.shape[1]):
             cols[f"case{k}_score"] = case_score[:, k]
             cols[f"case{k}_steps"] = case_steps[:, k].astype(np.int64)
