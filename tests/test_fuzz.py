@@ -61,15 +61,21 @@ def _toml_value(v) -> str:
     return "{" + ", ".join(f"{json.dumps(k)} = {_toml_value(x)}" for k, x in v.items()) + "}"
 
 
+#: the key lists, built once (a strategy made inside the draw is validated afresh each time)
+TABLES = st.lists(st.sampled_from(sorted(REAL_KEYS)), max_size=3, unique=True)
+KEYS_OF = {t: st.lists(st.sampled_from(keys), max_size=5, unique=True)
+           for t, keys in REAL_KEYS.items()}
+
+
 @st.composite
 def configurations(draw) -> str:
     """TOML text: real keys with random values, random keys, sometimes broken text."""
     lines: list[str] = ['experiment = "fuzz"'] if draw(st.booleans()) else []
-    tables = draw(st.lists(st.sampled_from(sorted(REAL_KEYS)), max_size=3, unique=True))
+    tables = draw(TABLES)
     for table in ["", *[t for t in tables if t]]:
         if table:
             lines.append(f"[{table}]")
-        keys = draw(st.lists(st.sampled_from(REAL_KEYS[table]), max_size=5, unique=True))
+        keys = draw(KEYS_OF[table])
         if draw(st.booleans()):
             keys.append(draw(st.from_regex(r"[a-z_]{1,8}", fullmatch=True)))
         for k in keys:

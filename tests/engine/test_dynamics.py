@@ -22,19 +22,25 @@ from coevo.world.course import Course, box_walls
 SLOW = [HealthCheck.too_slow, HealthCheck.data_too_large]
 
 
+#: a motion's choices, built once (a sampled_from made inside the draw is validated afresh
+#: every time, most of the cost of an example)
+PERIODS = st.sampled_from((4.0, 7.5, 20.0, 37.0))
+PHASES = st.sampled_from((0.0, 0.25, 0.5, 0.9))
+BLINK_PERIODS = st.sampled_from((2.0, 5.0, 13.0))
+DUTIES = st.sampled_from((0.2, 0.5, 1.0))
+BLINK_PHASES = st.sampled_from((0.0, 0.3))
+
+
 @st.composite
 def motions(draw, n: int):
     mot = np.zeros((n, 8))
     for i in range(4 if n >= 4 else 0, n):  # walls (the first four rows) never move
         if draw(st.booleans()):
             a = draw(st.floats(0.0, 1.0)) * 2 * np.pi
-            mot[i, 0:5] = (np.cos(a), np.sin(a), draw(st.floats(0.0, 3.0)),
-                           draw(st.sampled_from([4.0, 7.5, 20.0, 37.0])),
-                           draw(st.sampled_from([0.0, 0.25, 0.5, 0.9])))
+            mot[i, 0:5] = (np.cos(a), np.sin(a), draw(st.floats(0.0, 3.0)), draw(PERIODS),
+                           draw(PHASES))
         if draw(st.integers(0, 2)) == 0:
-            mot[i, 5:8] = (draw(st.sampled_from([2.0, 5.0, 13.0])),
-                           draw(st.sampled_from([0.2, 0.5, 1.0])),
-                           draw(st.sampled_from([0.0, 0.3])))
+            mot[i, 5:8] = (draw(BLINK_PERIODS), draw(DUTIES), draw(BLINK_PHASES))
     return mot
 
 

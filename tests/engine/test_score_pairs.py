@@ -13,13 +13,17 @@ from coevo.engine.scores import SCORES, score_of, score_pairs
 ODD = [0.0, -0.0, 1e-300, 0.015, 0.05, 1.0, 7.5, 15.0, 1e300, np.inf, -np.inf, np.nan]
 
 
+STEP_LIMITS = st.sampled_from((0, 1, 7, 300))
+TURN = st.one_of(st.sampled_from(ODD), st.floats(-20, 20))  # built once, drawn thousands of times
+
+
 @st.composite
 def results(draw):
-    step_limit = draw(st.sampled_from([0, 1, 7, 300]))
+    step_limit = draw(STEP_LIMITS)
     n = draw(st.integers(1, 40))
     steps = np.array(draw(st.lists(st.integers(0, step_limit), min_size=n, max_size=n)),
                      dtype=np.int64)
-    turn = st.one_of(st.sampled_from(ODD), st.floats(-20, 20))
+    turn = TURN
     sabs = np.array(draw(st.lists(turn, min_size=n, max_size=n)), dtype=np.float64)
     stur = np.array(draw(st.lists(turn, min_size=n, max_size=n)), dtype=np.float64)
     cells = np.array(draw(st.lists(st.integers(0, 1000), min_size=n, max_size=n)),

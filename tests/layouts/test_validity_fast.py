@@ -111,14 +111,34 @@ def _specials(cfg: LayoutConfig, axis: int) -> list[float]:
     return out
 
 
-@st.composite
-def coords(draw, cfg: LayoutConfig, axis: int):
-    lo, hi = cfg.arena[axis], cfg.arena[axis + 2]
-    return draw(st.one_of(
-        st.sampled_from(_specials(cfg, axis)),
-        st.floats(lo, hi),
-        st.integers(int(2 * lo), int(2 * hi)).map(lambda v: v / 2),
-        st.floats(lo - 1.0, hi + 1.0)))
+def _half(v: int) -> float:
+    return v / 2
+
+
+#: the coordinate strategies, built once per config and axis (by the config's repr, which
+#: keeps -0.0 apart from 0.0): hypothesis spends most of a fresh strategy's time validating
+#: it, and the examples draw thousands of coordinates
+_COORDS: dict[tuple[str, int], st.SearchStrategy[float]] = {}
+
+
+def coords(cfg: LayoutConfig, axis: int) -> st.SearchStrategy[float]:
+    key = (repr(cfg), axis)
+    if key not in _COORDS:
+        lo, hi = cfg.arena[axis], cfg.arena[axis + 2]
+        _COORDS[key] = st.one_of(
+            st.sampled_from(_specials(cfg, axis)),
+            st.floats(lo, hi),
+            st.integers(int(2 * lo), int(2 * hi)).map(_half),
+            st.floats(lo - 1.0, hi + 1.0))
+    return _COORDS[key]
+
+
+SMALL_CONFIGS = st.sampled_from(SMALL)
+ANY_CONFIG = st.sampled_from(SMALL + CONFIGS)
+KINDS = st.sampled_from(("free", "near", "near", "axis", "short"))
+#: ... and the degenerate ones, in a quarter of the examples
+KINDS_DEGENERATE = st.sampled_from(("free", "near", "near", "axis", "short", "zero", "tiny"))
+TINY_STEP = st.sampled_from((1e-9, 0.0, -1e-6))
 
 
 @st.composite
@@ -126,20 +146,18 @@ def segment_rows(draw, cfg: LayoutConfig | None = None, most: int = 10):
     """Segments about ``cfg``'s arena and starts: on the walls and bounds, tiny, axis-aligned,
     short or anything (drawn from the SMALL configs when ``cfg`` is None)."""
     if cfg is None:
-        cfg = draw(st.sampled_from(SMALL))
+        cfg = draw(SMALL_CONFIGS)
     k = draw(st.integers(0, most))
-    kinds = ["free", "near", "near", "axis", "short"]
-    if draw(st.integers(0, 3)) == 0:  # degenerate ones, in a quarter of the examples
-        kinds += ["zero", "tiny"]
+    kinds = KINDS_DEGENERATE if draw(st.integers(0, 3)) == 0 else KINDS
     reach = cfg.max_length / 1.5
     rows = []
     for _ in range(k):
         x1, y1 = draw(coords(cfg, 0)), draw(coords(cfg, 1))
-        kind = draw(st.sampled_from(kinds))
+        kind = draw(kinds)
         if kind == "zero":  # refused by min_length (> 0), before any geometry
             x2, y2 = x1, y1
         elif kind == "tiny":  # nearly a point, long enough for the SMALL configs
-            x2, y2 = x1 + draw(st.sampled_from([1e-9, 0.0, -1e-6])), y1 + 1e-9
+            x2, y2 = x1 + draw(TINY_STEP), y1 + 1e-9
         elif kind == "axis":
             x2, y2 = ((draw(coords(cfg, 0)), y1) if draw(st.booleans())
                       else (x1, draw(coords(cfg, 1))))
@@ -159,7 +177,7 @@ def segment_rows(draw, cfg: LayoutConfig | None = None, most: int = 10):
 
 @st.composite
 def config_and_segments(draw):
-    cfg = draw(st.sampled_from(SMALL + CONFIGS))
+    cfg = draw(ANY_CONFIG)
     return cfg, draw(segment_rows(cfg, 4 if cfg.arena == (0.0, 0.0, 4.0, 5.0) else 8))
 
 
@@ -271,20 +289,25 @@ def taken_as_sure(lay: Layout, cfg: LayoutConfig) -> bool:
                 and validity._surely_valid(s, g.starts, g.acc, validity.SURE_MARGIN))
 
 
+HAIRS = st.sampled_from((0.0, 1e-12, -1e-12, 1e-9, -1e-9, 1e-7, -1e-7, 2e-7, 1e-5, 1e-3))
+NEAR_KINDS = st.sampled_from(("wall", "pair", "free"))
+NEAR_CONFIGS = st.sampled_from(CONFIGS[:2] + SMALL[3:])
+
+
 @st.composite
 def near_misses(draw):
     """Buffers a hair from touching each other or the free box's side (within 1e-3 to
     1e-12 of it, on either side), in chains and loops, about the first start."""
-    cfg = draw(st.sampled_from(CONFIGS[:2] + SMALL[3:]))
+    cfg = draw(NEAR_CONFIGS)
     g = validity._geometry(cfg)
     r = g.r_free
     x0, y0, x1, y1 = cfg.arena
-    eps = st.sampled_from([0.0, 1e-12, -1e-12, 1e-9, -1e-9, 1e-7, -1e-7, 2e-7, 1e-5, 1e-3])
+    eps = HAIRS
     rows = []
     sx, sy = cfg.starts[0][:2]
     cx, cy = sx + draw(st.floats(-6, 6)), sy + draw(st.floats(2.5, 9))
     for _ in range(draw(st.integers(1, 6))):
-        kind = draw(st.sampled_from(["wall", "pair", "free"]))
+        kind = draw(NEAR_KINDS)
         L = draw(st.floats(1.0, 6.0))
         a = draw(st.floats(0, math.pi))
         dx, dy = 0.5 * L * math.cos(a), 0.5 * L * math.sin(a)

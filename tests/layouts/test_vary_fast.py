@@ -6,6 +6,7 @@ when the old text keys were."""
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
 
 import layout_ops_ref as ref
@@ -37,22 +38,39 @@ CRAMPED = LayoutConfig(arena=(0.0, 0.0, 1.0, 40.0), starts=((0.5, 20.0, 0.25),),
                        min_segments=0, min_length=40.0, max_length=100.0, max_material=1e3)
 
 probability = st.one_of(st.sampled_from([0.0, 1.0]), st.floats(0.0, 1.0))
+#: built once: a strategy made inside a draw is validated afresh every time, most of an
+#: example's cost
+ANY_BASE = st.sampled_from([*BASES, CRAMPED])
+SIGMA_MOVE = st.sampled_from([0.0, 1e-300, 0.01, 1.0, 4.0])
+SIGMA_ROTATE = st.sampled_from([0.0, 0.05, 0.5, 3.0])
+ULP_WAY = st.sampled_from([math.inf, -math.inf])
+KEY_SIZES = st.sampled_from([3, 9, 80])
 
 
 @st.composite
 def configs(draw) -> LayoutConfig:
-    base = draw(st.sampled_from([*BASES, CRAMPED]))
+    base = draw(ANY_BASE)
     return dataclasses.replace(
         base, p_crossover=draw(probability), p_move_endpoint=draw(probability),
         p_move_segment=draw(probability), p_rotate_segment=draw(probability),
         p_add=draw(probability), p_delete=draw(probability),
-        sigma_move=draw(st.sampled_from([0.0, 1e-300, 0.01, 1.0, 4.0])),
-        sigma_rotate=draw(st.sampled_from([0.0, 0.05, 0.5, 3.0])))
+        sigma_move=draw(SIGMA_MOVE),
+        sigma_rotate=draw(SIGMA_ROTATE))
 
 
 def _edges(lo: float, hi: float) -> list[float]:
     return [lo, hi, -0.0, 0.0, math.nextafter(lo, math.inf), math.nextafter(hi, -math.inf),
             math.nextafter(lo, -math.inf), math.nextafter(hi, math.inf), 0.5 * (lo + hi)]
+
+
+@functools.cache
+def _coord(lo_hex: str, hi_hex: str) -> st.SearchStrategy[float]:
+    """A coordinate between two walls, on or near them or off the arena. Built once per
+    pair of walls (keyed by their hex text, so that -0.0 and 0.0 stay apart): hypothesis
+    spends most of a fresh strategy's time validating it, not drawing from it."""
+    lo, hi = float.fromhex(lo_hex), float.fromhex(hi_hex)
+    return st.one_of(st.sampled_from(_edges(lo, hi)), st.floats(lo, hi),
+                     st.floats(lo - 5.0, hi + 5.0))
 
 
 @st.composite
@@ -62,8 +80,7 @@ def layouts(draw, cfg: LayoutConfig, max_size: int = 9) -> Layout:
     x0, y0, x1, y1 = cfg.arena
 
     def coord(lo: float, hi: float):
-        return st.one_of(st.sampled_from(_edges(lo, hi)), st.floats(lo, hi),
-                         st.floats(lo - 5.0, hi + 5.0))
+        return _coord(float(lo).hex(), float(hi).hex())
 
     rows = []
     for _ in range(draw(st.integers(0, max_size))):
@@ -230,7 +247,7 @@ def _variant(draw, segs: np.ndarray) -> np.ndarray:
     change = draw(st.integers(0, 6))
     if len(out) and change == 0:
         i, j = draw(st.integers(0, len(out) - 1)), draw(st.integers(0, 3))
-        out[i, j] = math.nextafter(out[i, j], draw(st.sampled_from([math.inf, -math.inf])))
+        out[i, j] = math.nextafter(out[i, j], draw(ULP_WAY))
     elif len(out) and change == 1:
         out = np.delete(out, draw(st.integers(0, len(out) - 1)), axis=0)
     elif len(out) and change == 2:
@@ -248,7 +265,7 @@ MOTIONS = [(0.0,) * 8, (1.0, -0.0, 0.5, 20.0, 0.0, 0.0, 0.0, 0.0),
 @st.composite
 def key_pairs(draw):
     cfg = draw(st.sampled_from(BASES))
-    a = draw(layouts(cfg, max_size=draw(st.sampled_from([3, 9, 80]))))
+    a = draw(layouts(cfg, max_size=draw(KEY_SIZES)))
     if draw(st.integers(0, 4)) == 0:
         return a, draw(layouts(cfg))
     b = Layout(_variant(draw, a.segments))
