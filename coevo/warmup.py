@@ -49,10 +49,10 @@ def cold() -> bool:
 def warmup(experiments: list[str | Path] | None = None,
            progress: Callable[[str], None] | None = None) -> Warmup:
     """Run each shipped experiment (or those named: names or TOML files) tiny, in a
-    temporary folder."""
+    temporary folder, and read each run back as a resume does."""
     from coevo.runs.experiments import shipped
     from coevo.runs.folder import RunFolder
-    from coevo.runs.kinds import close_run, load_experiment, new_run
+    from coevo.runs.kinds import close_run, load_experiment, new_run, resume_run
 
     names = list(experiments) if experiments else sorted(shipped())
     kinds = [load_experiment(name)[0].name for name in names]
@@ -68,10 +68,14 @@ def warmup(experiments: list[str | Path] | None = None,
             if progress is not None:
                 progress(str(name))
             kind, cfg = load_experiment(name, None, TINY.get(kind, []))
-            run = new_run(kind, cfg, RunFolder(Path(tmp) / f"run{i}"))
+            folder = RunFolder(Path(tmp) / f"run{i}")
+            run = new_run(kind, cfg, folder)
             try:
                 run.run()
             finally:
                 close_run(run)
+            # read back, as `coevo resume` does: the checkpoint's programs are parsed (the
+            # program checker, which every command that reads a program's text compiles)
+            close_run(resume_run(folder))
     return Warmup(tuple(names), time.perf_counter() - t0, clock.seconds - c0,
                   tuple(clock.compiled[n0:]))

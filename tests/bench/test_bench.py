@@ -12,6 +12,7 @@ import numpy as np
 import pytest
 
 from coevo.analysis.suite import reference_critters
+from coevo.arrays import readonly
 from coevo.bench import families, splits
 from coevo.bench.critters import bench_critters
 from coevo.bench.evaluate import evaluate_bench
@@ -101,7 +102,7 @@ def test_splits_frozen(tmp_path, monkeypatch):
 
 
 def test_replays_agree_on_deaths():
-    segs = box_walls(0, 0, 10, 10)
+    segs = readonly(box_walls(0, 0, 10, 10))  # read-only, as a course's (the runs' signature)
     for turns, want in [([0.0] * 40, (16, "collision")),          # 1.5 + 0.5 k <= 9.5
                         ([0.0, 0.0751], (1, "whiplash")),
                         ([0.0, float("nan")], (1, "error")),

@@ -187,10 +187,11 @@ def test_program_hash_and_sameness_follow_the_text():
     progs = [parse(t) for t in texts]
     rng = np.random.default_rng(0)
     progs += [random_program(rng, GEN) for _ in range(200)]
+    # writable copies, as the compiled loops hold their pools' arrays (their signature)
+    arrays = {id(p): (p.op.copy(), p.arity.copy(), p.value.view(np.int64).copy()) for p in progs}
     for p in progs:
         for q in progs:
-            same = bool(_same(p.op, p.arity, p.value.view(np.int64), len(p), q.op, q.arity,
-                              q.value.view(np.int64), len(q)))
+            same = bool(_same(*arrays[id(p)], len(p), *arrays[id(q)], len(q)))
             assert same == (p.text == q.text), (p.text, q.text)
             if same:
                 assert (program_hash(p.op, p.arity, p.value.view(np.int64), len(p))

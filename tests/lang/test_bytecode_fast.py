@@ -33,9 +33,10 @@ NAN = f"(- {BIG} {BIG})"  # nan
 
 def assert_same(op: np.ndarray, arity: np.ndarray, value: np.ndarray) -> None:
     """The new pipeline's four arrays are the reference's: dtypes, lengths and bits (the
-    kernel given writable copies, as ``Program.run_code`` gives it: its one signature)."""
+    kernel given writable copies, as ``Program.run_code`` gives it: its one signature; the
+    reference too, so that it is compiled once)."""
     got = kernels.run_bytecode(*(np.array(a) for a in (op, arity, value)))
-    want = ref_run_bytecode(op, arity, value)
+    want = ref_run_bytecode(*(np.array(a) for a in (op, arity, value)))
     assert len(got) == len(want) == 4
     for g, w in zip(got, want, strict=True):
         assert g.dtype == w.dtype and g.shape == w.shape
@@ -153,7 +154,8 @@ def test_bytecode_many_matches_one_by_one():
     cat = (np.concatenate([getattr(p, f) for p in progs]) for f in ("op", "arity", "value"))
     size, cop, cia, cfa, code_off = kernels.bytecode_many(kernels.CODE.address(), *cat, off)
     for k, p in enumerate(progs):
-        w_size, w_cop, w_cia, w_cfa = ref_run_bytecode(p.op, p.arity, p.value)
+        w_size, w_cop, w_cia, w_cfa = ref_run_bytecode(*(np.array(a) for a in (p.op, p.arity,
+                                                                               p.value)))
         a, b = code_off[k], code_off[k + 1]
         assert np.array_equal(size[off[k]:off[k + 1]], w_size)
         assert np.array_equal(cop[a:b], w_cop) and np.array_equal(cia[a:b], w_cia)

@@ -16,6 +16,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from layout_shapes import box_around
 
+from coevo.arrays import readonly
 from coevo.layouts import validity
 from coevo.layouts.genome import Layout, LayoutConfig
 from coevo.layouts.operators import random_layout, vary
@@ -241,7 +242,8 @@ def test_the_early_exit_clearance_is_min_distance_compared(seed, scale):
         pts[0] = segs[-1, 0:2]
     need = float(rng.choice([0.0, 2.098, 5.0, 1e150, np.median(pts)]))
     want = validity.min_distance(pts, segs) >= need
-    got = [validity._is_clear(x, y, segs, need) for x, y in pts]
+    ro = readonly(segs)  # as check_layout passes a layout's segments: the runs' signature
+    got = [validity._is_clear(x, y, ro, need) for x, y in pts]
     assert got == want.tolist()
 
 
