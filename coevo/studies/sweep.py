@@ -237,8 +237,26 @@ def run_task(job: Job) -> dict:
 
 # -- the driver ------------------------------------------------------------------------------
 
+#: dask settings for the local cluster: its background chores off or slowed. A run is one
+#: long task on one core, so the worker's statistical profiler (a stack sample every 10 ms),
+#: the event loop's 20 ms health tick and the dashboard's system monitor (every 500 ms) only
+#: take CPU from the runs: about 0.07 of a core per worker when idle on this 2-core machine
+#: (benchmarks/README.md, "The first minute, sixth round"). The workers inherit them.
+QUIET_DASK = {"distributed.worker.profile.enabled": False,
+              "distributed.admin.tick.interval": "500ms",
+              "distributed.admin.system-monitor.interval": "2s"}
+
+
+def quiet_dask_env() -> dict[str, str]:
+    """:data:`QUIET_DASK` as environment variables, for ``dask scheduler`` and ``dask
+    worker`` processes started by hand."""
+    return {"DASK_" + k.upper().replace(".", "__").replace("-", "_"): str(v)
+            for k, v in QUIET_DASK.items()}
+
+
 @contextlib.contextmanager
 def _client(scheduler: str | None, workers: int | None) -> Iterator:
+    import dask
     from distributed import Client, LocalCluster
 
     if scheduler:
@@ -256,12 +274,13 @@ def _client(scheduler: str | None, workers: int | None) -> Iterator:
     n = workers or CPU_COUNT
     # the dashboard on a free port: the default 8787 is often taken (another sweep, a
     # notebook), which dask reports as a warning the user did not cause
-    with _sigint_ignored():  # the workers inherit it: Ctrl-C is the driver's to handle
-        cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
-                               dashboard_address="127.0.0.1:0", silence_logs=logging.ERROR,
-                               env={"NUMBA_NUM_THREADS": "1"})
-    with cluster, Client(cluster) as client:
-        yield client
+    with dask.config.set(QUIET_DASK):
+        with _sigint_ignored():  # the workers inherit it: Ctrl-C is the driver's to handle
+            cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
+                                   dashboard_address="127.0.0.1:0", silence_logs=logging.ERROR,
+                                   env={"NUMBA_NUM_THREADS": "1"})
+        with cluster, Client(cluster) as client:
+            yield client
 
 
 @contextlib.contextmanager

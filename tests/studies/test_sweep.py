@@ -26,7 +26,7 @@ from coevo.runs.config import ConfigError
 from coevo.runs.tables import read_table
 from coevo.studies import load_study, read_manifest, read_study, toml_value
 from coevo.studies.command import main as sweep_main
-from coevo.studies.sweep import prepare_folder, run_state
+from coevo.studies.sweep import prepare_folder, quiet_dask_env, run_state
 
 ROOT = Path(__file__).resolve().parents[2]
 EXP = ROOT / "coevo" / "experiments" / "hosts-parasites-mean.toml"
@@ -138,7 +138,7 @@ def scheduler(tmp_path_factory):
     logs = tmp_path_factory.mktemp("dask-logs")
     port = free_port()
     address = f"tcp://127.0.0.1:{port}"
-    env = {**os.environ, "NUMBA_NUM_THREADS": "1"}
+    env = {**os.environ, "NUMBA_NUM_THREADS": "1", **quiet_dask_env()}
     procs: list[subprocess.Popen] = []
     try:
         procs.append(subprocess.Popen(
