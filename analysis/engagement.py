@@ -28,7 +28,8 @@ Which conditions are compared (one family, Holm over all of its tests):
 every pair (default), each with ``--baseline``, or with ``--pairs one-factor`` the pairs
 whose names differ in exactly one of their comma-separated parts (in a factorial study such
 as ``zero-sum,aggregate=mean`` ... ``engaged,aggregate=min``: each factor at each level of
-the other).
+the other). The figures do not depend on that choice: ``--no-figures`` writes the tables
+alone, to try another family of comparisons on a study already drawn.
 """
 
 from __future__ import annotations
@@ -118,14 +119,17 @@ CURVES = (("median_steps", "median encounter (steps)"), ("median_cells", "median
           ("heldout_mean", "champion held-out, mean"), ("heldout_min", "champion held-out, min"))
 
 
-def write_curves(df: pd.DataFrame, out: Path) -> list[Path]:
-    """Each measure per epoch: median and IQR over the seeds, per condition."""
+def write_curves(df: pd.DataFrame, out: Path, figure: bool = True) -> list[Path]:
+    """Each measure per epoch: median and IQR over the seeds, per condition (the table, and
+    with ``figure`` its figure)."""
     q = (df.melt(id_vars=["condition", "seed", "epoch"], value_vars=[m for m, _ in CURVES],
                  var_name="measure")
          .groupby(["condition", "measure", "epoch"])["value"]
          .quantile([0.25, 0.5, 0.75]).unstack())
     q.columns = ["q25", "median", "q75"]
     write_text(out / "curves.csv", q.reset_index().to_csv(index=False))
+    if not figure:
+        return [out / "curves.csv"]
     fig, axes = new_figure(PAGE_WIDTH, 4.2, 2, 3)
     with mpl.rc_context(STYLE):
         for ax, (m, label) in zip(axes.flat, CURVES, strict=True):
@@ -162,6 +166,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--baseline", help="compare every condition with this one only")
     ap.add_argument("--pairs", choices=("all", "one-factor"), default="all",
                     help="which pairs of conditions to compare (without --baseline)")
+    ap.add_argument("--no-figures", action="store_true",
+                    help="write the tables only (the figures do not depend on the pairs)")
     args = ap.parse_args(argv)
     courses = suite.suite_courses("heldout")
     rows, curves = [], []
@@ -171,7 +177,8 @@ def main(argv: list[str] | None = None) -> int:
     runs = pd.DataFrame(rows)
     write_text(args.out / "runs.csv", runs.to_csv(index=False))
     paths = [args.out / "runs.csv"]
-    paths += write_curves(pd.concat(curves, ignore_index=True), args.out)
+    paths += write_curves(pd.concat(curves, ignore_index=True), args.out,
+                          figure=not args.no_figures)
     manifest = args.study / "manifest.parquet"
     if manifest.is_file():
         times = pd.read_parquet(manifest)
@@ -208,7 +215,8 @@ def main(argv: list[str] | None = None) -> int:
     paths += write_tables(wide.reset_index(), args.out / "medians")
     shown = ("median_steps_last_fifth", "median_cells_last_fifth", "late_vs_early",
              "heldout_mean")
-    paths += measures_figure(runs, shown, args.out / "measures")
+    if not args.no_figures:
+        paths += measures_figure(runs, shown, args.out / "measures")
     for p in paths:
         print(p)
     return 0

@@ -102,9 +102,12 @@ def test_engagement_script_on_a_tiny_study(tmp_path):
     assert (out / "curves.png").is_file()
     assert len(pd.read_csv(out / "times.csv")) == 8
     # the factorial family: each factor at each level of the other, 4 pairs (the script's
-    # main in this process: its process of its own is shown above)
+    # main in this process: its process of its own is shown above), into a second folder
+    # with the tables only
+    out = tmp_path / "eng-tables"
     assert _script("engagement").main([str(tmp_path / "eng"), "--out", str(out),
-                                       "--pairs", "one-factor"]) == 0
+                                       "--pairs", "one-factor", "--no-figures"]) == 0
+    assert (out / "curves.csv").is_file() and not [*out.glob("*.pdf"), *out.glob("*.png")]
     pairs = pd.read_csv(out / "tests.csv")[["a", "b"]].drop_duplicates()
     assert sorted(map(tuple, pairs.to_numpy().tolist())) == [
         ("virulence,aggregate=mean", "virulence,aggregate=min"),
