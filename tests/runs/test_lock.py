@@ -44,25 +44,28 @@ def wait_for_lock(folder: RunFolder, proc: subprocess.Popen) -> None:
 
 
 @pytest.mark.slow
-def test_second_process_on_a_folder_in_use_is_refused(tmp_path):
+def test_second_process_on_a_folder_in_use_is_refused(tmp_path, capsys):
     out = tmp_path / "run"
     folder = RunFolder(out)
     first = coevo("run", "bilat-pool-1", "--out", str(out), *HELD)
+    want = (f"coevo: error: {out}: in use by another coevo process (pid {first.pid}); wait "
+            f"for it to finish, or stop it (kill {first.pid}) and then `coevo resume {out}`")
     try:
         wait_for_lock(folder, first)
         os.kill(first.pid, signal.SIGSTOP)  # hold it mid-run, whatever the machine's load
-        for argv in (["resume", str(out)],
-                     ["run", "bilat-pool-1", "--out", str(out), *HELD, "--force", "--seed",
+        # a resume from a fresh process: its exit status and its whole stderr
+        second = subprocess.run([sys.executable, "-m", "coevo", "resume", str(out)], cwd=ROOT,
+                                capture_output=True, text=True, timeout=120)
+        assert second.returncode == 2, second
+        assert second.stderr.strip().splitlines() == [want], second.stderr
+        # a run and a forced run from this process (another than the holder, too)
+        capsys.readouterr()
+        for argv in (["run", "bilat-pool-1", "--out", str(out), *HELD, "--force", "--seed",
                       "2"],
                      ["run", "bilat-pool-1", "--out", str(out), *HELD]):
-            second = subprocess.run([sys.executable, "-m", "coevo", *argv], cwd=ROOT,
-                                    capture_output=True, text=True, timeout=120)
-            assert second.returncode == 2, second
-            lines = second.stderr.strip().splitlines()
-            assert len(lines) == 1 and "Traceback" not in second.stderr, second.stderr
-            assert lines[0] == (f"coevo: error: {out}: in use by another coevo process (pid "
-                                f"{first.pid}); wait for it to finish, or stop it (kill "
-                                f"{first.pid}) and then `coevo resume {out}`")
+            assert main(argv) == 2
+            err = capsys.readouterr().err
+            assert err.strip().splitlines() == [want] and "Traceback" not in err, err
         assert first.poll() is None, "the first run ended before the second was refused"
         os.kill(first.pid, signal.SIGCONT)
         stdout, stderr = first.communicate(timeout=300)
