@@ -22,34 +22,22 @@ _jitcache.install()  # before any compiled function is defined (see coevo/_jitca
 
 from coevo.engine import CAUSES, BatchResult, Trial, simulate, simulate_batch  # noqa: E402
 from coevo.lang import Program, ProgramError, ProgramSyntaxError, parse  # noqa: E402
+from coevo.lazy import lazy_names  # noqa: E402
 from coevo.world import Course, CourseError, course, load_course  # noqa: E402
 
 __version__ = "0.1.0"
 
+#: loaded on first use (coevo.lazy), so that ``import coevo`` does not pull in pandas
 _LAZY = {
-    "Layout": ("coevo.layouts.genome", "Layout"),
-    "LayoutConfig": ("coevo.layouts.genome", "LayoutConfig"),
-    "check_layout": ("coevo.layouts.validity", "check_layout"),
-    "read_table": ("coevo.runs.tables", "read_table"),
-    "read_study": ("coevo.studies.read", "read_study"),
-    "run_experiment": ("coevo.runs.kinds", "run_experiment"),
-    "evaluate_bench": ("coevo.bench.evaluate", "evaluate_bench"),
+    "Layout": "coevo.layouts.genome",
+    "LayoutConfig": "coevo.layouts.genome",
+    "check_layout": "coevo.layouts.validity",
+    "read_table": "coevo.runs.tables",
+    "read_study": "coevo.studies.read",
+    "run_experiment": "coevo.runs.kinds",
+    "evaluate_bench": "coevo.bench.evaluate",
 }
-
-
-def __dir__() -> list[str]:
-    """The module's names, the lazily loaded ones included (``dir(coevo)`` lists
-    ``read_table``)."""
-    return sorted(set(globals()) | set(_LAZY))
-
-
-def __getattr__(name: str):
-    if name in _LAZY:
-        import importlib
-
-        module, attr = _LAZY[name]
-        return getattr(importlib.import_module(module), attr)
-    raise AttributeError(f"module 'coevo' has no attribute {name!r}")
+__getattr__, __dir__ = lazy_names(__name__, globals(), _LAZY)
 
 __all__ = [
     "CAUSES",

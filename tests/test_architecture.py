@@ -9,7 +9,7 @@ from pathlib import Path
 PKG = Path(__file__).resolve().parents[1] / "coevo"
 
 #: Modules at the package's root that every layer may use (no coevo imports of their own).
-BASE = {"registry", "limits", "fastrng", "compile_clock", "address", "arrays"}
+BASE = {"registry", "limits", "fastrng", "compile_clock", "address", "arrays", "lazy"}
 
 #: Each layer may import only the layers listed (and itself).
 LAYERS = {

@@ -23,9 +23,8 @@ def results(draw):
     n = draw(st.integers(1, 40))
     steps = np.array(draw(st.lists(st.integers(0, step_limit), min_size=n, max_size=n)),
                      dtype=np.int64)
-    turn = TURN
-    sabs = np.array(draw(st.lists(turn, min_size=n, max_size=n)), dtype=np.float64)
-    stur = np.array(draw(st.lists(turn, min_size=n, max_size=n)), dtype=np.float64)
+    sabs = np.array(draw(st.lists(TURN, min_size=n, max_size=n)), dtype=np.float64)
+    stur = np.array(draw(st.lists(TURN, min_size=n, max_size=n)), dtype=np.float64)
     cells = np.array(draw(st.lists(st.integers(0, 1000), min_size=n, max_size=n)),
                      dtype=np.int64)
     zeros = np.zeros(n, np.int64)
